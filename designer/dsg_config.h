@@ -1,0 +1,47 @@
+/* Gait-library configuration (SPEC 7): YAML through libcyaml, validated, with every error
+ * naming the file, the line and the key. */
+#ifndef DSG_CONFIG_H
+#define DSG_CONFIG_H
+
+#include <stddef.h>
+
+#include "dyn_contact.h"
+#include "dyn_model.h"
+#include "ocp_solve.h"
+
+enum { DSG_NAME_MAX = 128, DSG_MAX_SMOOTHING = 8 };
+
+/* One gait after sweep expansion and contact resolution. */
+typedef struct {
+    char name[DSG_NAME_MAX];
+    dyn_contact contact;
+    double u_max;     /* N m, torque bound of the optimiser */
+    int max_iter;     /* Ipopt iterations per continuation stage */
+    char match[DSG_NAME_MAX]; /* walking gait whose area a jogging gait matches, or "" */
+} dsg_gait;
+
+typedef struct {
+    char source[512];          /* file name for messages, "<built-in paper.yaml>" */
+    char library[DSG_NAME_MAX];
+    dyn_model model;
+    double walking_gamma;      /* N/m */
+    ocp_options ocp;           /* defaults of the optimiser (per-gait u_max, max_iter aside) */
+    dsg_gait *gaits;
+    int n_gaits;
+} dsg_config;
+
+/* Loads and validates a config file. Returns 0, or -1 with "FILE:LINE: key: reason" in err. */
+int dsg_config_load_file(const char *path, dsg_config *cfg, char *err, size_t errlen);
+
+/* Same from a string in memory (the built-in library); `source` names it in messages. */
+int dsg_config_load_data(const char *yaml, size_t len, const char *source, dsg_config *cfg,
+                         char *err, size_t errlen);
+
+/* Releases what a successful load allocated. */
+void dsg_config_free(dsg_config *cfg);
+
+/* The built-in copy of configs/paper.yaml. */
+extern const char dsg_builtin_paper_yaml[];
+extern const size_t dsg_builtin_paper_yaml_len;
+
+#endif

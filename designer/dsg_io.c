@@ -1,0 +1,92 @@
+#include "dsg_io.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static const char tmp_mark[] = ".gd-tmp-";
+
+int dsg_afile_open(dsg_afile *af, const char *dir, const char *name, char *err, size_t errlen)
+{
+    snprintf(af->path, sizeof af->path, "%s/%s", dir, name);
+    snprintf(af->tmp, sizeof af->tmp, "%s/%s%ld-%s", dir, tmp_mark, (long)getpid(), name);
+    af->f = fopen(af->tmp, "w");
+    if (!af->f) {
+        snprintf(err, errlen, "cannot write %s: %s", af->tmp, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+int dsg_afile_commit(dsg_afile *af, char *err, size_t errlen)
+{
+    int bad = ferror(af->f);
+    if (fflush(af->f) != 0 || fsync(fileno(af->f)) != 0)
+        bad = 1;
+    if (fclose(af->f) != 0)
+        bad = 1;
+    af->f = NULL;
+    if (bad || rename(af->tmp, af->path) != 0) {
+        snprintf(err, errlen, "cannot write %s: %s", af->path, strerror(errno));
+        unlink(af->tmp);
+        return -1;
+    }
+    return 0;
+}
+
+void dsg_afile_abort(dsg_afile *af)
+{
+    if (af->f)
+        fclose(af->f);
+    af->f = NULL;
+    unlink(af->tmp);
+}
+
+int dsg_prepare_dir(const char *dir, char *err, size_t errlen)
+{
+    char p[1024];
+    snprintf(p, sizeof p, "%s", dir);
+    for (char *s = p + 1; *s; s++) {
+        if (*s != '/')
+            continue;
+        *s = '\0';
+        if (mkdir(p, 0777) != 0 && errno != EEXIST) {
+            snprintf(err, errlen, "cannot create the output directory %s: %s", p,
+                     strerror(errno));
+            return -1;
+        }
+        *s = '/';
+    }
+    if (mkdir(p, 0777) != 0 && errno != EEXIST) {
+        snprintf(err, errlen, "cannot create the output directory %s: %s", p, strerror(errno));
+        return -1;
+    }
+    dsg_afile probe;
+    if (dsg_afile_open(&probe, dir, "probe", err, errlen)) {
+        snprintf(err, errlen, "the output directory %s is not writable: %s", dir,
+                 strerror(errno));
+        return -1;
+    }
+    dsg_afile_abort(&probe);
+    return 0;
+}
+
+void dsg_remove_temporaries(const char *dir)
+{
+    char mine[64];
+    snprintf(mine, sizeof mine, "%s%ld-", tmp_mark, (long)getpid());
+    DIR *d = opendir(dir);
+    if (!d)
+        return;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        if (strncmp(e->d_name, mine, strlen(mine)) == 0) {
+            char p[1024];
+            snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+            unlink(p);
+        }
+    }
+    closedir(d);
+}

@@ -1,0 +1,30 @@
+/* Output files written whole or not at all: a temporary name in the same directory, then
+ * rename(2). */
+#ifndef DSG_IO_H
+#define DSG_IO_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+typedef struct {
+    FILE *f;
+    char tmp[1024];
+    char path[1024];
+} dsg_afile;
+
+/* Opens DIR/NAME for writing under a temporary name. Returns 0, or -1 with a message. */
+int dsg_afile_open(dsg_afile *af, const char *dir, const char *name, char *err, size_t errlen);
+
+/* Flushes, closes and renames into place. Returns 0, or -1 (the old file stays). */
+int dsg_afile_commit(dsg_afile *af, char *err, size_t errlen);
+
+/* Drops a file that will not be committed. */
+void dsg_afile_abort(dsg_afile *af);
+
+/* Creates DIR and its parents, and checks that a file can be written in it. */
+int dsg_prepare_dir(const char *dir, char *err, size_t errlen);
+
+/* Removes every temporary file this process left in DIR (after an interrupt). */
+void dsg_remove_temporaries(const char *dir);
+
+#endif

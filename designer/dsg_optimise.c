@@ -1,0 +1,63 @@
+#include <math.h>
+#include <string.h>
+
+#include "dsg_io.h"
+#include "dsg_pipeline.h"
+
+int dsg_write_gait_csv(const char *dir, const char *name, const dsg_gait *g,
+                       const ocp_result *res, char *err, size_t errlen)
+{
+    char file[256];
+    snprintf(file, sizeof file, "%s.csv", name);
+    dsg_afile af;
+    if (dsg_afile_open(&af, dir, file, err, errlen))
+        return -1;
+    fputs("t,q1,q2,dq1,dq2,u1,u2,phi1,phi2\n", af.f);
+    /* One full cycle, both ends included, several samples per mesh interval. */
+    int n = 8 * res->intervals > 400 ? 8 * res->intervals : 400;
+    for (int k = 0; k <= n; k++) {
+        double t = res->T_opt * k / n, x[4], u[2];
+        ocp_sample(res, k == n ? res->T_opt * (1.0 - 1e-15) : t, x, u);
+        if (k == n) {
+            /* The cycle closes on its start. */
+            x[0] = g->contact.alpha;
+            x[1] = -g->contact.alpha;
+            x[2] = x[3] = 0.0;
+        }
+        fprintf(af.f, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", t, x[0], x[1],
+                x[2], x[3], u[0], u[1], dyn_contact_force(&g->contact, x[0]),
+                dyn_contact_force(&g->contact, x[1]));
+    }
+    return dsg_afile_commit(&af, err, errlen);
+}
+
+int dsg_optimise_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm,
+                      dsg_row *row, ocp_result *res)
+{
+    const dsg_gait *g = &cfg->gaits[gi];
+    memset(res, 0, sizeof *res);
+    ocp_options opt = cfg->ocp;
+    opt.u_max = g->u_max;
+    opt.max_iter = g->max_iter;
+    ocp_problem prob = {.model = &cfg->model,
+                        .contact = &g->contact,
+                        .omega_guess = row->omega_ql,
+                        .mode = {row->mode_ql[0], row->mode_ql[1]}};
+    char err[512];
+    if (ocp_solve(&prob, &opt, warm, res, err, sizeof err)) {
+        snprintf(row->status, sizeof row->status, "ocp:setup_failed");
+        return 1;
+    }
+    row->omega_opt = res->omega_opt;
+    row->T_opt = res->T_opt;
+    row->effort_rms = res->effort_rms;
+    row->iterations = res->iterations;
+    row->solve_ms = res->solve_ms;
+    row->defect_exact = res->defect_exact;
+    snprintf(row->status, sizeof row->status, "%s", res->status_text);
+    if (dsg_write_gait_csv(dir, g->name, g, res, err, sizeof err)) {
+        snprintf(row->status, sizeof row->status, "io:cannot_write_gait_csv");
+        return 1;
+    }
+    return strcmp(res->status_text, "ok") != 0;
+}

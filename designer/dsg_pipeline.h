@@ -1,0 +1,50 @@
+/* The library pipeline: for each gait, natural frequencies (SPEC 3), the optimal gait
+ * (SPEC 4), and the files and tables of SPEC 6. */
+#ifndef DSG_PIPELINE_H
+#define DSG_PIPELINE_H
+
+#include <stdio.h>
+
+#include "dsg_config.h"
+#include "ocp_solve.h"
+
+/* One row of the summary: NaN where a stage did not run or failed. */
+typedef struct {
+    double area;          /* N rad */
+    double N_df;          /* N m/rad */
+    double omega_lin;     /* rad/s, gait mode */
+    double omega_inphase; /* rad/s, the other (in-phase) linear mode */
+    double omega_ql;      /* rad/s */
+    double mode_ql[2];    /* gait mode shape of the quasi-linear model */
+    double omega_nl, amp_nl;
+    double omega_opt, T_opt, effort_rms, solve_ms, defect_exact;
+    int iterations;
+    double track_period, track_err_rms, track_effort_rms;
+    char status[96];      /* "ok" or a short reason */
+} dsg_row;
+
+/* Natural-frequency analysis of gait gi into row. Returns 0, or -1 (row->status says why). */
+int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row);
+
+/* Optimal gait of gait gi (after dsg_analyze_gait); writes DIR/<gait>.csv. Returns 0 when
+ * the gait is done, 1 when it failed (row->status says why). `warm` may be NULL. */
+int dsg_optimise_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm,
+                      dsg_row *row, ocp_result *res);
+
+/* Writes DIR/analysis.csv atomically. Returns 0, or -1 with a message. */
+int dsg_write_analysis(const char *dir, const dsg_config *cfg, const dsg_row *rows, char *err,
+                       size_t errlen);
+
+/* Writes DIR/summary.csv atomically. Returns 0, or -1 with a message. */
+int dsg_write_summary(const char *dir, const dsg_config *cfg, const dsg_row *rows, int n_rows,
+                      char *err, size_t errlen);
+
+/* Writes one full cycle of a solved gait to DIR/<name>.csv (SPEC 6). */
+int dsg_write_gait_csv(const char *dir, const char *name, const dsg_gait *g,
+                       const ocp_result *res, char *err, size_t errlen);
+
+/* Readable tables on a stream. */
+void dsg_print_analysis(FILE *out, const dsg_config *cfg, const dsg_row *rows);
+void dsg_print_summary(FILE *out, const dsg_config *cfg, const dsg_row *rows, int n_rows);
+
+#endif

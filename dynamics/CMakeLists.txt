@@ -1,0 +1,3 @@
+add_library(gd_dynamics STATIC dyn_model.c dyn_contact.c dyn_freq.c)
+target_include_directories(gd_dynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gd_dynamics PUBLIC ${LAPACK_LIBRARIES} ${MATH_LIBRARY})

@@ -1,0 +1,231 @@
+#include "dyn_contact.h"
+
+#include <math.h>
+#include <stdio.h>
+
+const char *dyn_gait_type_name(dyn_gait_type t)
+{
+    switch (t) {
+    case DYN_GAIT_WALKING:
+        return "walking";
+    case DYN_GAIT_JOGGING:
+        return "jogging";
+    case DYN_GAIT_FREE:
+        return "free";
+    }
+    return "?";
+}
+
+/* 1 - cos x without cancellation for small x. */
+static double one_minus_cos(double x)
+{
+    double s = sin(0.5 * x);
+    return 2.0 * s * s;
+}
+
+static int check_common(double alpha, double delta, double leg_length, char *err,
+                        size_t errlen)
+{
+    if (!(alpha > 0.0 && alpha < M_PI / 2)) {
+        snprintf(err, errlen, "alpha must lie in (0, pi/2) (got %g)", alpha);
+        return -1;
+    }
+    if (!(delta > 0.0 && delta <= 1.0)) {
+        snprintf(err, errlen, "delta must lie in (0, 1] (got %g)", delta);
+        return -1;
+    }
+    if (!(leg_length > 0.0)) {
+        snprintf(err, errlen, "leg_length must be positive (got %g)", leg_length);
+        return -1;
+    }
+    return 0;
+}
+
+static void fill_geometry(dyn_contact *c)
+{
+    c->x_contact = c->delta * c->alpha;
+    c->eps = one_minus_cos(c->x_contact);
+    c->x_sat = 0.0;
+    if (isinf(c->F_max))
+        return;
+    if (isinf(c->gamma)) {
+        c->x_sat = c->x_contact;
+        return;
+    }
+    /* gamma l (cos x - cos x_c) = F  <=>  1 - cos x = eps - F / (gamma l). */
+    double r = c->eps - c->F_max / (c->gamma * c->leg_length);
+    if (r > 0.0)
+        c->x_sat = 2.0 * asin(sqrt(0.5 * r));
+}
+
+int dyn_contact_walking(double alpha, double F_w, double gamma, double leg_length,
+                        dyn_contact *c, char *err, size_t errlen)
+{
+    if (check_common(alpha, 1.0, leg_length, err, errlen))
+        return -1;
+    if (!(F_w > 0.0) || isinf(F_w)) {
+        snprintf(err, errlen, "F_w must be positive and finite (got %g)", F_w);
+        return -1;
+    }
+    if (!(gamma > 0.0)) {
+        snprintf(err, errlen, "gamma must be positive (got %g)", gamma);
+        return -1;
+    }
+    *c = (dyn_contact){.type = DYN_GAIT_WALKING,
+                       .alpha = alpha,
+                       .delta = 1.0,
+                       .gamma = gamma,
+                       .F_max = F_w,
+                       .leg_length = leg_length};
+    fill_geometry(c);
+    return 0;
+}
+
+int dyn_contact_jogging(double alpha, double delta, double gamma, double leg_length,
+                        dyn_contact *c, char *err, size_t errlen)
+{
+    if (check_common(alpha, delta, leg_length, err, errlen))
+        return -1;
+    if (!(gamma > 0.0) || isinf(gamma)) {
+        snprintf(err, errlen, "gamma must be positive and finite (got %g)", gamma);
+        return -1;
+    }
+    *c = (dyn_contact){.type = DYN_GAIT_JOGGING,
+                       .alpha = alpha,
+                       .delta = delta,
+                       .gamma = gamma,
+                       .F_max = INFINITY,
+                       .leg_length = leg_length};
+    fill_geometry(c);
+    return 0;
+}
+
+/* integral_{-x_c}^{x_c} l (cos x - cos x_c) dx / 2 = l (sin x_c - x_c cos x_c). */
+static double unit_spring_half_area(double x_c, double leg_length)
+{
+    return leg_length * (sin(x_c) - x_c * cos(x_c));
+}
+
+int dyn_contact_jogging_matched(double alpha, double delta, double area, double leg_length,
+                                dyn_contact *c, char *err, size_t errlen)
+{
+    if (check_common(alpha, delta, leg_length, err, errlen))
+        return -1;
+    if (!(area > 0.0) || isinf(area)) {
+        snprintf(err, errlen, "the area to match must be positive and finite (got %g)", area);
+        return -1;
+    }
+    /* Unsaturated jogging force: I = 2 gamma l (sin x_c - x_c cos x_c). */
+    double gamma = area / (2.0 * unit_spring_half_area(delta * alpha, leg_length));
+    return dyn_contact_jogging(alpha, delta, gamma, leg_length, c, err, errlen);
+}
+
+int dyn_contact_free(double alpha, double leg_length, dyn_contact *c, char *err,
+                     size_t errlen)
+{
+    if (check_common(alpha, 1.0, leg_length, err, errlen))
+        return -1;
+    *c = (dyn_contact){.type = DYN_GAIT_FREE,
+                       .alpha = alpha,
+                       .delta = 1.0,
+                       .gamma = 0.0,
+                       .F_max = 0.0,
+                       .leg_length = leg_length};
+    c->x_contact = alpha;
+    c->eps = one_minus_cos(alpha);
+    return 0;
+}
+
+double dyn_contact_area(const dyn_contact *c)
+{
+    if (c->type == DYN_GAIT_FREE)
+        return 0.0;
+    double xc = c->x_contact, xs = c->x_sat, l = c->leg_length;
+    if (isinf(c->gamma))
+        return 2.0 * c->F_max * xc;
+    /* Saturated on |x| < xs, spring between xs and xc. */
+    double spring = l * (sin(xc) - sin(xs) - cos(xc) * (xc - xs));
+    double flat = isinf(c->F_max) ? 0.0 : c->F_max * xs;
+    return 2.0 * (flat + c->gamma * spring);
+}
+
+double dyn_contact_peak_force(const dyn_contact *c)
+{
+    switch (c->type) {
+    case DYN_GAIT_WALKING:
+        return c->F_max;
+    case DYN_GAIT_JOGGING:
+        return c->gamma * c->eps * c->leg_length;
+    case DYN_GAIT_FREE:
+        return 0.0;
+    }
+    return 0.0;
+}
+
+double dyn_contact_force(const dyn_contact *c, double q)
+{
+    if (c->type == DYN_GAIT_FREE || fabs(q) >= c->x_contact)
+        return 0.0;
+    if (isinf(c->gamma))
+        return c->F_max;
+    /* (2): phi = min(gamma (eps l - h(q)), F), h = l (1 - cos q). */
+    double f = c->gamma * c->leg_length * (c->eps - one_minus_cos(q));
+    return f < c->F_max ? f : c->F_max;
+}
+
+double dyn_contact_torque(const dyn_contact *c, double q, double v)
+{
+    if (!(v < 0.0))
+        return 0.0;
+    return c->leg_length * sin(q) * dyn_contact_force(c, q);
+}
+
+/* softplus with width w (overflow-free form of SPEC 2), its slope and curvature. */
+static void softplus(double a, double w, double *f, double *df, double *ddf)
+{
+    double e = exp(-fabs(a) / w);
+    *f = fmax(a, 0.0) + w * log1p(e);
+    double s = a >= 0.0 ? 1.0 / (1.0 + e) : e / (1.0 + e);
+    *df = s;
+    *ddf = s * (1.0 - s) / w;
+}
+
+void dyn_contact_smooth(const dyn_contact *c, const dyn_smoothing *s, double q, double v,
+                        dyn_tau_d *d)
+{
+    *d = (dyn_tau_d){0};
+    if (c->type == DYN_GAIT_FREE)
+        return;
+    double l = c->leg_length, g = c->gamma;
+    /* Spring force before the max and min: a = gamma (eps l - h(q)). */
+    double a = g * l * (c->eps - one_minus_cos(q));
+    double da = -g * l * sin(q), dda = -g * l * cos(q);
+    double p, sp1, sp2;
+    softplus(a, s->sigma_f, &p, &sp1, &sp2);
+    double dp = sp1 * da, ddp = sp2 * da * da + sp1 * dda;
+    double phi = p, dphi = dp, ddphi = ddp;
+    if (!isinf(c->F_max)) {
+        /* min(p, F) = p - max(p - F, 0). */
+        double r, r1, r2;
+        softplus(p - c->F_max, s->sigma_f, &r, &r1, &r2);
+        phi = p - r;
+        dphi = dp * (1.0 - r1);
+        ddphi = ddp * (1.0 - r1) - r2 * dp * dp;
+    }
+    double sq = sin(q), cq = cos(q);
+    double G = l * sq * phi;
+    double dG = l * (cq * phi + sq * dphi);
+    double ddG = l * (-sq * phi + 2.0 * cq * dphi + sq * ddphi);
+    /* c(v) = (1 - tanh(v / sigma_v)) / 2. */
+    double th = tanh(v / s->sigma_v);
+    double sech2 = 1.0 - th * th;
+    double cv = 0.5 * (1.0 - th);
+    double dcv = -0.5 * sech2 / s->sigma_v;
+    double ddcv = th * sech2 / (s->sigma_v * s->sigma_v);
+    d->tau = G * cv;
+    d->tau_q = dG * cv;
+    d->tau_v = G * dcv;
+    d->tau_qq = ddG * cv;
+    d->tau_qv = dG * dcv;
+    d->tau_vv = G * ddcv;
+}

@@ -1,0 +1,68 @@
+/* Ground contact of SPEC 2: the exact torque (2), the gait contact parameters, and the
+ * smoothed torque used by the optimiser, with its first and second derivatives. */
+#ifndef DYN_CONTACT_H
+#define DYN_CONTACT_H
+
+#include <stddef.h>
+
+typedef enum { DYN_GAIT_WALKING, DYN_GAIT_JOGGING, DYN_GAIT_FREE } dyn_gait_type;
+
+typedef struct {
+    dyn_gait_type type;
+    double alpha;      /* rad, gait amplitude */
+    double delta;      /* contact duration, 1 - cos(delta alpha) = eps */
+    double eps;        /* maximum spring compression / leg length */
+    double gamma;      /* N/m, contact spring; INFINITY gives a flat force (walking only) */
+    double F_max;      /* N, saturation; INFINITY for jogging */
+    double leg_length; /* m */
+    double x_contact;  /* rad, contact boundary |q| = delta alpha */
+    double x_sat;      /* rad, force saturated for |q| < x_sat (0: never saturates) */
+} dyn_contact;
+
+/* Smoothing widths of SPEC 2 (optimisation only). */
+typedef struct {
+    double sigma_v; /* rad/s, width of the tanh switch on the velocity */
+    double sigma_f; /* N, width of the softplus on the force */
+} dyn_smoothing;
+
+/* Smoothed torque on one leg and its derivatives in q (rad) and v = q' (rad/s). */
+typedef struct {
+    double tau, tau_q, tau_v, tau_qq, tau_qv, tau_vv;
+} dyn_tau_d;
+
+/* Walking gait: delta = 1, saturation F_w (N), spring gamma (N/m). Returns 0 or -1. */
+int dyn_contact_walking(double alpha, double F_w, double gamma, double leg_length,
+                        dyn_contact *c, char *err, size_t errlen);
+
+/* Jogging gait with a given spring gamma (N/m): no saturation. Returns 0 or -1. */
+int dyn_contact_jogging(double alpha, double delta, double gamma, double leg_length,
+                        dyn_contact *c, char *err, size_t errlen);
+
+/* Jogging gait whose gamma gives the contact area `area` (N rad): closed form. */
+int dyn_contact_jogging_matched(double alpha, double delta, double area, double leg_length,
+                                dyn_contact *c, char *err, size_t errlen);
+
+/* Free gait: no ground contact at all. */
+int dyn_contact_free(double alpha, double leg_length, dyn_contact *c, char *err,
+                     size_t errlen);
+
+/* Contact area I = integral of phi over [-alpha, alpha] (N rad), exact piecewise. */
+double dyn_contact_area(const dyn_contact *c);
+
+/* Peak normal force (N): F_w for walking, gamma eps l for jogging, 0 for free. */
+double dyn_contact_peak_force(const dyn_contact *c);
+
+/* Exact normal force phi(q) of (2), N. */
+double dyn_contact_force(const dyn_contact *c, double q);
+
+/* Exact contact torque tau(q, v) of (2), N m. */
+double dyn_contact_torque(const dyn_contact *c, double q, double v);
+
+/* Smoothed contact torque and its derivatives (SPEC 2, softplus and tanh). */
+void dyn_contact_smooth(const dyn_contact *c, const dyn_smoothing *s, double q, double v,
+                        dyn_tau_d *d);
+
+/* Name of a gait type as in the config and CSV files. */
+const char *dyn_gait_type_name(dyn_gait_type t);
+
+#endif

@@ -1,0 +1,116 @@
+#include "dyn_model.h"
+
+#include <math.h>
+#include <stdio.h>
+
+dyn_physical dyn_physical_nominal(void)
+{
+    dyn_physical p = {.leg_mass = 10.0,
+                      .leg_length = 1.0,
+                      .gravity = 9.81,
+                      .leg_stiffness = 100.0,
+                      .hip_stiffness = 100.0,
+                      .damping = 0.2};
+    return p;
+}
+
+static int sym_pd(const double A[2][2])
+{
+    return A[0][0] > 0.0 && A[0][0] * A[1][1] - A[0][1] * A[1][0] > 0.0;
+}
+
+int dyn_model_from_physical(const dyn_physical *p, dyn_model *m, char *err, size_t errlen)
+{
+    if (!(p->leg_mass > 0.0)) {
+        snprintf(err, errlen, "leg_mass must be positive (got %g)", p->leg_mass);
+        return -1;
+    }
+    if (!(p->leg_length > 0.0)) {
+        snprintf(err, errlen, "leg_length must be positive (got %g)", p->leg_length);
+        return -1;
+    }
+    /* SPEC 2: J = m l^2/3 I, G = m g l/2 I, K = [[ks+kc, -kc], [-kc, ks+kc]]. */
+    double j = p->leg_mass * p->leg_length * p->leg_length / 3.0;
+    double gr = p->leg_mass * p->gravity * p->leg_length / 2.0;
+    double ks = p->leg_stiffness, kc = p->hip_stiffness;
+    double J[2][2] = {{j, 0.0}, {0.0, j}};
+    double G[2][2] = {{gr, 0.0}, {0.0, gr}};
+    double K[2][2] = {{ks + kc, -kc}, {-kc, ks + kc}};
+    return dyn_model_from_matrices(J, K, G, p->damping, p->leg_length, m, err, errlen);
+}
+
+int dyn_model_from_matrices(const double J[2][2], const double K[2][2], const double G[2][2],
+                            double mu, double leg_length, dyn_model *m, char *err,
+                            size_t errlen)
+{
+    if (J[0][1] != J[1][0] || K[0][1] != K[1][0] || G[0][1] != G[1][0]) {
+        snprintf(err, errlen, "J, K and G must be symmetric");
+        return -1;
+    }
+    if (!sym_pd(J)) {
+        snprintf(err, errlen, "J must be positive definite");
+        return -1;
+    }
+    double KG[2][2] = {{K[0][0] + G[0][0], K[0][1] + G[0][1]},
+                       {K[1][0] + G[1][0], K[1][1] + G[1][1]}};
+    if (!sym_pd(KG)) {
+        snprintf(err, errlen, "K + G must be positive definite");
+        return -1;
+    }
+    if (!(leg_length > 0.0)) {
+        snprintf(err, errlen, "leg_length must be positive (got %g)", leg_length);
+        return -1;
+    }
+    if (!(mu >= 0.0) || !isfinite(mu)) {
+        snprintf(err, errlen, "damping must be finite and non-negative (got %g)", mu);
+        return -1;
+    }
+    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    for (int i = 0; i < 2; i++) {
+        for (int k = 0; k < 2; k++) {
+            m->J[i][k] = J[i][k];
+            m->K[i][k] = K[i][k];
+            m->G[i][k] = G[i][k];
+        }
+    }
+    m->Jinv[0][0] = J[1][1] / det;
+    m->Jinv[1][1] = J[0][0] / det;
+    m->Jinv[0][1] = -J[0][1] / det;
+    m->Jinv[1][0] = -J[1][0] / det;
+    m->mu = mu;
+    m->leg_length = leg_length;
+    return 0;
+}
+
+void dyn_model_accel(const dyn_model *m, const double q[2], const double dq[2],
+                     const double tau[2], const double u[2], double ddq[2])
+{
+    /* q'' = J^-1 (tau + u - (K + G) q) - mu q'. */
+    double r[2];
+    for (int i = 0; i < 2; i++) {
+        r[i] = tau[i] + u[i];
+        for (int k = 0; k < 2; k++)
+            r[i] -= (m->K[i][k] + m->G[i][k]) * q[k];
+    }
+    for (int i = 0; i < 2; i++)
+        ddq[i] = m->Jinv[i][0] * r[0] + m->Jinv[i][1] * r[1] - m->mu * dq[i];
+}
+
+void dyn_model_inverse(const dyn_model *m, const double q[2], const double dq[2],
+                       const double ddq[2], const double tau[2], double u[2])
+{
+    for (int i = 0; i < 2; i++) {
+        u[i] = -tau[i];
+        for (int k = 0; k < 2; k++)
+            u[i] += m->J[i][k] * (ddq[k] + m->mu * dq[k]) + (m->K[i][k] + m->G[i][k]) * q[k];
+    }
+}
+
+double dyn_model_energy(const dyn_model *m, const double q[2], const double dq[2])
+{
+    double e = 0.0;
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 2; k++)
+            e += 0.5 * (dq[i] * m->J[i][k] * dq[k] + q[i] * (m->K[i][k] + m->G[i][k]) * q[k]);
+    return e;
+}

@@ -1,0 +1,49 @@
+/* Linear part of the biped model, equation (1) of SPEC 2:
+ *     J q'' + mu J q' + (K + G) q = Tc(q, q') + B u,   B = I. */
+#ifndef DYN_MODEL_H
+#define DYN_MODEL_H
+
+#include <stddef.h>
+
+typedef struct {
+    double leg_mass;      /* kg */
+    double leg_length;    /* m */
+    double gravity;       /* m/s^2 */
+    double leg_stiffness; /* N m/rad, each leg to the trunk */
+    double hip_stiffness; /* N m/rad, between the legs */
+    double damping;       /* 1/s */
+} dyn_physical;
+
+typedef struct {
+    double J[2][2];    /* kg m^2 */
+    double K[2][2];    /* N m/rad */
+    double G[2][2];    /* N m/rad */
+    double Jinv[2][2]; /* 1/(kg m^2) */
+    double mu;         /* 1/s */
+    double leg_length; /* m, used by the contact */
+} dyn_model;
+
+/* The nominal parameter set of SPEC 2. */
+dyn_physical dyn_physical_nominal(void);
+
+/* Builds J, K, G from physical parameters. Returns 0, or -1 with a message in err. */
+int dyn_model_from_physical(const dyn_physical *p, dyn_model *m, char *err, size_t errlen);
+
+/* Builds the model from given matrices (J positive definite, K + G positive definite,
+ * all symmetric). Returns 0, or -1 with a message in err. */
+int dyn_model_from_matrices(const double J[2][2], const double K[2][2], const double G[2][2],
+                            double mu, double leg_length, dyn_model *m, char *err,
+                            size_t errlen);
+
+/* Acceleration q'' of (1) given the contact torque tau (N m) and the actuation u (N m). */
+void dyn_model_accel(const dyn_model *m, const double q[2], const double dq[2],
+                     const double tau[2], const double u[2], double ddq[2]);
+
+/* Torque u that produces q'' along (q, q') with contact torque tau: inverse dynamics. */
+void dyn_model_inverse(const dyn_model *m, const double q[2], const double dq[2],
+                       const double ddq[2], const double tau[2], double u[2]);
+
+/* Kinetic plus potential energy of the linear part, (q' J q' + q (K + G) q) / 2 (J). */
+double dyn_model_energy(const dyn_model *m, const double q[2], const double dq[2]);
+
+#endif

@@ -1,0 +1,84 @@
+/* Minimum-effort periodic gait (SPEC 4) by direct collocation solved with Ipopt:
+ * a problem (model, contact, boundary values), a method (Hermite-Simpson or trapezoidal)
+ * and a solution (mesh values and the method's interpolant). */
+#ifndef OCP_SOLVE_H
+#define OCP_SOLVE_H
+
+#include <stddef.h>
+
+#include "dyn_contact.h"
+#include "dyn_model.h"
+
+enum { OCP_MAX_STAGES = 8 };
+
+typedef enum { OCP_HERMITE_SIMPSON, OCP_TRAPEZOIDAL } ocp_method;
+typedef enum { OCP_HESSIAN_EXACT, OCP_HESSIAN_LIMITED_MEMORY } ocp_hessian;
+
+typedef struct {
+    int intervals;          /* N, mesh intervals over one step */
+    ocp_method method;
+    ocp_hessian hessian;
+    double u_max;           /* N m, |u_i| <= u_max */
+    int max_iter;           /* Ipopt iterations per continuation stage */
+    double tol;             /* Ipopt tol */
+    double period_min;      /* s; NaN: 0.5 of the guess period */
+    double period_max;      /* s; NaN: 2 times the guess period */
+    double fixed_period;    /* s; > 0 fixes T (used to test optimality in T) */
+    dyn_smoothing schedule[OCP_MAX_STAGES]; /* continuation, widest first */
+    int n_stages;
+    int print_level;        /* Ipopt print_level (0 silent) */
+    int derivative_test;    /* 1: run Ipopt's second-order derivative checker */
+    const char *ipopt_output_file; /* if set, Ipopt's log at print level 5 goes there */
+} ocp_options;
+
+/* Problem data: the plant, its contact and the natural oscillation used as initial guess. */
+typedef struct {
+    const dyn_model *model;
+    const dyn_contact *contact; /* its alpha sets the boundary values */
+    double omega_guess;         /* rad/s, omega_ql */
+    double mode[2];             /* gait mode shape (z1 > 0 > z2) */
+} ocp_problem;
+
+/* Primal and dual point of a solve, to warm-start another of the same size. */
+typedef struct {
+    int n, m;
+    double *x, *z_L, *z_U, *lambda;
+} ocp_warm;
+
+typedef struct {
+    int status;                    /* Ipopt ApplicationReturnStatus of the last stage */
+    char status_text[64];          /* "ok" or "ipopt:<status>" */
+    int iterations;                /* all stages */
+    int stage_iterations[OCP_MAX_STAGES];
+    int n_stages_run;
+    double solve_ms;               /* wall time of all stages */
+    double objective;              /* mean squared torque over the cycle, N^2 m^2 */
+    double effort_rms;             /* N m */
+    double T_opt;                  /* s, period */
+    double omega_opt;              /* rad/s */
+    double defect_exact;           /* largest defect re-evaluated with the exact contact */
+    /* Solution on the mesh of one step: points 0..n_points-1 at times t (s). */
+    ocp_method method;
+    int intervals;
+    int n_points;
+    double *t, (*x)[4], (*u)[2], (*f)[4];
+    ocp_warm warm;
+} ocp_result;
+
+/* Default options: Hermite-Simpson, N = 100, exact Hessian, the measured schedule. */
+ocp_options ocp_options_default(void);
+
+/* Solves the continuation. Returns 0 when the solve ran (its Ipopt status is in res), -1
+ * on a setup failure with a message in err. `warm`, if not NULL and of matching size,
+ * replaces the natural-oscillation guess. res must be released by ocp_result_free. */
+int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *warm,
+              ocp_result *res, char *err, size_t errlen);
+
+/* Releases a result. */
+void ocp_result_free(ocp_result *res);
+
+/* Samples the full cycle (the step and its mirror) of a solved gait at time t in [0, T]:
+ * state (q1, q2, q1', q2') and torque from the collocation method's own interpolant. */
+void ocp_sample(const ocp_result *res, double t, double x[4], double u[2]);
+
+#endif
