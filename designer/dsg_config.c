@@ -296,7 +296,8 @@ static void capture_log(cyaml_log_t level, void *ctx, const char *fmt, va_list a
         b->trace_line[b->n_trace++] = ln ? atoi(ln + 7) : 0;
     } else if (strstr(msg, "in sequence entry '") && b->n_trace < 8) {
         const char *k = strstr(msg, "in sequence entry '") + strlen("in sequence entry '");
-        snprintf(b->trace[b->n_trace], sizeof b->trace[0], "[%d]", atoi(k));
+        /* cyaml counts sequence entries from 1; paths here count from 0. */
+        snprintf(b->trace[b->n_trace], sizeof b->trace[0], "[%d]", atoi(k) - 1);
         b->trace_line[b->n_trace++] = ln ? atoi(ln + 7) : 0;
     } else if (!b->first[0] && strncmp(msg, "  in", 4) != 0) {
         snprintf(b->first, sizeof b->first, "%s", strncmp(msg, "Load: ", 6) ? msg : msg + 6);
@@ -306,7 +307,11 @@ static void capture_log(cyaml_log_t level, void *ctx, const char *fmt, va_list a
 static void cyaml_message(const ctx_t *c, const cyaml_log_buf *b, cyaml_err_t e)
 {
     char path[160] = "";
-    for (int i = b->n_trace - 1; i >= 0; i--) {
+    /* A missing field is found at the end of its mapping, after the last field read. */
+    int innermost = 0;
+    if (strstr(b->first, "Missing required") && b->n_trace > 0 && b->trace[0][0] != '[')
+        innermost = 1;
+    for (int i = b->n_trace - 1; i >= innermost; i--) {
         size_t n = strlen(path);
         snprintf(path + n, sizeof path - n, "%s%s", (b->trace[i][0] != '[' && n) ? "." : "",
                  b->trace[i]);
@@ -319,12 +324,14 @@ static void cyaml_message(const ctx_t *c, const cyaml_log_buf *b, cyaml_err_t e)
         snprintf(key, sizeof key, "%s", colon + 2);
     char full[256];
     snprintf(full, sizeof full, "%s%s%s", path, (path[0] && key[0]) ? "." : "", key);
-    int line = b->n_trace ? b->trace_line[0] : 0;
+    int line = b->n_trace > innermost ? b->trace_line[innermost] : 0;
     if (key[0] && strstr(reason, "Unexpected key")) {
         int l2 = index_line(c->ix, full);
         if (l2)
             line = l2;
     }
+    if (line == 0)
+        line = 1; /* the top-level mapping starts the document */
     snprintf(c->err, c->errlen, "%s:%d: key '%s': %s", c->source, line,
              full[0] ? full : "(document)", reason);
 }

@@ -4,6 +4,12 @@
 #include "dsg_io.h"
 #include "dsg_pipeline.h"
 
+/* Normal force of the exact model (2): phi(q) while the leg swings backward, else 0. */
+static double normal_force(const dyn_contact *c, double q, double v)
+{
+    return v < 0.0 ? dyn_contact_force(c, q) : 0.0;
+}
+
 int dsg_write_gait_csv(const char *dir, const char *name, const dsg_gait *g,
                        const ocp_result *res, char *err, size_t errlen)
 {
@@ -25,8 +31,8 @@ int dsg_write_gait_csv(const char *dir, const char *name, const dsg_gait *g,
             x[2] = x[3] = 0.0;
         }
         fprintf(af.f, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", t, x[0], x[1],
-                x[2], x[3], u[0], u[1], dyn_contact_force(&g->contact, x[0]),
-                dyn_contact_force(&g->contact, x[1]));
+                x[2], x[3], u[0], u[1], normal_force(&g->contact, x[0], x[2]),
+                normal_force(&g->contact, x[1], x[3]));
     }
     return dsg_afile_commit(&af, err, errlen);
 }

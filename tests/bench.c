@@ -1,0 +1,88 @@
+/* Benchmark of the optimiser (not part of ctest): `cmake --build build --target bench`.
+ * Prints, for the nominal walking and jogging gaits, iterations per continuation stage,
+ * the median wall time of 5 runs, ms per iteration, the objective and T_opt at each N;
+ * then the exact Hessian against limited-memory at N = 100. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dsg_config.h"
+#include "dsg_pipeline.h"
+
+enum { RUNS = 5 };
+
+static int cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static int bench_one(const dsg_config *cfg, int gi, const dsg_row *row, ocp_options opt,
+                     const char *label)
+{
+    ocp_problem prob = {.model = &cfg->model,
+                        .contact = &cfg->gaits[gi].contact,
+                        .omega_guess = row->omega_ql,
+                        .mode = {row->mode_ql[0], row->mode_ql[1]}};
+    double ms[RUNS];
+    ocp_result res;
+    char err[256];
+    for (int r = 0; r < RUNS; r++) {
+        if (ocp_solve(&prob, &opt, NULL, &res, err, sizeof err)) {
+            fprintf(stderr, "bench: %s\n", err);
+            return -1;
+        }
+        ms[r] = res.solve_ms;
+        if (r + 1 < RUNS)
+            ocp_result_free(&res);
+    }
+    qsort(ms, RUNS, sizeof ms[0], cmp);
+    char stages[64] = "";
+    size_t off = 0;
+    for (int s = 0; s < res.n_stages_run; s++)
+        off += (size_t)snprintf(stages + off, sizeof stages - off, "%s%d", s ? "+" : "",
+                                res.stage_iterations[s]);
+    printf("| %-10s | %-14s | %5d | %-12s | %5d | %9.2f | %7.3f | %12.6f | %9.6f | %-4s |\n",
+           cfg->gaits[gi].name, label, opt.intervals, stages, res.iterations, ms[RUNS / 2],
+           ms[RUNS / 2] / (res.iterations ? res.iterations : 1), res.objective, res.T_opt,
+           res.status_text);
+    ocp_result_free(&res);
+    return 0;
+}
+
+int main(void)
+{
+    dsg_config cfg;
+    char err[512];
+    if (dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len, "built-in",
+                             &cfg, err, sizeof err)) {
+        fprintf(stderr, "bench: %s\n", err);
+        return 2;
+    }
+    int gaits[2] = {0, 1}; /* walk_F100, jog_F100 */
+    dsg_row rows[2];
+    for (int k = 0; k < 2; k++)
+        dsg_analyze_gait(&cfg, gaits[k], &rows[k]);
+    printf("| gait       | hessian        |     N | it per stage |  it   | median ms | ms / it |"
+           "    objective |     T_opt | stat |\n");
+    printf("|------------|----------------|-------|--------------|-------|-----------|---------|"
+           "--------------|-----------|------|\n");
+    static const int Ns[] = {25, 50, 100, 200, 400, 800};
+    int st = 0;
+    for (int k = 0; k < 2; k++) {
+        for (size_t i = 0; i < sizeof Ns / sizeof Ns[0]; i++) {
+            ocp_options o = cfg.ocp;
+            o.intervals = Ns[i];
+            st |= bench_one(&cfg, gaits[k], &rows[k], o, "exact");
+        }
+    }
+    for (int k = 0; k < 2; k++) {
+        ocp_options o = cfg.ocp;
+        o.intervals = 100;
+        o.hessian = OCP_HESSIAN_LIMITED_MEMORY;
+        st |= bench_one(&cfg, gaits[k], &rows[k], o, "limited-memory");
+    }
+    dsg_config_free(&cfg);
+    return st ? 1 : 0;
+}

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Command-line contract (SPEC 6, 7): exit status 2 with file, line and key for every bad
+# config; the built-in library from any directory; the paper's finding in analysis.csv.
+set -u
+gd=$1
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fails=0
+check() { # description, condition result
+  if [ "$2" = 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fails=$((fails + 1)); fi
+}
+bad() { # name, key expected in the message, yaml
+  printf '%b' "$3" >"$tmp/$1.yaml"
+  (cd "$tmp" && "$gd" analyze "$1.yaml" --out "$tmp/out_$1" --quiet) >"$tmp/$1.log" 2>&1
+  local rc=$?
+  grep -q "$1.yaml:[0-9]*: key '[^']*$2" "$tmp/$1.log"
+  local named=$?
+  check "bad config $1 exits 2 ($rc) naming $2" $([ $rc = 2 ] && [ $named = 0 ] && echo 0 || echo 1)
+}
+bad unknown colour 'library: x\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100, colour: red }\n'
+bad wrongtype alpha 'library: x\ngaits:\n  - { name: w, type: walking, alpha: wide, F_w: 100 }\n'
+bad missing F_w 'library: x\ngaits:\n  - { name: w, type: walking, alpha: 0.4 }\n'
+bad mass leg_mass 'library: x\nmodel: { leg_mass: 0 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n'
+bad length leg_length 'library: x\nmodel: { leg_length: -2 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n'
+bad alpha alpha 'library: x\ngaits:\n  - { name: w, type: walking, alpha: 1.7, F_w: 100 }\n'
+bad delta delta 'library: x\ngaits:\n  - { name: j, type: jogging, alpha: 0.4, delta: 1.2, gamma: 5e4 }\n'
+bad match match_area 'library: x\ngaits:\n  - { name: j, type: jogging, alpha: 0.4, delta: 0.3, match_area: ghost }\n'
+
+(cd "$tmp" && "$gd" analyze nothere.yaml --quiet) >"$tmp/nf.log" 2>&1
+check "a missing config file exits 2" $([ $? = 2 ] && echo 0 || echo 1)
+(cd "$tmp" && "$gd" analyze --bogus) >/dev/null 2>&1
+check "an unknown option exits 2" $([ $? = 2 ] && echo 0 || echo 1)
+touch "$tmp/file"
+(cd "$tmp" && "$gd" analyze --out "$tmp/file/sub" --quiet) >/dev/null 2>&1
+check "an unusable output directory exits 2" $([ $? = 2 ] && echo 0 || echo 1)
+
+# Built-in library from an unrelated directory, default output directory.
+mkdir -p "$tmp/elsewhere"
+(cd "$tmp/elsewhere" && "$gd" analyze --quiet) >"$tmp/an.txt" 2>"$tmp/an.err"
+check "analyze with no argument exits 0" $?
+csv="$tmp/elsewhere/outputs/paper-fig1c/analysis.csv"
+check "analysis.csv written to outputs/<library>" $([ -f "$csv" ] && echo 0 || echo 1)
+check "--quiet keeps stderr empty" $([ ! -s "$tmp/an.err" ] && echo 0 || echo 1)
+rows=$(($(wc -l <"$csv") - 1))
+check "six gaits listed ($rows)" $([ "$rows" = 6 ] && echo 0 || echo 1)
+check "the table on stdout lists six gaits" \
+  $([ "$(grep -c -E '^(walk|jog)_F' "$tmp/an.txt")" = 6 ] && echo 0 || echo 1)
+# Paper's finding: every walking shift of omega_ql from omega_lin is at least ten times
+# every jogging shift.
+awk -F, 'NR > 1 { s = ($11 - $10) / $10; if (s < 0) s = -s;
+                  if ($2 == "walking") { if (mw == "" || s < mw) mw = s }
+                  if ($2 == "jogging") { if (s > mj) mj = s } }
+         END { printf "walking shift >= %.4f%%, jogging shift <= %.4f%%\n", 100*mw, 100*mj;
+               exit !(mw >= 10 * mj && mj > 0) }' "$csv"
+check "walking shift is at least ten times the jogging shift" $?
+# A second analyze replaces the file whole and leaves no temporary behind.
+(cd "$tmp/elsewhere" && "$gd" analyze --quiet >/dev/null 2>&1)
+left=$(ls -a "$tmp/elsewhere/outputs/paper-fig1c" | grep -c gd-tmp)
+check "no temporary files left ($left)" $([ "$left" = 0 ] && echo 0 || echo 1)
+
+# A failed solve is a row with its status, the other gaits still run, exit status 1.
+printf 'library: f\ngaits:\n  - { name: short, type: walking, alpha: 0.4, F_w: 100, max_iter: 1 }\n  - { name: free, type: free, alpha: 0.4 }\n' >"$tmp/fail.yaml"
+(cd "$tmp" && "$gd" run fail.yaml --out "$tmp/fail" --quiet) >"$tmp/fail.log" 2>&1
+check "a failed gait makes run exit 1" $([ $? = 1 ] && echo 0 || echo 1)
+grep -q '^short,.*,ipopt:Maximum_Iterations_Exceeded,' "$tmp/fail/summary.csv"
+check "the failed gait's row names its Ipopt status" $?
+grep -q '^free,.*,ok,' "$tmp/fail/summary.csv"
+check "the other gait still ran" $?
+
+echo "cli: $fails failed"
+exit $((fails > 0))

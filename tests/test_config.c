@@ -1,0 +1,165 @@
+/* Config loading: the built-in library, sweeps, and every invalid config of SPEC 7 named
+ * by file, line and key. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "dsg_config.h"
+#include "dyn_freq.h"
+
+static void test_builtin_library(void **state)
+{
+    (void)state;
+    dsg_config cfg;
+    char err[512];
+    assert_int_equal(dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
+                                          "built-in", &cfg, err, sizeof err),
+                     0);
+    assert_string_equal(cfg.library, "paper-fig1c");
+    assert_int_equal(cfg.n_gaits, 6);
+    const char *names[6] = {"walk_F100", "jog_F100", "walk_F125",
+                            "jog_F125",  "walk_F150", "jog_F150"};
+    for (int i = 0; i < 6; i++) {
+        assert_string_equal(cfg.gaits[i].name, names[i]);
+        const dyn_contact *c = &cfg.gaits[i].contact;
+        assert_true(fabs(c->alpha - 0.4) < 1e-15);
+        if (i % 2 == 0) {
+            assert_int_equal(c->type, DYN_GAIT_WALKING);
+            assert_true(c->F_max == 100.0 + 25.0 * (i / 2));
+            assert_true(c->gamma == 20000.0);
+        } else {
+            /* Equal-area partner of the walking gait before it. */
+            assert_int_equal(c->type, DYN_GAIT_JOGGING);
+            assert_true(isinf(c->F_max));
+            assert_string_equal(cfg.gaits[i].match, names[i - 1]);
+            double Iw = dyn_contact_area(&cfg.gaits[i - 1].contact);
+            assert_true(fabs(dyn_contact_area(c) - Iw) <= 1e-10 * Iw);
+        }
+    }
+    /* Nominal model of SPEC 2. */
+    assert_true(fabs(cfg.model.J[0][0] - 10.0 / 3.0) < 1e-14);
+    assert_true(fabs(cfg.model.G[1][1] - 49.05) < 1e-12);
+    assert_true(cfg.model.K[0][1] == -100.0 && cfg.model.K[0][0] == 200.0);
+    dsg_config_free(&cfg);
+}
+
+static void test_sweep_expansion(void **state)
+{
+    (void)state;
+    const char *y = "library: sw\n"
+                    "gaits:\n"
+                    "  - name: walk\n"
+                    "    type: walking\n"
+                    "    alpha: 0.4\n"
+                    "    F_w: 100\n"
+                    "    sweep: { F_w: [100, 125], alpha: [0.3, 0.4] }\n"
+                    "  - name: jog\n"
+                    "    type: jogging\n"
+                    "    alpha: 0.4\n"
+                    "    delta: 0.3\n"
+                    "    match_area: walk\n"
+                    "    sweep: { F_w: [100, 125], alpha: [0.3, 0.4] }\n";
+    (void)y;
+    /* A jogging gait has no F_w, so its sweep over F_w is rejected by name. */
+    dsg_config cfg;
+    char err[512];
+    assert_int_equal(dsg_config_load_data(y, strlen(y), "sw.yaml", &cfg, err, sizeof err), -1);
+    assert_non_null(strstr(err, "F_w"));
+    const char *ok = "library: sw\n"
+                     "gaits:\n"
+                     "  - { name: walk, type: walking, alpha: 0.4, F_w: 100,\n"
+                     "      sweep: { alpha: [0.3, 0.4], F_w: [100, 125, 150] } }\n";
+    assert_int_equal(dsg_config_load_data(ok, strlen(ok), "ok.yaml", &cfg, err, sizeof err), 0);
+    assert_int_equal(cfg.n_gaits, 6);
+    assert_string_equal(cfg.gaits[0].name, "walk_alpha0.3_F_w100");
+    assert_string_equal(cfg.gaits[5].name, "walk_alpha0.4_F_w150");
+    assert_true(cfg.gaits[4].contact.F_max == 125.0);
+    dsg_config_free(&cfg);
+}
+
+typedef struct {
+    const char *yaml;
+    const char *key;  /* the key the message must name */
+    int line;         /* the line it must name */
+} bad_case;
+
+static void test_invalid_configs(void **state)
+{
+    (void)state;
+    static const bad_case cases[] = {
+        /* unknown key */
+        {"library: x\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100, colour: red }\n",
+         "gaits[0].colour", 3},
+        {"library: x\nmodel: { leg_mas: 3 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "model.leg_mas", 2},
+        /* wrong type */
+        {"library: x\ngaits:\n  - { name: w, type: walking, alpha: big, F_w: 100 }\n",
+         "gaits[0].alpha", 3},
+        {"library: x\nocp: { intervals: 1.5 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "ocp.intervals", 2},
+        {"library: x\ngaits:\n  - { name: w, type: hopping, alpha: 0.4 }\n", "gaits[0].type", 3},
+        /* missing required keys */
+        {"library: x\ngaits:\n  - { name: w, type: walking, F_w: 100 }\n", "gaits[0].alpha", 3},
+        {"gaits:\n  - { name: w, type: free, alpha: 0.4 }\n", "library", 1},
+        {"library: x\ngaits:\n  - { name: w, type: walking, alpha: 0.4 }\n", "gaits[0].F_w", 3},
+        {"library: x\ngaits:\n  - name: j\n    type: jogging\n    alpha: 0.4\n    gamma: 5e4\n",
+         "gaits[0].delta", 3},
+        /* physically impossible values */
+        {"library: x\nmodel:\n  leg_mass: -1\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "model.leg_mass", 3},
+        {"library: x\nmodel:\n  leg_length: 0\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "model.leg_length", 3},
+        {"library: x\ngaits:\n  - { name: w, type: walking, alpha: 1.6, F_w: 100 }\n",
+         "gaits[0].alpha", 3},
+        {"library: x\ngaits:\n  - { name: w, type: walking, alpha: -0.1, F_w: 100 }\n",
+         "gaits[0].alpha", 3},
+        {"library: x\ngaits:\n  - name: j\n    type: jogging\n    alpha: 0.4\n    delta: 1.5\n"
+         "    gamma: 5e4\n",
+         "gaits[0].delta", 6},
+        {"library: x\ngaits:\n  - name: j\n    type: jogging\n    alpha: 0.4\n    delta: 0\n"
+         "    gamma: 5e4\n",
+         "gaits[0].delta", 6},
+        /* a jogging gait matching a gait that does not exist */
+        {"library: x\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100 }\n"
+         "  - name: j\n    type: jogging\n    alpha: 0.4\n    delta: 0.3\n"
+         "    match_area: walk_F999\n",
+         "gaits[1].match_area", 8},
+        /* duplicate names, bad matrices */
+        {"library: x\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n"
+         "  - { name: w, type: free, alpha: 0.3 }\n",
+         "gaits[1].name", 4},
+        {"library: x\nmodel: { J: [1, 0, 0, -1], K: [1, 0, 0, 1], G: [0, 0, 0, 0] }\n"
+         "gaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "model.J", 2},
+        {"library: x\nocp: { smoothing: [ { sigma_v: 0.1, sigma_f: -1 } ] }\n"
+         "gaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "ocp.smoothing[0].sigma_f", 2},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        dsg_config cfg;
+        char err[512] = "";
+        int st = dsg_config_load_data(cases[i].yaml, strlen(cases[i].yaml), "bad.yaml", &cfg,
+                                      err, sizeof err);
+        if (st != -1)
+            fail_msg("case %zu loaded, expected an error naming %s", i, cases[i].key);
+        char want[200];
+        snprintf(want, sizeof want, "bad.yaml:%d: key '%s'", cases[i].line, cases[i].key);
+        if (!strstr(err, want))
+            fail_msg("case %zu: message \"%s\" does not start with \"%s\"", i, err, want);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_builtin_library),
+        cmocka_unit_test(test_sweep_expansion),
+        cmocka_unit_test(test_invalid_configs),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

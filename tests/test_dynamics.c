@@ -1,0 +1,303 @@
+/* Model, contact and natural frequencies against analytic cases and finite differences. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#include <cmocka.h>
+
+#include "dyn_contact.h"
+#include "dyn_freq.h"
+#include "dyn_model.h"
+
+static dyn_model nominal(void)
+{
+    dyn_physical p = dyn_physical_nominal();
+    dyn_model m;
+    char err[128];
+    assert_int_equal(dyn_model_from_physical(&p, &m, err, sizeof err), 0);
+    return m;
+}
+
+static void assert_rel(double got, double want, double rel)
+{
+    double e = fabs(got - want) / fmax(fabs(want), 1e-300);
+    if (!(e <= rel))
+        fail_msg("got %.15g want %.15g (relative error %.3g > %.3g)", got, want, e, rel);
+}
+
+/* omega_lin of both modes against the closed forms (J = j I, equal legs). */
+static void test_omega_lin_closed_form(void **state)
+{
+    (void)state;
+    dyn_model m = nominal();
+    dyn_modes md;
+    char err[128];
+    assert_int_equal(dyn_modes_solve(&m, 0.0, &md, err, sizeof err), 0);
+    double j = 10.0 / 3.0, g = 10.0 * 9.81 / 2.0, ks = 100.0, kc = 100.0;
+    assert_rel(md.omega[md.gait], sqrt((ks + 2.0 * kc + g) / j), 1e-13);
+    assert_rel(md.omega[1 - md.gait], sqrt((ks + g) / j), 1e-13);
+    assert_true(md.z[md.gait][0] * md.z[md.gait][1] < 0.0);
+    assert_rel(md.z[md.gait][1], -1.0, 1e-12);
+    assert_rel(md.z[1 - md.gait][1], 1.0, 1e-12);
+}
+
+/* A coupled J: roots of det(A - w^2 B) = 0, a quadratic in w^2. */
+static void test_omega_general_matrices(void **state)
+{
+    (void)state;
+    double J[2][2] = {{2.0, 0.3}, {0.3, 1.5}}, K[2][2] = {{150.0, -60.0}, {-60.0, 120.0}};
+    double G[2][2] = {{20.0, 0.0}, {0.0, 25.0}};
+    dyn_model m;
+    dyn_modes md;
+    char err[128];
+    assert_int_equal(dyn_model_from_matrices(J, K, G, 0.1, 1.0, &m, err, sizeof err), 0);
+    double Nq = 7.5;
+    assert_int_equal(dyn_modes_solve(&m, Nq, &md, err, sizeof err), 0);
+    double a11 = K[0][0] + G[0][0] - Nq, a22 = K[1][1] + G[1][1] - Nq, a12 = K[0][1];
+    double qa = J[0][0] * J[1][1] - J[0][1] * J[0][1];
+    double qb = -(a11 * J[1][1] + a22 * J[0][0] - 2.0 * a12 * J[0][1]);
+    double qc = a11 * a22 - a12 * a12;
+    double disc = sqrt(qb * qb - 4.0 * qa * qc);
+    assert_rel(md.omega[0], sqrt((-qb - disc) / (2.0 * qa)), 1e-12);
+    assert_rel(md.omega[1], sqrt((-qb + disc) / (2.0 * qa)), 1e-12);
+    /* Mode shapes satisfy the eigen-equation. */
+    for (int k = 0; k < 2; k++) {
+        double w2 = md.omega[k] * md.omega[k], *z = md.z[k];
+        double r0 = (a11 - w2 * J[0][0]) * z[0] + (a12 - w2 * J[0][1]) * z[1];
+        assert_true(fabs(r0) < 1e-10 * a11);
+    }
+}
+
+static double bessel_j1(double x)
+{
+    return j1(x);
+}
+
+/* Stiff-spring limit of walking: a flat force F on |x| < alpha gives l F J1(alpha)/alpha. */
+static void test_ndf_stiff_limit(void **state)
+{
+    (void)state;
+    char err[128];
+    dyn_contact c;
+    double alpha = 0.4, F = 100.0;
+    assert_int_equal(dyn_contact_walking(alpha, F, INFINITY, 1.0, &c, err, sizeof err), 0);
+    double want = 1.0 * F * bessel_j1(alpha) / alpha;
+    assert_rel(dyn_describing_function(&c), want, 1e-10);
+    /* Other amplitude and leg length. */
+    assert_int_equal(dyn_contact_walking(1.1, 40.0, INFINITY, 0.8, &c, err, sizeof err), 0);
+    assert_rel(dyn_describing_function(&c), 0.8 * 40.0 * bessel_j1(1.1) / 1.1, 1e-10);
+    /* Finite springs approach the limit as gamma grows. */
+    double prev = INFINITY;
+    for (double gamma = 1e4; gamma <= 1e10; gamma *= 100.0) {
+        assert_int_equal(dyn_contact_walking(alpha, F, gamma, 1.0, &c, err, sizeof err), 0);
+        double e = fabs(dyn_describing_function(&c) - want);
+        assert_true(e < prev);
+        prev = e;
+    }
+    assert_true(prev < 1e-3 * want);
+}
+
+static void test_ndf_free_is_zero(void **state)
+{
+    (void)state;
+    char err[128];
+    dyn_contact c;
+    assert_int_equal(dyn_contact_free(0.4, 1.0, &c, err, sizeof err), 0);
+    assert_true(dyn_describing_function(&c) == 0.0);
+    assert_true(dyn_contact_area(&c) == 0.0);
+}
+
+/* Piecewise Gauss-Legendre against a brute-force midpoint rule over th. */
+static double ndf_midpoint(const dyn_contact *c, long n)
+{
+    double s = 0.0, h = 2.0 * M_PI / n;
+    for (long k = 0; k < n; k++) {
+        double th = (k + 0.5) * h;
+        s += dyn_contact_torque(c, c->alpha * sin(th), cos(th)) * sin(th) * h;
+    }
+    return s / (M_PI * c->alpha);
+}
+
+static void test_ndf_against_brute_force(void **state)
+{
+    (void)state;
+    char err[128];
+    dyn_contact w, j;
+    assert_int_equal(dyn_contact_walking(0.4, 125.0, 20000.0, 1.0, &w, err, sizeof err), 0);
+    assert_int_equal(dyn_contact_jogging(0.4, 0.3, 80000.0, 1.0, &j, err, sizeof err), 0);
+    assert_rel(dyn_describing_function(&w), ndf_midpoint(&w, 4000000), 1e-9);
+    assert_rel(dyn_describing_function(&j), ndf_midpoint(&j, 4000000), 1e-9);
+}
+
+/* Walking area by exact piecewise integration against a fine midpoint rule, and the
+ * equal-area jogging spring. */
+static void test_equal_area(void **state)
+{
+    (void)state;
+    char err[128];
+    const double Fw[3] = {100.0, 125.0, 150.0};
+    for (int i = 0; i < 3; i++) {
+        dyn_contact w, j;
+        assert_int_equal(dyn_contact_walking(0.4, Fw[i], 20000.0, 1.0, &w, err, sizeof err), 0);
+        double I = dyn_contact_area(&w), s = 0.0;
+        long n = 2000000;
+        for (long k = 0; k < n; k++)
+            s += dyn_contact_force(&w, -0.4 + (k + 0.5) * 0.8 / n) * 0.8 / n;
+        assert_rel(I, s, 1e-9);
+        assert_int_equal(dyn_contact_jogging_matched(0.4, 0.3, I, 1.0, &j, err, sizeof err), 0);
+        assert_rel(dyn_contact_area(&j), I, 1e-10);
+        /* The jogging force never saturates and peaks at gamma eps l. */
+        assert_rel(dyn_contact_force(&j, 0.0), j.gamma * j.eps, 1e-12);
+        assert_rel(1.0 - cos(0.3 * 0.4), j.eps, 1e-12);
+    }
+}
+
+/* Smoothed torque converges to (2) away from the kinks as the widths shrink. */
+static void test_smooth_converges(void **state)
+{
+    (void)state;
+    char err[128];
+    dyn_contact cs[2];
+    assert_int_equal(dyn_contact_walking(0.4, 100.0, 20000.0, 1.0, &cs[0], err, sizeof err), 0);
+    assert_int_equal(dyn_contact_jogging(0.4, 0.3, 70000.0, 1.0, &cs[1], err, sizeof err), 0);
+    const double qs[] = {-0.35, -0.2, -0.05, 0.03, 0.1, 0.25, 0.395};
+    const double vs[] = {-2.0, -0.3, 0.4, 3.0};
+    for (int ci = 0; ci < 2; ci++) {
+        double prev = INFINITY;
+        for (double w = 1.0; w >= 1e-6; w *= 0.01) {
+            dyn_smoothing s = {.sigma_v = 0.1 * w, .sigma_f = 10.0 * w};
+            double worst = 0.0;
+            for (size_t a = 0; a < sizeof qs / sizeof qs[0]; a++) {
+                for (size_t b = 0; b < sizeof vs / sizeof vs[0]; b++) {
+                    dyn_tau_d d;
+                    dyn_contact_smooth(&cs[ci], &s, qs[a], vs[b], &d);
+                    worst = fmax(worst, fabs(d.tau - dyn_contact_torque(&cs[ci], qs[a], vs[b])));
+                }
+            }
+            assert_true(worst <= prev);
+            prev = worst;
+        }
+        assert_true(prev < 1e-4);
+    }
+}
+
+/* Analytic first and second derivatives against central differences. */
+static void test_smooth_derivatives(void **state)
+{
+    (void)state;
+    char err[128];
+    dyn_contact cs[2];
+    assert_int_equal(dyn_contact_walking(0.4, 100.0, 20000.0, 1.0, &cs[0], err, sizeof err), 0);
+    assert_int_equal(dyn_contact_jogging(0.4, 0.3, 70000.0, 1.0, &cs[1], err, sizeof err), 0);
+    dyn_smoothing s = {.sigma_v = 0.05, .sigma_f = 2.0};
+    const double qs[] = {-0.39, -0.2, -0.118, -0.05, 0.02, 0.121, 0.3, 0.3985};
+    const double vs[] = {-1.0, -0.04, 0.0, 0.03, 0.8};
+    for (int ci = 0; ci < 2; ci++) {
+        for (size_t a = 0; a < sizeof qs / sizeof qs[0]; a++) {
+            for (size_t b = 0; b < sizeof vs / sizeof vs[0]; b++) {
+                double q = qs[a], v = vs[b];
+                dyn_tau_d d, t[4][2];
+                dyn_contact_smooth(&cs[ci], &s, q, v, &d);
+                /* Fourth-order central differences: steps -2h, -h, h, 2h. */
+                const double hq = 1e-5, hv = 1e-5, st[4] = {-2.0, -1.0, 1.0, 2.0};
+                for (int k = 0; k < 4; k++) {
+                    dyn_contact_smooth(&cs[ci], &s, q + st[k] * hq, v, &t[k][0]);
+                    dyn_contact_smooth(&cs[ci], &s, q, v + st[k] * hv, &t[k][1]);
+                }
+#define FD(field, dir, h)                                                                      \
+    ((t[0][dir].field - 8.0 * t[1][dir].field + 8.0 * t[2][dir].field - t[3][dir].field) /      \
+     (12.0 * (h)))
+                struct {
+                    double got, fd, scale, base; /* base: size of what is differenced */
+                } chk[] = {
+                    {d.tau_q, FD(tau, 0, hq), fabs(d.tau_q), fabs(d.tau)},
+                    {d.tau_v, FD(tau, 1, hv), fabs(d.tau_v), fabs(d.tau)},
+                    {d.tau_qq, FD(tau_q, 0, hq), fabs(d.tau_qq), fabs(d.tau_q)},
+                    {d.tau_qv, FD(tau_q, 1, hv), fabs(d.tau_qv), fabs(d.tau_q)},
+                    {d.tau_qv, FD(tau_v, 0, hq), fabs(d.tau_qv), fabs(d.tau_v)},
+                    {d.tau_vv, FD(tau_v, 1, hv), fabs(d.tau_vv), fabs(d.tau_v)},
+                };
+#undef FD
+                for (size_t k = 0; k < sizeof chk / sizeof chk[0]; k++) {
+                    /* Relative 1e-6, plus the rounding error of the difference quotient. */
+                    double tol = 1e-6 * fmax(chk[k].scale, 1e-2) + 1e-14 * chk[k].base / 1e-5;
+                    if (!(fabs(chk[k].got - chk[k].fd) <= tol))
+                        fail_msg("contact %d q %g v %g derivative %zu: analytic %.12g fd %.12g",
+                                 ci, q, v, k, chk[k].got, chk[k].fd);
+                }
+            }
+        }
+    }
+}
+
+/* Gauss-Legendre integrates polynomials of degree 2n-1 exactly. */
+static void test_gauss_legendre(void **state)
+{
+    (void)state;
+    double x[12], w[12];
+    assert_int_equal(dyn_gauss_legendre(12, x, w), 0);
+    for (int p = 0; p <= 23; p++) {
+        double s = 0.0;
+        for (int k = 0; k < 12; k++)
+            s += w[k] * pow(x[k], p);
+        double want = p % 2 ? 0.0 : 2.0 / (p + 1);
+        assert_true(fabs(s - want) < 1e-14);
+    }
+}
+
+/* omega_ql of the nominal library shows the paper's finding. */
+static void test_walking_shift_exceeds_jogging(void **state)
+{
+    (void)state;
+    dyn_model m = nominal();
+    char err[128];
+    dyn_contact w, j;
+    dyn_modes lin, qw, qj;
+    assert_int_equal(dyn_contact_walking(0.4, 100.0, 20000.0, 1.0, &w, err, sizeof err), 0);
+    assert_int_equal(dyn_contact_jogging_matched(0.4, 0.3, dyn_contact_area(&w), 1.0, &j, err,
+                                                 sizeof err),
+                     0);
+    assert_int_equal(dyn_modes_solve(&m, 0.0, &lin, err, sizeof err), 0);
+    assert_int_equal(dyn_modes_solve(&m, dyn_describing_function(&w), &qw, err, sizeof err), 0);
+    assert_int_equal(dyn_modes_solve(&m, dyn_describing_function(&j), &qj, err, sizeof err), 0);
+    double wl = lin.omega[lin.gait];
+    double sw = fabs(qw.omega[qw.gait] - wl), sj = fabs(qj.omega[qj.gait] - wl);
+    assert_true(sw >= 10.0 * sj);
+    /* With J = j I the quasi-linear gait frequency is sqrt((k_gait - N) / j). */
+    assert_rel(qw.omega[qw.gait], sqrt((349.05 - dyn_describing_function(&w)) / (10.0 / 3.0)),
+               1e-12);
+}
+
+static void test_bad_parameters(void **state)
+{
+    (void)state;
+    char err[128];
+    dyn_contact c;
+    assert_int_equal(dyn_contact_walking(1.7, 100.0, 2e4, 1.0, &c, err, sizeof err), -1);
+    assert_int_equal(dyn_contact_jogging(0.4, 1.2, 2e4, 1.0, &c, err, sizeof err), -1);
+    assert_int_equal(dyn_contact_jogging(0.4, 0.0, 2e4, 1.0, &c, err, sizeof err), -1);
+    dyn_physical p = dyn_physical_nominal();
+    p.leg_mass = -1.0;
+    dyn_model m;
+    assert_int_equal(dyn_model_from_physical(&p, &m, err, sizeof err), -1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_omega_lin_closed_form),
+        cmocka_unit_test(test_omega_general_matrices),
+        cmocka_unit_test(test_ndf_stiff_limit),
+        cmocka_unit_test(test_ndf_free_is_zero),
+        cmocka_unit_test(test_ndf_against_brute_force),
+        cmocka_unit_test(test_equal_area),
+        cmocka_unit_test(test_smooth_converges),
+        cmocka_unit_test(test_smooth_derivatives),
+        cmocka_unit_test(test_gauss_legendre),
+        cmocka_unit_test(test_walking_shift_exceeds_jogging),
+        cmocka_unit_test(test_bad_parameters),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

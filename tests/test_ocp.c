@@ -1,0 +1,253 @@
+/* The optimiser against the analytic free gait, mesh convergence, Ipopt's derivative
+ * checker, the mirror symmetry of the cycle, optimality in T, and failure reporting. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "dsg_config.h"
+#include "dsg_pipeline.h"
+#include "dyn_freq.h"
+
+typedef struct {
+    dsg_config cfg;
+    dsg_row rows[8];
+} fixture;
+
+static int load(fixture *fx, const char *yaml)
+{
+    char err[512];
+    if (dsg_config_load_data(yaml, strlen(yaml), "test", &fx->cfg, err, sizeof err)) {
+        fprintf(stderr, "%s\n", err);
+        return -1;
+    }
+    for (int i = 0; i < fx->cfg.n_gaits && i < 8; i++)
+        if (dsg_analyze_gait(&fx->cfg, i, &fx->rows[i]))
+            return -1;
+    return 0;
+}
+
+static int solve(const fixture *fx, int gi, ocp_options opt, ocp_result *res)
+{
+    ocp_problem prob = {.model = &fx->cfg.model,
+                        .contact = &fx->cfg.gaits[gi].contact,
+                        .omega_guess = fx->rows[gi].omega_ql,
+                        .mode = {fx->rows[gi].mode_ql[0], fx->rows[gi].mode_ql[1]}};
+    char err[256];
+    int st = ocp_solve(&prob, &opt, NULL, res, err, sizeof err);
+    if (st)
+        fprintf(stderr, "ocp_solve: %s\n", err);
+    return st;
+}
+
+static const char free_yaml[] = "library: t\ngaits:\n  - { name: free, type: free, alpha: 0.4 }\n";
+
+/* SPEC 4: w^2 = omega_lin^2 - mu^2/2, mean squared torque j^2 a^2 (mu^2 w_lin^2 - mu^4/4). */
+static void free_closed_form(const fixture *fx, double *omega, double *effort)
+{
+    double j = fx->cfg.model.J[0][0], mu = fx->cfg.model.mu, a = 0.4;
+    double wl = fx->rows[0].omega_lin;
+    *omega = sqrt(wl * wl - 0.5 * mu * mu);
+    *effort = sqrt(j * j * a * a * (mu * mu * wl * wl - 0.25 * pow(mu, 4)));
+}
+
+static void test_free_gait_analytic(void **state)
+{
+    (void)state;
+    fixture fx;
+    assert_int_equal(load(&fx, free_yaml), 0);
+    double w, e;
+    free_closed_form(&fx, &w, &e);
+    ocp_result res;
+    ocp_options o = fx.cfg.ocp;
+    o.intervals = 100;
+    assert_int_equal(solve(&fx, 0, o, &res), 0);
+    assert_string_equal(res.status_text, "ok");
+    double ew = fabs(res.omega_opt - w) / w, ee = fabs(res.effort_rms - e) / e;
+    printf("free gait N=100: omega_opt %.9f (closed form %.9f, rel %.2e), effort %.9f (%.9f, "
+           "rel %.2e)\n",
+           res.omega_opt, w, ew, res.effort_rms, e, ee);
+    assert_true(ew < 1e-5);
+    assert_true(ee < 1e-4);
+    /* The optimal trajectory is the closed-form cosine. */
+    double worst = 0.0;
+    for (int k = 0; k <= 50; k++) {
+        double t = res.T_opt * k / 50.0, x[4], u[2];
+        ocp_sample(&res, t, x, u);
+        worst = fmax(worst, fabs(x[0] - 0.4 * cos(w * t)));
+        worst = fmax(worst, fabs(x[1] + 0.4 * cos(w * t)));
+    }
+    assert_true(worst < 1e-5);
+    ocp_result_free(&res);
+    dsg_config_free(&fx.cfg);
+}
+
+static void test_mesh_convergence(void **state)
+{
+    (void)state;
+    fixture fx;
+    assert_int_equal(load(&fx, free_yaml), 0);
+    double w, e;
+    free_closed_form(&fx, &w, &e);
+    double Texact = 2.0 * M_PI / w, err[3];
+    const int Ns[3] = {10, 20, 40};
+    for (int i = 0; i < 3; i++) {
+        ocp_result res;
+        ocp_options o = fx.cfg.ocp;
+        o.intervals = Ns[i];
+        o.tol = 1e-12;
+        assert_int_equal(solve(&fx, 0, o, &res), 0);
+        err[i] = fabs(res.T_opt - Texact);
+        ocp_result_free(&res);
+    }
+    double p1 = log2(err[0] / err[1]), p2 = log2(err[1] / err[2]);
+    printf("T_opt error N=10 %.3e, N=20 %.3e, N=40 %.3e: observed orders %.2f, %.2f\n", err[0],
+           err[1], err[2], p1, p2);
+    assert_true(p1 >= 3.0);
+    assert_true(p2 >= 3.0);
+    dsg_config_free(&fx.cfg);
+}
+
+/* Ipopt's second-order derivative checker at the natural-oscillation guess. */
+static void derivative_check(int gi, double sigma_v, double sigma_f)
+{
+    fixture fx;
+    assert_int_equal(load(&fx, (const char *)dsg_builtin_paper_yaml), 0);
+    char path[] = "/tmp/gd-dercheck-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    ocp_options o = fx.cfg.ocp;
+    o.intervals = 20;
+    o.n_stages = 1;
+    o.schedule[0] = (dyn_smoothing){.sigma_v = sigma_v, .sigma_f = sigma_f};
+    o.max_iter = 0;
+    o.derivative_test = 1;
+    o.ipopt_output_file = path;
+    ocp_result res;
+    assert_int_equal(solve(&fx, gi, o, &res), 0);
+    ocp_result_free(&res);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[512];
+    int clean = 0, checked = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (strstr(line, "No errors detected by derivative checker"))
+            clean = 1;
+        if (strstr(line, "Starting derivative checker"))
+            checked = 1;
+        if (strstr(line, "Derivative checker detected"))
+            printf("%s: %s", fx.cfg.gaits[gi].name, line);
+    }
+    fclose(f);
+    unlink(path);
+    assert_true(checked);
+    assert_true(clean);
+    dsg_config_free(&fx.cfg);
+}
+
+static void test_derivative_checker_walking(void **state)
+{
+    (void)state;
+    derivative_check(0, 0.5, 10.0);
+    derivative_check(0, 0.05, 1.0);
+}
+
+static void test_derivative_checker_jogging(void **state)
+{
+    (void)state;
+    derivative_check(1, 0.5, 10.0);
+    derivative_check(1, 0.05, 1.0);
+}
+
+/* Every built-in gait: cycle symmetric and closed, omega_opt near omega_ql, optimal in T. */
+static void test_builtin_gaits(void **state)
+{
+    (void)state;
+    fixture fx;
+    assert_int_equal(load(&fx, (const char *)dsg_builtin_paper_yaml), 0);
+    for (int gi = 0; gi < fx.cfg.n_gaits; gi++) {
+        ocp_result res;
+        ocp_options o = fx.cfg.ocp;
+        assert_int_equal(solve(&fx, gi, o, &res), 0);
+        assert_string_equal(res.status_text, "ok");
+        double a = fx.cfg.gaits[gi].contact.alpha, wql = fx.rows[gi].omega_ql;
+        double dev = (res.omega_opt - wql) / wql;
+        printf("%-10s omega_ql %.6f omega_opt %.6f (%+.3f%%) effort %.4f defect %.2e\n",
+               fx.cfg.gaits[gi].name, wql, res.omega_opt, 100.0 * dev, res.effort_rms,
+               res.defect_exact);
+        assert_true(fabs(dev) < 0.005);
+        /* The cycle starts at (alpha, -alpha) at rest and q2(t) = q1(t + T/2). */
+        double x[4], u[2], y[4], v[2];
+        ocp_sample(&res, 0.0, x, u);
+        assert_true(fabs(x[0] - a) < 1e-12 && fabs(x[1] + a) < 1e-12);
+        assert_true(fabs(x[2]) < 1e-12 && fabs(x[3]) < 1e-12);
+        double worst = 0.0;
+        for (int k = 0; k < 97; k++) {
+            double t = res.T_opt * k / 97.0 * 0.5;
+            ocp_sample(&res, t, x, u);
+            ocp_sample(&res, t + 0.5 * res.T_opt, y, v);
+            worst = fmax(worst, fabs(x[1] - y[0]) + fabs(x[0] - y[1]) + fabs(x[3] - y[2]));
+        }
+        assert_true(worst < 1e-12);
+        /* Optimality in T: fixing the period 1% away costs effort. */
+        for (int s = -1; s <= 1; s += 2) {
+            ocp_result fixed;
+            ocp_options of = o;
+            of.fixed_period = res.T_opt * (1.0 + 0.01 * s);
+            assert_int_equal(solve(&fx, gi, of, &fixed), 0);
+            assert_string_equal(fixed.status_text, "ok");
+            assert_true(fixed.objective > res.objective);
+            ocp_result_free(&fixed);
+        }
+        ocp_result_free(&res);
+    }
+    dsg_config_free(&fx.cfg);
+}
+
+/* Failures are reported with their Ipopt status, never a crash. */
+static void test_failures_reported(void **state)
+{
+    (void)state;
+    fixture fx;
+    assert_int_equal(
+        load(&fx, "library: t\ngaits:\n"
+                  "  - { name: weak, type: walking, alpha: 0.4, F_w: 100, u_max: 0.5 }\n"
+                  "  - { name: short, type: walking, alpha: 0.4, F_w: 100, max_iter: 1 }\n"),
+        0);
+    char dir[] = "/tmp/gd-fail-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    ocp_result res;
+    int failed = dsg_optimise_gait(&fx.cfg, 0, dir, NULL, &fx.rows[0], &res);
+    printf("u_max 0.5: %s\n", fx.rows[0].status);
+    assert_int_equal(failed, 1);
+    assert_true(strncmp(fx.rows[0].status, "ipopt:", 6) == 0);
+    ocp_result_free(&res);
+    failed = dsg_optimise_gait(&fx.cfg, 1, dir, NULL, &fx.rows[1], &res);
+    assert_int_equal(failed, 1);
+    assert_string_equal(fx.rows[1].status, "ipopt:Maximum_Iterations_Exceeded");
+    ocp_result_free(&res);
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+    dsg_config_free(&fx.cfg);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_free_gait_analytic),
+        cmocka_unit_test(test_mesh_convergence),
+        cmocka_unit_test(test_derivative_checker_walking),
+        cmocka_unit_test(test_derivative_checker_jogging),
+        cmocka_unit_test(test_builtin_gaits),
+        cmocka_unit_test(test_failures_reported),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
