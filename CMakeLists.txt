@@ -9,7 +9,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(GD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-add_compile_options(-Wall -Wextra -Werror)
+# snprintf truncates messages and paths on purpose; every other warning is an error.
+add_compile_options(-Wall -Wextra -Werror -Wno-format-truncation)
 add_compile_definitions(_DEFAULT_SOURCE)
 if(GD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
