@@ -393,13 +393,15 @@ ocp_options ocp_options_default(void)
                      .period_min = NAN,
                      .period_max = NAN,
                      .fixed_period = 0.0,
-                     .n_stages = 3,
+                     .n_stages = 2,
                      .print_level = 0,
                      .derivative_test = 0,
                      .ipopt_output_file = NULL};
-    o.schedule[0] = (dyn_smoothing){.sigma_v = 0.5, .sigma_f = 10.0};
-    o.schedule[1] = (dyn_smoothing){.sigma_v = 0.05, .sigma_f = 1.0};
-    o.schedule[2] = (dyn_smoothing){.sigma_v = 0.005, .sigma_f = 0.1};
+    /* Measured (see the README): the natural-oscillation guess is close enough that one
+     * wide stage suffices before the narrow one; narrower than 0.005 rad/s, 0.1 N buys a
+     * smaller exact-model defect (2e-7 against 2e-6) for 60% more time. */
+    o.schedule[0] = (dyn_smoothing){.sigma_v = 0.05, .sigma_f = 1.0};
+    o.schedule[1] = (dyn_smoothing){.sigma_v = 0.005, .sigma_f = 0.1};
     return o;
 }
 
@@ -549,6 +551,9 @@ static void set_options(IpoptProblem ip, const ocp_options *o, int stage, int ma
     AddIpoptIntOption(ip, "print_level", o->print_level);
     AddIpoptStrOption(ip, "sb", "yes");
     AddIpoptStrOption(ip, "mu_strategy", "adaptive");
+    /* The least-squares multiplier estimate costs a factorization as large as an
+     * iteration's and did not reduce the iteration count on any gait measured. */
+    AddIpoptNumOption(ip, "constr_mult_init_max", 0.0);
     AddIpoptStrOption(ip, "hessian_approximation",
                       o->hessian == OCP_HESSIAN_EXACT ? "exact" : "limited-memory");
     if (o->ipopt_output_file) {
