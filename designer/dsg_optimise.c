@@ -3,6 +3,7 @@
 
 #include "dsg_io.h"
 #include "dsg_pipeline.h"
+#include "dyn_sim.h"
 
 /* Normal force of the exact model (2): phi(q) while the leg swings backward, else 0. */
 static double normal_force(const dyn_contact *c, double q, double v)
@@ -66,4 +67,23 @@ int dsg_optimise_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_
         return 1;
     }
     return strcmp(res->status_text, "ok") != 0;
+}
+
+int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
+{
+    const dsg_gait *g = &cfg->gaits[gi];
+    dyn_sim_stats st;
+    dyn_sim_status s = dyn_measure_omega_nl(&cfg->model, &g->contact, row->mode_ql,
+                                            row->omega_ql, 10, &row->omega_nl, &row->amp_nl,
+                                            &st);
+    row->sim_events = st.events;
+    row->sim_steps = st.steps;
+    if (s == DYN_SIM_OK && !isnan(row->omega_nl))
+        return 0;
+    const char *why = s == DYN_SIM_SLIDING ? "sliding"
+                      : s == DYN_SIM_LIMIT ? "sim:event_limit"
+                      : s == DYN_SIM_OK    ? "sim:no_steady_oscillation"
+                                           : "sim:solver_error";
+    snprintf(row->status, sizeof row->status, "%s", why);
+    return 1;
 }

@@ -20,6 +20,7 @@ typedef struct {
     double omega_opt, T_opt, effort_rms, solve_ms, defect_exact;
     int iterations;
     double track_period, track_err_rms, track_effort_rms;
+    long sim_events, sim_steps; /* CVODE statistics of the omega_nl simulation */
     char status[96];      /* "ok" or a short reason */
 } dsg_row;
 
@@ -30,6 +31,10 @@ int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row);
  * the gait is done, 1 when it failed (row->status says why). `warm` may be NULL. */
 int dsg_optimise_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm,
                       dsg_row *row, ocp_result *res);
+
+/* omega_nl and amp_nl of gait gi by simulating the natural-oscillation feedback (SPEC 5.1)
+ * with the exact contact. Returns 0, or 1 with the reason in row->status. */
+int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row);
 
 /* Writes DIR/analysis.csv atomically. Returns 0, or -1 with a message. */
 int dsg_write_analysis(const char *dir, const dsg_config *cfg, const dsg_row *rows, char *err,

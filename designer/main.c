@@ -143,6 +143,12 @@ int main(int argc, char **argv)
                 ocp_result res;
                 g_failed = dsg_optimise_gait(&cfg, i, dir, NULL, &rows[i], &res);
                 ocp_result_free(&res);
+                /* A failed solve keeps its status; the simulation still reports. */
+                char keep[96];
+                snprintf(keep, sizeof keep, "%s", rows[i].status);
+                g_failed |= dsg_natural_gait(&cfg, i, &rows[i]);
+                if (strcmp(keep, "ok") != 0)
+                    snprintf(rows[i].status, sizeof rows[i].status, "%s", keep);
             }
             failed |= g_failed;
             done = i + 1;

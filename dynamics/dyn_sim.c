@@ -1,0 +1,397 @@
+#include "dyn_sim.h"
+
+#include <cvode/cvode.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+enum { REGION_FLIGHT, REGION_SPRING, REGION_SATURATED };
+enum { ROOT_V = 0, ROOT_XC = 2, ROOT_XS = 6, ROOT_GAIT = 10, N_ROOTS = 11 };
+
+typedef struct {
+    const dyn_sim_setup *s;
+    int contact[2]; /* c(q_i') held between events */
+    int region[2];
+    int has_sat;    /* saturation boundary distinct from the contact boundary */
+} sim_ctx;
+
+/* Exact contact torque (2) and d tau / dq with the mode held. */
+static void held_torque(const sim_ctx *c, int i, double q, double *tau, double *dtau)
+{
+    const dyn_contact *k = c->s->contact;
+    *tau = *dtau = 0.0;
+    if (k->type == DYN_GAIT_FREE || !c->contact[i] || c->region[i] == REGION_FLIGHT)
+        return;
+    double l = k->leg_length, sq = sin(q), cq = cos(q);
+    if (c->region[i] == REGION_SATURATED) {
+        *tau = l * sq * k->F_max;
+        *dtau = l * cq * k->F_max;
+        return;
+    }
+    double h = 2.0 * sin(0.5 * q) * sin(0.5 * q);
+    double phi = k->gamma * l * (k->eps - h), dphi = -k->gamma * l * sq;
+    *tau = l * sq * phi;
+    *dtau = l * (cq * phi + sq * dphi);
+}
+
+static void plant(const sim_ctx *c, double t, const double x[4], double f[4], double J[4][4])
+{
+    const dyn_model *m = c->s->model;
+    double u[2] = {0.0, 0.0}, du[2][4] = {{0}};
+    if (c->s->feedback)
+        c->s->feedback(c->s->feedback_ctx, t, x, u, du);
+    double tau[2], dtau[2];
+    for (int i = 0; i < 2; i++)
+        held_torque(c, i, x[i], &tau[i], &dtau[i]);
+    double ddq[2];
+    dyn_model_accel(m, x, x + 2, tau, u, ddq);
+    f[0] = x[2];
+    f[1] = x[3];
+    f[2] = ddq[0];
+    f[3] = ddq[1];
+    if (!J)
+        return;
+    memset(J, 0, 16 * sizeof(double));
+    J[0][2] = J[1][3] = 1.0;
+    for (int i = 0; i < 2; i++) {
+        for (int k = 0; k < 4; k++) {
+            /* d/dx_k of J^-1 (tau + u - (K + G) q) - mu v. */
+            double s = 0.0;
+            for (int j = 0; j < 2; j++) {
+                double dr = du[j][k];
+                if (k < 2) {
+                    dr -= m->K[j][k] + m->G[j][k];
+                    if (j == k)
+                        dr += dtau[j];
+                }
+                s += m->Jinv[i][j] * dr;
+            }
+            if (k == 2 + i)
+                s -= m->mu;
+            J[2 + i][k] = s;
+        }
+    }
+}
+
+static int cb_rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
+{
+    plant(ud, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), NULL);
+    return 0;
+}
+
+static int cb_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *ud, N_Vector t1,
+                  N_Vector t2, N_Vector t3)
+{
+    (void)fy;
+    (void)t1;
+    (void)t2;
+    (void)t3;
+    double f[4], J[4][4];
+    plant(ud, t, N_VGetArrayPointer(y), f, J);
+    for (int i = 0; i < 4; i++)
+        for (int k = 0; k < 4; k++)
+            SM_ELEMENT_D(Jm, i, k) = J[i][k];
+    return 0;
+}
+
+static void roots(const sim_ctx *c, const double *x, double *g)
+{
+    const dyn_contact *k = c->s->contact;
+    int contact = k->type != DYN_GAIT_FREE;
+    for (int i = 0; i < 2; i++) {
+        g[ROOT_V + i] = x[2 + i];
+        g[ROOT_XC + 2 * i] = contact ? x[i] - k->x_contact : 1.0;
+        g[ROOT_XC + 2 * i + 1] = contact ? x[i] + k->x_contact : 1.0;
+        g[ROOT_XS + 2 * i] = c->has_sat ? x[i] - k->x_sat : 1.0;
+        g[ROOT_XS + 2 * i + 1] = c->has_sat ? x[i] + k->x_sat : 1.0;
+    }
+    g[ROOT_GAIT] = x[0] - x[1];
+}
+
+static int cb_roots(realtype t, N_Vector y, realtype *g, void *ud)
+{
+    (void)t;
+    roots(ud, N_VGetArrayPointer(y), g);
+    return 0;
+}
+
+static int region_of(const sim_ctx *c, double q)
+{
+    const dyn_contact *k = c->s->contact;
+    double a = fabs(q);
+    if (k->type == DYN_GAIT_FREE || a >= k->x_contact)
+        return REGION_FLIGHT;
+    if (k->x_sat > 0.0 && a < k->x_sat)
+        return REGION_SATURATED;
+    return REGION_SPRING;
+}
+
+/* Mode after an event: from the state, except that a leg on a boundary takes the side
+ * its root function is crossing to. */
+static void update_modes(sim_ctx *c, const double *x, const int *found)
+{
+    const dyn_contact *k = c->s->contact;
+    int inside = k->x_sat >= k->x_contact ? REGION_SATURATED : REGION_SPRING;
+    for (int i = 0; i < 2; i++) {
+        c->contact[i] = x[2 + i] < 0.0;
+        c->region[i] = region_of(c, x[i]);
+        if (!found)
+            continue;
+        if (found[ROOT_V + i])
+            c->contact[i] = found[ROOT_V + i] < 0;
+        if (found[ROOT_XC + 2 * i])
+            c->region[i] = found[ROOT_XC + 2 * i] > 0 ? REGION_FLIGHT : inside;
+        if (found[ROOT_XC + 2 * i + 1])
+            c->region[i] = found[ROOT_XC + 2 * i + 1] > 0 ? inside : REGION_FLIGHT;
+        if (found[ROOT_XS + 2 * i])
+            c->region[i] = found[ROOT_XS + 2 * i] > 0 ? REGION_SPRING : REGION_SATURATED;
+        if (found[ROOT_XS + 2 * i + 1])
+            c->region[i] = found[ROOT_XS + 2 * i + 1] > 0 ? REGION_SATURATED : REGION_SPRING;
+    }
+}
+
+/* Sliding mode of leg i at q_i' = 0: contact on pushes it forward, contact off back. */
+static int sticks(sim_ctx *c, double t, const double *x, int i)
+{
+    int save = c->contact[i];
+    double f[4];
+    c->contact[i] = 1;
+    plant(c, t, x, f, NULL);
+    double a_on = f[2 + i];
+    c->contact[i] = 0;
+    plant(c, t, x, f, NULL);
+    double a_off = f[2 + i];
+    c->contact[i] = save;
+    return a_on > 0.0 && a_off < 0.0;
+}
+
+static int push(double **v, int *n, int *cap, double x)
+{
+    if (*n == *cap) {
+        int nc = *cap ? 2 * *cap : 64;
+        double *nv = realloc(*v, (size_t)nc * sizeof *nv);
+        if (!nv)
+            return -1;
+        *v = nv;
+        *cap = nc;
+    }
+    (*v)[(*n)++] = x;
+    return 0;
+}
+
+void dyn_sim_log_free(dyn_sim_log *log)
+{
+    free(log->crossings);
+    free(log->turn_q1);
+    memset(log, 0, sizeof *log);
+}
+
+/* One checking helper for every SUNDIALS return code, as in the SUNDIALS examples. */
+static int check(int flag, const char *what, char *err, size_t errlen)
+{
+    if (flag >= 0)
+        return 0;
+    snprintf(err, errlen, "%s failed with flag %d", what, flag);
+    return -1;
+}
+
+/* CVodeReInit resets the counters: add them up before each re-initialisation. */
+static void accumulate(void *mem, dyn_sim_stats *st)
+{
+    long steps = 0, rhs = 0, jac = 0;
+    CVodeGetNumSteps(mem, &steps);
+    CVodeGetNumRhsEvals(mem, &rhs);
+    CVodeGetNumJacEvals(mem, &jac);
+    st->steps += steps;
+    st->rhs_evals += rhs;
+    st->jac_evals += jac;
+}
+
+int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_sim_log *log,
+                 dyn_sim_stats *st, char *err, size_t errlen)
+{
+    memset(st, 0, sizeof *st);
+    sim_ctx c = {.s = s};
+    c.has_sat = s->contact->type != DYN_GAIT_FREE && s->contact->x_sat > 0.0 &&
+                s->contact->x_sat < s->contact->x_contact;
+    update_modes(&c, x0, NULL);
+    SUNContext sunctx = NULL;
+    if (check(SUNContext_Create(NULL, &sunctx), "SUNContext_Create", err, errlen))
+        return -1;
+    N_Vector y = N_VNew_Serial(4, sunctx);
+    SUNMatrix A = SUNDenseMatrix(4, 4, sunctx);
+    SUNLinearSolver LS = y && A ? SUNLinSol_Dense(y, A, sunctx) : NULL;
+    void *mem = CVodeCreate(CV_BDF, sunctx);
+    int fail = !y || !A || !LS || !mem;
+    if (fail)
+        snprintf(err, errlen, "cannot allocate the CVODE solver");
+    double *yv = y ? N_VGetArrayPointer(y) : NULL;
+    if (!fail) {
+        memcpy(yv, x0, 4 * sizeof *yv);
+        fail = check(CVodeInit(mem, cb_rhs, 0.0, y), "CVodeInit", err, errlen) ||
+               check(CVodeSStolerances(mem, s->rtol, s->atol), "CVodeSStolerances", err,
+                     errlen) ||
+               check(CVodeSetUserData(mem, &c), "CVodeSetUserData", err, errlen) ||
+               check(CVodeSetLinearSolver(mem, LS, A), "CVodeSetLinearSolver", err, errlen) ||
+               check(CVodeSetJacFn(mem, cb_jac), "CVodeSetJacFn", err, errlen) ||
+               check(CVodeRootInit(mem, N_ROOTS, cb_roots), "CVodeRootInit", err, errlen) ||
+               check(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn", err,
+                     errlen) ||
+               check(CVodeSetStopTime(mem, t_end), "CVodeSetStopTime", err, errlen) ||
+               check(CVodeSetMaxNumSteps(mem, 100000), "CVodeSetMaxNumSteps", err, errlen);
+    }
+    double t = 0.0, g_prev[N_ROOTS], g_now[N_ROOTS];
+    st->status = DYN_SIM_OK;
+    long quick_events = 0;
+    double t_last_event = -1.0;
+    if (!fail)
+        roots(&c, yv, g_prev);
+    while (!fail && t < t_end) {
+        int flag = CVode(mem, t_end, y, &t, CV_ONE_STEP);
+        if (flag < 0) {
+            st->status = DYN_SIM_SOLVER_ERROR;
+            snprintf(err, errlen, "CVode failed with flag %d at t = %g", flag, t);
+            break;
+        }
+        roots(&c, yv, g_now);
+        if (flag != CV_ROOT_RETURN) {
+            /* A contact root that changed sign inside a step would be a straddled kink. */
+            for (int r = 0; r < ROOT_GAIT; r++)
+                if (g_prev[r] * g_now[r] < 0.0)
+                    st->max_straddle = fmax(st->max_straddle, fabs(g_now[r]));
+            memcpy(g_prev, g_now, sizeof g_now);
+            continue;
+        }
+        int found[N_ROOTS];
+        CVodeGetRootInfo(mem, found);
+        st->events++;
+        if (log && found[ROOT_GAIT] > 0)
+            push(&log->crossings, &log->n_crossings, &log->cap_crossings, t);
+        if (log && found[ROOT_V])
+            push(&log->turn_q1, &log->n_turns, &log->cap_turns, yv[0]);
+        if (s->on_turn && found[ROOT_V])
+            s->on_turn(s->feedback_ctx, yv);
+        int contact_event = 0;
+        if (s->contact->type != DYN_GAIT_FREE)
+            for (int r = 0; r < ROOT_GAIT; r++)
+                contact_event |= found[r] != 0;
+        if (!contact_event) {
+            memcpy(g_prev, g_now, sizeof g_now);
+            continue;
+        }
+        update_modes(&c, yv, found);
+        for (int i = 0; i < 2; i++) {
+            if (found[ROOT_V + i] && s->contact->type != DYN_GAIT_FREE && sticks(&c, t, yv, i)) {
+                st->status = DYN_SIM_SLIDING;
+            }
+        }
+        /* Events piling up at one instant are a sliding mode the test above missed. */
+        quick_events = (t - t_last_event < 1e-9) ? quick_events + 1 : 0;
+        t_last_event = t;
+        if (quick_events > 50)
+            st->status = DYN_SIM_SLIDING;
+        if (st->status != DYN_SIM_OK)
+            break;
+        if (s->max_events > 0 && st->events > s->max_events) {
+            st->status = DYN_SIM_LIMIT;
+            break;
+        }
+        accumulate(mem, st);
+        if (check(CVodeReInit(mem, t, y), "CVodeReInit", err, errlen)) {
+            st->status = DYN_SIM_SOLVER_ERROR;
+            break;
+        }
+        roots(&c, yv, g_prev);
+    }
+    st->t_end = t;
+    if (yv)
+        memcpy(st->x_end, yv, 4 * sizeof *yv);
+    if (mem)
+        accumulate(mem, st);
+    CVodeFree(&mem);
+    if (LS)
+        SUNLinSolFree(LS);
+    if (A)
+        SUNMatDestroy(A);
+    if (y)
+        N_VDestroy(y);
+    SUNContext_Free(&sunctx);
+    return fail ? -1 : 0;
+}
+
+void dyn_natural_feedback(void *ctx, double t, const double x[4], double u[2],
+                          double du_dx[2][4])
+{
+    (void)t;
+    const dyn_natural_fb *fb = ctx;
+    const dyn_model *m = fb->model;
+    /* Gait-mode velocity eta' = z' J q' / (z' J z); J z is the torque direction. */
+    double Jz[2] = {m->J[0][0] * fb->z[0] + m->J[0][1] * fb->z[1],
+                    m->J[1][0] * fb->z[0] + m->J[1][1] * fb->z[1]};
+    double zJz = fb->z[0] * Jz[0] + fb->z[1] * Jz[1];
+    double w[2] = {Jz[0] / zJz, Jz[1] / zJz};
+    double deta = w[0] * x[2] + w[1] * x[3], g = m->mu + fb->kappa;
+    for (int i = 0; i < 2; i++) {
+        u[i] = Jz[i] * g * deta;
+        for (int k = 0; k < 2; k++) {
+            du_dx[i][k] = 0.0;
+            du_dx[i][2 + k] = Jz[i] * g * w[k];
+        }
+    }
+}
+
+void dyn_natural_feedback_turn(void *ctx, const double x[4])
+{
+    dyn_natural_fb *fb = ctx;
+    double e = (fb->alpha - fabs(x[0])) / fb->alpha;
+    fb->kappa_i += fb->gain_i * e;
+    fb->kappa = fb->kappa_i + fb->gain_p * e;
+}
+
+dyn_sim_status dyn_measure_omega_nl(const dyn_model *m, const dyn_contact *c,
+                                    const double mode[2], double omega0, int cycles,
+                                    double *omega_nl, double *amp_nl, dyn_sim_stats *stats)
+{
+    *omega_nl = *amp_nl = NAN;
+    dyn_natural_fb fb = {.model = m,
+                         .z = {1.0, mode[1] / mode[0]},
+                         .alpha = c->alpha,
+                         .gain_p = 2.0,
+                         .gain_i = 0.1,
+                         .kappa = 1.0};
+    dyn_sim_setup s = {.model = m,
+                       .contact = c,
+                       .feedback = dyn_natural_feedback,
+                       .feedback_ctx = &fb,
+                       .on_turn = dyn_natural_feedback_turn,
+                       .rtol = 1e-10,
+                       .atol = 1e-12,
+                       .max_events = 200000};
+    /* From half the amplitude, beyond a jogging contact patch (a leg at rest inside it can
+     * stick: a sliding mode); growth to alpha takes about ln(2) / (gain / 2) s. */
+    double x0[4] = {0.5 * c->alpha * fb.z[0], 0.5 * c->alpha * fb.z[1], 0.0, 0.0};
+    double T0 = 2.0 * M_PI / omega0;
+    double t_end = 40.0 + (cycles + 2) * T0;
+    dyn_sim_log log = {0};
+    char err[200];
+    if (dyn_simulate(&s, x0, t_end, &log, stats, err, sizeof err)) {
+        dyn_sim_log_free(&log);
+        return DYN_SIM_SOLVER_ERROR;
+    }
+    if (stats->status == DYN_SIM_OK && log.n_crossings > cycles) {
+        int last = log.n_crossings - 1;
+        double T = (log.crossings[last] - log.crossings[last - cycles]) / cycles;
+        *omega_nl = 2.0 * M_PI / T;
+        double amp = 0.0;
+        for (int k = log.n_turns > 2 * cycles ? log.n_turns - 2 * cycles : 0; k < log.n_turns;
+             k++)
+            amp = fmax(amp, fabs(log.turn_q1[k]));
+        *amp_nl = amp;
+    }
+    dyn_sim_log_free(&log);
+    return stats->status;
+}
