@@ -136,6 +136,10 @@ int main(int argc, char **argv)
         rc = rc ? rc : failed;
     } else {
         int done = 0;
+        if (a.jobs > 1 && !a.quiet)
+            fprintf(stderr, "gaitdesign: --jobs %d: worker processes are not built yet; the "
+                            "gaits run one after another\n",
+                    a.jobs);
         for (int i = 0; i < cfg.n_gaits && !interrupted; i++) {
             double t0 = now_ms();
             int g_failed = 1;
