@@ -165,6 +165,7 @@ typedef struct {
     double *fz;       /* P x 4 x 6 */
     double *tq;       /* P x 2 x 3: tau_qq, tau_qv, tau_vv per leg */
     double *mu_acc;   /* P x 4: multiplier sums for the Hessian */
+    int points_valid; /* f, fz, tq hold the values at the current x */
     int last_iter;
 } eval_ctx;
 
@@ -210,6 +211,15 @@ static void eval_points(eval_ctx *E, const double *x)
     }
 }
 
+/* Ipopt evaluates g, its Jacobian and the Hessian at the same x: evaluate the points once
+ * per new x. */
+static void points_at(eval_ctx *E, const double *x, Bool new_x)
+{
+    if (new_x || !E->points_valid)
+        eval_points(E, x);
+    E->points_valid = 1;
+}
+
 static double period_of(const eval_ctx *E, const double *x)
 {
     return E->fixed_T > 0.0 ? E->fixed_T : x[E->L->iT];
@@ -220,8 +230,9 @@ static double period_of(const eval_ctx *E, const double *x)
 static Bool cb_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
 {
     (void)n;
-    (void)new_x;
-    const eval_ctx *E = ud;
+    eval_ctx *E = ud;
+    if (new_x)
+        E->points_valid = 0;
     double s = 0.0;
     for (int p = 0; p < E->L->P; p++) {
         const double *u = x + NZ * p + VU1;
@@ -233,8 +244,9 @@ static Bool cb_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
 
 static Bool cb_grad_f(Index n, Number *x, Bool new_x, Number *g, UserDataPtr ud)
 {
-    (void)new_x;
-    const eval_ctx *E = ud;
+    eval_ctx *E = ud;
+    if (new_x)
+        E->points_valid = 0;
     memset(g, 0, (size_t)n * sizeof *g);
     for (int p = 0; p < E->L->P; p++)
         for (int i = 0; i < 2; i++)
@@ -242,11 +254,11 @@ static Bool cb_grad_f(Index n, Number *x, Bool new_x, Number *g, UserDataPtr ud)
     return TRUE;
 }
 
-static void defects(eval_ctx *E, const double *x, double *g)
+static void defects(eval_ctx *E, const double *x, Bool new_x, double *g)
 {
     const layout *L = E->L;
     double h = period_of(E, x) / (2.0 * L->N);
-    eval_points(E, x);
+    points_at(E, x, new_x);
     for (int bi = 0; bi < L->n_blocks; bi++) {
         const block *b = &L->blocks[bi];
         for (int r = 0; r < 4; r++) {
@@ -264,8 +276,7 @@ static Bool cb_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr
 {
     (void)n;
     (void)m;
-    (void)new_x;
-    defects(ud, x, g);
+    defects(ud, x, new_x, g);
     return TRUE;
 }
 
@@ -275,7 +286,6 @@ static Bool cb_jac_g(Index n, Number *x, Bool new_x, Index m, Index nele, Index 
     (void)n;
     (void)m;
     (void)nele;
-    (void)new_x;
     eval_ctx *E = ud;
     const layout *L = E->L;
     if (!values) {
@@ -287,7 +297,7 @@ static Bool cb_jac_g(Index n, Number *x, Bool new_x, Index m, Index nele, Index 
         }
         return TRUE;
     }
-    eval_points(E, x);
+    points_at(E, x, new_x);
     double h = period_of(E, x) / (2.0 * L->N);
     double dh = E->fixed_T > 0.0 ? 0.0 : 1.0 / (2.0 * L->N);
     for (int e = 0; e < L->nnz_jac; e++) {
@@ -316,7 +326,6 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
     (void)n;
     (void)m;
     (void)nele;
-    (void)new_x;
     (void)new_lambda;
     eval_ctx *E = ud;
     const layout *L = E->L;
@@ -328,7 +337,7 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
         }
         return TRUE;
     }
-    eval_points(E, x);
+    points_at(E, x, new_x);
     double h = period_of(E, x) / (2.0 * L->N);
     double dh = E->fixed_T > 0.0 ? 0.0 : 1.0 / (2.0 * L->N);
     /* mu_acc[p][r] = sum over the blocks that use f(z_p) of lambda_{b,r} b. */
@@ -585,8 +594,9 @@ static double exact_defect(eval_ctx *E, const double *x)
         return NAN;
     int save = E->exact;
     E->exact = 1;
-    defects(E, x, g);
+    defects(E, x, TRUE, g);
     E->exact = save;
+    E->points_valid = 0;
     double mx = 0.0;
     for (int i = 0; i < E->L->m; i++)
         mx = fmax(mx, fabs(g[i]));
@@ -649,6 +659,7 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
     int first = have_warm ? opt->n_stages - 1 : 0;
     for (int s = first; s < opt->n_stages && !st; s++) {
         E.smooth = opt->schedule[s];
+        E.points_valid = 0;
         IpoptProblem ip = make_ipopt(&L, prob, opt, T_lo, T_hi);
         if (!ip) {
             snprintf(err, errlen, "Ipopt refused the problem (N = %d)", opt->intervals);

@@ -64,7 +64,6 @@ static void test_sweep_expansion(void **state)
                     "    delta: 0.3\n"
                     "    match_area: walk\n"
                     "    sweep: { F_w: [100, 125], alpha: [0.3, 0.4] }\n";
-    (void)y;
     /* A jogging gait has no F_w, so its sweep over F_w is rejected by name. */
     dsg_config cfg;
     char err[512];
