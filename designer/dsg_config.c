@@ -35,6 +35,10 @@ typedef struct {
     unsigned smoothing_count;
 } raw_ocp;
 
+typedef struct {
+    double *kp, *kd, *k_phase, *k_freq;
+} raw_control;
+
 enum { SWEEP_KEYS = 5 };
 static const char *const sweep_keys[SWEEP_KEYS] = {"alpha", "F_w", "delta", "gamma", "u_max"};
 
@@ -57,6 +61,7 @@ typedef struct {
     raw_model *model;
     raw_contact *contact;
     raw_ocp *ocp;
+    raw_control *control;
     raw_gait *gaits;
     unsigned gaits_count;
 } raw_config;
@@ -84,6 +89,12 @@ static const cyaml_schema_field_t model_fields[] = {
     CYAML_FIELD_SEQUENCE("G", OPT, raw_model, G, &float_entry, 4, 4),
     CYAML_FIELD_END};
 
+static const cyaml_schema_field_t control_fields[] = {
+    CYAML_FIELD_FLOAT_PTR("kp", OPT, raw_control, kp),
+    CYAML_FIELD_FLOAT_PTR("kd", OPT, raw_control, kd),
+    CYAML_FIELD_FLOAT_PTR("k_phase", OPT, raw_control, k_phase),
+    CYAML_FIELD_FLOAT_PTR("k_freq", OPT, raw_control, k_freq), CYAML_FIELD_END};
+
 static const cyaml_schema_field_t contact_fields[] = {
     CYAML_FIELD_FLOAT_PTR("walking_gamma", OPT, raw_contact, walking_gamma), CYAML_FIELD_END};
 
@@ -104,15 +115,14 @@ static const cyaml_schema_field_t ocp_fields[] = {
     CYAML_FIELD_FLOAT_PTR("tol", OPT, raw_ocp, tol),
     CYAML_FIELD_FLOAT_PTR("period_min", OPT, raw_ocp, period_min),
     CYAML_FIELD_FLOAT_PTR("period_max", OPT, raw_ocp, period_max),
-    CYAML_FIELD_SEQUENCE("smoothing", OPT, raw_ocp, smoothing, &stage_entry, 1,
-                         OCP_MAX_STAGES),
+    CYAML_FIELD_SEQUENCE("smoothing", OPT, raw_ocp, smoothing, &stage_entry, 1, OCP_MAX_STAGES),
     CYAML_FIELD_END};
 
-#define SWEEP_FIELD(k, i)                                                                      \
-    {                                                                                          \
-        .key = k, .data_offset = offsetof(raw_sweep, v[i]),                                    \
-        .count_offset = offsetof(raw_sweep, n[i]), .count_size = sizeof(unsigned),            \
-        .value = {CYAML_VALUE_SEQUENCE(OPT, double, &float_entry, 1, CYAML_UNLIMITED)},        \
+#define SWEEP_FIELD(k, i)                                                                          \
+    {                                                                                              \
+        .key = k, .data_offset = offsetof(raw_sweep, v[i]),                                        \
+        .count_offset = offsetof(raw_sweep, n[i]), .count_size = sizeof(unsigned),                 \
+        .value = {CYAML_VALUE_SEQUENCE(OPT, double, &float_entry, 1, CYAML_UNLIMITED)},            \
     }
 static const cyaml_schema_field_t sweep_fields[] = {
     SWEEP_FIELD("alpha", 0), SWEEP_FIELD("F_w", 1),   SWEEP_FIELD("delta", 2),
@@ -135,11 +145,11 @@ static const cyaml_schema_value_t gait_entry = {
     CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_gait, gait_fields)};
 
 static const cyaml_schema_field_t top_fields[] = {
-    CYAML_FIELD_STRING_PTR("library", CYAML_FLAG_POINTER, raw_config, library, 1,
-                           DSG_NAME_MAX - 1),
+    CYAML_FIELD_STRING_PTR("library", CYAML_FLAG_POINTER, raw_config, library, 1, DSG_NAME_MAX - 1),
     CYAML_FIELD_MAPPING_PTR("model", OPT, raw_config, model, model_fields),
     CYAML_FIELD_MAPPING_PTR("contact", OPT, raw_config, contact, contact_fields),
     CYAML_FIELD_MAPPING_PTR("ocp", OPT, raw_config, ocp, ocp_fields),
+    CYAML_FIELD_MAPPING_PTR("control", OPT, raw_config, control, control_fields),
     CYAML_FIELD_SEQUENCE("gaits", CYAML_FLAG_POINTER, raw_config, gaits, &gait_entry, 1,
                          CYAML_UNLIMITED),
     CYAML_FIELD_END};
@@ -389,6 +399,34 @@ static int build_model(const ctx_t *c, const raw_model *rm, dsg_config *cfg)
     return 0;
 }
 
+/* Controller gains: NaN keeps the controller's default. */
+static int build_control(const ctx_t *c, const raw_control *rc, dsg_control *o)
+{
+    *o = (dsg_control){.kp = NAN, .kd = NAN, .k_phase = NAN, .k_freq = NAN};
+    if (!rc)
+        return 0;
+    const struct {
+        const char *key;
+        const double *v;
+        double *out;
+    } f[] = {{"control.kp", rc->kp, &o->kp},
+             {"control.kd", rc->kd, &o->kd},
+             {"control.k_phase", rc->k_phase, &o->k_phase},
+             {"control.k_freq", rc->k_freq, &o->k_freq}};
+    for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) {
+        if (!f[k].v)
+            continue;
+        if (!(*f[k].v >= 0.0) || !isfinite(*f[k].v) || *f[k].v > 1e6)
+            return fail(c, f[k].key, "must be a gain in [0, 1e6] (got %g)", *f[k].v);
+        *f[k].out = *f[k].v;
+    }
+    if (!isnan(o->k_freq) && o->k_freq > 0.0 && !isnan(o->k_phase) && o->k_phase == 0.0)
+        return fail(c, "control.k_phase",
+                    "must be positive when k_freq is (the oscillator "
+                    "would not lock)");
+    return 0;
+}
+
 static int build_ocp(const ctx_t *c, const raw_ocp *ro, ocp_options *o)
 {
     *o = ocp_options_default();
@@ -498,8 +536,9 @@ static int check_gait(const ctx_t *c, int gi, const raw_gait *g, const gait_valu
         break;
     case DYN_GAIT_FREE:
         if (!isnan(F_w) || !isnan(gamma) || g->match_area)
-            return fail(c, isnan(F_w) ? (isnan(gamma) ? GPATH("match_area") : GPATH("gamma"))
-                                      : GPATH("F_w"),
+            return fail(c,
+                        isnan(F_w) ? (isnan(gamma) ? GPATH("match_area") : GPATH("gamma"))
+                                   : GPATH("F_w"),
                         "a free gait has no ground contact");
         break;
     }
@@ -624,8 +663,8 @@ static int expand_gaits(const ctx_t *c, const raw_config *rc, dsg_config *cfg)
                 continue;
             char p[128], why[200];
             dsg_gait out = {.u_max = isnan(ex[i].gv.v[4]) ? cfg->ocp.u_max : ex[i].gv.v[4],
-                            .max_iter = ex[i].gv.max_iter >= 0 ? ex[i].gv.max_iter
-                                                               : cfg->ocp.max_iter};
+                            .max_iter =
+                                ex[i].gv.max_iter >= 0 ? ex[i].gv.max_iter : cfg->ocp.max_iter};
             snprintf(out.name, sizeof out.name, "%s%s", g->name, ex[i].suffix);
             const gait_values *v = &ex[i].gv;
             double l = cfg->model.leg_length;
@@ -654,13 +693,13 @@ static int expand_gaits(const ctx_t *c, const raw_config *rc, dsg_config *cfg)
                     t = find_gait(cfg, g->match_area);
                 snprintf(p, sizeof p, "gaits[%d].match_area", ex[i].entry);
                 if (t < 0 || cfg->gaits[t].match[0]) {
-                    rc_status = fail(c, p, "no walking or jogging gait named '%s' to match",
-                                     g->match_area);
+                    rc_status =
+                        fail(c, p, "no walking or jogging gait named '%s' to match", g->match_area);
                     break;
                 }
                 if (cfg->gaits[t].contact.type == DYN_GAIT_FREE) {
-                    rc_status = fail(c, p, "'%s' is a free gait: it has no contact area",
-                                     g->match_area);
+                    rc_status =
+                        fail(c, p, "'%s' is a free gait: it has no contact area", g->match_area);
                     break;
                 }
                 snprintf(out.match, sizeof out.match, "%s", cfg->gaits[t].name);
@@ -720,8 +759,8 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
                            .log_level = CYAML_LOG_ERROR,
                            .flags = CYAML_CFG_DEFAULT};
     raw_config *rc = NULL;
-    cyaml_err_t e = cyaml_load_data((const uint8_t *)yaml, len, &ycfg, &top_schema,
-                                    (cyaml_data_t **)&rc, NULL);
+    cyaml_err_t e =
+        cyaml_load_data((const uint8_t *)yaml, len, &ycfg, &top_schema, (cyaml_data_t **)&rc, NULL);
     int status = 0;
     if (e != CYAML_OK) {
         cyaml_message(&c, &logbuf, e);
@@ -744,6 +783,8 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
     }
     if (!status)
         status = build_ocp(&c, rc->ocp, &cfg->ocp);
+    if (!status)
+        status = build_control(&c, rc->control, &cfg->control);
     if (!status)
         status = expand_gaits(&c, rc, cfg);
     if (rc)

@@ -15,17 +15,26 @@ enum { DSG_NAME_MAX = 128, DSG_MAX_SMOOTHING = 8 };
 typedef struct {
     char name[DSG_NAME_MAX];
     dyn_contact contact;
-    double u_max;     /* N m, torque bound of the optimiser */
-    int max_iter;     /* Ipopt iterations per continuation stage */
+    double u_max;             /* N m, torque bound of the optimiser */
+    int max_iter;             /* Ipopt iterations per continuation stage */
     char match[DSG_NAME_MAX]; /* walking gait whose area a jogging gait matches, or "" */
 } dsg_gait;
 
+/* Gains of the entrainment controller (SPEC 5.2); NaN: the controller's default. */
 typedef struct {
-    char source[512];          /* file name for messages, "<built-in paper.yaml>" */
+    double kp;      /* N m/rad */
+    double kd;      /* N m s/rad */
+    double k_phase; /* 1/s */
+    double k_freq;  /* 1/s^2 */
+} dsg_control;
+
+typedef struct {
+    char source[512]; /* file name for messages, "<built-in paper.yaml>" */
     char library[DSG_NAME_MAX];
     dyn_model model;
-    double walking_gamma;      /* N/m */
-    ocp_options ocp;           /* defaults of the optimiser (per-gait u_max, max_iter aside) */
+    double walking_gamma; /* N/m */
+    ocp_options ocp;      /* defaults of the optimiser (per-gait u_max, max_iter aside) */
+    dsg_control control;
     dsg_gait *gaits;
     int n_gaits;
 } dsg_config;

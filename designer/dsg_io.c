@@ -53,8 +53,7 @@ int dsg_prepare_dir(const char *dir, char *err, size_t errlen)
             continue;
         *s = '\0';
         if (mkdir(p, 0777) != 0 && errno != EEXIST) {
-            snprintf(err, errlen, "cannot create the output directory %s: %s", p,
-                     strerror(errno));
+            snprintf(err, errlen, "cannot create the output directory %s: %s", p, strerror(errno));
             return -1;
         }
         *s = '/';
@@ -65,8 +64,7 @@ int dsg_prepare_dir(const char *dir, char *err, size_t errlen)
     }
     dsg_afile probe;
     if (dsg_afile_open(&probe, dir, "probe", err, errlen)) {
-        snprintf(err, errlen, "the output directory %s is not writable: %s", dir,
-                 strerror(errno));
+        snprintf(err, errlen, "the output directory %s is not writable: %s", dir, strerror(errno));
         return -1;
     }
     dsg_afile_abort(&probe);

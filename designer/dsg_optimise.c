@@ -11,8 +11,8 @@ static double normal_force(const dyn_contact *c, double q, double v)
     return v < 0.0 ? dyn_contact_force(c, q) : 0.0;
 }
 
-int dsg_write_gait_csv(const char *dir, const char *name, const dsg_gait *g,
-                       const ocp_result *res, char *err, size_t errlen)
+int dsg_write_gait_csv(const char *dir, const char *name, const dsg_gait *g, const ocp_result *res,
+                       char *err, size_t errlen)
 {
     char file[256];
     snprintf(file, sizeof file, "%s.csv", name);
@@ -73,9 +73,8 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
 {
     const dsg_gait *g = &cfg->gaits[gi];
     dyn_sim_stats st;
-    dyn_sim_status s = dyn_measure_omega_nl(&cfg->model, &g->contact, row->mode_ql,
-                                            row->omega_ql, 10, &row->omega_nl, &row->amp_nl,
-                                            &st);
+    dyn_sim_status s = dyn_measure_omega_nl(&cfg->model, &g->contact, row->mode_ql, row->omega_ql,
+                                            10, &row->omega_nl, &row->amp_nl, &st);
     row->sim_events = st.events;
     row->sim_steps = st.steps;
     if (s == DYN_SIM_OK && !isnan(row->omega_nl))
@@ -86,4 +85,25 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
                                            : "sim:solver_error";
     snprintf(row->status, sizeof row->status, "%s", why);
     return 1;
+}
+
+int dsg_run_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm, dsg_row *row,
+                 ocp_warm *warm_out)
+{
+    if (strcmp(row->status, "ok") != 0)
+        return 1;
+    ocp_result res;
+    int failed = dsg_optimise_gait(cfg, gi, dir, warm, row, &res);
+    /* A failed solve keeps its status; the simulation still reports. */
+    char keep[sizeof row->status];
+    snprintf(keep, sizeof keep, "%s", row->status);
+    failed |= dsg_natural_gait(cfg, gi, row);
+    if (strcmp(keep, "ok") == 0 && isfinite(res.T_opt))
+        failed |= dsg_track_gait(cfg, gi, dir, &res, row);
+    if (strcmp(keep, "ok") != 0)
+        snprintf(row->status, sizeof row->status, "%s", keep);
+    if (warm_out && strcmp(keep, "ok") == 0)
+        ocp_warm_copy(warm_out, &res.warm);
+    ocp_result_free(&res);
+    return failed;
 }

@@ -23,8 +23,15 @@ static void row_init(dsg_row *row)
                      .defect_exact = nan,
                      .track_period = nan,
                      .track_err_rms = nan,
-                     .track_effort_rms = nan};
+                     .track_effort_rms = nan,
+                     .track_settle_cycles = -1,
+                     .track_push_cycles = nan,
+                     .track_push_err_peak = nan,
+                     .track_mis_period = nan,
+                     .track_mis_err_rms = nan,
+                     .track_mis_effort_rms = nan};
     snprintf(row->status, sizeof row->status, "ok");
+    snprintf(row->track_status, sizeof row->track_status, "ok");
 }
 
 int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row)
@@ -71,7 +78,7 @@ static void put_gait_columns(FILE *f, const dsg_gait *g, const dsg_row *r)
     const dyn_contact *c = &g->contact;
     fprintf(f, "%s,%s,", g->name, dyn_gait_type_name(c->type));
     double F_max = c->type == DYN_GAIT_FREE ? 0.0 : c->F_max;
-    const double v[] = {c->alpha, c->delta, c->gamma, c->eps, F_max,
+    const double v[] = {c->alpha, c->delta, c->gamma,     c->eps,     F_max,
                         r->area,  r->N_df,  r->omega_lin, r->omega_ql};
     for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
         put_num(f, v[k]);
@@ -102,7 +109,10 @@ int dsg_write_summary(const char *dir, const dsg_config *cfg, const dsg_row *row
         return -1;
     fputs("gait,type,alpha,delta,gamma,eps,F_max,area,N_df,omega_lin,omega_ql,omega_nl,amp_nl,"
           "omega_opt,T_opt,effort_rms,status,iterations,solve_ms,track_period,track_err_rms,"
-          "track_effort_rms,omega_lin_inphase,defect_exact,match_area\n",
+          "track_effort_rms,omega_lin_inphase,defect_exact,match_area,track_status,"
+          "track_settle_cycles,track_push_cycles,track_push_err_peak,track_mis_period,"
+          "track_mis_err_rms,"
+          "track_mis_effort_rms,nl_sim_steps,nl_sim_events\n",
           af.f);
     for (int i = 0; i < n_rows; i++) {
         const dsg_row *r = &rows[i];
@@ -120,7 +130,14 @@ int dsg_write_summary(const char *dir, const dsg_config *cfg, const dsg_row *row
             fputc(',', af.f);
             put_num(af.f, b[k]);
         }
-        fprintf(af.f, ",%s\n", cfg->gaits[i].match);
+        fprintf(af.f, ",%s,%s,%d", cfg->gaits[i].match, r->track_status, r->track_settle_cycles);
+        const double d[] = {r->track_push_cycles, r->track_push_err_peak, r->track_mis_period,
+                            r->track_mis_err_rms, r->track_mis_effort_rms};
+        for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
+            fputc(',', af.f);
+            put_num(af.f, d[k]);
+        }
+        fprintf(af.f, ",%ld,%ld\n", r->sim_steps, r->sim_events);
     }
     return dsg_afile_commit(&af, err, errlen);
 }
@@ -144,21 +161,21 @@ void dsg_print_analysis(FILE *out, const dsg_config *cfg, const dsg_row *rows)
         const dsg_row *r = &rows[i];
         fprintf(out, "%-22s %-8s %10.4g %12.6g %10.6f %6.3f %10.5f %10.5f %10.6f %10.6f %8.3f\n",
                 g->name, dyn_gait_type_name(g->contact.type), dyn_contact_peak_force(&g->contact),
-                g->contact.gamma, g->contact.eps, g->contact.delta, r->area, r->N_df,
-                r->omega_lin, r->omega_ql, shift_percent(r));
+                g->contact.gamma, g->contact.eps, g->contact.delta, r->area, r->N_df, r->omega_lin,
+                r->omega_ql, shift_percent(r));
     }
 }
 
 void dsg_print_summary(FILE *out, const dsg_config *cfg, const dsg_row *rows, int n_rows)
 {
     fprintf(out, "%-22s %-8s %10s %10s %10s %10s %10s %9s %9s %6s %9s %s\n", "gait", "type",
-            "omega_lin", "omega_ql", "omega_nl", "omega_opt", "opt-ql%", "T_opt", "effort",
-            "iter", "ms", "status");
+            "omega_lin", "omega_ql", "omega_nl", "omega_opt", "opt-ql%", "T_opt", "effort", "iter",
+            "ms", "status");
     for (int i = 0; i < n_rows; i++) {
         const dsg_row *r = &rows[i];
         fprintf(out, "%-22s %-8s %10.6f %10.6f %10.6f %10.6f %10.4f %9.6f %9.5f %6d %9.1f %s\n",
-                cfg->gaits[i].name, dyn_gait_type_name(cfg->gaits[i].contact.type),
-                r->omega_lin, r->omega_ql, r->omega_nl, r->omega_opt,
+                cfg->gaits[i].name, dyn_gait_type_name(cfg->gaits[i].contact.type), r->omega_lin,
+                r->omega_ql, r->omega_nl, r->omega_opt,
                 100.0 * (r->omega_opt - r->omega_ql) / r->omega_ql, r->T_opt, r->effort_rms,
                 r->iterations, r->solve_ms, r->status);
     }

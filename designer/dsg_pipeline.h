@@ -19,9 +19,18 @@ typedef struct {
     double omega_nl, amp_nl;
     double omega_opt, T_opt, effort_rms, solve_ms, defect_exact;
     int iterations;
-    double track_period, track_err_rms, track_effort_rms;
+    double track_period, track_err_rms, track_effort_rms; /* start scenario, last cycles */
+    int track_settle_cycles;    /* first cycle of the start scenario under 2 % of alpha */
+    double track_push_cycles;   /* cycles of T_opt until |q - q_ref| < 2 % alpha for good
+                                 * after the push (NaN: not recovered) */
+    double track_push_err_peak; /* rad, largest |q - q_ref| after the push */
+    double track_mis_period, track_mis_err_rms, track_mis_effort_rms; /* mismatched plant */
+    long track_rhs_evals, track_events, track_steps;                  /* CVODE, start scenario */
+    int track_sim_cycles;
+    double track_sim_ms;        /* wall time of the start scenario */
+    char track_status[48];      /* "ok" or what went wrong in a scenario */
     long sim_events, sim_steps; /* CVODE statistics of the omega_nl simulation */
-    char status[96];      /* "ok" or a short reason */
+    char status[96];            /* "ok" or a short reason */
 } dsg_row;
 
 /* Natural-frequency analysis of gait gi into row. Returns 0, or -1 (row->status says why). */
@@ -36,6 +45,17 @@ int dsg_optimise_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_
  * with the exact contact. Returns 0, or 1 with the reason in row->status. */
 int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row);
 
+/* The entrainment controller's scenarios (SPEC 5.2) on the solved gait res; writes
+ * DIR/<gait>_track.csv. Returns 0, or 1 when the start scenario could not run. */
+int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_result *res,
+                   dsg_row *row);
+
+/* The whole pipeline for one analysed gait: optimal gait, omega_nl, controller. `warm`
+ * (may be NULL) starts the optimiser from a neighbour's solution; `warm_out` (may be NULL)
+ * receives this one's when it solved. Returns 0 when done, 1 when it failed. */
+int dsg_run_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm, dsg_row *row,
+                 ocp_warm *warm_out);
+
 /* Writes DIR/analysis.csv atomically. Returns 0, or -1 with a message. */
 int dsg_write_analysis(const char *dir, const dsg_config *cfg, const dsg_row *rows, char *err,
                        size_t errlen);
@@ -45,8 +65,8 @@ int dsg_write_summary(const char *dir, const dsg_config *cfg, const dsg_row *row
                       char *err, size_t errlen);
 
 /* Writes one full cycle of a solved gait to DIR/<name>.csv (SPEC 6). */
-int dsg_write_gait_csv(const char *dir, const char *name, const dsg_gait *g,
-                       const ocp_result *res, char *err, size_t errlen);
+int dsg_write_gait_csv(const char *dir, const char *name, const dsg_gait *g, const ocp_result *res,
+                       char *err, size_t errlen);
 
 /* Readable tables on a stream. */
 void dsg_print_analysis(FILE *out, const dsg_config *cfg, const dsg_row *rows);

@@ -93,10 +93,10 @@ int main(int argc, char **argv)
     }
     dsg_config cfg;
     char err[1024];
-    int st = a.config ? dsg_config_load_file(a.config, &cfg, err, sizeof err)
-                      : dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
-                                             "<built-in configs/paper.yaml>", &cfg, err,
-                                             sizeof err);
+    int st = a.config
+                 ? dsg_config_load_file(a.config, &cfg, err, sizeof err)
+                 : dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
+                                        "<built-in configs/paper.yaml>", &cfg, err, sizeof err);
     if (st) {
         fprintf(stderr, "gaitdesign: %s\n", err);
         return 2;
@@ -137,23 +137,13 @@ int main(int argc, char **argv)
     } else {
         int done = 0;
         if (a.jobs > 1 && !a.quiet)
-            fprintf(stderr, "gaitdesign: --jobs %d: worker processes are not built yet; the "
-                            "gaits run one after another\n",
+            fprintf(stderr,
+                    "gaitdesign: --jobs %d: worker processes are not built yet; the "
+                    "gaits run one after another\n",
                     a.jobs);
         for (int i = 0; i < cfg.n_gaits && !interrupted; i++) {
             double t0 = now_ms();
-            int g_failed = 1;
-            if (strcmp(rows[i].status, "ok") == 0) {
-                ocp_result res;
-                g_failed = dsg_optimise_gait(&cfg, i, dir, NULL, &rows[i], &res);
-                ocp_result_free(&res);
-                /* A failed solve keeps its status; the simulation still reports. */
-                char keep[96];
-                snprintf(keep, sizeof keep, "%s", rows[i].status);
-                g_failed |= dsg_natural_gait(&cfg, i, &rows[i]);
-                if (strcmp(keep, "ok") != 0)
-                    snprintf(rows[i].status, sizeof rows[i].status, "%s", keep);
-            }
+            int g_failed = dsg_run_gait(&cfg, i, dir, NULL, &rows[i], NULL);
             failed |= g_failed;
             done = i + 1;
             if (!a.quiet)
@@ -163,8 +153,7 @@ int main(int argc, char **argv)
         }
         if (interrupted) {
             dsg_remove_temporaries(dir);
-            fprintf(stderr,
-                    "gaitdesign: interrupted after %d of %d gaits; not finished:", done,
+            fprintf(stderr, "gaitdesign: interrupted after %d of %d gaits; not finished:", done,
                     cfg.n_gaits);
             for (int i = done; i < cfg.n_gaits; i++)
                 fprintf(stderr, " %s", cfg.gaits[i].name);
@@ -180,8 +169,7 @@ int main(int argc, char **argv)
             } else {
                 rc = failed;
                 if (!a.quiet)
-                    fprintf(stderr, "wrote %s/summary.csv and %d gait files\n", dir,
-                            cfg.n_gaits);
+                    fprintf(stderr, "wrote %s/summary.csv and %d gait files\n", dir, cfg.n_gaits);
             }
         }
     }

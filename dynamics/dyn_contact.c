@@ -23,8 +23,7 @@ static double one_minus_cos(double x)
     return 2.0 * s * s;
 }
 
-static int check_common(double alpha, double delta, double leg_length, char *err,
-                        size_t errlen)
+static int check_common(double alpha, double delta, double leg_length, char *err, size_t errlen)
 {
     if (!(alpha > 0.0 && alpha < M_PI / 2)) {
         snprintf(err, errlen, "alpha must lie in (0, pi/2) (got %g)", alpha);
@@ -58,8 +57,8 @@ static void fill_geometry(dyn_contact *c)
         c->x_sat = 2.0 * asin(sqrt(0.5 * r));
 }
 
-int dyn_contact_walking(double alpha, double F_w, double gamma, double leg_length,
-                        dyn_contact *c, char *err, size_t errlen)
+int dyn_contact_walking(double alpha, double F_w, double gamma, double leg_length, dyn_contact *c,
+                        char *err, size_t errlen)
 {
     if (check_common(alpha, 1.0, leg_length, err, errlen))
         return -1;
@@ -81,8 +80,8 @@ int dyn_contact_walking(double alpha, double F_w, double gamma, double leg_lengt
     return 0;
 }
 
-int dyn_contact_jogging(double alpha, double delta, double gamma, double leg_length,
-                        dyn_contact *c, char *err, size_t errlen)
+int dyn_contact_jogging(double alpha, double delta, double gamma, double leg_length, dyn_contact *c,
+                        char *err, size_t errlen)
 {
     if (check_common(alpha, delta, leg_length, err, errlen))
         return -1;
@@ -120,8 +119,7 @@ int dyn_contact_jogging_matched(double alpha, double delta, double area, double 
     return dyn_contact_jogging(alpha, delta, gamma, leg_length, c, err, errlen);
 }
 
-int dyn_contact_free(double alpha, double leg_length, dyn_contact *c, char *err,
-                     size_t errlen)
+int dyn_contact_free(double alpha, double leg_length, dyn_contact *c, char *err, size_t errlen)
 {
     if (check_common(alpha, 1.0, leg_length, err, errlen))
         return -1;

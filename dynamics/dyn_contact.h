@@ -31,20 +31,19 @@ typedef struct {
 } dyn_tau_d;
 
 /* Walking gait: delta = 1, saturation F_w (N), spring gamma (N/m). Returns 0 or -1. */
-int dyn_contact_walking(double alpha, double F_w, double gamma, double leg_length,
-                        dyn_contact *c, char *err, size_t errlen);
+int dyn_contact_walking(double alpha, double F_w, double gamma, double leg_length, dyn_contact *c,
+                        char *err, size_t errlen);
 
 /* Jogging gait with a given spring gamma (N/m): no saturation. Returns 0 or -1. */
-int dyn_contact_jogging(double alpha, double delta, double gamma, double leg_length,
-                        dyn_contact *c, char *err, size_t errlen);
+int dyn_contact_jogging(double alpha, double delta, double gamma, double leg_length, dyn_contact *c,
+                        char *err, size_t errlen);
 
 /* Jogging gait whose gamma gives the contact area `area` (N rad): closed form. */
 int dyn_contact_jogging_matched(double alpha, double delta, double area, double leg_length,
                                 dyn_contact *c, char *err, size_t errlen);
 
 /* Free gait: no ground contact at all. */
-int dyn_contact_free(double alpha, double leg_length, dyn_contact *c, char *err,
-                     size_t errlen);
+int dyn_contact_free(double alpha, double leg_length, dyn_contact *c, char *err, size_t errlen);
 
 /* Contact area I = integral of phi over [-alpha, alpha] (N rad), exact piecewise. */
 double dyn_contact_area(const dyn_contact *c);

@@ -5,8 +5,8 @@
 #include <stdlib.h>
 
 void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, double *a,
-            const int *lda, double *b, const int *ldb, double *w, double *work,
-            const int *lwork, int *info);
+            const int *lda, double *b, const int *ldb, double *w, double *work, const int *lwork,
+            int *info);
 void dstev_(const char *jobz, const int *n, double *d, double *e, double *z, const int *ldz,
             double *work, int *info);
 

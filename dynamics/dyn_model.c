@@ -40,8 +40,7 @@ int dyn_model_from_physical(const dyn_physical *p, dyn_model *m, char *err, size
 }
 
 int dyn_model_from_matrices(const double J[2][2], const double K[2][2], const double G[2][2],
-                            double mu, double leg_length, dyn_model *m, char *err,
-                            size_t errlen)
+                            double mu, double leg_length, dyn_model *m, char *err, size_t errlen)
 {
     if (J[0][1] != J[1][0] || K[0][1] != K[1][0] || G[0][1] != G[1][0]) {
         snprintf(err, errlen, "J, K and G must be symmetric");
@@ -82,8 +81,8 @@ int dyn_model_from_matrices(const double J[2][2], const double K[2][2], const do
     return 0;
 }
 
-void dyn_model_accel(const dyn_model *m, const double q[2], const double dq[2],
-                     const double tau[2], const double u[2], double ddq[2])
+void dyn_model_accel(const dyn_model *m, const double q[2], const double dq[2], const double tau[2],
+                     const double u[2], double ddq[2])
 {
     /* q'' = J^-1 (tau + u - (K + G) q) - mu q'. */
     double r[2];

@@ -32,12 +32,11 @@ int dyn_model_from_physical(const dyn_physical *p, dyn_model *m, char *err, size
 /* Builds the model from given matrices (J positive definite, K + G positive definite,
  * all symmetric). Returns 0, or -1 with a message in err. */
 int dyn_model_from_matrices(const double J[2][2], const double K[2][2], const double G[2][2],
-                            double mu, double leg_length, dyn_model *m, char *err,
-                            size_t errlen);
+                            double mu, double leg_length, dyn_model *m, char *err, size_t errlen);
 
 /* Acceleration q'' of (1) given the contact torque tau (N m) and the actuation u (N m). */
-void dyn_model_accel(const dyn_model *m, const double q[2], const double dq[2],
-                     const double tau[2], const double u[2], double ddq[2]);
+void dyn_model_accel(const dyn_model *m, const double q[2], const double dq[2], const double tau[2],
+                     const double u[2], double ddq[2]);
 
 /* Torque u that produces q'' along (q, q') with contact torque tau: inverse dynamics. */
 void dyn_model_inverse(const dyn_model *m, const double q[2], const double dq[2],

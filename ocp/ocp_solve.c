@@ -280,8 +280,8 @@ static Bool cb_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr
     return TRUE;
 }
 
-static Bool cb_jac_g(Index n, Number *x, Bool new_x, Index m, Index nele, Index *iRow,
-                     Index *jCol, Number *values, UserDataPtr ud)
+static Bool cb_jac_g(Index n, Number *x, Bool new_x, Index m, Index nele, Index *iRow, Index *jCol,
+                     Number *values, UserDataPtr ud)
 {
     (void)n;
     (void)m;
@@ -292,8 +292,8 @@ static Bool cb_jac_g(Index n, Number *x, Bool new_x, Index m, Index nele, Index 
         for (int e = 0; e < L->nnz_jac; e++) {
             const jac_entry *j = &L->jac[e];
             iRow[e] = 4 * j->blk + j->r;
-            jCol[e] = j->col == NZ ? L->iT
-                                   : point_var(L->blocks[j->blk].s[j->slot_i].point, j->col);
+            jCol[e] =
+                j->col == NZ ? L->iT : point_var(L->blocks[j->blk].s[j->slot_i].point, j->col);
         }
         return TRUE;
     }
@@ -371,9 +371,9 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
     return TRUE;
 }
 
-static Bool cb_iter(Index alg_mod, Index iter_count, Number obj_value, Number inf_pr,
-                    Number inf_du, Number mu, Number d_norm, Number regularization_size,
-                    Number alpha_du, Number alpha_pr, Index ls_trials, UserDataPtr ud)
+static Bool cb_iter(Index alg_mod, Index iter_count, Number obj_value, Number inf_pr, Number inf_du,
+                    Number mu, Number d_norm, Number regularization_size, Number alpha_du,
+                    Number alpha_pr, Index ls_trials, UserDataPtr ud)
 {
     (void)alg_mod;
     (void)obj_value;
@@ -507,6 +507,25 @@ static void warm_free(ocp_warm *w)
     memset(w, 0, sizeof *w);
 }
 
+void ocp_warm_free(ocp_warm *w)
+{
+    warm_free(w);
+}
+
+int ocp_warm_copy(ocp_warm *dst, const ocp_warm *src)
+{
+    warm_free(dst);
+    if (warm_alloc(dst, src->n, src->m)) {
+        warm_free(dst);
+        return -1;
+    }
+    memcpy(dst->x, src->x, (size_t)src->n * sizeof *dst->x);
+    memcpy(dst->z_L, src->z_L, (size_t)src->n * sizeof *dst->z_L);
+    memcpy(dst->z_U, src->z_U, (size_t)src->n * sizeof *dst->z_U);
+    memcpy(dst->lambda, src->lambda, (size_t)src->m * sizeof *dst->lambda);
+    return 0;
+}
+
 void ocp_result_free(ocp_result *res)
 {
     free(res->t);
@@ -543,8 +562,8 @@ static IpoptProblem make_ipopt(const layout *L, const ocp_problem *prob, const o
         }
         xl[L->iT] = T_lo;
         xu[L->iT] = T_hi;
-        ip = CreateIpoptProblem(L->n, xl, xu, L->m, gl, gu, L->nnz_jac, L->nnz_hess, 0, cb_f,
-                                cb_g, cb_grad_f, cb_jac_g, cb_h);
+        ip = CreateIpoptProblem(L->n, xl, xu, L->m, gl, gu, L->nnz_jac, L->nnz_hess, 0, cb_f, cb_g,
+                                cb_grad_f, cb_jac_g, cb_h);
     }
     free(xl);
     free(xu);
@@ -611,14 +630,13 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
     res->T_opt = res->omega_opt = res->effort_rms = res->objective = NAN;
     res->defect_exact = NAN;
     if (opt->n_stages < 1 || opt->n_stages > OCP_MAX_STAGES || opt->intervals < 2) {
-        snprintf(err, errlen, "invalid optimiser options (stages %d, intervals %d)",
-                 opt->n_stages, opt->intervals);
+        snprintf(err, errlen, "invalid optimiser options (stages %d, intervals %d)", opt->n_stages,
+                 opt->intervals);
         return -1;
     }
     layout L;
     eval_ctx E = {.prob = prob, .L = &L, .fixed_T = opt->fixed_period};
-    if (layout_build(&L, opt->intervals, opt->method) ||
-        warm_alloc(&res->warm, L.n, L.m)) {
+    if (layout_build(&L, opt->intervals, opt->method) || warm_alloc(&res->warm, L.n, L.m)) {
         layout_free(&L);
         snprintf(err, errlen, "out of memory laying out N = %d", opt->intervals);
         return -1;

@@ -15,19 +15,19 @@ typedef enum { OCP_HERMITE_SIMPSON, OCP_TRAPEZOIDAL } ocp_method;
 typedef enum { OCP_HESSIAN_EXACT, OCP_HESSIAN_LIMITED_MEMORY } ocp_hessian;
 
 typedef struct {
-    int intervals;          /* N, mesh intervals over one step */
+    int intervals; /* N, mesh intervals over one step */
     ocp_method method;
     ocp_hessian hessian;
-    double u_max;           /* N m, |u_i| <= u_max */
-    int max_iter;           /* Ipopt iterations per continuation stage */
-    double tol;             /* Ipopt tol */
-    double period_min;      /* s; NaN: 0.5 of the guess period */
-    double period_max;      /* s; NaN: 2 times the guess period */
-    double fixed_period;    /* s; > 0 fixes T (used to test optimality in T) */
+    double u_max;                           /* N m, |u_i| <= u_max */
+    int max_iter;                           /* Ipopt iterations per continuation stage */
+    double tol;                             /* Ipopt tol */
+    double period_min;                      /* s; NaN: 0.5 of the guess period */
+    double period_max;                      /* s; NaN: 2 times the guess period */
+    double fixed_period;                    /* s; > 0 fixes T (used to test optimality in T) */
     dyn_smoothing schedule[OCP_MAX_STAGES]; /* continuation, widest first */
     int n_stages;
-    int print_level;        /* Ipopt print_level (0 silent) */
-    int derivative_test;    /* 1: run Ipopt's second-order derivative checker */
+    int print_level;               /* Ipopt print_level (0 silent) */
+    int derivative_test;           /* 1: run Ipopt's second-order derivative checker */
     const char *ipopt_output_file; /* if set, Ipopt's log at print level 5 goes there */
 } ocp_options;
 
@@ -46,17 +46,17 @@ typedef struct {
 } ocp_warm;
 
 typedef struct {
-    int status;                    /* Ipopt ApplicationReturnStatus of the last stage */
-    char status_text[64];          /* "ok" or "ipopt:<status>" */
-    int iterations;                /* all stages */
+    int status;           /* Ipopt ApplicationReturnStatus of the last stage */
+    char status_text[64]; /* "ok" or "ipopt:<status>" */
+    int iterations;       /* all stages */
     int stage_iterations[OCP_MAX_STAGES];
     int n_stages_run;
-    double solve_ms;               /* wall time of all stages */
-    double objective;              /* mean squared torque over the cycle, N^2 m^2 */
-    double effort_rms;             /* N m */
-    double T_opt;                  /* s, period */
-    double omega_opt;              /* rad/s */
-    double defect_exact;           /* largest defect re-evaluated with the exact contact */
+    double solve_ms;     /* wall time of all stages */
+    double objective;    /* mean squared torque over the cycle, N^2 m^2 */
+    double effort_rms;   /* N m */
+    double T_opt;        /* s, period */
+    double omega_opt;    /* rad/s */
+    double defect_exact; /* largest defect re-evaluated with the exact contact */
     /* Solution on the mesh of one step: points 0..n_points-1 at times t (s). */
     ocp_method method;
     int intervals;
@@ -76,6 +76,10 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
 
 /* Releases a result. */
 void ocp_result_free(ocp_result *res);
+
+/* Copies a warm start (dst is released first; a zeroed dst is empty). Returns 0 or -1. */
+int ocp_warm_copy(ocp_warm *dst, const ocp_warm *src);
+void ocp_warm_free(ocp_warm *w);
 
 /* Samples the full cycle (the step and its mirror) of a solved gait at time t in [0, T]:
  * state (q1, q2, q1', q2') and torque from the collocation method's own interpolant. */

@@ -1,14 +1,21 @@
-/* Benchmark of the optimiser (not part of ctest): `cmake --build build --target bench`.
- * Prints, for the nominal walking and jogging gaits, iterations per continuation stage,
+/* Benchmark (not part of ctest): `cmake --build build --target bench`.
+ * Optimiser: for the nominal walking and jogging gaits, iterations per continuation stage,
  * the median wall time of 5 runs, ms per iteration, the objective and T_opt at each N;
- * then the exact Hessian against limited-memory at N = 100. */
+ * then the exact Hessian against limited-memory at N = 100.
+ * Simulation: for the same gaits, the omega_nl simulation (natural-oscillation feedback)
+ * and the controller's start scenario: simulated cycles per second of wall time, RHS
+ * evaluations, steps and events per cycle. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <time.h>
+#include <unistd.h>
+
 #include "dsg_config.h"
 #include "dsg_pipeline.h"
+#include "dyn_sim.h"
 
 enum { RUNS = 5 };
 
@@ -51,12 +58,60 @@ static int bench_one(const dsg_config *cfg, int gi, const dsg_row *row, ocp_opti
     return 0;
 }
 
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
+}
+
+static void sim_line(const char *gait, const char *what, double cycles, double ms, long rhs,
+                     long steps, long events)
+{
+    printf("| %-10s | %-23s | %7.1f | %9.2f | %9.0f | %10.1f | %9.1f | %10.2f |\n", gait, what,
+           cycles, ms, 1e3 * cycles / ms, rhs / cycles, steps / cycles, events / cycles);
+}
+
+/* The simulations of one gait: median of RUNS for the omega_nl one, the controller's
+ * start scenario from the pipeline. */
+static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
+{
+    const dsg_gait *g = &cfg->gaits[gi];
+    double ms[RUNS], w = NAN, a = NAN;
+    dyn_sim_stats st = {0};
+    for (int r = 0; r < RUNS; r++) {
+        double t0 = now_ms();
+        dyn_measure_omega_nl(&cfg->model, &g->contact, row->mode_ql, row->omega_ql, 10, &w, &a,
+                             &st);
+        ms[r] = now_ms() - t0;
+    }
+    qsort(ms, RUNS, sizeof ms[0], cmp);
+    sim_line(g->name, "omega_nl (feedback)", st.t_end * w / (2.0 * M_PI), ms[RUNS / 2],
+             st.rhs_evals, st.steps, st.events);
+    char dir[] = "/tmp/gd-bench-XXXXXX";
+    if (!mkdtemp(dir))
+        return -1;
+    int failed = dsg_run_gait(cfg, gi, dir, NULL, row, NULL);
+    char path[600];
+    snprintf(path, sizeof path, "%s/%s.csv", dir, g->name);
+    remove(path);
+    snprintf(path, sizeof path, "%s/%s_track.csv", dir, g->name);
+    remove(path);
+    rmdir(dir);
+    if (failed)
+        return -1;
+    double cycles = row->track_sim_cycles + 1.0;
+    sim_line(g->name, "controller start (40 T)", cycles, row->track_sim_ms, row->track_rhs_evals,
+             row->track_steps, row->track_events);
+    return 0;
+}
+
 int main(void)
 {
     dsg_config cfg;
     char err[512];
-    if (dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len, "built-in",
-                             &cfg, err, sizeof err)) {
+    if (dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len, "built-in", &cfg,
+                             err, sizeof err)) {
         fprintf(stderr, "bench: %s\n", err);
         return 2;
     }
@@ -83,6 +138,13 @@ int main(void)
         o.hessian = OCP_HESSIAN_LIMITED_MEMORY;
         st |= bench_one(&cfg, gaits[k], &rows[k], o, "limited-memory");
     }
+    printf(
+        "\n| gait       | simulation              |  cycles |   wall ms | cycles/s  | RHS/cycle  | "
+        "steps/cyc | events/cyc |\n");
+    printf("|------------|-------------------------|---------|-----------|-----------|------------|"
+           "-----------|------------|\n");
+    for (int k = 0; k < 2; k++)
+        st |= bench_sim(&cfg, gaits[k], &rows[k]);
     dsg_config_free(&cfg);
     return st ? 1 : 0;
 }

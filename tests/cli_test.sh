@@ -67,5 +67,13 @@ check "the failed gait's row names its Ipopt status" $?
 grep -q '^free,.*,ok,' "$tmp/fail/summary.csv"
 check "the other gait still ran" $?
 
+# Weak springs: the exact model slides; the run must finish and say so, not hang.
+printf 'library: weak\nmodel: { leg_stiffness: 0, hip_stiffness: 10 }\ngaits:\n  - { name: weak, type: walking, alpha: 0.4, F_w: 150 }\n' >"$tmp/weak.yaml"
+(cd "$tmp" && timeout 120 "$gd" run weak.yaml --out "$tmp/weak" --quiet) >"$tmp/weak.log" 2>&1
+rc=$?
+check "a sliding gait's run finishes with exit 0 or 1 ($rc)" $([ $rc = 0 ] || [ $rc = 1 ] && echo 0 || echo 1)
+grep -q '^weak,.*,sliding,' "$tmp/weak/summary.csv"
+check "its row says sliding" $?
+
 echo "cli: $fails failed"
 exit $((fails > 0))

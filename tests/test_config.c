@@ -22,7 +22,7 @@ static void test_builtin_library(void **state)
                      0);
     assert_string_equal(cfg.library, "paper-fig1c");
     assert_int_equal(cfg.n_gaits, 6);
-    const char *names[6] = {"walk_F100", "jog_F100", "walk_F125",
+    const char *names[6] = {"walk_F100", "jog_F100",  "walk_F125",
                             "jog_F125",  "walk_F150", "jog_F150"};
     for (int i = 0; i < 6; i++) {
         assert_string_equal(cfg.gaits[i].name, names[i]);
@@ -83,8 +83,8 @@ static void test_sweep_expansion(void **state)
 
 typedef struct {
     const char *yaml;
-    const char *key;  /* the key the message must name */
-    int line;         /* the line it must name */
+    const char *key; /* the key the message must name */
+    int line;        /* the line it must name */
 } bad_case;
 
 static void test_invalid_configs(void **state)
@@ -142,8 +142,8 @@ static void test_invalid_configs(void **state)
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         dsg_config cfg;
         char err[512] = "";
-        int st = dsg_config_load_data(cases[i].yaml, strlen(cases[i].yaml), "bad.yaml", &cfg,
-                                      err, sizeof err);
+        int st = dsg_config_load_data(cases[i].yaml, strlen(cases[i].yaml), "bad.yaml", &cfg, err,
+                                      sizeof err);
         if (st != -1)
             fail_msg("case %zu loaded, expected an error naming %s", i, cases[i].key);
         char want[200];

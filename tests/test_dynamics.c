@@ -206,8 +206,8 @@ static void test_smooth_derivatives(void **state)
                     dyn_contact_smooth(&cs[ci], &s, q + st[k] * hq, v, &t[k][0]);
                     dyn_contact_smooth(&cs[ci], &s, q, v + st[k] * hv, &t[k][1]);
                 }
-#define FD(field, dir, h)                                                                      \
-    ((t[0][dir].field - 8.0 * t[1][dir].field + 8.0 * t[2][dir].field - t[3][dir].field) /      \
+#define FD(field, dir, h)                                                                          \
+    ((t[0][dir].field - 8.0 * t[1][dir].field + 8.0 * t[2][dir].field - t[3][dir].field) /         \
      (12.0 * (h)))
                 struct {
                     double got, fd, scale, base; /* base: size of what is differenced */
@@ -224,8 +224,8 @@ static void test_smooth_derivatives(void **state)
                     /* Relative 1e-6, plus the rounding error of the difference quotient. */
                     double tol = 1e-6 * fmax(chk[k].scale, 1e-2) + 1e-14 * chk[k].base / 1e-5;
                     if (!(fabs(chk[k].got - chk[k].fd) <= tol))
-                        fail_msg("contact %d q %g v %g derivative %zu: analytic %.12g fd %.12g",
-                                 ci, q, v, k, chk[k].got, chk[k].fd);
+                        fail_msg("contact %d q %g v %g derivative %zu: analytic %.12g fd %.12g", ci,
+                                 q, v, k, chk[k].got, chk[k].fd);
                 }
             }
         }
@@ -256,9 +256,8 @@ static void test_walking_shift_exceeds_jogging(void **state)
     dyn_contact w, j;
     dyn_modes lin, qw, qj;
     assert_int_equal(dyn_contact_walking(0.4, 100.0, 20000.0, 1.0, &w, err, sizeof err), 0);
-    assert_int_equal(dyn_contact_jogging_matched(0.4, 0.3, dyn_contact_area(&w), 1.0, &j, err,
-                                                 sizeof err),
-                     0);
+    assert_int_equal(
+        dyn_contact_jogging_matched(0.4, 0.3, dyn_contact_area(&w), 1.0, &j, err, sizeof err), 0);
     assert_int_equal(dyn_modes_solve(&m, 0.0, &lin, err, sizeof err), 0);
     assert_int_equal(dyn_modes_solve(&m, dyn_describing_function(&w), &qw, err, sizeof err), 0);
     assert_int_equal(dyn_modes_solve(&m, dyn_describing_function(&j), &qj, err, sizeof err), 0);

@@ -5,6 +5,8 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
 
 #include <cmocka.h>
 
@@ -75,15 +77,16 @@ static void test_free_omega_nl(void **state)
     assert_int_equal(dyn_modes_solve(&m, 0.0, &md, err, sizeof err), 0);
     double w, a;
     dyn_sim_stats st;
-    assert_int_equal(dyn_measure_omega_nl(&m, &c, md.z[md.gait], md.omega[md.gait], 10, &w, &a,
-                                          &st),
-                     DYN_SIM_OK);
+    assert_int_equal(
+        dyn_measure_omega_nl(&m, &c, md.z[md.gait], md.omega[md.gait], 10, &w, &a, &st),
+        DYN_SIM_OK);
     printf("free gait: omega_nl %.9f omega_lin %.9f amp_nl %.6f\n", w, md.omega[md.gait], a);
     assert_true(fabs(w - md.omega[md.gait]) / md.omega[md.gait] < 1e-6);
     assert_true(fabs(a - 0.4) < 0.02 * 0.4);
 }
 
-/* Every contact switch on a walking gait is an event: no step straddles a kink. */
+/* Every contact switch on a walking gait is an event: no step straddles a kink. Both
+ * free-running (decaying) and under the natural-oscillation feedback (steady). */
 static void test_events_on_kinks(void **state)
 {
     (void)state;
@@ -98,6 +101,31 @@ static void test_events_on_kinks(void **state)
     assert_int_equal(st.status, DYN_SIM_OK);
     assert_true(st.events > 20);
     assert_true(st.max_straddle == 0.0);
+
+    dyn_natural_fb fb = {
+        .model = &m, .z = {1.0, -1.0}, .alpha = 0.4, .gain_p = 2.0, .gain_i = 0.3, .kappa = 1.0};
+    dyn_sim_setup a = {.model = &m,
+                       .contact = &c,
+                       .feedback = dyn_natural_feedback,
+                       .feedback_ctx = &fb,
+                       .ctrl_root = dyn_natural_root,
+                       .on_ctrl_root = dyn_natural_turn,
+                       .rtol = 1e-10,
+                       .atol = 1e-12};
+    dyn_sim_log log = {0};
+    assert_int_equal(dyn_simulate(&a, x0, 30.0, &log, &st, err, sizeof err), 0);
+    assert_int_equal(st.status, DYN_SIM_OK);
+    /* Per cycle each leg reverses twice and q1 - q2 crosses zero twice: at least six
+     * events a cycle, each on its own root. */
+    int cycles = log.n_crossings - 1;
+    printf("walking under feedback: %d cycles, %ld events, %ld steps, straddle %g\n", cycles,
+           st.events, st.steps, st.max_straddle);
+    assert_true(cycles > 40);
+    assert_true(st.events >= 6L * cycles);
+    assert_true(log.n_turns >= 2 * cycles);
+    assert_true(st.max_straddle == 0.0);
+    free(fb.turn_eta);
+    dyn_sim_log_free(&log);
 }
 
 /* Weak springs: a leg sticks at q' = 0 (sliding mode): reported, quickly. */
@@ -108,14 +136,20 @@ static void test_sliding_detected(void **state)
     dyn_contact c;
     char err[128];
     assert_int_equal(dyn_contact_walking(0.4, 150.0, 20000.0, 1.0, &c, err, sizeof err), 0);
-    dyn_sim_setup s = {.model = &m, .contact = &c, .rtol = 1e-10, .atol = 1e-12,
-                       .max_events = 100000};
+    dyn_sim_setup s = {
+        .model = &m, .contact = &c, .rtol = 1e-10, .atol = 1e-12, .max_events = 100000};
     double x0[4] = {0.4, -0.4, 0.0, 0.0};
     dyn_sim_stats st;
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
     assert_int_equal(dyn_simulate(&s, x0, 60.0, NULL, &st, err, sizeof err), 0);
-    printf("weak springs: status %d at t = %.4f s after %ld events\n", st.status, st.t_end,
-           st.events);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    double wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    printf("weak springs: status %d at t = %.4f s after %ld events, %.3f s of wall time\n",
+           st.status, st.t_end, st.events, wall);
     assert_int_equal(st.status, DYN_SIM_SLIDING);
+    /* The bound: a sliding mode is reported within a second, never a hang. */
+    assert_true(wall < 1.0);
 }
 
 int main(void)

@@ -1,0 +1,178 @@
+/* The entrainment-controller scenarios of SPEC 5.2 for one optimal gait: start, push and
+ * model mismatch, their summary figures and DIR/<gait>_track.csv. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "dsg_io.h"
+#include "dsg_pipeline.h"
+#include "dyn_track.h"
+
+enum {
+    TRACK_CYCLES = 40,  /* simulated cycles of the start and mismatch scenarios */
+    TRACK_TAIL = 10,    /* cycles the steady figures average over */
+    PUSH_AT_CYCLE = 25, /* push at the start of this cycle, well after settling */
+    PUSH_CYCLES = 20,   /* cycles simulated after the push */
+    SAMPLES_PER_CYCLE = 100
+};
+static const double PUSH_TORQUE = 20.0;   /* N m on leg 1 */
+static const double PUSH_DURATION = 0.05; /* s */
+static const double SETTLE_ERR = 0.02;    /* of alpha, tracking error counted as settled */
+static const double STEADY_SPREAD = 1e-3; /* relative spread of periods of a steady gait */
+
+/* The optimal gait at phase psi, from the collocation solution's own interpolant. */
+static void ocp_reference(void *ctx, double psi, double x[4], double u[2])
+{
+    const ocp_result *res = ctx;
+    double s = fmod(psi / (2.0 * M_PI), 1.0);
+    if (s < 0.0)
+        s += 1.0;
+    ocp_sample(res, s * res->T_opt, x, u);
+}
+
+static const char *sim_reason(dyn_sim_status s)
+{
+    return s == DYN_SIM_SLIDING ? "sliding"
+           : s == DYN_SIM_LIMIT ? "sim:event_limit"
+           : s == DYN_SIM_OK    ? "ok"
+                                : "sim:solver_error";
+}
+
+static int write_track_csv(const char *dir, const char *name, const dyn_track_run *run, char *err,
+                           size_t errlen)
+{
+    char file[256];
+    snprintf(file, sizeof file, "%s_track.csv", name);
+    dsg_afile af;
+    if (dsg_afile_open(&af, dir, file, err, errlen))
+        return -1;
+    fputs("t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c\n", af.f);
+    for (int k = 0; k < run->n_samples; k++) {
+        const double *r = run->samples + (size_t)k * DYN_TRACK_COLS;
+        for (int j = 0; j < DYN_TRACK_COLS; j++)
+            fprintf(af.f, j + 1 < DYN_TRACK_COLS ? "%.10g," : "%.10g\n", r[j]);
+    }
+    return dsg_afile_commit(&af, err, errlen);
+}
+
+/* Largest relative deviation of the last n periods from their mean. */
+static double period_spread(const dyn_track_run *run, int n, double mean)
+{
+    double d = 0.0;
+    for (int k = run->n_cycles - n; k >= 0 && k < run->n_cycles; k++)
+        d = fmax(d, fabs(run->period[k] - mean) / mean);
+    return d;
+}
+
+int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_result *res,
+                   dsg_row *row)
+{
+    const dsg_gait *g = &cfg->gaits[gi];
+    const dyn_contact *c = &g->contact;
+    double alpha = c->alpha, T = res->T_opt;
+    dyn_tracker tr;
+    dyn_tracker_defaults(&tr, &cfg->model, row->mode_ql, res->omega_opt, alpha);
+    const dsg_control *k = &cfg->control;
+    tr.kp = isnan(k->kp) ? tr.kp : k->kp;
+    tr.kd = isnan(k->kd) ? tr.kd : k->kd;
+    tr.k_phase = isnan(k->k_phase) ? tr.k_phase : k->k_phase;
+    tr.k_freq = isnan(k->k_freq) ? tr.k_freq : k->k_freq;
+    tr.ref = ocp_reference;
+    tr.ref_ctx = (void *)res;
+    char err[256];
+
+    /* Start: from q = (0.1, -0.1) at rest, oscillator at omega_ql and at the phase of
+     * that state (a forward extreme of leg 1, where the gait starts). */
+    dyn_track_scenario sc = {.plant = &cfg->model,
+                             .contact = c,
+                             .x0 = {0.1, -0.1, 0.0, 0.0},
+                             .psi0 = 0.0,
+                             .omega0 = row->omega_ql,
+                             .t_end = TRACK_CYCLES * T,
+                             .sample_dt = T / SAMPLES_PER_CYCLE};
+    dyn_track_run run;
+    struct timespec w0, w1;
+    clock_gettime(CLOCK_MONOTONIC, &w0);
+    int setup_failed = dyn_track_simulate(&tr, &sc, &run, err, sizeof err);
+    clock_gettime(CLOCK_MONOTONIC, &w1);
+    row->track_sim_ms =
+        1e3 * (double)(w1.tv_sec - w0.tv_sec) + 1e-6 * (double)(w1.tv_nsec - w0.tv_nsec);
+    if (setup_failed) {
+        snprintf(row->track_status, sizeof row->track_status, "sim:setup_failed");
+        return 1;
+    }
+    row->track_rhs_evals = run.stats.rhs_evals;
+    row->track_events = run.stats.events;
+    row->track_steps = run.stats.steps;
+    row->track_sim_cycles = run.n_cycles;
+    int failed = 0;
+    if (run.stats.status != DYN_SIM_OK) {
+        snprintf(row->track_status, sizeof row->track_status, "%s", sim_reason(run.stats.status));
+        failed = 1;
+    } else {
+        dyn_track_tail(&run, TRACK_TAIL, &row->track_period, &row->track_err_rms,
+                       &row->track_effort_rms);
+        row->track_settle_cycles = dyn_track_settled_from(&run, 0, SETTLE_ERR * alpha);
+        if (row->track_settle_cycles < 0)
+            snprintf(row->track_status, sizeof row->track_status, "unsettled");
+    }
+    if (write_track_csv(dir, g->name, &run, err, sizeof err)) {
+        snprintf(row->track_status, sizeof row->track_status, "io:cannot_write_track_csv");
+        failed = 1;
+    }
+    double t_push = run.n_cycles > PUSH_AT_CYCLE ? run.cycle_start[PUSH_AT_CYCLE] : NAN;
+    dyn_track_run_free(&run);
+    if (failed)
+        return 1;
+
+    /* Push: the same start, a torque impulse on leg 1 at the start of a settled cycle. */
+    if (isfinite(t_push)) {
+        dyn_track_scenario ps = sc;
+        ps.push_t0 = t_push;
+        ps.push_t1 = t_push + PUSH_DURATION;
+        ps.push_u[0] = PUSH_TORQUE;
+        ps.t_end = t_push + PUSH_CYCLES * T;
+        if (dyn_track_simulate(&tr, &ps, &run, err, sizeof err) == 0) {
+            if (run.stats.status == DYN_SIM_OK) {
+                double t_rec;
+                dyn_track_recovery(&run, t_push, SETTLE_ERR * alpha, &t_rec,
+                                   &row->track_push_err_peak);
+                row->track_push_cycles = t_rec / T;
+            } else {
+                snprintf(row->track_status, sizeof row->track_status, "push:%s",
+                         sim_reason(run.stats.status));
+            }
+            dyn_track_run_free(&run);
+        }
+    }
+
+    /* Mismatch: the plant's contact force +20 % and its damping doubled; the controller
+     * (reference, feed-forward, gains) unchanged. */
+    dyn_model plant = cfg->model;
+    plant.mu *= 2.0;
+    dyn_contact pc = *c;
+    int ok = 0;
+    if (c->type == DYN_GAIT_WALKING)
+        ok = dyn_contact_walking(alpha, 1.2 * c->F_max, c->gamma, c->leg_length, &pc, err,
+                                 sizeof err);
+    else if (c->type == DYN_GAIT_JOGGING)
+        ok = dyn_contact_jogging(alpha, c->delta, 1.2 * c->gamma, c->leg_length, &pc, err,
+                                 sizeof err);
+    dyn_track_scenario ms = sc;
+    ms.plant = &plant;
+    ms.contact = &pc;
+    if (ok == 0 && dyn_track_simulate(&tr, &ms, &run, err, sizeof err) == 0) {
+        if (run.stats.status == DYN_SIM_OK) {
+            dyn_track_tail(&run, TRACK_TAIL, &row->track_mis_period, &row->track_mis_err_rms,
+                           &row->track_mis_effort_rms);
+            if (!(period_spread(&run, TRACK_TAIL, row->track_mis_period) < STEADY_SPREAD))
+                snprintf(row->track_status, sizeof row->track_status, "mismatch:unsteady");
+        } else {
+            snprintf(row->track_status, sizeof row->track_status, "mismatch:%s",
+                     sim_reason(run.stats.status));
+        }
+        dyn_track_run_free(&run);
+    }
+    return 0;
+}

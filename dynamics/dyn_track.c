@@ -1,0 +1,276 @@
+#include "dyn_track.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { XC_PSI, XC_OMEGA, N_XC };
+
+typedef struct {
+    const dyn_tracker *tr;
+    const dyn_contact *contact; /* plant's, for the exported contact force */
+    dyn_track_run *run;
+} track_ctx;
+
+void dyn_tracker_defaults(dyn_tracker *tr, const dyn_model *design, const double z[2],
+                          double omega_ref, double alpha)
+{
+    memset(tr, 0, sizeof *tr);
+    tr->design = design;
+    tr->z[0] = z[0];
+    tr->z[1] = z[1];
+    tr->omega_ref = omega_ref;
+    /* Chosen by measurement on the built-in gaits (kp 30 to 500, k 2 to 10): weaker PD
+     * lets a walking gait drift into an asymmetric orbit, or a leg stick at its front
+     * extreme where the contact boundary sits (delta = 1). */
+    tr->kp = 400.0;
+    tr->kd = 40.0;
+    tr->k_phase = 8.0;
+    tr->k_freq = 8.0;
+    tr->amp_floor = 0.05 * alpha;
+}
+
+/* sin of the phase lead of the measured gait mode over the reference at psi: the cross
+ * product of the two phase-plane points (eta, -eta'/omega), normalised. */
+static double phase_error(const dyn_tracker *tr, const double x[4], double psi, double omega_c)
+{
+    double xr[4], uff[2], eta, deta, eta_r, deta_r;
+    tr->ref(tr->ref_ctx, psi, xr, uff);
+    dyn_gait_coordinate(tr->design, tr->z, x, &eta, &deta);
+    dyn_gait_coordinate(tr->design, tr->z, xr, &eta_r, &deta_r);
+    double mx = eta, my = -deta / omega_c, rx = eta_r, ry = -deta_r / tr->omega_ref;
+    double f2 = tr->amp_floor * tr->amp_floor;
+    double nm = sqrt(mx * mx + my * my + f2), nr = sqrt(rx * rx + ry * ry + f2);
+    return (my * rx - mx * ry) / (nm * nr);
+}
+
+/* Feed-forward plus PD on the reference played at the oscillator's rate. */
+static void track_torque(const dyn_tracker *tr, const double x[4], double psi, double omega_c,
+                         double u[2])
+{
+    double xr[4], uff[2];
+    tr->ref(tr->ref_ctx, psi, xr, uff);
+    double rate = omega_c / tr->omega_ref;
+    for (int i = 0; i < 2; i++)
+        u[i] = uff[i] + tr->kp * (xr[i] - x[i]) + tr->kd * (rate * xr[2 + i] - x[2 + i]);
+}
+
+static void track_feedback(void *ctx, double t, const double x[4], const double *xc, double u[2],
+                           double du_dx[2][4], double *du_dxc)
+{
+    (void)t;
+    const dyn_tracker *tr = ((const track_ctx *)ctx)->tr;
+    track_torque(tr, x, xc[XC_PSI], xc[XC_OMEGA], u);
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 4; k++)
+            du_dx[i][k] = (k == i) ? -tr->kp : (k == 2 + i) ? -tr->kd : 0.0;
+    if (!du_dxc)
+        return;
+    /* The reference is the collocation interpolant, smooth by pieces: its phase slope by
+     * central differences (for CVODE's Newton matrix only). */
+    double h = 1e-6, up[2], um[2], xr[4], uff[2];
+    track_torque(tr, x, xc[XC_PSI] + h, xc[XC_OMEGA], up);
+    track_torque(tr, x, xc[XC_PSI] - h, xc[XC_OMEGA], um);
+    tr->ref(tr->ref_ctx, xc[XC_PSI], xr, uff);
+    for (int i = 0; i < 2; i++) {
+        du_dxc[i * N_XC + XC_PSI] = (up[i] - um[i]) / (2.0 * h);
+        du_dxc[i * N_XC + XC_OMEGA] = tr->kd * xr[2 + i] / tr->omega_ref;
+    }
+}
+
+/* Adaptive-frequency oscillator: psi' = omega_c + k_phase e, omega_c' = k_freq e. */
+static void track_oscillator(void *ctx, double t, const double x[4], const double *xc, double *dxc,
+                             double *jac)
+{
+    (void)t;
+    const dyn_tracker *tr = ((const track_ctx *)ctx)->tr;
+    double e = phase_error(tr, x, xc[XC_PSI], xc[XC_OMEGA]);
+    dxc[XC_PSI] = xc[XC_OMEGA] + tr->k_phase * e;
+    dxc[XC_OMEGA] = tr->k_freq * e;
+    if (!jac)
+        return;
+    /* Rows over (x, psi, omega_c): central differences of e, exact in omega_c' own term. */
+    enum { NCOL = 4 + N_XC };
+    double de[NCOL];
+    for (int k = 0; k < NCOL; k++) {
+        double xp[4], xm[4], pp = xc[XC_PSI], pm = pp, wp = xc[XC_OMEGA], wm = wp;
+        memcpy(xp, x, sizeof xp);
+        memcpy(xm, x, sizeof xm);
+        double h = 1e-7;
+        if (k < 4) {
+            h *= 1.0 + fabs(x[k]);
+            xp[k] += h;
+            xm[k] -= h;
+        } else if (k == 4 + XC_PSI) {
+            pp += h;
+            pm -= h;
+        } else {
+            h *= fabs(wp);
+            wp += h;
+            wm -= h;
+        }
+        de[k] = (phase_error(tr, xp, pp, wp) - phase_error(tr, xm, pm, wm)) / (2.0 * h);
+    }
+    for (int k = 0; k < NCOL; k++) {
+        jac[XC_PSI * NCOL + k] = tr->k_phase * de[k] + (k == 4 + XC_OMEGA ? 1.0 : 0.0);
+        jac[XC_OMEGA * NCOL + k] = tr->k_freq * de[k];
+    }
+}
+
+static void track_sample(void *ctx, double t, const double x[4], const double *xc,
+                         const double u[2])
+{
+    const track_ctx *c = ctx;
+    dyn_track_run *run = c->run;
+    if (run->n_samples == run->cap_samples)
+        return;
+    double xr[4], uff[2];
+    c->tr->ref(c->tr->ref_ctx, xc[XC_PSI], xr, uff);
+    double *row = run->samples + (size_t)run->n_samples * DYN_TRACK_COLS;
+    row[0] = t;
+    memcpy(row + 1, x, 4 * sizeof *x);
+    row[5] = u[0];
+    row[6] = u[1];
+    for (int i = 0; i < 2; i++)
+        row[7 + i] = x[2 + i] < 0.0 ? dyn_contact_force(c->contact, x[i]) : 0.0;
+    row[9] = fmod(xc[XC_PSI], 2.0 * M_PI);
+    if (row[9] < 0.0)
+        row[9] += 2.0 * M_PI;
+    row[10] = xc[XC_OMEGA];
+    double e0 = x[0] - xr[0], e1 = x[1] - xr[1];
+    run->sq_err[run->n_samples] = e0 * e0 + e1 * e1;
+    run->sq_u[run->n_samples] = u[0] * u[0] + u[1] * u[1];
+    run->n_samples++;
+}
+
+void dyn_track_run_free(dyn_track_run *run)
+{
+    free(run->samples);
+    free(run->sq_err);
+    free(run->sq_u);
+    free(run->cycle_start);
+    free(run->period);
+    free(run->err_rms);
+    free(run->effort_rms);
+    memset(run, 0, sizeof *run);
+}
+
+int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_track_run *run,
+                       char *err, size_t errlen)
+{
+    memset(run, 0, sizeof *run);
+    if (!(sc->sample_dt > 0.0) || !(sc->t_end > 0.0)) {
+        snprintf(err, errlen, "tracking needs a positive duration and sample spacing");
+        return -1;
+    }
+    /* Sized up front: the sampler never allocates. */
+    run->cap_samples = (int)(sc->t_end / sc->sample_dt) + 3;
+    run->samples = malloc((size_t)run->cap_samples * DYN_TRACK_COLS * sizeof *run->samples);
+    run->sq_err = malloc((size_t)run->cap_samples * sizeof *run->sq_err);
+    run->sq_u = malloc((size_t)run->cap_samples * sizeof *run->sq_u);
+    if (!run->samples || !run->sq_err || !run->sq_u) {
+        dyn_track_run_free(run);
+        snprintf(err, errlen, "out of memory for %d tracking samples", run->cap_samples);
+        return -1;
+    }
+    track_ctx c = {.tr = tr, .contact = sc->contact, .run = run};
+    dyn_sim_setup s = {.model = sc->plant,
+                       .contact = sc->contact,
+                       .feedback = track_feedback,
+                       .feedback_ctx = &c,
+                       .n_ctrl = N_XC,
+                       .ctrl = track_oscillator,
+                       .ctrl_x0 = {sc->psi0, sc->omega0},
+                       .dist_t0 = sc->push_t0,
+                       .dist_t1 = sc->push_t1,
+                       .dist_u = {sc->push_u[0], sc->push_u[1]},
+                       .sample_dt = sc->sample_dt,
+                       .on_sample = track_sample,
+                       .rtol = 1e-9,
+                       .atol = 1e-11,
+                       .max_events = 1000000};
+    dyn_sim_log log = {0};
+    if (dyn_simulate(&s, sc->x0, sc->t_end, &log, &run->stats, err, errlen)) {
+        dyn_sim_log_free(&log);
+        dyn_track_run_free(run);
+        return -1;
+    }
+    int nc = log.n_crossings > 1 ? log.n_crossings - 1 : 0;
+    run->cycle_start = malloc((size_t)(nc + 1) * sizeof(double));
+    run->period = malloc((size_t)(nc + 1) * sizeof(double));
+    run->err_rms = malloc((size_t)(nc + 1) * sizeof(double));
+    run->effort_rms = malloc((size_t)(nc + 1) * sizeof(double));
+    if (!run->cycle_start || !run->period || !run->err_rms || !run->effort_rms) {
+        dyn_sim_log_free(&log);
+        dyn_track_run_free(run);
+        snprintf(err, errlen, "out of memory for %d cycles", nc);
+        return -1;
+    }
+    /* Cycles between increasing crossings of q1 - q2; samples are uniform in time, so
+     * their mean is the time average. */
+    int j = 0;
+    for (int k = 0; k < nc; k++) {
+        double a = log.crossings[k], b = log.crossings[k + 1], se = 0.0, su = 0.0;
+        int n = 0;
+        while (j < run->n_samples && run->samples[(size_t)j * DYN_TRACK_COLS] < a)
+            j++;
+        for (; j < run->n_samples && run->samples[(size_t)j * DYN_TRACK_COLS] < b; j++, n++) {
+            se += run->sq_err[j];
+            su += run->sq_u[j];
+        }
+        run->cycle_start[k] = a;
+        run->period[k] = b - a;
+        run->err_rms[k] = n ? sqrt(se / n) : NAN;
+        run->effort_rms[k] = n ? sqrt(su / n) : NAN;
+    }
+    run->n_cycles = nc;
+    dyn_sim_log_free(&log);
+    return 0;
+}
+
+int dyn_track_settled_from(const dyn_track_run *run, int from, double err_tol)
+{
+    int k = run->n_cycles - 1;
+    if (k < from || !(run->err_rms[k] < err_tol))
+        return -1;
+    while (k - 1 >= from && run->err_rms[k - 1] < err_tol)
+        k--;
+    return k;
+}
+
+void dyn_track_tail(const dyn_track_run *run, int n, double *period, double *err_rms,
+                    double *effort_rms)
+{
+    *period = *err_rms = *effort_rms = NAN;
+    if (n <= 0 || run->n_cycles < n)
+        return;
+    double p = 0.0, e = 0.0, u = 0.0;
+    for (int k = run->n_cycles - n; k < run->n_cycles; k++) {
+        p += run->period[k];
+        /* Cycles differ little in length: weight their mean squares by duration. */
+        e += run->err_rms[k] * run->err_rms[k] * run->period[k];
+        u += run->effort_rms[k] * run->effort_rms[k] * run->period[k];
+    }
+    *period = p / n;
+    *err_rms = sqrt(e / p);
+    *effort_rms = sqrt(u / p);
+}
+
+void dyn_track_recovery(const dyn_track_run *run, double t_from, double err_tol, double *t_recover,
+                        double *err_peak)
+{
+    double peak2 = 0.0, last_over = t_from, tol2 = err_tol * err_tol;
+    int over_at_end = 0;
+    for (int k = 0; k < run->n_samples; k++) {
+        double t = run->samples[(size_t)k * DYN_TRACK_COLS];
+        if (t < t_from)
+            continue;
+        peak2 = fmax(peak2, run->sq_err[k]);
+        over_at_end = run->sq_err[k] >= tol2;
+        if (over_at_end)
+            last_over = t;
+    }
+    *err_peak = sqrt(peak2);
+    *t_recover = over_at_end ? NAN : last_over - t_from;
+}

@@ -1,0 +1,83 @@
+/* Entrainment controller of SPEC 5.2: an adaptive-frequency phase oscillator, entrained to
+ * the measured phase of the gait mode, plays back a periodic gait (feed-forward torque and
+ * reference state, by phase) with PD feedback on the reference. The oscillator's phase psi
+ * and frequency omega_c are integrated by CVODE with the plant. */
+#ifndef DYN_TRACK_H
+#define DYN_TRACK_H
+
+#include <stddef.h>
+
+#include "dyn_sim.h"
+
+/* The gait to play back at phase psi (rad, any real; the gait has period 2 pi in psi and
+ * starts at psi = 0): reference state (q1, q2, q1', q2') at the design frequency and
+ * feed-forward torque (N m). */
+typedef void (*dyn_ref_fn)(void *ctx, double psi, double x_ref[4], double u_ff[2]);
+
+typedef struct {
+    const dyn_model *design; /* model the gait was designed for: sets the gait coordinate */
+    double z[2];             /* gait mode shape */
+    dyn_ref_fn ref;
+    void *ref_ctx;
+    double omega_ref; /* rad/s, frequency of the reference (omega_opt) */
+    double kp;        /* N m/rad, PD stiffness on q - q_ref */
+    double kd;        /* N m s/rad, PD damping on q' - q_ref' */
+    double k_phase;   /* 1/s, phase coupling of the oscillator */
+    double k_freq;    /* 1/s^2, frequency adaptation */
+    double amp_floor; /* rad, floor of the measured phase radius (near rest) */
+} dyn_tracker;
+
+/* Default gains: PD about as stiff as the gait mode itself (J omega^2 = 349 N m/rad on the
+ * nominal model; at steady state it carries almost no torque, the feed-forward does), and
+ * an overdamped phase loop s^2 + k_phase s + k_freq with time constants 0.15 s and 0.85 s. */
+void dyn_tracker_defaults(dyn_tracker *tr, const dyn_model *design, const double z[2],
+                          double omega_ref, double alpha);
+
+/* One closed-loop simulation. The plant may differ from the design model. */
+typedef struct {
+    const dyn_model *plant;
+    const dyn_contact *contact;
+    double x0[4];            /* initial state */
+    double psi0, omega0;     /* initial phase (rad) and frequency (rad/s) of the oscillator */
+    double t_end;            /* s */
+    double push_t0, push_t1; /* s, torque impulse window (push_t1 <= push_t0: none) */
+    double push_u[2];        /* N m */
+    double sample_dt;        /* s, spacing of the recorded samples */
+} dyn_track_scenario;
+
+enum { DYN_TRACK_COLS = 11 }; /* t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c */
+
+/* What a run produced: the samples (rows of DYN_TRACK_COLS) and the cycles between
+ * increasing zero crossings of q1 - q2 with their period (s), RMS tracking error
+ * |q - q_ref(psi)| (rad) and RMS torque |u| (N m, the OCP's effort measure). */
+typedef struct {
+    dyn_sim_stats stats;
+    double *samples;
+    int n_samples, cap_samples;
+    double *sq_err, *sq_u; /* per sample, |q - q_ref|^2 and |u|^2 */
+    int n_cycles;
+    double *cycle_start, *period, *err_rms, *effort_rms;
+} dyn_track_run;
+
+/* Simulates a scenario; run is allocated here and released by dyn_track_run_free.
+ * Returns 0 (the run's status is in run->stats.status) or -1 with a message. */
+int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_track_run *run,
+                       char *err, size_t errlen);
+
+void dyn_track_run_free(dyn_track_run *run);
+
+/* First cycle from which every cycle's error stays below err_tol (rad), or -1 if the last
+ * one does not; cycles counted from `from`. */
+int dyn_track_settled_from(const dyn_track_run *run, int from, double err_tol);
+
+/* After t_from (s): time until the instantaneous error |q - q_ref| falls under err_tol
+ * (rad) for good (0 if it never exceeds it, NaN if it is still above at the end) and the
+ * peak error (rad). */
+void dyn_track_recovery(const dyn_track_run *run, double t_from, double err_tol, double *t_recover,
+                        double *err_peak);
+
+/* Mean period (s) and RMS error and torque over the last n cycles (NaN if fewer). */
+void dyn_track_tail(const dyn_track_run *run, int n, double *period, double *err_rms,
+                    double *effort_rms);
+
+#endif

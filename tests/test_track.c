@@ -1,0 +1,169 @@
+/* The entrainment controller on the free gait, whose optimal gait is known in closed form
+ * (SPEC 4): q = alpha (1, -1) cos(w t), w^2 = omega_lin^2 - mu^2 / 2. Played back from
+ * its own start, the loop must stay on it; started elsewhere and at the wrong frequency,
+ * the oscillator must find w, the only frequency at which the reference is a motion of the
+ * plant. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#include <cmocka.h>
+
+#include "dyn_freq.h"
+#include "dyn_track.h"
+
+typedef struct {
+    const dyn_model *m;
+    double alpha, w; /* rad, rad/s */
+} free_ref;
+
+/* The closed-form optimum and its inverse-dynamics torque at phase psi. */
+static void free_reference(void *ctx, double psi, double x[4], double u[2])
+{
+    const free_ref *r = ctx;
+    double z[2] = {1.0, -1.0}, a[2];
+    for (int i = 0; i < 2; i++) {
+        x[i] = r->alpha * z[i] * cos(psi);
+        x[2 + i] = -r->alpha * r->w * z[i] * sin(psi);
+        a[i] = -r->w * r->w * x[i];
+    }
+    double tau[2] = {0.0, 0.0};
+    dyn_model_inverse(r->m, x, x + 2, a, tau, u);
+}
+
+typedef struct {
+    dyn_model m;
+    dyn_contact c;
+    free_ref ref;
+    dyn_tracker tr;
+} fixture;
+
+static void setup_free(fixture *f)
+{
+    dyn_physical p = dyn_physical_nominal();
+    char err[128];
+    assert_int_equal(dyn_model_from_physical(&p, &f->m, err, sizeof err), 0);
+    assert_int_equal(dyn_contact_free(0.4, 1.0, &f->c, err, sizeof err), 0);
+    dyn_modes md;
+    assert_int_equal(dyn_modes_solve(&f->m, 0.0, &md, err, sizeof err), 0);
+    double wl = md.omega[md.gait];
+    f->ref = (free_ref){.m = &f->m, .alpha = 0.4, .w = sqrt(wl * wl - 0.5 * f->m.mu * f->m.mu)};
+    double z[2] = {1.0, -1.0};
+    dyn_tracker_defaults(&f->tr, &f->m, z, f->ref.w, 0.4);
+    f->tr.ref = free_reference;
+    f->tr.ref_ctx = &f->ref;
+}
+
+/* On the reference from the start: no error, period 2 pi / w, torque = feed-forward. */
+static void test_stays_on_exact_gait(void **state)
+{
+    (void)state;
+    fixture f;
+    setup_free(&f);
+    double T = 2.0 * M_PI / f.ref.w;
+    dyn_track_scenario sc = {.plant = &f.m,
+                             .contact = &f.c,
+                             .x0 = {0.4, -0.4, 0.0, 0.0},
+                             .omega0 = f.ref.w,
+                             .t_end = 20.0 * T,
+                             .sample_dt = T / 100.0};
+    dyn_track_run run;
+    char err[128];
+    assert_int_equal(dyn_track_simulate(&f.tr, &sc, &run, err, sizeof err), 0);
+    assert_int_equal(run.stats.status, DYN_SIM_OK);
+    double P, e, u;
+    dyn_track_tail(&run, 10, &P, &e, &u);
+    /* Mean squared torque |u|^2 of the closed form: j^2 alpha^2 (mu^2 wl^2 - mu^4 / 4). */
+    double j = f.m.J[0][0], mu = f.m.mu, wl2 = f.ref.w * f.ref.w + 0.5 * mu * mu;
+    double effort = sqrt(j * j * 0.16 * (mu * mu * wl2 - 0.25 * mu * mu * mu * mu));
+    printf("on the gait: period %.12f (2pi/w %.12f), error %.2e rad, effort %.9f (%.9f)\n", P, T, e,
+           u, effort);
+    assert_true(fabs(P - T) / T < 1e-7);
+    assert_true(e < 1e-7);
+    /* The cycle means are sample means over 100 samples per cycle: 1e-5 is their bias. */
+    assert_true(fabs(u - effort) / effort < 1e-5);
+    assert_true(run.stats.rhs_evals > 0 && run.n_cycles >= 19);
+    dyn_track_run_free(&run);
+}
+
+/* From q = (0.1, -0.1) at rest with the oscillator 8 % fast: it settles on w. */
+static void test_finds_the_frequency(void **state)
+{
+    (void)state;
+    fixture f;
+    setup_free(&f);
+    double T = 2.0 * M_PI / f.ref.w;
+    dyn_track_scenario sc = {.plant = &f.m,
+                             .contact = &f.c,
+                             .x0 = {0.1, -0.1, 0.0, 0.0},
+                             .omega0 = 1.08 * f.ref.w,
+                             .t_end = 40.0 * T,
+                             .sample_dt = T / 100.0};
+    dyn_track_run run;
+    char err[128];
+    assert_int_equal(dyn_track_simulate(&f.tr, &sc, &run, err, sizeof err), 0);
+    assert_int_equal(run.stats.status, DYN_SIM_OK);
+    double P, e, u;
+    dyn_track_tail(&run, 10, &P, &e, &u);
+    int settled = dyn_track_settled_from(&run, 0, 0.02 * 0.4);
+    const double *last = run.samples + (size_t)(run.n_samples - 1) * DYN_TRACK_COLS;
+    printf("from rest, 8 %% fast: settled at cycle %d, period %.10f (%.10f), omega_c %.9f "
+           "(w %.9f), error %.2e rad\n",
+           settled, P, T, last[10], f.ref.w, e);
+    assert_true(settled >= 0 && settled < 15);
+    assert_true(run.err_rms[0] > 0.0);
+    /* Strong PD lets the plant follow almost any rate, so the frequency converges slowly:
+     * from 8 % to 1e-4 in 40 cycles is what the phase loop must at least do. */
+    assert_true(fabs(P - T) / T < 1e-4);
+    assert_true(fabs(last[10] - f.ref.w) / f.ref.w < 1e-4);
+    assert_true(e < 1e-5);
+    dyn_track_run_free(&run);
+}
+
+/* A push is absorbed: the error peaks, then returns under 2 % of alpha within cycles; a
+ * push on leg 1 alone breaks the leg symmetry, so both legs must be brought back. */
+static void test_push_recovery(void **state)
+{
+    (void)state;
+    fixture f;
+    setup_free(&f);
+    double T = 2.0 * M_PI / f.ref.w;
+    dyn_track_scenario sc = {.plant = &f.m,
+                             .contact = &f.c,
+                             .x0 = {0.4, -0.4, 0.0, 0.0},
+                             .omega0 = f.ref.w,
+                             .t_end = 15.0 * T,
+                             .push_t0 = 5.0 * T,
+                             .push_t1 = 5.0 * T + 0.05,
+                             .push_u = {20.0, 0.0},
+                             .sample_dt = T / 200.0};
+    dyn_track_run run;
+    char err[128];
+    assert_int_equal(dyn_track_simulate(&f.tr, &sc, &run, err, sizeof err), 0);
+    assert_int_equal(run.stats.status, DYN_SIM_OK);
+    double t_rec, peak;
+    dyn_track_recovery(&run, sc.push_t0, 0.02 * 0.4, &t_rec, &peak);
+    /* Before the push the loop is exact: the error there stays at the solver's level. */
+    double peak_before = 0.0;
+    for (int k = 0; k < run.n_samples && run.samples[k * DYN_TRACK_COLS] < sc.push_t0; k++)
+        peak_before = fmax(peak_before, sqrt(run.sq_err[k]));
+    printf("push: peak %.4f rad, back under 2 %% of alpha after %.3f cycles\n", peak, t_rec / T);
+    /* The impulse 20 N m x 0.05 s = 1 N m s changes leg 1's velocity by 1 / j = 0.3 rad/s:
+     * against kp = 400 N m/rad the angle moves by about a hundredth of a radian. */
+    assert_true(peak > 0.003 && peak < 0.05);
+    assert_true(isfinite(t_rec) && t_rec > 0.0 && t_rec < 5.0 * T);
+    assert_true(peak_before < 1e-6);
+    dyn_track_run_free(&run);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_stays_on_exact_gait),
+        cmocka_unit_test(test_finds_the_frequency),
+        cmocka_unit_test(test_push_recovery),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
