@@ -499,6 +499,18 @@ static void format_value(double v, char *buf, size_t len)
     snprintf(buf, len, "%.10g", v);
 }
 
+static int same_sweep(const raw_sweep *a, const raw_sweep *b)
+{
+    for (int k = 0; k < SWEEP_KEYS; k++) {
+        if (!a->v[k] != !b->v[k] || (a->v[k] && a->n[k] != b->n[k]))
+            return 0;
+        for (unsigned i = 0; a->v[k] && i < a->n[k]; i++)
+            if (a->v[k][i] != b->v[k][i])
+                return 0;
+    }
+    return 1;
+}
+
 /* Checks one gait's fields (before its contact is built). */
 static int check_gait(const ctx_t *c, int gi, const raw_gait *g, const gait_values *gv)
 {
@@ -576,6 +588,9 @@ typedef struct {
     int entry;
     char suffix[64];
     int sweep_index; /* position in its entry's sweep product */
+    int sweep_total;
+    int last_key; /* fastest-varying swept key, -1 when not swept */
+    double sweep_value;
 } expanded;
 
 static int expand_gaits(const ctx_t *c, const raw_config *rc, dsg_config *cfg)
@@ -607,14 +622,36 @@ static int expand_gaits(const ctx_t *c, const raw_config *rc, dsg_config *cfg)
             break;
         if (g->max_iter)
             base.max_iter = *g->max_iter;
+        /* A jogging partner of a swept gait carries the same sweep (SPEC 7). */
+        const raw_sweep *sw = g->sweep;
+        int inherit = 0;
+        if (g->match_area) {
+            for (unsigned t = 0; t < rc->gaits_count; t++) {
+                if (t == gi || !rc->gaits[t].sweep || !rc->gaits[t].name ||
+                    strcmp(rc->gaits[t].name, g->match_area) != 0)
+                    continue;
+                if (g->sweep && !same_sweep(g->sweep, rc->gaits[t].sweep)) {
+                    snprintf(p, sizeof p, "gaits[%u].sweep", gi);
+                    rc_status = fail(c, p,
+                                     "differs from the sweep of '%s', which it pairs with value "
+                                     "by value (give the same sweep, or none)",
+                                     g->match_area);
+                    break;
+                }
+                sw = rc->gaits[t].sweep;
+                inherit = 1;
+            }
+            if (rc_status)
+                break;
+        }
         /* Sweep: Cartesian product over the keys present, first key slowest. */
         int keys[SWEEP_KEYS], nk = 0;
         long total = 1;
-        if (g->sweep)
+        if (sw)
             for (int k = 0; k < SWEEP_KEYS; k++)
-                if (g->sweep->v[k]) {
+                if (sw->v[k]) {
                     keys[nk++] = k;
-                    total *= g->sweep->n[k];
+                    total *= sw->n[k];
                 }
         if (total > 10000) {
             snprintf(p, sizeof p, "gaits[%u].sweep", gi);
@@ -622,18 +659,28 @@ static int expand_gaits(const ctx_t *c, const raw_config *rc, dsg_config *cfg)
             break;
         }
         for (long s = 0; s < total && !rc_status; s++) {
-            expanded e = {.gv = base, .entry = (int)gi, .sweep_index = (int)s};
+            expanded e = {.gv = base,
+                          .entry = (int)gi,
+                          .sweep_index = (int)s,
+                          .sweep_total = (int)total,
+                          .last_key = nk ? keys[nk - 1] : -1};
             long r = s;
+            double val_of[SWEEP_KEYS];
             for (int kk = nk - 1; kk >= 0; kk--) {
                 int k = keys[kk];
-                unsigned idx = (unsigned)(r % g->sweep->n[k]);
-                r /= g->sweep->n[k];
-                e.gv.v[k] = g->sweep->v[k][idx];
+                unsigned idx = (unsigned)(r % sw->n[k]);
+                r /= sw->n[k];
+                val_of[k] = sw->v[k][idx];
+                /* An inherited walking-only key (F_w, gamma) names the pair, not the jog. */
+                if (!(inherit && (k == 1 || k == 3)))
+                    e.gv.v[k] = val_of[k];
             }
+            if (nk)
+                e.sweep_value = val_of[keys[nk - 1]];
             size_t off = 0;
             for (int kk = 0; kk < nk; kk++) {
                 char val[32];
-                format_value(e.gv.v[keys[kk]], val, sizeof val);
+                format_value(val_of[keys[kk]], val, sizeof val);
                 off += (size_t)snprintf(e.suffix + off, sizeof e.suffix - off, "_%s%s",
                                         sweep_keys[keys[kk]], val);
                 if (off >= sizeof e.suffix)
@@ -666,6 +713,13 @@ static int expand_gaits(const ctx_t *c, const raw_config *rc, dsg_config *cfg)
                             .max_iter =
                                 ex[i].gv.max_iter >= 0 ? ex[i].gv.max_iter : cfg->ocp.max_iter};
             snprintf(out.name, sizeof out.name, "%s%s", g->name, ex[i].suffix);
+            out.entry = ex[i].entry;
+            out.sweep_index = ex[i].sweep_index;
+            out.sweep_total = ex[i].sweep_total;
+            if (ex[i].last_key >= 0) {
+                snprintf(out.sweep_key, sizeof out.sweep_key, "%s", sweep_keys[ex[i].last_key]);
+                out.sweep_value = ex[i].sweep_value;
+            }
             const gait_values *v = &ex[i].gv;
             double l = cfg->model.leg_length;
             int st = 0;

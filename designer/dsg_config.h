@@ -18,6 +18,11 @@ typedef struct {
     double u_max;             /* N m, torque bound of the optimiser */
     int max_iter;             /* Ipopt iterations per continuation stage */
     char match[DSG_NAME_MAX]; /* walking gait whose area a jogging gait matches, or "" */
+    int entry;                /* index of its entry under gaits: in the config */
+    int sweep_index;          /* position in that entry's sweep (0 when not swept) */
+    int sweep_total;          /* gaits the entry expands to (1 when not swept) */
+    char sweep_key[16];       /* the fastest-varying swept key, "" when not swept */
+    double sweep_value;       /* its value for this gait */
 } dsg_gait;
 
 /* Gains of the entrainment controller (SPEC 5.2); NaN: the controller's default. */

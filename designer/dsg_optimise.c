@@ -74,10 +74,12 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
     const dsg_gait *g = &cfg->gaits[gi];
     dyn_sim_stats st;
     dyn_sim_status s = dyn_measure_omega_nl(&cfg->model, &g->contact, row->mode_ql, row->omega_ql,
-                                            10, &row->omega_nl, &row->amp_nl, &st);
+                                            10, &row->omega_nl, &row->amp_nl, &row->nl_spread, &st);
     row->sim_events = st.events;
     row->sim_steps = st.steps;
-    if (s == DYN_SIM_OK && !isnan(row->omega_nl))
+    /* A natural oscillation that has not settled on one periodic orbit (1 %) is not the
+     * gait: its frequency is reported, but as a failure. */
+    if (s == DYN_SIM_OK && !isnan(row->omega_nl) && row->nl_spread < 0.01)
         return 0;
     const char *why = s == DYN_SIM_SLIDING ? "sliding"
                       : s == DYN_SIM_LIMIT ? "sim:event_limit"

@@ -16,6 +16,7 @@ static void row_init(dsg_row *row)
                      .omega_ql = nan,
                      .omega_nl = nan,
                      .amp_nl = nan,
+                     .nl_spread = nan,
                      .omega_opt = nan,
                      .T_opt = nan,
                      .effort_rms = nan,
@@ -112,7 +113,7 @@ int dsg_write_summary(const char *dir, const dsg_config *cfg, const dsg_row *row
           "track_effort_rms,omega_lin_inphase,defect_exact,match_area,track_status,"
           "track_settle_cycles,track_push_cycles,track_push_err_peak,track_mis_period,"
           "track_mis_err_rms,"
-          "track_mis_effort_rms,nl_sim_steps,nl_sim_events\n",
+          "track_mis_effort_rms,nl_spread,nl_sim_steps,nl_sim_events\n",
           af.f);
     for (int i = 0; i < n_rows; i++) {
         const dsg_row *r = &rows[i];
@@ -137,6 +138,8 @@ int dsg_write_summary(const char *dir, const dsg_config *cfg, const dsg_row *row
             fputc(',', af.f);
             put_num(af.f, d[k]);
         }
+        fputc(',', af.f);
+        put_num(af.f, r->nl_spread);
         fprintf(af.f, ",%ld,%ld\n", r->sim_steps, r->sim_events);
     }
     return dsg_afile_commit(&af, err, errlen);

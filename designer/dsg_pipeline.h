@@ -17,6 +17,7 @@ typedef struct {
     double omega_ql;      /* rad/s */
     double mode_ql[2];    /* gait mode shape of the quasi-linear model */
     double omega_nl, amp_nl;
+    double nl_spread; /* relative spread of the omega_nl cycles (0: one periodic orbit) */
     double omega_opt, T_opt, effort_rms, solve_ms, defect_exact;
     int iterations;
     double track_period, track_err_rms, track_effort_rms; /* start scenario, last cycles */
@@ -30,6 +31,7 @@ typedef struct {
     double track_sim_ms;        /* wall time of the start scenario */
     char track_status[48];      /* "ok" or what went wrong in a scenario */
     long sim_events, sim_steps; /* CVODE statistics of the omega_nl simulation */
+    double wall_ms;             /* wall time of the whole gait (optimiser and simulations) */
     char status[96];            /* "ok" or a short reason */
 } dsg_row;
 

@@ -4,11 +4,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "dsg_config.h"
 #include "dsg_io.h"
 #include "dsg_pipeline.h"
+#include "dsg_run.h"
 
 /* Set by SIGINT/SIGTERM: the run stops between gaits and keeps the previous results. */
 static volatile sig_atomic_t interrupted = 0;
@@ -73,13 +73,6 @@ static int parse_args(int argc, char **argv, cli_args *a)
     return 0;
 }
 
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
-}
-
 int main(int argc, char **argv)
 {
     if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
@@ -135,28 +128,30 @@ int main(int argc, char **argv)
         }
         rc = rc ? rc : failed;
     } else {
-        int done = 0;
-        if (a.jobs > 1 && !a.quiet)
-            fprintf(stderr,
-                    "gaitdesign: --jobs %d: worker processes are not built yet; the "
-                    "gaits run one after another\n",
-                    a.jobs);
-        for (int i = 0; i < cfg.n_gaits && !interrupted; i++) {
-            double t0 = now_ms();
-            int g_failed = dsg_run_gait(&cfg, i, dir, NULL, &rows[i], NULL);
-            failed |= g_failed;
-            done = i + 1;
-            if (!a.quiet)
-                fprintf(stderr, "[%d/%d] %-20s %-40s omega_opt %9.5f rad/s  %5d it  %8.1f ms\n",
-                        i + 1, cfg.n_gaits, cfg.gaits[i].name, rows[i].status, rows[i].omega_opt,
-                        rows[i].iterations, now_ms() - t0);
+        int *done = calloc((size_t)(cfg.n_gaits ? cfg.n_gaits : 1), sizeof *done);
+        dsg_run_options ro = dsg_run_options_default();
+        ro.jobs = a.jobs;
+        ro.progress = a.quiet ? NULL : stderr;
+        ro.interrupted = &interrupted;
+        int nf = done ? dsg_run_library(&cfg, dir, &ro, rows, done, err, sizeof err) : -1;
+        if (nf < 0) {
+            fprintf(stderr, "gaitdesign: %s\n", done ? err : "out of memory");
+            free(done);
+            free(rows);
+            dsg_config_free(&cfg);
+            return 2;
         }
+        failed |= nf > 0;
         if (interrupted) {
             dsg_remove_temporaries(dir);
-            fprintf(stderr, "gaitdesign: interrupted after %d of %d gaits; not finished:", done,
+            int n_done = 0;
+            for (int i = 0; i < cfg.n_gaits; i++)
+                n_done += done[i];
+            fprintf(stderr, "gaitdesign: interrupted after %d of %d gaits; not finished:", n_done,
                     cfg.n_gaits);
-            for (int i = done; i < cfg.n_gaits; i++)
-                fprintf(stderr, " %s", cfg.gaits[i].name);
+            for (int i = 0; i < cfg.n_gaits; i++)
+                if (!done[i])
+                    fprintf(stderr, " %s", cfg.gaits[i].name);
             fprintf(stderr, "\ngaitdesign: summary.csv and analysis.csv were left as they "
                             "were\n");
             rc = 130;

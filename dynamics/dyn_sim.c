@@ -470,9 +470,9 @@ void dyn_natural_turn(void *ctx, double t, const double x[4], const double *xc, 
 
 dyn_sim_status dyn_measure_omega_nl(const dyn_model *m, const dyn_contact *c, const double mode[2],
                                     double omega0, int cycles, double *omega_nl, double *amp_nl,
-                                    dyn_sim_stats *stats)
+                                    double *spread, dyn_sim_stats *stats)
 {
-    *omega_nl = *amp_nl = NAN;
+    *omega_nl = *amp_nl = *spread = NAN;
     dyn_natural_fb fb = {.model = m,
                          .z = {1.0, mode[1] / mode[0]},
                          .alpha = c->alpha,
@@ -492,26 +492,58 @@ dyn_sim_status dyn_measure_omega_nl(const dyn_model *m, const dyn_contact *c, co
      * stick: a sliding mode); growth to alpha takes about ln(2) / (gain / 2) s. */
     double x0[4] = {0.5 * c->alpha * fb.z[0], 0.5 * c->alpha * fb.z[1], 0.0, 0.0};
     double T0 = 2.0 * M_PI / omega0;
-    double t_end = 40.0 + (cycles + 2) * T0;
-    dyn_sim_log log = {0};
-    char err[200];
-    if (dyn_simulate(&s, x0, t_end, &log, stats, err, sizeof err)) {
-        free(fb.turn_eta);
-        dyn_sim_log_free(&log);
-        return DYN_SIM_SOLVER_ERROR;
-    }
-    if (stats->status == DYN_SIM_OK && log.n_crossings > cycles) {
+    /* Then on in chunks until the measured cycles are one periodic orbit: near the edge of
+     * stability (a walking gait with a large F_w) the in-phase mode, damped only by mu,
+     * can take minutes to die out. */
+    double chunk = fmax(20.0, (cycles + 2) * T0), t_first = 40.0 + (cycles + 2) * T0;
+    long steps = 0, rhs = 0, jac = 0, events = 0;
+    double t_total = 0.0, straddle = 0.0;
+    for (int k = 0; k < 12; k++) {
+        dyn_sim_log log = {0};
+        char err[200];
+        fb.n_turn_eta = 0;
+        if (dyn_simulate(&s, x0, k ? chunk : t_first, &log, stats, err, sizeof err)) {
+            free(fb.turn_eta);
+            dyn_sim_log_free(&log);
+            return DYN_SIM_SOLVER_ERROR;
+        }
+        steps += stats->steps;
+        rhs += stats->rhs_evals;
+        jac += stats->jac_evals;
+        events += stats->events;
+        t_total += stats->t_end;
+        straddle = fmax(straddle, stats->max_straddle);
+        memcpy(x0, stats->x_end, sizeof x0);
+        if (stats->status != DYN_SIM_OK || log.n_crossings <= cycles) {
+            dyn_sim_log_free(&log);
+            break;
+        }
         int last = log.n_crossings - 1;
         double T = (log.crossings[last] - log.crossings[last - cycles]) / cycles;
         *omega_nl = 2.0 * M_PI / T;
         /* Mean gait-mode amplitude over the turning points of the measured cycles. */
         double amp = 0.0;
         int k0 = fb.n_turn_eta > 2 * cycles ? fb.n_turn_eta - 2 * cycles : 0;
-        for (int k = k0; k < fb.n_turn_eta; k++)
-            amp += fb.turn_eta[k];
+        for (int j = k0; j < fb.n_turn_eta; j++)
+            amp += fb.turn_eta[j];
         *amp_nl = fb.n_turn_eta > k0 ? amp / (fb.n_turn_eta - k0) : NAN;
+        /* How far the measured cycles are from one periodic orbit. */
+        double d = 0.0;
+        for (int j = last - cycles; j < last; j++)
+            d = fmax(d, fabs(log.crossings[j + 1] - log.crossings[j] - T) / T);
+        for (int j = k0; j < fb.n_turn_eta; j++)
+            d = fmax(d, fabs(fb.turn_eta[j] - *amp_nl) / c->alpha);
+        *spread = d;
+        dyn_sim_log_free(&log);
+        if (d < 1e-3)
+            break;
     }
+    stats->steps = steps;
+    stats->rhs_evals = rhs;
+    stats->jac_evals = jac;
+    stats->events = events;
+    stats->t_end = t_total;
+    stats->max_straddle = straddle;
     free(fb.turn_eta);
-    dyn_sim_log_free(&log);
     return stats->status;
 }

@@ -105,9 +105,11 @@ double dyn_natural_root(void *ctx, const double x[4], const double *xc);
 void dyn_natural_turn(void *ctx, double t, const double x[4], const double *xc, int dir);
 
 /* omega_nl and amp_nl: simulates the natural-oscillation feedback from a small swing until
- * steady and measures the last `cycles` periods. Returns the simulation status. */
+ * steady and measures the last `cycles` periods; spread is the largest relative deviation
+ * of one of those periods from their mean, or of one turning amplitude from amp_nl (of
+ * alpha): near 0 on a periodic orbit. Returns the simulation status. */
 dyn_sim_status dyn_measure_omega_nl(const dyn_model *m, const dyn_contact *c, const double mode[2],
                                     double omega0, int cycles, double *omega_nl, double *amp_nl,
-                                    dyn_sim_stats *stats);
+                                    double *spread, dyn_sim_stats *stats);
 
 #endif

@@ -4,7 +4,9 @@
  * then the exact Hessian against limited-memory at N = 100.
  * Simulation: for the same gaits, the omega_nl simulation (natural-oscillation feedback)
  * and the controller's start scenario: simulated cycles per second of wall time, RHS
- * evaluations, steps and events per cycle. */
+ * evaluations, steps and events per cycle.
+ * Sweep: a 20-value F_w walking sweep solved cold, and warm-started from each solved
+ * neighbour (chains of 5, the default, and one chain of 20): iterations and ms per gait. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,6 +17,7 @@
 
 #include "dsg_config.h"
 #include "dsg_pipeline.h"
+#include "dsg_run.h"
 #include "dyn_sim.h"
 
 enum { RUNS = 5 };
@@ -77,12 +80,12 @@ static void sim_line(const char *gait, const char *what, double cycles, double m
 static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
 {
     const dsg_gait *g = &cfg->gaits[gi];
-    double ms[RUNS], w = NAN, a = NAN;
+    double ms[RUNS], w = NAN, a = NAN, spread = NAN;
     dyn_sim_stats st = {0};
     for (int r = 0; r < RUNS; r++) {
         double t0 = now_ms();
         dyn_measure_omega_nl(&cfg->model, &g->contact, row->mode_ql, row->omega_ql, 10, &w, &a,
-                             &st);
+                             &spread, &st);
         ms[r] = now_ms() - t0;
     }
     qsort(ms, RUNS, sizeof ms[0], cmp);
@@ -104,6 +107,85 @@ static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
     sim_line(g->name, "controller start (40 T)", cycles, row->track_sim_ms, row->track_rhs_evals,
              row->track_steps, row->track_events);
     return 0;
+}
+
+/* One sweep solved gait after gait, warm-started along dsg_warm_chains. */
+static int bench_sweep(const dsg_config *cfg, int warm, int chain, double *ms_total, int *it_total,
+                       double *T_out)
+{
+    int *from = malloc((size_t)cfg->n_gaits * sizeof *from);
+    if (!from)
+        return -1;
+    dsg_warm_chains(cfg, chain, warm, from);
+    ocp_warm prev = {0};
+    *ms_total = 0.0;
+    *it_total = 0;
+    int st = 0;
+    for (int i = 0; i < cfg->n_gaits && !st; i++) {
+        dsg_row row;
+        dsg_analyze_gait(cfg, i, &row);
+        ocp_problem prob = {.model = &cfg->model,
+                            .contact = &cfg->gaits[i].contact,
+                            .omega_guess = row.omega_ql,
+                            .mode = {row.mode_ql[0], row.mode_ql[1]}};
+        ocp_result res;
+        char err[256];
+        if (ocp_solve(&prob, &cfg->ocp, from[i] >= 0 ? &prev : NULL, &res, err, sizeof err)) {
+            st = -1;
+            break;
+        }
+        *ms_total += res.solve_ms;
+        *it_total += res.iterations;
+        T_out[i] = res.T_opt;
+        if (strcmp(res.status_text, "ok") != 0)
+            st = -1;
+        ocp_warm_copy(&prev, &res.warm);
+        ocp_result_free(&res);
+    }
+    ocp_warm_free(&prev);
+    free(from);
+    return st;
+}
+
+static int bench_sweeps(void)
+{
+    static const char yaml[] =
+        "library: bench-sweep\n"
+        "gaits:\n"
+        "  - { name: walk, type: walking, alpha: 0.4, F_w: 100,\n"
+        "      sweep: { F_w: [30, 37, 44, 51, 58, 65, 72, 79, 86, 93, 100, 107, 114, 121, 128,\n"
+        "                     135, 142, 149, 156, 163] } }\n";
+    dsg_config cfg;
+    char err[512];
+    if (dsg_config_load_data(yaml, sizeof yaml - 1, "bench sweep", &cfg, err, sizeof err)) {
+        fprintf(stderr, "bench: %s\n", err);
+        return -1;
+    }
+    printf(
+        "\n| F_w sweep, 20 walking gaits, N = 100 | total it | it / gait | total ms | ms / gait |"
+        " max |dT|/T vs cold |\n");
+    printf("|--------------------------------------|----------|-----------|----------|-----------|"
+           "------------------|\n");
+    double T_cold[20], T_warm[20];
+    struct {
+        const char *label;
+        int warm, chain;
+    } v[] = {{"cold (natural-oscillation guess)", 0, 1},
+             {"warm from neighbour, chains of 5", 1, 5},
+             {"warm from neighbour, one chain", 1, 20}};
+    int st = 0;
+    for (size_t k = 0; k < sizeof v / sizeof v[0] && !st; k++) {
+        double ms = 0.0;
+        int it = 0;
+        st = bench_sweep(&cfg, v[k].warm, v[k].chain, &ms, &it, k ? T_warm : T_cold);
+        double dT = 0.0;
+        for (int i = 0; k && i < cfg.n_gaits; i++)
+            dT = fmax(dT, fabs(T_warm[i] - T_cold[i]) / T_cold[i]);
+        printf("| %-36s | %8d | %9.2f | %8.1f | %9.2f | %16.2e |\n", v[k].label, it,
+               (double)it / cfg.n_gaits, ms, ms / cfg.n_gaits, dT);
+    }
+    dsg_config_free(&cfg);
+    return st;
 }
 
 int main(void)
@@ -145,6 +227,7 @@ int main(void)
            "-----------|------------|\n");
     for (int k = 0; k < 2; k++)
         st |= bench_sim(&cfg, gaits[k], &rows[k]);
+    st |= bench_sweeps();
     dsg_config_free(&cfg);
     return st ? 1 : 0;
 }

@@ -64,11 +64,49 @@ static void test_sweep_expansion(void **state)
                     "    delta: 0.3\n"
                     "    match_area: walk\n"
                     "    sweep: { F_w: [100, 125], alpha: [0.3, 0.4] }\n";
-    /* A jogging gait has no F_w, so its sweep over F_w is rejected by name. */
+    /* The jogging partner carries the walking gait's sweep and pairs value by value: its
+     * own copy of the sweep is accepted when identical. */
     dsg_config cfg;
     char err[512];
-    assert_int_equal(dsg_config_load_data(y, strlen(y), "sw.yaml", &cfg, err, sizeof err), -1);
-    assert_non_null(strstr(err, "F_w"));
+    assert_int_equal(dsg_config_load_data(y, strlen(y), "sw.yaml", &cfg, err, sizeof err), 0);
+    assert_int_equal(cfg.n_gaits, 8);
+    for (int i = 0; i < 4; i++) {
+        const dsg_gait *w = &cfg.gaits[i], *j = &cfg.gaits[4 + i];
+        char want[80];
+        snprintf(want, sizeof want, "jog%s", w->name + 4);
+        assert_string_equal(j->name, want);
+        assert_string_equal(j->match, w->name);
+        assert_true(j->contact.alpha == w->contact.alpha);
+        assert_true(fabs(dyn_contact_area(&j->contact) - dyn_contact_area(&w->contact)) <
+                    1e-9 * dyn_contact_area(&w->contact));
+        assert_int_equal(j->sweep_index, i);
+    }
+    assert_string_equal(cfg.gaits[7].name, "jog_alpha0.4_F_w125");
+    assert_string_equal(cfg.gaits[7].sweep_key, "F_w");
+    dsg_config_free(&cfg);
+    /* Without its own sweep the partner inherits it. */
+    const char *inh =
+        "library: sw\n"
+        "gaits:\n"
+        "  - { name: walk, type: walking, alpha: 0.4, F_w: 100,\n"
+        "      sweep: { F_w: [80, 100, 120] } }\n"
+        "  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, match_area: walk }\n";
+    assert_int_equal(dsg_config_load_data(inh, strlen(inh), "inh.yaml", &cfg, err, sizeof err), 0);
+    assert_int_equal(cfg.n_gaits, 6);
+    assert_string_equal(cfg.gaits[4].name, "jog_F_w100");
+    assert_string_equal(cfg.gaits[4].match, "walk_F_w100");
+    assert_true(cfg.gaits[5].sweep_value == 120.0);
+    dsg_config_free(&cfg);
+    /* A partner with a different sweep is an error naming its sweep. */
+    const char *bad = "library: sw\n"
+                      "gaits:\n"
+                      "  - { name: walk, type: walking, alpha: 0.4, F_w: 100,\n"
+                      "      sweep: { F_w: [80, 100, 120] } }\n"
+                      "  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, match_area: walk,\n"
+                      "      sweep: { alpha: [0.3, 0.4] } }\n";
+    assert_int_equal(dsg_config_load_data(bad, strlen(bad), "bad.yaml", &cfg, err, sizeof err), -1);
+    printf("%s\n", err);
+    assert_non_null(strstr(err, "bad.yaml:6: key 'gaits[1].sweep'"));
     const char *ok = "library: sw\n"
                      "gaits:\n"
                      "  - { name: walk, type: walking, alpha: 0.4, F_w: 100,\n"

@@ -1,0 +1,309 @@
+#include "dsg_run.h"
+
+#include <errno.h>
+#include <poll.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+dsg_run_options dsg_run_options_default(void)
+{
+    return (dsg_run_options){.jobs = 1, .warm_sweeps = 1, .chain_length = 5};
+}
+
+void dsg_warm_chains(const dsg_config *cfg, int chain_length, int warm, int *from)
+{
+    for (int i = 0; i < cfg->n_gaits; i++) {
+        const dsg_gait *g = &cfg->gaits[i], *p = i ? &cfg->gaits[i - 1] : NULL;
+        int next = p && p->entry == g->entry && p->sweep_index + 1 == g->sweep_index;
+        from[i] =
+            warm && next && chain_length > 1 && g->sweep_index % chain_length != 0 ? i - 1 : -1;
+    }
+}
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
+}
+
+static void progress_line(const dsg_run_options *o, const dsg_config *cfg, int i, int n_done,
+                          const dsg_row *r)
+{
+    if (!o->progress)
+        return;
+    fprintf(o->progress, "[%d/%d] %-24s %-36s omega_opt %9.5f rad/s %5d it %9.1f ms\n", n_done,
+            cfg->n_gaits, cfg->gaits[i].name, r->status, r->omega_opt, r->iterations, r->wall_ms);
+    fflush(o->progress);
+}
+
+/* The gaits of one chain, in order; warm starts pass along it. Calls report after each. */
+typedef void (*report_fn)(void *ctx, int gait, const dsg_row *row, int failed);
+
+static void run_chain(const dsg_config *cfg, const char *dir, const int *from, int first, int last,
+                      dsg_row *rows, volatile sig_atomic_t *stop, report_fn report, void *ctx)
+{
+    ocp_warm warm = {0};
+    int have = 0;
+    for (int i = first; i <= last && !(stop && *stop); i++) {
+        double t0 = now_ms();
+        ocp_warm next = {0};
+        int use = from[i] == i - 1 && have;
+        int failed = dsg_run_gait(cfg, i, dir, use ? &warm : NULL, &rows[i], &next);
+        rows[i].wall_ms = now_ms() - t0;
+        ocp_warm_free(&warm);
+        warm = next;
+        have = next.n > 0;
+        report(ctx, i, &rows[i], failed);
+    }
+    ocp_warm_free(&warm);
+}
+
+/* Chains: maximal runs of gaits each warm-started from the one before. */
+static int chains_build(const dsg_config *cfg, const int *from, int *start, int *end)
+{
+    int n = 0;
+    for (int i = 0; i < cfg->n_gaits; i++) {
+        if (i == 0 || from[i] != i - 1)
+            start[n++] = i;
+        end[n - 1] = i;
+    }
+    return n;
+}
+
+typedef struct {
+    const dsg_run_options *o;
+    const dsg_config *cfg;
+    int *done, n_done, failed;
+} local_ctx;
+
+static void local_report(void *ctx, int gait, const dsg_row *row, int failed)
+{
+    local_ctx *c = ctx;
+    c->done[gait] = 1;
+    c->failed += failed;
+    progress_line(c->o, c->cfg, gait, ++c->n_done, row);
+}
+
+/* ---- Worker processes: the parent hands out chains, a worker sends back each row. ---- */
+
+typedef struct {
+    int gait, failed;
+    dsg_row row;
+} row_msg;
+
+typedef struct {
+    int fd;
+} worker_ctx;
+
+static int write_all(int fd, const void *buf, size_t n)
+{
+    const char *p = buf;
+    while (n) {
+        ssize_t w = write(fd, p, n);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0)
+            return -1;
+        p += w;
+        n -= (size_t)w;
+    }
+    return 0;
+}
+
+/* Reads n bytes: 1 done, 0 end of file, -1 error. */
+static int read_all(int fd, void *buf, size_t n)
+{
+    char *p = buf;
+    size_t got = 0;
+    while (got < n) {
+        ssize_t r = read(fd, p + got, n - got);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r <= 0)
+            return r == 0 && got == 0 ? 0 : -1;
+        got += (size_t)r;
+    }
+    return 1;
+}
+
+static void worker_report(void *ctx, int gait, const dsg_row *row, int failed)
+{
+    worker_ctx *w = ctx;
+    row_msg m = {.gait = gait, .failed = failed, .row = *row};
+    if (write_all(w->fd, &m, sizeof m))
+        _exit(3);
+}
+
+static void worker_main(const dsg_config *cfg, const char *dir, const int *from, const int *start,
+                        const int *end, dsg_row *rows, int cmd_fd, int res_fd,
+                        volatile sig_atomic_t *stop)
+{
+    worker_ctx w = {.fd = res_fd};
+    int chain;
+    while (!(stop && *stop) && read_all(cmd_fd, &chain, sizeof chain) == 1 && chain >= 0)
+        run_chain(cfg, dir, from, start[chain], end[chain], rows, stop, worker_report, &w);
+    _exit(0);
+}
+
+typedef struct {
+    pid_t pid;
+    int cmd, res;  /* parent's ends */
+    int chain;     /* chain being run, -1 idle */
+    int remaining; /* gaits of that chain still to come */
+} worker;
+
+static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_options *o,
+                       const int *from, const int *start, const int *end, int n_chains,
+                       dsg_row *rows, int *done, char *err, size_t errlen)
+{
+    int nw = o->jobs < n_chains ? o->jobs : n_chains;
+    worker *w = calloc((size_t)nw, sizeof *w);
+    struct pollfd *pf = calloc((size_t)nw, sizeof *pf);
+    if (!w || !pf) {
+        free(w);
+        free(pf);
+        snprintf(err, errlen, "out of memory for %d workers", nw);
+        return -1;
+    }
+    fflush(NULL);
+    int started = 0;
+    for (; started < nw; started++) {
+        int c[2], r[2];
+        if (pipe(c))
+            break;
+        if (pipe(r)) {
+            close(c[0]);
+            close(c[1]);
+            break;
+        }
+        pid_t pid = fork();
+        if (pid < 0) {
+            close(c[0]);
+            close(c[1]);
+            close(r[0]);
+            close(r[1]);
+            break;
+        }
+        if (pid == 0) {
+            close(c[1]);
+            close(r[0]);
+            for (int k = 0; k < started; k++) {
+                close(w[k].cmd);
+                close(w[k].res);
+            }
+            worker_main(cfg, dir, from, start, end, rows, c[0], r[1], o->interrupted);
+        }
+        close(c[0]);
+        close(r[1]);
+        w[started] = (worker){.pid = pid, .cmd = c[1], .res = r[0], .chain = -1};
+    }
+    if (started == 0) {
+        free(w);
+        free(pf);
+        snprintf(err, errlen, "cannot start worker processes: %s", strerror(errno));
+        return -1;
+    }
+    nw = started;
+    int next = 0, n_done = 0, failed = 0, alive = nw;
+    for (int k = 0; k < nw; k++) {
+        if (next < n_chains && write_all(w[k].cmd, &next, sizeof next) == 0) {
+            w[k].chain = next;
+            w[k].remaining = end[next] - start[next] + 1;
+            next++;
+        }
+    }
+    while (alive > 0) {
+        for (int k = 0; k < nw; k++)
+            pf[k] = (struct pollfd){.fd = w[k].res, .events = POLLIN};
+        if (poll(pf, (nfds_t)nw, -1) < 0) {
+            if (errno == EINTR)
+                continue;
+            break;
+        }
+        for (int k = 0; k < nw; k++) {
+            if (w[k].res < 0 || !(pf[k].revents & (POLLIN | POLLHUP | POLLERR)))
+                continue;
+            row_msg m;
+            int got = read_all(w[k].res, &m, sizeof m);
+            if (got == 1 && m.gait >= 0 && m.gait < cfg->n_gaits) {
+                rows[m.gait] = m.row;
+                done[m.gait] = 1;
+                failed += m.failed;
+                progress_line(o, cfg, m.gait, ++n_done, &m.row);
+                if (--w[k].remaining > 0)
+                    continue;
+                int cmd = -1;
+                if (next < n_chains && !(o->interrupted && *o->interrupted)) {
+                    cmd = next;
+                    w[k].chain = next;
+                    w[k].remaining = end[next] - start[next] + 1;
+                    next++;
+                } else {
+                    w[k].chain = -1;
+                }
+                if (write_all(w[k].cmd, &cmd, sizeof cmd) == 0)
+                    continue;
+            }
+            /* The worker is gone: a crash mid-chain fails what it had not finished. */
+            if (w[k].chain >= 0 && !(o->interrupted && *o->interrupted)) {
+                for (int i = end[w[k].chain] - w[k].remaining + 1; i <= end[w[k].chain]; i++) {
+                    snprintf(rows[i].status, sizeof rows[i].status, "worker:crashed");
+                    done[i] = 1;
+                    failed++;
+                    progress_line(o, cfg, i, ++n_done, &rows[i]);
+                }
+            }
+            close(w[k].res);
+            close(w[k].cmd);
+            w[k].res = w[k].cmd = -1;
+            alive--;
+        }
+        /* pollfd with fd -1 is ignored by poll. */
+    }
+    for (int k = 0; k < nw; k++) {
+        if (w[k].cmd >= 0)
+            close(w[k].cmd);
+        if (w[k].res >= 0)
+            close(w[k].res);
+        while (waitpid(w[k].pid, NULL, 0) < 0 && errno == EINTR)
+            ;
+    }
+    free(w);
+    free(pf);
+    return failed;
+}
+
+int dsg_run_library(const dsg_config *cfg, const char *dir, const dsg_run_options *o, dsg_row *rows,
+                    int *done, char *err, size_t errlen)
+{
+    int n = cfg->n_gaits, failed = 0;
+    int *from = malloc((size_t)(n ? n : 1) * sizeof *from);
+    int *start = malloc((size_t)(n ? n : 1) * sizeof *start);
+    int *end = malloc((size_t)(n ? n : 1) * sizeof *end);
+    if (!from || !start || !end) {
+        free(from);
+        free(start);
+        free(end);
+        snprintf(err, errlen, "out of memory for %d gaits", n);
+        return -1;
+    }
+    memset(done, 0, (size_t)n * sizeof *done);
+    dsg_warm_chains(cfg, o->chain_length, o->warm_sweeps, from);
+    int n_chains = chains_build(cfg, from, start, end);
+    if (o->jobs > 1 && n_chains > 1) {
+        failed = run_workers(cfg, dir, o, from, start, end, n_chains, rows, done, err, errlen);
+    } else {
+        local_ctx c = {.o = o, .cfg = cfg, .done = done};
+        for (int k = 0; k < n_chains && !(o->interrupted && *o->interrupted); k++)
+            run_chain(cfg, dir, from, start[k], end[k], rows, o->interrupted, local_report, &c);
+        failed = c.failed;
+    }
+    free(from);
+    free(start);
+    free(end);
+    return failed;
+}

@@ -1,0 +1,34 @@
+/* Running a library: the gaits in warm-start chains along their sweeps, one after another
+ * or in worker processes (MUMPS' sequential build is not thread-safe), with a progress
+ * line per gait and a clean stop on interruption. */
+#ifndef DSG_RUN_H
+#define DSG_RUN_H
+
+#include <signal.h>
+#include <stdio.h>
+
+#include "dsg_pipeline.h"
+
+typedef struct {
+    int jobs;         /* worker processes; 1 runs in this process */
+    int warm_sweeps;  /* 1: each swept gait starts from its solved neighbour */
+    int chain_length; /* gaits per warm-start chain (a fixed number, so that the results
+                       * do not depend on jobs) */
+    FILE *progress;   /* one line per finished gait, or NULL */
+    volatile sig_atomic_t *interrupted; /* set by a signal handler: stop between gaits */
+} dsg_run_options;
+
+/* Defaults: one job, warm sweeps in chains of 5, no progress. */
+dsg_run_options dsg_run_options_default(void);
+
+/* Runs every gait of cfg whose analysis succeeded (rows from dsg_analyze_gait), writing
+ * the per-gait files into dir; done[i] is set for every gait that finished. Returns the
+ * number of gaits that failed (their rows say why), or -1 with a message when workers
+ * could not be started. */
+int dsg_run_library(const dsg_config *cfg, const char *dir, const dsg_run_options *o, dsg_row *rows,
+                    int *done, char *err, size_t errlen);
+
+/* Warm-start chains: chain_of[i] is the index of the gait gait i starts from, or -1. */
+void dsg_warm_chains(const dsg_config *cfg, int chain_length, int warm, int *from);
+
+#endif
