@@ -714,6 +714,7 @@ static int expand_gaits(const ctx_t *c, const raw_config *rc, dsg_config *cfg)
                                 ex[i].gv.max_iter >= 0 ? ex[i].gv.max_iter : cfg->ocp.max_iter};
             snprintf(out.name, sizeof out.name, "%s%s", g->name, ex[i].suffix);
             out.entry = ex[i].entry;
+            snprintf(out.base, sizeof out.base, "%s", g->name);
             out.sweep_index = ex[i].sweep_index;
             out.sweep_total = ex[i].sweep_total;
             if (ex[i].last_key >= 0) {

@@ -19,6 +19,7 @@ typedef struct {
     int max_iter;             /* Ipopt iterations per continuation stage */
     char match[DSG_NAME_MAX]; /* walking gait whose area a jogging gait matches, or "" */
     int entry;                /* index of its entry under gaits: in the config */
+    char base[DSG_NAME_MAX];  /* that entry's name (the gait's name without sweep suffix) */
     int sweep_index;          /* position in that entry's sweep (0 when not swept) */
     int sweep_total;          /* gaits the entry expands to (1 when not swept) */
     char sweep_key[16];       /* the fastest-varying swept key, "" when not swept */

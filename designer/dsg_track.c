@@ -56,6 +56,22 @@ static int write_track_csv(const char *dir, const char *name, const dyn_track_ru
     return dsg_afile_commit(&af, err, errlen);
 }
 
+/* The start scenario cycle by cycle, for the settling plot. */
+static int write_cycles_csv(const char *dir, const char *name, const dyn_track_run *run, char *err,
+                            size_t errlen)
+{
+    char file[256];
+    snprintf(file, sizeof file, "%s_track_cycles.csv", name);
+    dsg_afile af;
+    if (dsg_afile_open(&af, dir, file, err, errlen))
+        return -1;
+    fputs("cycle,t_start,period,err_rms,effort_rms\n", af.f);
+    for (int k = 0; k < run->n_cycles; k++)
+        fprintf(af.f, "%d,%.10g,%.10g,%.10g,%.10g\n", k, run->cycle_start[k], run->period[k],
+                run->err_rms[k], run->effort_rms[k]);
+    return dsg_afile_commit(&af, err, errlen);
+}
+
 /* Largest relative deviation of the last n periods from their mean. */
 static double period_spread(const dyn_track_run *run, int n, double mean)
 {
@@ -117,7 +133,8 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_res
         if (row->track_settle_cycles < 0)
             snprintf(row->track_status, sizeof row->track_status, "unsettled");
     }
-    if (write_track_csv(dir, g->name, &run, err, sizeof err)) {
+    if (write_track_csv(dir, g->name, &run, err, sizeof err) ||
+        write_cycles_csv(dir, g->name, &run, err, sizeof err)) {
         snprintf(row->track_status, sizeof row->track_status, "io:cannot_write_track_csv");
         failed = 1;
     }

@@ -8,6 +8,7 @@
 #include "dsg_config.h"
 #include "dsg_io.h"
 #include "dsg_pipeline.h"
+#include "dsg_plot.h"
 #include "dsg_run.h"
 
 /* Set by SIGINT/SIGTERM: the run stops between gaits and keeps the previous results. */
@@ -165,8 +166,16 @@ int main(int argc, char **argv)
                 rc = failed;
                 if (!a.quiet)
                     fprintf(stderr, "wrote %s/summary.csv and %d gait files\n", dir, cfg.n_gaits);
+                /* Plots are a view of the results: a failure is reported, not fatal. */
+                int ps = dsg_plot_library(dir, &cfg, rows, done, a.quiet ? NULL : stderr, err,
+                                          sizeof err);
+                if (ps < 0)
+                    fprintf(stderr, "gaitdesign: plots not drawn: %s\n", err);
+                else if (ps == 0 && !a.quiet)
+                    fprintf(stderr, "drew the plots (%s/*.png, script %s/plots.gp)\n", dir, dir);
             }
         }
+        free(done);
     }
     free(rows);
     dsg_config_free(&cfg);

@@ -75,5 +75,56 @@ check "a sliding gait's run finishes with exit 0 or 1 ($rc)" $([ $rc = 0 ] || [ 
 grep -q '^weak,.*,sliding,' "$tmp/weak/summary.csv"
 check "its row says sliding" $?
 
+# --jobs 2 gives the same rows as --jobs 1, in the config's order (solve_ms, column 19,
+# is a wall time and differs from run to run).
+printf 'library: par\ngaits:\n  - { name: walk, type: walking, alpha: 0.4, F_w: 100, sweep: { F_w: [90, 110, 130] } }\n  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, match_area: walk }\n  - { name: free, type: free, alpha: 0.4 }\n' >"$tmp/par.yaml"
+(cd "$tmp" && "$gd" run par.yaml --out "$tmp/j1" --jobs 1 --quiet >/dev/null 2>&1)
+r1=$?
+(cd "$tmp" && "$gd" run par.yaml --out "$tmp/j2" --jobs 2 --quiet >/dev/null 2>&1)
+r2=$?
+check "run --jobs 1 and --jobs 2 exit 0 ($r1, $r2)" $([ $r1 = 0 ] && [ $r2 = 0 ] && echo 0 || echo 1)
+cmp -s <(cut -d, -f1-18,20- "$tmp/j1/summary.csv") <(cut -d, -f1-18,20- "$tmp/j2/summary.csv")
+check "--jobs 2 summary rows are byte-identical to --jobs 1 (but solve_ms)" $?
+check "seven gaits in config order" $([ "$(cut -d, -f1 "$tmp/j2/summary.csv" | tr '\n' ' ')" = "gait walk_F_w90 walk_F_w110 walk_F_w130 jog_F_w90 jog_F_w110 jog_F_w130 free " ] && echo 0 || echo 1)
+cmp -s "$tmp/j1/walk_F_w110.csv" "$tmp/j2/walk_F_w110.csv"
+check "a gait's trajectory file is identical too" $?
+
+# Plots: valid PNG files when gnuplot is present; the data and script when it is not.
+if command -v gnuplot >/dev/null; then
+  pngs=0; badpng=0
+  for f in "$tmp/j2"/*.png; do
+    pngs=$((pngs + 1))
+    [ "$(head -c 8 "$f" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] || badpng=$((badpng + 1))
+  done
+  check "plots drawn ($pngs PNG files, $badpng invalid)" $([ $pngs -ge 15 ] && [ $badpng = 0 ] && echo 0 || echo 1)
+  for f in fig1a_angle fig1b_force fig1c_frequencies walk_F_w90_cycle walk_F_w90_track sweep_walk sweep_jog; do
+    [ -s "$tmp/j2/$f.png" ] || { echo "missing $f.png"; badpng=1; }
+  done
+  check "Figure 1(a-c), per-gait and sweep plots present" $badpng
+fi
+mkdir -p "$tmp/nognu"
+for t in cat cut head; do ln -sf "$(command -v $t)" "$tmp/nognu/$t"; done
+(cd "$tmp" && PATH="$tmp/nognu" "$gd" run par.yaml --out "$tmp/ng" --jobs 2 >/dev/null 2>"$tmp/ng.err")
+rc=$?
+n=$(grep -c "gnuplot is not installed" "$tmp/ng.err")
+check "without gnuplot: exit $rc, said once ($n), data and script written" \
+  $([ $rc = 0 ] && [ "$n" = 1 ] && [ -s "$tmp/ng/plots.gp" ] && [ -s "$tmp/ng/contact_forces.csv" ] && [ -s "$tmp/ng/frequencies.csv" ] && [ -s "$tmp/ng/sweep_walk.csv" ] && ! ls "$tmp/ng"/*.png >/dev/null 2>&1 && echo 0 || echo 1)
+
+# Ctrl-C: a second run interrupted by SIGINT leaves the first run's summary whole, says
+# what it did not finish, exits 130, and leaves no temporary file.
+before=$(md5sum <"$tmp/j1/summary.csv")
+(cd "$tmp" && exec "$gd" run par.yaml --out "$tmp/j1" --jobs 2 >/dev/null 2>"$tmp/int.err") &
+pid=$!
+sleep 0.7
+kill -INT $pid
+wait $pid
+rc=$?
+after=$(md5sum <"$tmp/j1/summary.csv")
+left=$(ls -a "$tmp/j1" | grep -c gd-tmp)
+check "SIGINT: exit 130 ($rc), summary.csv intact, no temporaries ($left)" \
+  $([ $rc = 130 ] && [ "$before" = "$after" ] && [ "$left" = 0 ] && echo 0 || echo 1)
+grep -q "not finished:" "$tmp/int.err"
+check "SIGINT: says which gaits it did not finish" $?
+
 echo "cli: $fails failed"
 exit $((fails > 0))
