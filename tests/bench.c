@@ -100,6 +100,8 @@ static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
     remove(path);
     snprintf(path, sizeof path, "%s/%s_track.csv", dir, g->name);
     remove(path);
+    snprintf(path, sizeof path, "%s/%s_track_cycles.csv", dir, g->name);
+    remove(path);
     rmdir(dir);
     if (failed)
         return -1;

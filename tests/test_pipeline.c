@@ -63,6 +63,8 @@ static void test_builtin_targets(void **state)
         remove(path);
         snprintf(path, sizeof path, "%s/%s.csv", dir, cfg.gaits[i].name);
         remove(path);
+        snprintf(path, sizeof path, "%s/%s_track_cycles.csv", dir, cfg.gaits[i].name);
+        remove(path);
     }
     dsg_config_free(&cfg);
     assert_int_equal(rmdir(dir), 0);
