@@ -582,6 +582,13 @@ static void set_options(IpoptProblem ip, const ocp_options *o, int stage, int ma
     /* The least-squares multiplier estimate costs a factorization as large as an
      * iteration's and did not reduce the iteration count on any gait measured. */
     AddIpoptNumOption(ip, "constr_mult_init_max", 0.0);
+    /* MUMPS does most of the work (bench: 9 factorisations and 2 analyses of the KKT
+     * matrix per gait). Its default workspace of 1000 % over the estimate is mostly page
+     * faults at this size, and QAMD orders this banded matrix faster than the automatic
+     * choice: 46 -> 35 ms on the nominal walking gait at N = 100. Ipopt grows the
+     * workspace itself if MUMPS asks for more. */
+    AddIpoptIntOption(ip, "mumps_mem_percent", 10);
+    AddIpoptIntOption(ip, "mumps_pivot_order", 6);
     AddIpoptStrOption(ip, "hessian_approximation",
                       o->hessian == OCP_HESSIAN_EXACT ? "exact" : "limited-memory");
     if (o->ipopt_output_file) {
