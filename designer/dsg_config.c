@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <yaml.h>
 
 /* ---- Raw schema: what the YAML holds, every optional value a pointer (NULL: absent). ---- */
@@ -120,7 +121,7 @@ static const cyaml_schema_field_t ocp_fields[] = {
 
 #define SWEEP_FIELD(k, i)                                                                          \
     {                                                                                              \
-        .key = k, .data_offset = offsetof(raw_sweep, v[i]),                                        \
+        .key = (k), .data_offset = offsetof(raw_sweep, v[i]),                                      \
         .count_offset = offsetof(raw_sweep, n[i]), .count_size = sizeof(unsigned),                 \
         .value = {CYAML_VALUE_SEQUENCE(OPT, double, &float_entry, 1, CYAML_UNLIMITED)},            \
     }
@@ -161,6 +162,7 @@ static const cyaml_schema_value_t top_schema = {
 typedef struct {
     char path[160];
     int line;
+    char value[40]; /* the scalar's text, when the entry holds one (else "") */
 } key_line;
 
 typedef struct {
@@ -180,7 +182,18 @@ static void index_add(line_index *ix, const char *path, int line)
     }
     snprintf(ix->v[ix->n].path, sizeof ix->v[ix->n].path, "%s", path);
     ix->v[ix->n].line = line;
+    ix->v[ix->n].value[0] = '\0';
     ix->n++;
+}
+
+/* Records the text of the scalar at the last entry named path. */
+static void index_value(line_index *ix, const char *path, const char *text)
+{
+    for (int i = ix->n - 1; i >= 0; i--)
+        if (strcmp(ix->v[i].path, path) == 0) {
+            snprintf(ix->v[i].value, sizeof ix->v[i].value, "%s", text);
+            return;
+        }
 }
 
 enum { IX_DEPTH = 16 };
@@ -196,7 +209,8 @@ static void index_build(const char *yaml, size_t len, line_index *ix)
         char path[160];
         int is_map, want_key, seq_i;
     } st[IX_DEPTH];
-    int depth = -1;
+    memset(st, 0, sizeof st);
+    int depth = -1, too_deep = 0;
     char key_path[160] = "";
     for (;;) {
         yaml_event_t ev;
@@ -206,8 +220,9 @@ static void index_build(const char *yaml, size_t len, line_index *ix)
         int line = (int)ev.start_mark.line + 1;
         char here[160] = "";
         int is_value = 0;
-        if (depth >= 0 && (t == YAML_SCALAR_EVENT || t == YAML_MAPPING_START_EVENT ||
-                           t == YAML_SEQUENCE_START_EVENT)) {
+        if (depth >= 0 && !too_deep &&
+            (t == YAML_SCALAR_EVENT || t == YAML_MAPPING_START_EVENT ||
+             t == YAML_SEQUENCE_START_EVENT)) {
             if (st[depth].is_map && st[depth].want_key && t == YAML_SCALAR_EVENT) {
                 snprintf(key_path, sizeof key_path, "%s%s%s", st[depth].path,
                          st[depth].path[0] ? "." : "", (const char *)ev.data.scalar.value);
@@ -222,15 +237,21 @@ static void index_build(const char *yaml, size_t len, line_index *ix)
                 index_add(ix, here, line);
                 is_value = 1;
             }
+            if (is_value && t == YAML_SCALAR_EVENT)
+                index_value(ix, here, (const char *)ev.data.scalar.value);
         }
         if ((t == YAML_MAPPING_START_EVENT || t == YAML_SEQUENCE_START_EVENT) &&
-            depth + 1 < IX_DEPTH) {
+            (depth + 1 >= IX_DEPTH || too_deep)) {
+            too_deep++; /* nesting no config has: not indexed, but balanced */
+        } else if (t == YAML_MAPPING_START_EVENT || t == YAML_SEQUENCE_START_EVENT) {
             depth++;
             snprintf(st[depth].path, sizeof st[depth].path, "%s", is_value ? here : "");
             st[depth].is_map = t == YAML_MAPPING_START_EVENT;
             st[depth].want_key = 1;
             st[depth].seq_i = 0;
-        } else if (t == YAML_MAPPING_END_EVENT || t == YAML_SEQUENCE_END_EVENT) {
+        } else if ((t == YAML_MAPPING_END_EVENT || t == YAML_SEQUENCE_END_EVENT) && too_deep) {
+            too_deep--;
+        } else if ((t == YAML_MAPPING_END_EVENT || t == YAML_SEQUENCE_END_EVENT) && depth >= 0) {
             depth--;
         }
         yaml_event_delete(&ev);
@@ -272,6 +293,8 @@ static int fail(const ctx_t *c, const char *path, const char *fmt, ...)
             break;
         *cut = '\0';
     }
+    if (line == 0)
+        line = 1; /* a key the file lacks altogether: the document starts at line 1 */
     char reason[400];
     va_list ap;
     va_start(ap, fmt);
@@ -358,6 +381,64 @@ static int need_finite(const ctx_t *c, const char *path, const double *v, double
     return 0;
 }
 
+/* A value within [lo, hi] (lo excluded when lo_open): huge numbers are errors too. */
+static int need_range(const ctx_t *c, const char *path, double v, double lo, int lo_open, double hi)
+{
+    if (isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi)
+        return 0;
+    return fail(c, path, "must lie in %s%g, %g] (got %g)", lo_open ? "(" : "[", lo, hi, v);
+}
+
+/* An integer key written as a whole number (cyaml would read "1e308" as 1). */
+static int need_whole(const ctx_t *c, const char *path)
+{
+    const char *t = NULL;
+    for (int i = 0; i < c->ix->n && !t; i++)
+        if (strcmp(c->ix->v[i].path, path) == 0)
+            t = c->ix->v[i].value;
+    if (!t || !*t)
+        return 0;
+    const char *d = t + (*t == '+' || *t == '-');
+    if (*d && strspn(d, "0123456789") == strlen(d) && strlen(d) <= 9)
+        return 0;
+    return fail(c, path, "must be a whole number below 1e9 (got '%s')", t);
+}
+
+/* Every number as written parses whole: cyaml reads "1e3x" as 1000 and "1e308" for an
+ * integer as 1, so the text of each numeric key is checked here. */
+static int check_number_texts(const ctx_t *c)
+{
+    static const char *const numeric[] = {
+        "leg_mass", "leg_length", "gravity",    "leg_stiffness", "hip_stiffness", "damping",
+        "J",        "K",          "G",          "walking_gamma", "intervals",     "u_max",
+        "max_iter", "tol",        "period_min", "period_max",    "sigma_v",       "sigma_f",
+        "kp",       "kd",         "k_phase",    "k_freq",        "alpha",         "F_w",
+        "delta",    "gamma"};
+    for (int i = 0; i < c->ix->n; i++) {
+        const key_line *e = &c->ix->v[i];
+        if (!e->value[0])
+            continue;
+        char leaf[160];
+        snprintf(leaf, sizeof leaf, "%s", e->path);
+        char *br = strrchr(leaf, '[');
+        if (br && br[strlen(br) - 1] == ']')
+            *br = '\0';
+        const char *name = strrchr(leaf, '.') ? strrchr(leaf, '.') + 1 : leaf;
+        int is_num = 0;
+        for (size_t k = 0; k < sizeof numeric / sizeof numeric[0]; k++)
+            is_num |= strcmp(name, numeric[k]) == 0;
+        if (!is_num)
+            continue;
+        char *end = NULL;
+        errno = 0;
+        double v = strtod(e->value, &end);
+        (void)v;
+        if (end == e->value || *end != '\0' || errno == ERANGE)
+            return fail(c, e->path, "'%s' is not a number that fits a double", e->value);
+    }
+    return 0;
+}
+
 static int build_model(const ctx_t *c, const raw_model *rm, dsg_config *cfg)
 {
     dyn_physical p = dyn_physical_nominal();
@@ -378,6 +459,21 @@ static int build_model(const ctx_t *c, const raw_model *rm, dsg_config *cfg)
         return fail(c, "model.gravity", "must be non-negative (got %g)", p.gravity);
     if (!(p.damping >= 0.0))
         return fail(c, "model.damping", "must be non-negative (got %g)", p.damping);
+    /* Bounds far beyond any robot, so that the model stays finite. */
+    if (need_range(c, "model.leg_mass", p.leg_mass, 0.0, 1, 1e6) ||
+        need_range(c, "model.leg_length", p.leg_length, 0.0, 1, 1e3) ||
+        need_range(c, "model.gravity", p.gravity, 0.0, 0, 1e3) ||
+        need_range(c, "model.leg_stiffness", p.leg_stiffness, 0.0, 0, 1e9) ||
+        need_range(c, "model.hip_stiffness", p.hip_stiffness, 0.0, 0, 1e9) ||
+        need_range(c, "model.damping", p.damping, 0.0, 0, 1e6))
+        return -1;
+    for (int i = 0; rm && i < 4; i++) {
+        const double *m[3] = {rm->J, rm->K, rm->G};
+        const char *name[3] = {"model.J", "model.K", "model.G"};
+        for (int k = 0; k < 3; k++)
+            if (m[k] && need_range(c, name[k], m[k][i], -1e9, 0, 1e9))
+                return -1;
+    }
     char why[200];
     int given = rm && (rm->J || rm->K || rm->G);
     if (!given) {
@@ -432,6 +528,8 @@ static int build_ocp(const ctx_t *c, const raw_ocp *ro, ocp_options *o)
     *o = ocp_options_default();
     if (!ro)
         return 0;
+    if (need_whole(c, "ocp.intervals") || need_whole(c, "ocp.max_iter"))
+        return -1;
     if (ro->intervals) {
         if (*ro->intervals < 2 || *ro->intervals > 100000)
             return fail(c, "ocp.intervals", "must lie in [2, 100000] (got %d)", *ro->intervals);
@@ -450,6 +548,11 @@ static int build_ocp(const ctx_t *c, const raw_ocp *ro, ocp_options *o)
         return fail(c, "ocp.u_max", "must be positive (got %g)", o->u_max);
     if (!(o->tol > 0.0))
         return fail(c, "ocp.tol", "must be positive (got %g)", o->tol);
+    if (need_range(c, "ocp.u_max", o->u_max, 0.0, 1, 1e9) ||
+        need_range(c, "ocp.tol", o->tol, 0.0, 1, 1.0) ||
+        (ro->period_min && need_range(c, "ocp.period_min", o->period_min, 0.0, 1, 1e6)) ||
+        (ro->period_max && need_range(c, "ocp.period_max", o->period_max, 0.0, 1, 1e6)))
+        return -1;
     if (ro->period_min && !(o->period_min > 0.0))
         return fail(c, "ocp.period_min", "must be positive (got %g)", o->period_min);
     if (ro->period_max && !(o->period_max > (ro->period_min ? o->period_min : 0.0)))
@@ -465,14 +568,12 @@ static int build_ocp(const ctx_t *c, const raw_ocp *ro, ocp_options *o)
         for (unsigned k = 0; k < ro->smoothing_count; k++) {
             char p[64];
             double sv = *ro->smoothing[k].sigma_v, sf = *ro->smoothing[k].sigma_f;
-            if (!(sv > 0.0) || !isfinite(sv)) {
-                snprintf(p, sizeof p, "ocp.smoothing[%u].sigma_v", k);
-                return fail(c, p, "must be positive (got %g)", sv);
-            }
-            if (!(sf > 0.0) || !isfinite(sf)) {
-                snprintf(p, sizeof p, "ocp.smoothing[%u].sigma_f", k);
-                return fail(c, p, "must be positive (got %g)", sf);
-            }
+            snprintf(p, sizeof p, "ocp.smoothing[%u].sigma_v", k);
+            if (need_range(c, p, sv, 0.0, 1, 1e3))
+                return -1;
+            snprintf(p, sizeof p, "ocp.smoothing[%u].sigma_f", k);
+            if (need_range(c, p, sf, 0.0, 1, 1e6))
+                return -1;
             o->schedule[k] = (dyn_smoothing){.sigma_v = sv, .sigma_f = sf};
         }
     }
@@ -523,14 +624,20 @@ static int check_gait(const ctx_t *c, int gi, const raw_gait *g, const gait_valu
         return fail(c, GPATH("delta"), "must lie in (0, 1] (got %g)", delta);
     if (!isnan(gv->v[4]) && !(gv->v[4] > 0.0))
         return fail(c, GPATH("u_max"), "must be positive (got %g)", gv->v[4]);
-    if (g->max_iter && *g->max_iter < 0)
-        return fail(c, GPATH("max_iter"), "must be non-negative (got %d)", *g->max_iter);
+    if (!isnan(gv->v[4]) && need_range(c, GPATH("u_max"), gv->v[4], 0.0, 1, 1e9))
+        return -1;
+    if (need_whole(c, GPATH("max_iter")))
+        return -1;
+    if (g->max_iter && (*g->max_iter < 0 || *g->max_iter > 1000000))
+        return fail(c, GPATH("max_iter"), "must lie in [0, 1000000] (got %d)", *g->max_iter);
     switch ((dyn_gait_type)*g->type) {
     case DYN_GAIT_WALKING:
         if (isnan(F_w))
             return fail(c, GPATH("F_w"), "a walking gait needs F_w (N)");
         if (!(F_w > 0.0) || isinf(F_w))
             return fail(c, GPATH("F_w"), "must be positive and finite (got %g)", F_w);
+        if (need_range(c, GPATH("F_w"), F_w, 0.0, 1, 1e9))
+            return -1;
         if (!isnan(delta) && delta != 1.0)
             return fail(c, GPATH("delta"), "a walking gait has delta = 1 (got %g)", delta);
         if (g->match_area)
@@ -556,6 +663,8 @@ static int check_gait(const ctx_t *c, int gi, const raw_gait *g, const gait_valu
     }
     if (!isnan(gamma) && (!(gamma > 0.0) || isinf(gamma)))
         return fail(c, GPATH("gamma"), "must be positive and finite (got %g)", gamma);
+    if (!isnan(gamma) && need_range(c, GPATH("gamma"), gamma, 0.0, 1, 1e12))
+        return -1;
 #undef GPATH
     return 0;
 }
@@ -820,7 +929,14 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
     if (e != CYAML_OK) {
         cyaml_message(&c, &logbuf, e);
         status = -1;
+    } else if (!rc) {
+        /* An empty document (or only comments) loads as nothing at all. */
+        fail(&c, "library", "the config is empty: it needs library: and gaits:");
+        free(ix.v);
+        return -1;
     }
+    if (!status)
+        status = check_number_texts(&c);
     if (!status) {
         snprintf(cfg->library, sizeof cfg->library, "%s", rc->library);
         if (!name_ok(cfg->library))
@@ -832,9 +948,7 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
     cfg->walking_gamma = 20000.0;
     if (!status && rc->contact && rc->contact->walking_gamma) {
         cfg->walking_gamma = *rc->contact->walking_gamma;
-        if (!(cfg->walking_gamma > 0.0) || !isfinite(cfg->walking_gamma))
-            status = fail(&c, "contact.walking_gamma", "must be positive and finite (got %g)",
-                          cfg->walking_gamma);
+        status = need_range(&c, "contact.walking_gamma", cfg->walking_gamma, 0.0, 1, 1e12);
     }
     if (!status)
         status = build_ocp(&c, rc->ocp, &cfg->ocp);
@@ -858,29 +972,53 @@ int dsg_config_load_data(const char *yaml, size_t len, const char *source, dsg_c
 
 int dsg_config_load_file(const char *path, dsg_config *cfg, char *err, size_t errlen)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, errlen, "%s:0: cannot read the config: %s", path, strerror(errno));
+    memset(cfg, 0, sizeof *cfg);
+    struct stat sb;
+    if (stat(path, &sb) != 0) {
+        snprintf(err, errlen, "%s: cannot read the config: %s", path, strerror(errno));
         return -1;
     }
+    if (S_ISDIR(sb.st_mode)) {
+        snprintf(err, errlen, "%s: cannot read the config: it is a directory", path);
+        return -1;
+    }
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot read the config: %s", path, strerror(errno));
+        return -1;
+    }
+    /* A config is a few kilobytes: anything past 16 MiB (say /dev/zero) is not one. */
+    enum { MAX_CONFIG = 16 << 20 };
     size_t cap = 4096, len = 0;
     char *buf = malloc(cap);
+    int too_big = 0, bad = 0;
     while (buf) {
         size_t got = fread(buf + len, 1, cap - len, f);
         len += got;
-        if (len < cap)
+        if (len < cap) {
+            bad = ferror(f);
             break;
+        }
+        if (cap >= MAX_CONFIG) {
+            too_big = 1;
+            break;
+        }
         cap *= 2;
         char *nb = realloc(buf, cap);
-        if (!nb) {
+        if (!nb)
             free(buf);
-            buf = NULL;
-        }
         buf = nb;
     }
+    int read_errno = errno;
     fclose(f);
-    if (!buf) {
-        snprintf(err, errlen, "%s:0: out of memory reading the config", path);
+    if (!buf || too_big || bad) {
+        if (!buf)
+            snprintf(err, errlen, "%s: out of memory reading the config", path);
+        else if (too_big)
+            snprintf(err, errlen, "%s: cannot read the config: larger than 16 MiB", path);
+        else
+            snprintf(err, errlen, "%s: cannot read the config: %s", path, strerror(read_errno));
+        free(buf);
         return -1;
     }
     int st = load(buf, len, path, cfg, err, errlen);

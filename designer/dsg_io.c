@@ -62,7 +62,7 @@ int dsg_prepare_dir(const char *dir, char *err, size_t errlen)
         snprintf(err, errlen, "cannot create the output directory %s: %s", p, strerror(errno));
         return -1;
     }
-    dsg_afile probe;
+    dsg_afile probe = {0};
     if (dsg_afile_open(&probe, dir, "probe", err, errlen)) {
         snprintf(err, errlen, "the output directory %s is not writable: %s", dir, strerror(errno));
         return -1;

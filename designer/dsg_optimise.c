@@ -1,5 +1,6 @@
 #include <math.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "dsg_io.h"
 #include "dsg_pipeline.h"
@@ -16,7 +17,7 @@ int dsg_write_gait_csv(const char *dir, const char *name, const dsg_gait *g, con
 {
     char file[256];
     snprintf(file, sizeof file, "%s.csv", name);
-    dsg_afile af;
+    dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, file, err, errlen))
         return -1;
     fputs("t,q1,q2,dq1,dq2,u1,u2,phi1,phi2\n", af.f);
@@ -46,6 +47,10 @@ int dsg_optimise_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_
     ocp_options opt = cfg->ocp;
     opt.u_max = g->u_max;
     opt.max_iter = g->max_iter;
+    /* From a solved neighbour a gait converges in a handful of iterations; one that does
+     * not is restarted cold (dsg_run_gait) rather than left to wander. */
+    if (warm && opt.max_iter > 100)
+        opt.max_iter = 100;
     ocp_problem prob = {.model = &cfg->model,
                         .contact = &g->contact,
                         .omega_guess = row->omega_ql,
@@ -62,6 +67,9 @@ int dsg_optimise_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_
     row->solve_ms = res->solve_ms;
     row->defect_exact = res->defect_exact;
     snprintf(row->status, sizeof row->status, "%s", res->status_text);
+    /* Only a solved gait has a trajectory file (the summary row says why not). */
+    if (strcmp(res->status_text, "ok") != 0)
+        return 1;
     if (dsg_write_gait_csv(dir, g->name, g, res, err, sizeof err)) {
         snprintf(row->status, sizeof row->status, "io:cannot_write_gait_csv");
         return 1;
@@ -89,21 +97,47 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
     return 1;
 }
 
+/* A gait that failed leaves no file of an earlier run behind to be taken for its own. */
+static void remove_gait_files(const char *dir, const char *name)
+{
+    static const char *const suffix[] = {".csv", "_track.csv", "_track_cycles.csv"};
+    for (size_t k = 0; k < sizeof suffix / sizeof suffix[0]; k++) {
+        char p[2048];
+        snprintf(p, sizeof p, "%s/%s%s", dir, name, suffix[k]);
+        unlink(p);
+    }
+}
+
 int dsg_run_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm, dsg_row *row,
                  ocp_warm *warm_out)
 {
-    if (strcmp(row->status, "ok") != 0)
+    if (strcmp(row->status, "ok") != 0) {
+        remove_gait_files(dir, cfg->gaits[gi].name);
         return 1;
+    }
     ocp_result res;
     int failed = dsg_optimise_gait(cfg, gi, dir, warm, row, &res);
+    if (failed && warm) {
+        /* A neighbour's solution can be a poor start (far from this gait, or infeasible
+         * for it): the gait gets a second chance from its natural oscillation. */
+        ocp_result_free(&res);
+        int it = row->iterations;
+        double ms = row->solve_ms;
+        snprintf(row->status, sizeof row->status, "ok");
+        failed = dsg_optimise_gait(cfg, gi, dir, NULL, row, &res);
+        row->iterations += it;
+        row->solve_ms += ms;
+    }
     /* A failed solve keeps its status; the simulation still reports. */
     char keep[sizeof row->status];
     snprintf(keep, sizeof keep, "%s", row->status);
     failed |= dsg_natural_gait(cfg, gi, row);
     if (strcmp(keep, "ok") == 0 && isfinite(res.T_opt))
         failed |= dsg_track_gait(cfg, gi, dir, &res, row);
-    if (strcmp(keep, "ok") != 0)
+    if (strcmp(keep, "ok") != 0) {
         snprintf(row->status, sizeof row->status, "%s", keep);
+        remove_gait_files(dir, cfg->gaits[gi].name);
+    }
     if (warm_out && strcmp(keep, "ok") == 0)
         ocp_warm_copy(warm_out, &res.warm);
     ocp_result_free(&res);

@@ -91,7 +91,7 @@ static void put_gait_columns(FILE *f, const dsg_gait *g, const dsg_row *r)
 int dsg_write_analysis(const char *dir, const dsg_config *cfg, const dsg_row *rows, char *err,
                        size_t errlen)
 {
-    dsg_afile af;
+    dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, "analysis.csv", err, errlen))
         return -1;
     fputs("gait,type,alpha,delta,gamma,eps,F_max,area,N_df,omega_lin,omega_ql\n", af.f);
@@ -105,7 +105,7 @@ int dsg_write_analysis(const char *dir, const dsg_config *cfg, const dsg_row *ro
 int dsg_write_summary(const char *dir, const dsg_config *cfg, const dsg_row *rows, int n_rows,
                       char *err, size_t errlen)
 {
-    dsg_afile af;
+    dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, "summary.csv", err, errlen))
         return -1;
     fputs("gait,type,alpha,delta,gamma,eps,F_max,area,N_df,omega_lin,omega_ql,omega_nl,amp_nl,"

@@ -41,7 +41,7 @@ static void put(FILE *f, double v)
 /* Figure 1(b) data: the exact normal force phi(q) of every gait with contact. */
 static int write_forces(const char *dir, const dsg_config *cfg, char *err, size_t errlen)
 {
-    dsg_afile af;
+    dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, "contact_forces.csv", err, errlen))
         return -1;
     double amax = 0.0;
@@ -69,7 +69,7 @@ static int write_forces(const char *dir, const dsg_config *cfg, char *err, size_
 static int write_frequencies(const char *dir, const dsg_config *cfg, const dsg_row *rows, char *err,
                              size_t errlen)
 {
-    dsg_afile af;
+    dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, "frequencies.csv", err, errlen))
         return -1;
     fputs("gait,omega_lin,omega_ql,omega_nl,omega_opt\n", af.f);
@@ -92,7 +92,7 @@ static int write_sweep(const char *dir, const dsg_config *cfg, const dsg_row *ro
 {
     char file[DSG_NAME_MAX + 32];
     snprintf(file, sizeof file, "sweep_%s.csv", cfg->gaits[first].base);
-    dsg_afile af;
+    dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, file, err, errlen))
         return -1;
     fprintf(af.f, "%s,omega_lin,omega_ql,omega_nl,omega_opt,effort_rms\n",
@@ -355,13 +355,24 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
             return -1;
     }
     png_list l = {.names = calloc(MAX_PLOTS, sizeof *l.names)};
-    if (!l.names) {
+    /* Plotted: the gaits whose trajectory file this run wrote (a failed solve has none). */
+    int *have = calloc((size_t)(cfg->n_gaits ? cfg->n_gaits : 1), sizeof *have);
+    if (!l.names || !have) {
+        free(l.names);
+        free(have);
         snprintf(err, errlen, "out of memory for the plot list");
         return -1;
     }
-    dsg_afile af;
+    for (int i = 0; i < cfg->n_gaits; i++) {
+        char p[2048];
+        snprintf(p, sizeof p, "%s/%s.csv", dir, cfg->gaits[i].name);
+        have[i] = done[i] && access(p, R_OK) == 0;
+    }
+    done = have;
+    dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, "plots.gp", err, errlen)) {
         free(l.names);
+        free(have);
         return -1;
     }
     FILE *f = af.f;
@@ -380,6 +391,7 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
         if (cfg->gaits[i].sweep_total > 1 && cfg->gaits[i].sweep_index == 0)
             script_sweep(f, &l, &cfg->gaits[i]);
     fputs("set output\n", f);
+    free(have);
     if (dsg_afile_commit(&af, err, errlen)) {
         free(l.names);
         return -1;

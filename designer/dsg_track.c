@@ -44,7 +44,7 @@ static int write_track_csv(const char *dir, const char *name, const dyn_track_ru
 {
     char file[256];
     snprintf(file, sizeof file, "%s_track.csv", name);
-    dsg_afile af;
+    dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, file, err, errlen))
         return -1;
     fputs("t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c\n", af.f);
@@ -62,7 +62,7 @@ static int write_cycles_csv(const char *dir, const char *name, const dyn_track_r
 {
     char file[256];
     snprintf(file, sizeof file, "%s_track_cycles.csv", name);
-    dsg_afile af;
+    dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, file, err, errlen))
         return -1;
     fputs("cycle,t_start,period,err_rms,effort_rms\n", af.f);

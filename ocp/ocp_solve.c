@@ -615,7 +615,7 @@ static void set_options(IpoptProblem ip, const ocp_options *o, int stage, int ma
 /* Largest defect of the solution with the exact contact torque (2). */
 static double exact_defect(eval_ctx *E, const double *x)
 {
-    double *g = malloc((size_t)E->L->m * sizeof *g);
+    double *g = calloc((size_t)E->L->m, sizeof *g);
     if (!g)
         return NAN;
     int save = E->exact;

@@ -18,3 +18,23 @@ gd_test(test_sim)
 gd_test(test_track)
 gd_test(test_pipeline)
 gd_test(test_sweep)
+
+# Every seed and every input the fuzzer ever crashed on loads or fails cleanly.
+gd_test(test_corpus)
+target_compile_definitions(test_corpus PRIVATE GD_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+
+if(GD_FUZZ)
+  add_executable(fuzz_config fuzz/fuzz_config.c)
+  target_link_libraries(fuzz_config PRIVATE gd_designer)
+  target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer)
+endif()
+
+# valgrind memcheck of a whole run (label valgrind; not in the sanitizer build, and only
+# where valgrind is installed: `ctest -LE valgrind` skips it).
+find_program(VALGRIND_PROGRAM valgrind)
+if(VALGRIND_PROGRAM AND NOT GD_SANITIZE AND NOT GD_FUZZ)
+  add_test(NAME valgrind_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/valgrind_test.sh
+                                     $<TARGET_FILE:gaitdesign> ${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp)
+  set_tests_properties(valgrind_run PROPERTIES LABELS valgrind TIMEOUT 600)
+endif()
+add_test(NAME failure_paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failure_test.sh $<TARGET_FILE:gaitdesign>)

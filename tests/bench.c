@@ -168,7 +168,7 @@ static int bench_sweeps(void)
         " max |dT|/T vs cold |\n");
     printf("|--------------------------------------|----------|-----------|----------|-----------|"
            "------------------|\n");
-    double T_cold[20], T_warm[20];
+    double T_cold[20] = {0}, T_warm[20] = {0};
     struct {
         const char *label;
         int warm, chain;

@@ -30,7 +30,8 @@ static void test_builtin_library(void **state)
         assert_true(fabs(c->alpha - 0.4) < 1e-15);
         if (i % 2 == 0) {
             assert_int_equal(c->type, DYN_GAIT_WALKING);
-            assert_true(c->F_max == 100.0 + 25.0 * (i / 2));
+            int pair = i / 2; /* walk_F100, jog_F100, walk_F125, ... */
+            assert_true(c->F_max == 100.0 + 25.0 * pair);
             assert_true(c->gamma == 20000.0);
         } else {
             /* Equal-area partner of the walking gait before it. */

@@ -90,7 +90,8 @@ static void test_ndf_stiff_limit(void **state)
     assert_rel(dyn_describing_function(&c), 0.8 * 40.0 * bessel_j1(1.1) / 1.1, 1e-10);
     /* Finite springs approach the limit as gamma grows. */
     double prev = INFINITY;
-    for (double gamma = 1e4; gamma <= 1e10; gamma *= 100.0) {
+    for (int k = 0; k <= 3; k++) {
+        double gamma = 1e4 * pow(100.0, k);
         assert_int_equal(dyn_contact_walking(alpha, F, gamma, 1.0, &c, err, sizeof err), 0);
         double e = fabs(dyn_describing_function(&c) - want);
         assert_true(e < prev);
@@ -166,7 +167,8 @@ static void test_smooth_converges(void **state)
     const double vs[] = {-2.0, -0.3, 0.4, 3.0};
     for (int ci = 0; ci < 2; ci++) {
         double prev = INFINITY;
-        for (double w = 1.0; w >= 1e-6; w *= 0.01) {
+        for (int k = 0; k <= 3; k++) {
+            double w = pow(0.01, k);
             dyn_smoothing s = {.sigma_v = 0.1 * w, .sigma_f = 10.0 * w};
             double worst = 0.0;
             for (size_t a = 0; a < sizeof qs / sizeof qs[0]; a++) {

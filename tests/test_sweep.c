@@ -61,7 +61,7 @@ static void test_warm_sweep(void **state)
     assert_int_equal(from[1], 0);
     assert_int_equal(from[5], -1);
     assert_int_equal(from[6], 5);
-    double Tc[N_SWEEP], Ec[N_SWEEP], Tw[N_SWEEP], Ew[N_SWEEP];
+    double Tc[N_SWEEP] = {0}, Ec[N_SWEEP] = {0}, Tw[N_SWEEP] = {0}, Ew[N_SWEEP] = {0};
     int cold = solve_sweep(&cfg, 0, Tc, Ec), warm = solve_sweep(&cfg, 1, Tw, Ew);
     double dT = 0.0, dE = 0.0;
     for (int i = 0; i < N_SWEEP; i++) {

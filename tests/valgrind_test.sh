@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# valgrind memcheck on a whole `gaitdesign run` of a small library (optimiser, both
+# simulations, the controller scenarios, CSV files, plots): no memory error, no definite
+# leak. Exit 99 is valgrind's own error status.
+set -u
+gd=$1
+supp=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cat >"$tmp/small.yaml" <<'YAML'
+library: small
+ocp: { intervals: 20 }
+gaits:
+  - { name: walk, type: walking, alpha: 0.4, F_w: 100 }
+  - { name: free, type: free, alpha: 0.4 }
+YAML
+valgrind --quiet --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
+  --show-leak-kinds=definite --suppressions="$supp" --child-silent-after-fork=yes \
+  "$gd" run "$tmp/small.yaml" --out "$tmp/out" --quiet >"$tmp/stdout" 2>"$tmp/valgrind.log"
+rc=$?
+cat "$tmp/valgrind.log"
+echo "gaitdesign under valgrind: exit $rc"
+[ $rc = 0 ] && [ -s "$tmp/out/summary.csv" ] && grep -q '^walk,.*,ok,' "$tmp/out/summary.csv"
