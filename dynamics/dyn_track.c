@@ -187,8 +187,8 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                        .dist_u = {sc->push_u[0], sc->push_u[1]},
                        .sample_dt = sc->sample_dt,
                        .on_sample = track_sample,
-                       .rtol = 1e-9,
-                       .atol = 1e-11,
+                       .rtol = 1e-8,
+                       .atol = 1e-10,
                        .max_events = 1000000};
     dyn_sim_log log = {0};
     if (dyn_simulate(&s, sc->x0, sc->t_end, &log, &run->stats, err, errlen)) {
