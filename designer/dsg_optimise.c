@@ -85,6 +85,8 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
                                             10, &row->omega_nl, &row->amp_nl, &row->nl_spread, &st);
     row->sim_events = st.events;
     row->sim_steps = st.steps;
+    row->sim_rhs = st.rhs_evals;
+    row->sim_jac = st.jac_evals;
     /* A natural oscillation that has not settled on one periodic orbit (1 %) is not the
      * gait: its frequency is reported, but as a failure. */
     if (s == DYN_SIM_OK && !isnan(row->omega_nl) && row->nl_spread < 0.01)

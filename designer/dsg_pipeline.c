@@ -113,7 +113,8 @@ int dsg_write_summary(const char *dir, const dsg_config *cfg, const dsg_row *row
           "track_effort_rms,omega_lin_inphase,defect_exact,match_area,track_status,"
           "track_settle_cycles,track_push_cycles,track_push_err_peak,track_mis_period,"
           "track_mis_err_rms,"
-          "track_mis_effort_rms,nl_spread,nl_sim_steps,nl_sim_events\n",
+          "track_mis_effort_rms,nl_spread,nl_sim_steps,nl_sim_rhs,nl_sim_jac,nl_sim_events,"
+          "track_sim_steps,track_sim_rhs,track_sim_jac,track_sim_events\n",
           af.f);
     for (int i = 0; i < n_rows; i++) {
         const dsg_row *r = &rows[i];
@@ -140,7 +141,9 @@ int dsg_write_summary(const char *dir, const dsg_config *cfg, const dsg_row *row
         }
         fputc(',', af.f);
         put_num(af.f, r->nl_spread);
-        fprintf(af.f, ",%ld,%ld\n", r->sim_steps, r->sim_events);
+        fprintf(af.f, ",%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld\n", r->sim_steps, r->sim_rhs, r->sim_jac,
+                r->sim_events, r->track_steps, r->track_rhs_evals, r->track_jac_evals,
+                r->track_events);
     }
     return dsg_afile_commit(&af, err, errlen);
 }

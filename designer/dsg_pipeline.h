@@ -26,13 +26,13 @@ typedef struct {
                                  * after the push (NaN: not recovered) */
     double track_push_err_peak; /* rad, largest |q - q_ref| after the push */
     double track_mis_period, track_mis_err_rms, track_mis_effort_rms; /* mismatched plant */
-    long track_rhs_evals, track_events, track_steps;                  /* CVODE, start scenario */
+    long track_rhs_evals, track_jac_evals, track_events, track_steps; /* CVODE, start scenario */
     int track_sim_cycles;
-    double track_sim_ms;        /* wall time of the start scenario */
-    char track_status[48];      /* "ok" or what went wrong in a scenario */
-    long sim_events, sim_steps; /* CVODE statistics of the omega_nl simulation */
-    double wall_ms;             /* wall time of the whole gait (optimiser and simulations) */
-    char status[96];            /* "ok" or a short reason */
+    double track_sim_ms;                          /* wall time of the start scenario */
+    char track_status[48];                        /* "ok" or what went wrong in a scenario */
+    long sim_events, sim_steps, sim_rhs, sim_jac; /* CVODE, the omega_nl simulation */
+    double wall_ms;  /* wall time of the whole gait (optimiser and simulations) */
+    char status[96]; /* "ok" or a short reason */
 } dsg_row;
 
 /* Natural-frequency analysis of gait gi into row. Returns 0, or -1 (row->status says why). */

@@ -119,6 +119,7 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_res
         return 1;
     }
     row->track_rhs_evals = run.stats.rhs_evals;
+    row->track_jac_evals = run.stats.jac_evals;
     row->track_events = run.stats.events;
     row->track_steps = run.stats.steps;
     row->track_sim_cycles = run.n_cycles;
