@@ -398,6 +398,7 @@ ocp_options ocp_options_default(void)
                      .hessian = OCP_HESSIAN_EXACT,
                      .u_max = 500.0,
                      .max_iter = 500,
+                     .stage_tol = 1e-6,
                      .tol = 1e-8,
                      .period_min = NAN,
                      .period_max = NAN,
@@ -582,13 +583,20 @@ static void set_options(IpoptProblem ip, const ocp_options *o, int stage, int ma
     /* The least-squares multiplier estimate costs a factorization as large as an
      * iteration's and did not reduce the iteration count on any gait measured. */
     AddIpoptNumOption(ip, "constr_mult_init_max", 0.0);
-    /* MUMPS does most of the work (bench: 9 factorisations and 2 analyses of the KKT
-     * matrix per gait). Its default workspace of 1000 % over the estimate is mostly page
-     * faults at this size, and QAMD orders this banded matrix faster than the automatic
-     * choice: 46 -> 35 ms on the nominal walking gait at N = 100. Ipopt grows the
-     * workspace itself if MUMPS asks for more. */
+    /* MUMPS does most of the work (9 factorisations, 2 analyses and about 24 solves of
+     * the KKT matrix per gait). Measured on the nominal walking gait at N = 100 by
+     * instruction counts (callgrind; wall times on this machine vary by 30 %), from
+     * Ipopt's defaults: a workspace of 10 % over MUMPS' estimate instead of 1000 % (mostly
+     * page faults at this size) and QAMD ordering, -11 %; no iterative refinement unless
+     * the residual asks for it, -12 %; no MC64 permutation or scaling (the KKT matrix is
+     * well scaled: the optimum and iterations are unchanged), -5 %; Mehrotra's probing
+     * for the barrier parameter, -3 %. Ipopt grows the workspace if MUMPS needs more. */
     AddIpoptIntOption(ip, "mumps_mem_percent", 10);
     AddIpoptIntOption(ip, "mumps_pivot_order", 6);
+    AddIpoptIntOption(ip, "mumps_permuting_scaling", 0);
+    AddIpoptIntOption(ip, "mumps_scaling", 0);
+    AddIpoptIntOption(ip, "min_refinement_steps", 0);
+    AddIpoptStrOption(ip, "mu_oracle", "probing");
     AddIpoptStrOption(ip, "hessian_approximation",
                       o->hessian == OCP_HESSIAN_EXACT ? "exact" : "limited-memory");
     if (o->ipopt_output_file) {
@@ -608,7 +616,10 @@ static void set_options(IpoptProblem ip, const ocp_options *o, int stage, int ma
         AddIpoptNumOption(ip, "warm_start_slack_bound_frac", 1e-9);
         AddIpoptNumOption(ip, "warm_start_mult_bound_push", 1e-9);
         AddIpoptStrOption(ip, "mu_strategy", "monotone");
-        AddIpoptNumOption(ip, "mu_init", 1e-6);
+        /* The start is a solved problem next to this one: its barrier is already spent,
+         * and restarting at 1e-6 only costs the iterations that bring it back down
+         * (one per stage at the default schedule, one in seven along a sweep). */
+        AddIpoptNumOption(ip, "mu_init", 1e-9);
     }
 }
 
@@ -693,6 +704,10 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
         }
         set_options(ip, opt, s - first + (have_warm ? 1 : 0), opt->max_iter);
         SetIntermediateCallback(ip, cb_iter);
+        /* A wide stage only prepares the next one: solving it tighter than its own
+         * smoothing error buys nothing (one iteration less at the default schedule). */
+        if (s < opt->n_stages - 1)
+            AddIpoptNumOption(ip, "tol", fmax(opt->tol, opt->stage_tol));
         E.last_iter = 0;
         double obj = NAN;
         enum ApplicationReturnStatus rs =

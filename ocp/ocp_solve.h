@@ -21,6 +21,7 @@ typedef struct {
     double u_max;                           /* N m, |u_i| <= u_max */
     int max_iter;                           /* Ipopt iterations per continuation stage */
     double tol;                             /* Ipopt tol */
+    double stage_tol;                       /* Ipopt tol of the stages before the last */
     double period_min;                      /* s; NaN: 0.5 of the guess period */
     double period_max;                      /* s; NaN: 2 times the guess period */
     double fixed_period;                    /* s; > 0 fixes T (used to test optimality in T) */
