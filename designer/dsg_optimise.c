@@ -92,7 +92,7 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
     if (s == DYN_SIM_OK && !isnan(row->omega_nl) && row->nl_spread < 0.01)
         return 0;
     const char *why = s == DYN_SIM_SLIDING ? "sliding"
-                      : s == DYN_SIM_LIMIT ? "sim:event_limit"
+                      : s == DYN_SIM_LIMIT ? "sim:limit"
                       : s == DYN_SIM_OK    ? "sim:no_steady_oscillation"
                                            : "sim:solver_error";
     snprintf(row->status, sizeof row->status, "%s", why);

@@ -225,13 +225,27 @@ static void script_figure1(FILE *f, png_list *l, const dsg_config *cfg, const ds
             "set style data histograms\nset style histogram clustered gap 1\n"
             "set style fill solid 0.8 border -1\nset boxwidth 0.9\n"
             "set xtics rotate by -30\nset xlabel ''\nset ylabel 'omega (rad/s)'\n"
-            "set yrange [%.6g:%.6g]\nset key outside right\n"
-            "plot 'frequencies.csv' using 2:xtic(1) title 'omega_lin', '' using 3 title "
-            "'omega_ql', \\\n     '' using 4 title 'omega_nl', '' using 5 title "
-            "'omega_opt'\n"
-            "unset title\nset style data lines\nset xtics norotate\nset yrange [*:*]\n"
-            "set style fill empty\n",
+            "set yrange [%.6g:%.6g]\nset key outside right\nplot ",
             lo - pad, hi + pad);
+    /* Only the frequencies some gait has (gnuplot rejects an all-NaN histogram column). */
+    static const char *const names[4] = {"omega_lin", "omega_ql", "omega_nl", "omega_opt"};
+    int first_col = 1;
+    for (int k = 0; k < 4; k++) {
+        int any = 0;
+        for (int i = 0; i < cfg->n_gaits; i++) {
+            const double v[] = {rows[i].omega_lin, rows[i].omega_ql, rows[i].omega_nl,
+                                rows[i].omega_opt};
+            any |= isfinite(v[k]);
+        }
+        if (!any)
+            continue;
+        fprintf(f, "%s'frequencies.csv' using %d%s title '%s'", first_col ? "" : ", ", k + 2,
+                first_col ? ":xtic(1)" : "", names[k]);
+        first_col = 0;
+    }
+    fputs("\nunset title\nset style data lines\nset xtics norotate\nset yrange [*:*]\n"
+          "set style fill empty\n",
+          f);
 }
 
 static void script_gait(FILE *f, png_list *l, const dsg_gait *g, const dsg_row *r)

@@ -34,7 +34,7 @@ static void ocp_reference(void *ctx, double psi, double x[4], double u[2])
 static const char *sim_reason(dyn_sim_status s)
 {
     return s == DYN_SIM_SLIDING ? "sliding"
-           : s == DYN_SIM_LIMIT ? "sim:event_limit"
+           : s == DYN_SIM_LIMIT ? "sim:limit"
            : s == DYN_SIM_OK    ? "ok"
                                 : "sim:solver_error";
 }

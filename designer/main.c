@@ -16,7 +16,12 @@ static volatile sig_atomic_t interrupted = 0;
 
 static void on_signal(int sig)
 {
-    (void)sig;
+    /* The first signal stops the run between gaits; a second one stops it at once. */
+    if (interrupted) {
+        signal(sig, SIG_DFL);
+        raise(sig);
+        return;
+    }
     interrupted = 1;
 }
 

@@ -317,7 +317,13 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
             next_sample = s->sample_dt;
         }
     }
+    long n_steps = 0, max_steps = s->max_steps > 0 ? s->max_steps : 5000000;
     while (!fail && t < t_end) {
+        if (++n_steps > max_steps) {
+            st->status = DYN_SIM_LIMIT;
+            snprintf(err, errlen, "more than %ld steps by t = %g s", max_steps, t);
+            break;
+        }
         int flag = CVode(mem, t_end, y, &t, CV_ONE_STEP);
         if (flag < 0) {
             st->status = DYN_SIM_SOLVER_ERROR;

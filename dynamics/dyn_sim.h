@@ -55,6 +55,8 @@ typedef struct {
     void (*on_sample)(void *ctx, double t, const double x[4], const double *xc, const double u[2]);
     double rtol, atol;
     long max_events; /* stop with DYN_SIM_LIMIT beyond this */
+    long max_steps;  /* the same for CVODE steps (0: 5 000 000): a motion that chatters
+                      * without an event still ends */
 } dyn_sim_setup;
 
 typedef struct {

@@ -189,7 +189,10 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                        .on_sample = track_sample,
                        .rtol = 1e-8,
                        .atol = 1e-10,
-                       .max_events = 1000000};
+                       .max_events = 1000000,
+                       /* About 1 100 steps a cycle on the built-in gaits (bench): twenty
+                        * times that is a motion that chatters, not a gait. */
+                       .max_steps = 20000L * (long)(sc->t_end / (100.0 * sc->sample_dt) + 1.0)};
     dyn_sim_log log = {0};
     if (dyn_simulate(&s, sc->x0, sc->t_end, &log, &run->stats, err, errlen)) {
         dyn_sim_log_free(&log);

@@ -399,6 +399,7 @@ ocp_options ocp_options_default(void)
                      .u_max = 500.0,
                      .max_iter = 500,
                      .stage_tol = 1e-6,
+                     .coarse_first = 1,
                      .tol = 1e-8,
                      .period_min = NAN,
                      .period_max = NAN,
@@ -641,6 +642,112 @@ static double exact_defect(eval_ctx *E, const double *x)
     return mx;
 }
 
+static int eval_alloc(eval_ctx *E, const layout *L)
+{
+    E->f = malloc((size_t)L->P * 4 * sizeof *E->f);
+    E->fz = malloc((size_t)L->P * 24 * sizeof *E->fz);
+    E->tq = malloc((size_t)L->P * 6 * sizeof *E->tq);
+    E->mu_acc = malloc((size_t)L->P * 4 * sizeof *E->mu_acc);
+    return E->f && E->fz && E->tq && E->mu_acc ? 0 : -1;
+}
+
+static void eval_free(eval_ctx *E)
+{
+    free(E->f);
+    free(E->fz);
+    free(E->tq);
+    free(E->mu_acc);
+    E->f = E->fz = E->tq = E->mu_acc = NULL;
+}
+
+/* The first (widest) stage on half the mesh, its solution carried over to the full one,
+ * primal and dual: the wide-smoothing problem is smooth, so half the intervals resolve
+ * it, at a quarter of the cost per iteration. Hermite-Simpson only (N even): the coarse
+ * points are every other fine point, the fine points between them come from the coarse
+ * cubic, the Simpson multipliers (the costate, mesh-independent) from the coarse interval
+ * that holds them, and the midpoint multipliers, which scale with h, halved. Returns the
+ * Ipopt status of the coarse solve (its iterations in *iters), or -1 without memory. */
+static int coarse_stage(const ocp_problem *prob, const ocp_options *opt, const layout *L,
+                        double T_guess, double T_lo, double T_hi, ocp_warm *w, int *iters)
+{
+    layout C;
+    eval_ctx E = {.prob = prob, .L = &C, .fixed_T = opt->fixed_period};
+    ocp_warm cw = {0};
+    double *g = NULL;
+    int rs = -1;
+    if (layout_build(&C, L->N / 2, OCP_HERMITE_SIMPSON) || warm_alloc(&cw, C.n, C.m) ||
+        eval_alloc(&E, &C) || !(g = malloc((size_t)C.m * sizeof *g)))
+        goto done;
+    natural_guess(prob, &C, &opt->schedule[0], T_guess, cw.x);
+    cw.x[C.iT] = opt->fixed_period > 0.0 ? opt->fixed_period : fmin(fmax(T_guess, T_lo), T_hi);
+    E.smooth = opt->schedule[0];
+    IpoptProblem ip = make_ipopt(&C, prob, opt, T_lo, T_hi);
+    if (!ip)
+        goto done;
+    set_options(ip, opt, 0, opt->max_iter);
+    SetIntermediateCallback(ip, cb_iter);
+    AddIpoptNumOption(ip, "tol", fmax(opt->tol, opt->stage_tol));
+    double obj;
+    rs = IpoptSolve(ip, cw.x, g, &obj, cw.lambda, cw.z_L, cw.z_U, &E);
+    FreeIpoptProblem(ip);
+    *iters = E.last_iter;
+    E.points_valid = 0;
+    eval_points(&E, cw.x);
+    double h = period_of(&E, cw.x) / (2.0 * C.N);
+    for (int p = 0; p < L->P; p++) {
+        double *z = w->x + NZ * p, *zl = w->z_L + NZ * p, *zu = w->z_U + NZ * p;
+        int cp = p / 2; /* coarse point at or before fine point p */
+        memcpy(zl, cw.z_L + NZ * cp, NZ * sizeof *zl);
+        memcpy(zu, cw.z_U + NZ * cp, NZ * sizeof *zu);
+        if (p % 2 == 0) {
+            memcpy(z, cw.x + NZ * cp, NZ * sizeof *z);
+            continue;
+        }
+        /* A quarter point of coarse interval k: s = 1/4 or 3/4 of it. */
+        int k = p / 4, p0 = 2 * k, pm = p0 + 1, p1 = p0 + 2;
+        double sq = (p - 4 * k) / 4.0;
+        for (int r = 0; r < 4; r++) {
+            double f0 = E.f[4 * p0 + r], fm = E.f[4 * pm + r], f1 = E.f[4 * p1 + r];
+            z[r] = cw.x[NZ * p0 + r] + h * (f0 * sq + 0.5 * (-3.0 * f0 + 4.0 * fm - f1) * sq * sq +
+                                            (2.0 * f0 - 4.0 * fm + 2.0 * f1) * sq * sq * sq / 3.0);
+        }
+        for (int i = 0; i < 2; i++) {
+            double u0 = cw.x[NZ * p0 + VU1 + i], um = cw.x[NZ * pm + VU1 + i],
+                   u1 = cw.x[NZ * p1 + VU1 + i];
+            z[VU1 + i] = u0 * (2.0 * sq - 1.0) * (sq - 1.0) + um * 4.0 * sq * (1.0 - sq) +
+                         u1 * sq * (2.0 * sq - 1.0);
+        }
+    }
+    w->x[L->iT] = cw.x[C.iT];
+    w->z_L[L->iT] = cw.z_L[C.iT];
+    w->z_U[L->iT] = cw.z_U[C.iT];
+    /* Multipliers are samples of smooth functions of time at the interval centres: a fine
+     * centre lies a quarter of a coarse interval before or after the coarse one, so it
+     * takes 3/4 of its own coarse interval's value and 1/4 of the neighbour's on that
+     * side (the other side at the ends). */
+    for (int k = 0; k < L->N; k++) {
+        int kc = k / 2, nb = k % 2 ? kc + 1 : kc - 1;
+        if (nb < 0 || nb >= C.N)
+            nb = k % 2 ? kc - 1 : kc + 1;
+        double wb = nb >= 0 && nb < C.N ? (nb > kc) == (k % 2) ? 0.25 : -0.25 : 0.0;
+        for (int r = 0; r < 4; r++) {
+            for (int b = 0; b < 2; b++) {
+                double own = cw.lambda[4 * (2 * kc + b) + r];
+                double other = wb != 0.0 ? cw.lambda[4 * (2 * nb + b) + r] : own;
+                double v = own + wb * (other - own);
+                /* The midpoint (Hermite) multipliers scale with h: halved. */
+                w->lambda[4 * (2 * k + b) + r] = b == 0 ? 0.5 * v : v;
+            }
+        }
+    }
+done:
+    free(g);
+    eval_free(&E);
+    warm_free(&cw);
+    layout_free(&C);
+    return rs;
+}
+
 int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *warm,
               ocp_result *res, char *err, size_t errlen)
 {
@@ -693,6 +800,21 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
     double t0 = now_ms();
     /* A warm start from a solved neighbour skips the wide stages. */
     int first = have_warm ? opt->n_stages - 1 : 0;
+    if (!st && !have_warm && opt->coarse_first && opt->method == OCP_HERMITE_SIMPSON &&
+        opt->n_stages >= 2 && L.N % 2 == 0 && L.N >= 20) {
+        int it = 0;
+        int rs = coarse_stage(prob, opt, &L, T_guess, T_lo, T_hi, w, &it);
+        res->stage_iterations[0] = it;
+        res->iterations += it;
+        if (rs == Solve_Succeeded || rs == Solved_To_Acceptable_Level) {
+            first = 1; /* the full mesh starts at the second stage, warm */
+        } else {
+            /* The coarse stage failed: the full mesh does it from the natural guess. */
+            natural_guess(prob, &L, &opt->schedule[0], T_guess, w->x);
+            w->x[L.iT] =
+                opt->fixed_period > 0.0 ? opt->fixed_period : fmin(fmax(w->x[L.iT], T_lo), T_hi);
+        }
+    }
     for (int s = first; s < opt->n_stages && !st; s++) {
         E.smooth = opt->schedule[s];
         E.points_valid = 0;
@@ -702,7 +824,7 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
             st = -1;
             break;
         }
-        set_options(ip, opt, s - first + (have_warm ? 1 : 0), opt->max_iter);
+        set_options(ip, opt, s - first + (have_warm || first > 0 ? 1 : 0), opt->max_iter);
         SetIntermediateCallback(ip, cb_iter);
         /* A wide stage only prepares the next one: solving it tighter than its own
          * smoothing error buys nothing (one iteration less at the default schedule). */
@@ -713,7 +835,7 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
         enum ApplicationReturnStatus rs =
             IpoptSolve(ip, w->x, g, &obj, w->lambda, w->z_L, w->z_U, &E);
         FreeIpoptProblem(ip);
-        res->stage_iterations[s] = E.last_iter;
+        res->stage_iterations[s] += E.last_iter;
         res->iterations += E.last_iter;
         res->n_stages_run = s + 1;
         res->status = rs;
@@ -730,6 +852,10 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
             snprintf(res->status_text, sizeof res->status_text, "ipopt:%s",
                      status_name(res->status));
         double T = period_of(&E, w->x);
+        /* An optimum on the period bracket is the bracket's, not the gait's. */
+        if (ok && opt->fixed_period <= 0.0 &&
+            (T <= T_lo * (1.0 + 1e-6) || T >= T_hi * (1.0 - 1e-6)))
+            snprintf(res->status_text, sizeof res->status_text, "ocp:period_at_bound");
         res->T_opt = T;
         res->omega_opt = 2.0 * M_PI / T;
         res->effort_rms = sqrt(fmax(res->objective, 0.0));

@@ -22,6 +22,7 @@ typedef struct {
     int max_iter;                           /* Ipopt iterations per continuation stage */
     double tol;                             /* Ipopt tol */
     double stage_tol;                       /* Ipopt tol of the stages before the last */
+    int coarse_first;                       /* 1: the first stage on half the mesh */
     double period_min;                      /* s; NaN: 0.5 of the guess period */
     double period_max;                      /* s; NaN: 2 times the guess period */
     double fixed_period;                    /* s; > 0 fixes T (used to test optimality in T) */

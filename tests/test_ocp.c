@@ -196,6 +196,21 @@ static void test_builtin_gaits(void **state)
             worst = fmax(worst, fabs(x[1] - y[0]) + fabs(x[0] - y[1]) + fabs(x[3] - y[2]));
         }
         assert_true(worst < 1e-12);
+        /* The first stage on half the mesh is only a path: the whole continuation on the
+         * full mesh reaches the same optimum of the same discretisation. */
+        ocp_result full;
+        ocp_options of = o;
+        of.coarse_first = 0;
+        assert_int_equal(solve(&fx, gi, of, &full), 0);
+        assert_string_equal(full.status_text, "ok");
+        printf("           coarse first stage: %d+%d iterations, full mesh: %d+%d; dT/T %.1e, "
+               "d obj %.1e\n",
+               res.stage_iterations[0], res.stage_iterations[1], full.stage_iterations[0],
+               full.stage_iterations[1], fabs(full.T_opt - res.T_opt) / res.T_opt,
+               fabs(full.objective - res.objective) / res.objective);
+        assert_true(fabs(full.T_opt - res.T_opt) < 1e-8 * res.T_opt);
+        assert_true(fabs(full.objective - res.objective) < 1e-8 * res.objective);
+        ocp_result_free(&full);
         /* Optimality in T: fixing the period 1% away costs effort. */
         for (int s = -1; s <= 1; s += 2) {
             ocp_result fixed;
