@@ -313,7 +313,7 @@ static void script_sweep(FILE *f, png_list *l, const dsg_gait *g)
           f);
 }
 
-/* gnuplot on the PATH, or NULL. */
+/* 1 when gnuplot is on the PATH. */
 static int have_gnuplot(void)
 {
     const char *path = getenv("PATH");

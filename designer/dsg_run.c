@@ -130,6 +130,9 @@ static int read_all(int fd, void *buf, size_t n)
     return 1;
 }
 
+/* A worker is a process of its own: it ends with _exit (no atexit handlers or stdio
+ * buffers of the parent run twice), and when its parent has gone there is nobody to
+ * report to. */
 static void worker_report(void *ctx, int gait, const dsg_row *row, int failed)
 {
     worker_ctx *w = ctx;
