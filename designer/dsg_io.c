@@ -2,6 +2,7 @@
 
 #include <dirent.h>
 #include <errno.h>
+#include <math.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -87,4 +88,29 @@ void dsg_remove_temporaries(const char *dir)
         }
     }
     closedir(d);
+}
+
+void dsg_put_num(FILE *f, double v)
+{
+    if (isnan(v))
+        fputs("nan", f);
+    else if (isinf(v))
+        fputs(v > 0 ? "inf" : "-inf", f);
+    else
+        fprintf(f, "%.10g", v);
+}
+
+int dsg_write_table(const char *dir, const char *file, const char *header, const double *rows,
+                    int n_rows, int n_cols, char *err, size_t errlen)
+{
+    dsg_afile af = {0};
+    if (dsg_afile_open(&af, dir, file, err, errlen))
+        return -1;
+    fprintf(af.f, "%s\n", header);
+    for (int k = 0; k < n_rows; k++)
+        for (int j = 0; j < n_cols; j++) {
+            dsg_put_num(af.f, rows[(size_t)k * n_cols + j]);
+            fputc(j + 1 < n_cols ? ',' : '\n', af.f);
+        }
+    return dsg_afile_commit(&af, err, errlen);
 }

@@ -21,6 +21,14 @@ int dsg_afile_commit(dsg_afile *af, char *err, size_t errlen);
 /* Drops a file that will not be committed. */
 void dsg_afile_abort(dsg_afile *af);
 
+/* A number in a CSV file: full precision, "nan", "inf" and "-inf" spelled out. */
+void dsg_put_num(FILE *f, double v);
+
+/* Writes DIR/FILE atomically: the header line, then n_rows rows of n_cols numbers
+ * (row-major). Returns 0, or -1 with a message. */
+int dsg_write_table(const char *dir, const char *file, const char *header, const double *rows,
+                    int n_rows, int n_cols, char *err, size_t errlen);
+
 /* Creates DIR and its parents, and checks that a file can be written in it. */
 int dsg_prepare_dir(const char *dir, char *err, size_t errlen);
 

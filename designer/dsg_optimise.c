@@ -77,6 +77,14 @@ int dsg_optimise_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_
     return strcmp(res->status_text, "ok") != 0;
 }
 
+const char *dsg_sim_reason(int s, const char *if_ok)
+{
+    return s == DYN_SIM_SLIDING ? "sliding"
+           : s == DYN_SIM_LIMIT ? "sim:limit"
+           : s == DYN_SIM_OK    ? if_ok
+                                : "sim:solver_error";
+}
+
 int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
 {
     const dsg_gait *g = &cfg->gaits[gi];
@@ -91,11 +99,7 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
      * gait: its frequency is reported, but as a failure. */
     if (s == DYN_SIM_OK && !isnan(row->omega_nl) && row->nl_spread < 0.01)
         return 0;
-    const char *why = s == DYN_SIM_SLIDING ? "sliding"
-                      : s == DYN_SIM_LIMIT ? "sim:limit"
-                      : s == DYN_SIM_OK    ? "sim:no_steady_oscillation"
-                                           : "sim:solver_error";
-    snprintf(row->status, sizeof row->status, "%s", why);
+    snprintf(row->status, sizeof row->status, "%s", dsg_sim_reason(s, "sim:no_steady_oscillation"));
     return 1;
 }
 

@@ -63,17 +63,6 @@ int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row)
     return 0;
 }
 
-/* Numbers in CSV files: full precision, "inf" and "nan" spelled out. */
-static void put_num(FILE *f, double v)
-{
-    if (isnan(v))
-        fputs("nan", f);
-    else if (isinf(v))
-        fputs(v > 0 ? "inf" : "-inf", f);
-    else
-        fprintf(f, "%.10g", v);
-}
-
 static void put_gait_columns(FILE *f, const dsg_gait *g, const dsg_row *r)
 {
     const dyn_contact *c = &g->contact;
@@ -82,7 +71,7 @@ static void put_gait_columns(FILE *f, const dsg_gait *g, const dsg_row *r)
     const double v[] = {c->alpha, c->delta, c->gamma,     c->eps,     F_max,
                         r->area,  r->N_df,  r->omega_lin, r->omega_ql};
     for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
-        put_num(f, v[k]);
+        dsg_put_num(f, v[k]);
         if (k + 1 < sizeof v / sizeof v[0])
             fputc(',', f);
     }
@@ -122,25 +111,25 @@ int dsg_write_summary(const char *dir, const dsg_config *cfg, const dsg_row *row
         const double a[] = {r->omega_nl, r->amp_nl, r->omega_opt, r->T_opt, r->effort_rms};
         for (size_t k = 0; k < sizeof a / sizeof a[0]; k++) {
             fputc(',', af.f);
-            put_num(af.f, a[k]);
+            dsg_put_num(af.f, a[k]);
         }
         fprintf(af.f, ",%s,%d,", r->status, r->iterations);
-        put_num(af.f, r->solve_ms);
+        dsg_put_num(af.f, r->solve_ms);
         const double b[] = {r->track_period, r->track_err_rms, r->track_effort_rms,
                             r->omega_inphase, r->defect_exact};
         for (size_t k = 0; k < sizeof b / sizeof b[0]; k++) {
             fputc(',', af.f);
-            put_num(af.f, b[k]);
+            dsg_put_num(af.f, b[k]);
         }
         fprintf(af.f, ",%s,%s,%d", cfg->gaits[i].match, r->track_status, r->track_settle_cycles);
         const double d[] = {r->track_push_cycles, r->track_push_err_peak, r->track_mis_period,
                             r->track_mis_err_rms, r->track_mis_effort_rms};
         for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
             fputc(',', af.f);
-            put_num(af.f, d[k]);
+            dsg_put_num(af.f, d[k]);
         }
         fputc(',', af.f);
-        put_num(af.f, r->nl_spread);
+        dsg_put_num(af.f, r->nl_spread);
         fprintf(af.f, ",%ld,%ld,%ld,%ld,%ld,%ld,%ld,%ld\n", r->sim_steps, r->sim_rhs, r->sim_jac,
                 r->sim_events, r->track_steps, r->track_rhs_evals, r->track_jac_evals,
                 r->track_events);

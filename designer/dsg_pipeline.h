@@ -58,6 +58,10 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_res
 int dsg_run_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm, dsg_row *row,
                  ocp_warm *warm_out);
 
+/* The status text of a simulation that ended with s ("sliding", "sim:limit", ...), or
+ * if_ok when it ran to its end. */
+const char *dsg_sim_reason(int s, const char *if_ok);
+
 /* Writes DIR/analysis.csv atomically. Returns 0, or -1 with a message. */
 int dsg_write_analysis(const char *dir, const dsg_config *cfg, const dsg_row *rows, char *err,
                        size_t errlen);

@@ -30,14 +30,6 @@ static int solved(const dsg_row *r, const int *done, int i)
     return done[i] && isfinite(r[i].T_opt);
 }
 
-static void put(FILE *f, double v)
-{
-    if (isfinite(v))
-        fprintf(f, "%.10g", v);
-    else
-        fputs("nan", f);
-}
-
 /* Figure 1(b) data: the exact normal force phi(q) of every gait with contact. */
 static int write_forces(const char *dir, const dsg_config *cfg, char *err, size_t errlen)
 {
@@ -54,11 +46,11 @@ static int write_forces(const char *dir, const dsg_config *cfg, char *err, size_
     enum { N = 800 };
     for (int k = 0; k <= N; k++) {
         double q = -amax + 2.0 * amax * k / N;
-        put(af.f, q);
+        dsg_put_num(af.f, q);
         for (int i = 0; i < cfg->n_gaits; i++) {
             const dyn_contact *c = &cfg->gaits[i].contact;
             fputc(',', af.f);
-            put(af.f, fabs(q) <= c->alpha ? dyn_contact_force(c, q) : NAN);
+            dsg_put_num(af.f, fabs(q) <= c->alpha ? dyn_contact_force(c, q) : NAN);
         }
         fputc('\n', af.f);
     }
@@ -79,7 +71,7 @@ static int write_frequencies(const char *dir, const dsg_config *cfg, const dsg_r
         const double v[] = {r->omega_lin, r->omega_ql, r->omega_nl, r->omega_opt};
         for (int k = 0; k < 4; k++) {
             fputc(',', af.f);
-            put(af.f, v[k]);
+            dsg_put_num(af.f, v[k]);
         }
         fputc('\n', af.f);
     }
@@ -108,7 +100,7 @@ static int write_sweep(const char *dir, const dsg_config *cfg, const dsg_row *ro
         for (int k = 0; k < 6; k++) {
             if (k)
                 fputc(',', af.f);
-            put(af.f, v[k]);
+            dsg_put_num(af.f, v[k]);
         }
         fputc('\n', af.f);
     }

@@ -2,6 +2,7 @@
  * model mismatch, their summary figures and DIR/<gait>_track.csv. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -31,29 +32,13 @@ static void ocp_reference(void *ctx, double psi, double x[4], double u[2])
     ocp_sample(res, s * res->T_opt, x, u);
 }
 
-static const char *sim_reason(dyn_sim_status s)
-{
-    return s == DYN_SIM_SLIDING ? "sliding"
-           : s == DYN_SIM_LIMIT ? "sim:limit"
-           : s == DYN_SIM_OK    ? "ok"
-                                : "sim:solver_error";
-}
-
 static int write_track_csv(const char *dir, const char *name, const dyn_track_run *run, char *err,
                            size_t errlen)
 {
     char file[256];
     snprintf(file, sizeof file, "%s_track.csv", name);
-    dsg_afile af = {0};
-    if (dsg_afile_open(&af, dir, file, err, errlen))
-        return -1;
-    fputs("t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c\n", af.f);
-    for (int k = 0; k < run->n_samples; k++) {
-        const double *r = run->samples + (size_t)k * DYN_TRACK_COLS;
-        for (int j = 0; j < DYN_TRACK_COLS; j++)
-            fprintf(af.f, j + 1 < DYN_TRACK_COLS ? "%.10g," : "%.10g\n", r[j]);
-    }
-    return dsg_afile_commit(&af, err, errlen);
+    return dsg_write_table(dir, file, "t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c", run->samples,
+                           run->n_samples, DYN_TRACK_COLS, err, errlen);
 }
 
 /* The start scenario cycle by cycle, for the settling plot. */
@@ -62,14 +47,20 @@ static int write_cycles_csv(const char *dir, const char *name, const dyn_track_r
 {
     char file[256];
     snprintf(file, sizeof file, "%s_track_cycles.csv", name);
-    dsg_afile af = {0};
-    if (dsg_afile_open(&af, dir, file, err, errlen))
+    double *t = malloc((size_t)(run->n_cycles ? run->n_cycles : 1) * 5 * sizeof *t);
+    if (!t) {
+        snprintf(err, errlen, "out of memory for %s", file);
         return -1;
-    fputs("cycle,t_start,period,err_rms,effort_rms\n", af.f);
-    for (int k = 0; k < run->n_cycles; k++)
-        fprintf(af.f, "%d,%.10g,%.10g,%.10g,%.10g\n", k, run->cycle_start[k], run->period[k],
-                run->err_rms[k], run->effort_rms[k]);
-    return dsg_afile_commit(&af, err, errlen);
+    }
+    for (int k = 0; k < run->n_cycles; k++) {
+        const double row[5] = {k, run->cycle_start[k], run->period[k], run->err_rms[k],
+                               run->effort_rms[k]};
+        memcpy(t + 5 * k, row, sizeof row);
+    }
+    int st = dsg_write_table(dir, file, "cycle,t_start,period,err_rms,effort_rms", t, run->n_cycles,
+                             5, err, errlen);
+    free(t);
+    return st;
 }
 
 /* Largest relative deviation of the last n periods from their mean. */
@@ -125,7 +116,8 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_res
     row->track_sim_cycles = run.n_cycles;
     int failed = 0;
     if (run.stats.status != DYN_SIM_OK) {
-        snprintf(row->track_status, sizeof row->track_status, "%s", sim_reason(run.stats.status));
+        snprintf(row->track_status, sizeof row->track_status, "%s",
+                 dsg_sim_reason(run.stats.status, "ok"));
         failed = 1;
     } else {
         dyn_track_tail(&run, TRACK_TAIL, &row->track_period, &row->track_err_rms,
@@ -159,7 +151,7 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_res
                 row->track_push_cycles = t_rec / T;
             } else {
                 snprintf(row->track_status, sizeof row->track_status, "push:%s",
-                         sim_reason(run.stats.status));
+                         dsg_sim_reason(run.stats.status, "ok"));
             }
             dyn_track_run_free(&run);
         }
@@ -188,7 +180,7 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_res
                 snprintf(row->track_status, sizeof row->track_status, "mismatch:unsteady");
         } else {
             snprintf(row->track_status, sizeof row->track_status, "mismatch:%s",
-                     sim_reason(run.stats.status));
+                     dsg_sim_reason(run.stats.status, "ok"));
         }
         dyn_track_run_free(&run);
     }

@@ -419,11 +419,19 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
     return fail ? -1 : 0;
 }
 
+/* The gait-mode coordinate is eta = z' J q / (z' J z); J z is also the direction of a
+ * torque along the mode. Returns z' J z. */
+static double gait_direction(const dyn_model *m, const double z[2], double Jz[2])
+{
+    Jz[0] = m->J[0][0] * z[0] + m->J[0][1] * z[1];
+    Jz[1] = m->J[1][0] * z[0] + m->J[1][1] * z[1];
+    return z[0] * Jz[0] + z[1] * Jz[1];
+}
+
 void dyn_gait_coordinate(const dyn_model *m, const double z[2], const double x[4], double *eta,
                          double *deta)
 {
-    double Jz[2] = {m->J[0][0] * z[0] + m->J[0][1] * z[1], m->J[1][0] * z[0] + m->J[1][1] * z[1]};
-    double zJz = z[0] * Jz[0] + z[1] * Jz[1];
+    double Jz[2], zJz = gait_direction(m, z, Jz);
     *eta = (Jz[0] * x[0] + Jz[1] * x[1]) / zJz;
     *deta = (Jz[0] * x[2] + Jz[1] * x[3]) / zJz;
 }
@@ -435,13 +443,9 @@ void dyn_natural_feedback(void *ctx, double t, const double x[4], const double *
     (void)xc;
     (void)du_dxc;
     const dyn_natural_fb *fb = ctx;
-    const dyn_model *m = fb->model;
-    /* Gait-mode velocity eta' = z' J q' / (z' J z); J z is the torque direction. */
-    double Jz[2] = {m->J[0][0] * fb->z[0] + m->J[0][1] * fb->z[1],
-                    m->J[1][0] * fb->z[0] + m->J[1][1] * fb->z[1]};
-    double zJz = fb->z[0] * Jz[0] + fb->z[1] * Jz[1];
+    double Jz[2], zJz = gait_direction(fb->model, fb->z, Jz);
     double w[2] = {Jz[0] / zJz, Jz[1] / zJz};
-    double deta = w[0] * x[2] + w[1] * x[3], g = m->mu + fb->kappa;
+    double deta = w[0] * x[2] + w[1] * x[3], g = fb->model->mu + fb->kappa;
     for (int i = 0; i < 2; i++) {
         u[i] = Jz[i] * g * deta;
         for (int k = 0; k < 2; k++) {

@@ -489,6 +489,29 @@ static void natural_guess(const ocp_problem *prob, const layout *L, const dyn_sm
     x[L->iT] = T;
 }
 
+/* The natural guess with its period inside the bracket (a fixed period is a bracket of
+ * width zero). */
+static void start_guess(const ocp_problem *prob, const layout *L, const ocp_options *opt,
+                        double T_guess, double T_lo, double T_hi, double *x)
+{
+    natural_guess(prob, L, &opt->schedule[0], T_guess, x);
+    x[L->iT] = fmin(fmax(x[L->iT], T_lo), T_hi);
+}
+
+/* Hermite-Simpson's own interpolant on an interval of length h at s in [0, 1] (Kelly
+ * 2017): the state is cubic, its derivative the quadratic through f_k, f_m, f_k+1; the
+ * control is the quadratic through u_k, u_m, u_k+1. */
+static double hs_state(double x0, double f0, double fm, double f1, double h, double s)
+{
+    return x0 + h * (f0 * s + 0.5 * (-3.0 * f0 + 4.0 * fm - f1) * s * s +
+                     (2.0 * f0 - 4.0 * fm + 2.0 * f1) * s * s * s / 3.0);
+}
+
+static double hs_control(double u0, double um, double u1, double s)
+{
+    return u0 * (2.0 * s - 1.0) * (s - 1.0) + um * 4.0 * s * (1.0 - s) + u1 * s * (2.0 * s - 1.0);
+}
+
 static int warm_alloc(ocp_warm *w, int n, int m)
 {
     w->n = n;
@@ -678,8 +701,7 @@ static int coarse_stage(const ocp_problem *prob, const ocp_options *opt, const l
     if (layout_build(&C, L->N / 2, OCP_HERMITE_SIMPSON) || warm_alloc(&cw, C.n, C.m) ||
         eval_alloc(&E, &C) || !(g = malloc((size_t)C.m * sizeof *g)))
         goto done;
-    natural_guess(prob, &C, &opt->schedule[0], T_guess, cw.x);
-    cw.x[C.iT] = opt->fixed_period > 0.0 ? opt->fixed_period : fmin(fmax(T_guess, T_lo), T_hi);
+    start_guess(prob, &C, opt, T_guess, T_lo, T_hi, cw.x);
     E.smooth = opt->schedule[0];
     IpoptProblem ip = make_ipopt(&C, prob, opt, T_lo, T_hi);
     if (!ip)
@@ -706,17 +728,12 @@ static int coarse_stage(const ocp_problem *prob, const ocp_options *opt, const l
         /* A quarter point of coarse interval k: s = 1/4 or 3/4 of it. */
         int k = p / 4, p0 = 2 * k, pm = p0 + 1, p1 = p0 + 2;
         double sq = (p - 4 * k) / 4.0;
-        for (int r = 0; r < 4; r++) {
-            double f0 = E.f[4 * p0 + r], fm = E.f[4 * pm + r], f1 = E.f[4 * p1 + r];
-            z[r] = cw.x[NZ * p0 + r] + h * (f0 * sq + 0.5 * (-3.0 * f0 + 4.0 * fm - f1) * sq * sq +
-                                            (2.0 * f0 - 4.0 * fm + 2.0 * f1) * sq * sq * sq / 3.0);
-        }
-        for (int i = 0; i < 2; i++) {
-            double u0 = cw.x[NZ * p0 + VU1 + i], um = cw.x[NZ * pm + VU1 + i],
-                   u1 = cw.x[NZ * p1 + VU1 + i];
-            z[VU1 + i] = u0 * (2.0 * sq - 1.0) * (sq - 1.0) + um * 4.0 * sq * (1.0 - sq) +
-                         u1 * sq * (2.0 * sq - 1.0);
-        }
+        for (int r = 0; r < 4; r++)
+            z[r] = hs_state(cw.x[NZ * p0 + r], E.f[4 * p0 + r], E.f[4 * pm + r], E.f[4 * p1 + r], h,
+                            sq);
+        for (int i = 0; i < 2; i++)
+            z[VU1 + i] = hs_control(cw.x[NZ * p0 + VU1 + i], cw.x[NZ * pm + VU1 + i],
+                                    cw.x[NZ * p1 + VU1 + i], sq);
     }
     w->x[L->iT] = cw.x[C.iT];
     w->z_L[L->iT] = cw.z_L[C.iT];
@@ -766,13 +783,9 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
         snprintf(err, errlen, "out of memory laying out N = %d", opt->intervals);
         return -1;
     }
-    E.f = malloc((size_t)L.P * 4 * sizeof *E.f);
-    E.fz = malloc((size_t)L.P * 24 * sizeof *E.fz);
-    E.tq = malloc((size_t)L.P * 6 * sizeof *E.tq);
-    E.mu_acc = malloc((size_t)L.P * 4 * sizeof *E.mu_acc);
     double *g = malloc((size_t)L.m * sizeof *g);
     int st = 0;
-    if (!E.f || !E.fz || !E.tq || !E.mu_acc || !g) {
+    if (eval_alloc(&E, &L) || !g) {
         snprintf(err, errlen, "out of memory for N = %d", opt->intervals);
         st = -1;
     }
@@ -789,13 +802,10 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
             memcpy(w->z_L, warm->z_L, (size_t)L.n * sizeof *w->z_L);
             memcpy(w->z_U, warm->z_U, (size_t)L.n * sizeof *w->z_U);
             memcpy(w->lambda, warm->lambda, (size_t)L.m * sizeof *w->lambda);
-        } else {
-            natural_guess(prob, &L, &opt->schedule[0], T_guess, w->x);
-        }
-        if (opt->fixed_period > 0.0)
-            w->x[L.iT] = opt->fixed_period;
-        else
             w->x[L.iT] = fmin(fmax(w->x[L.iT], T_lo), T_hi);
+        } else {
+            start_guess(prob, &L, opt, T_guess, T_lo, T_hi, w->x);
+        }
     }
     double t0 = now_ms();
     /* A warm start from a solved neighbour skips the wide stages. */
@@ -810,9 +820,7 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
             first = 1; /* the full mesh starts at the second stage, warm */
         } else {
             /* The coarse stage failed: the full mesh does it from the natural guess. */
-            natural_guess(prob, &L, &opt->schedule[0], T_guess, w->x);
-            w->x[L.iT] =
-                opt->fixed_period > 0.0 ? opt->fixed_period : fmin(fmax(w->x[L.iT], T_lo), T_hi);
+            start_guess(prob, &L, opt, T_guess, T_lo, T_hi, w->x);
         }
     }
     for (int s = first; s < opt->n_stages && !st; s++) {
@@ -885,10 +893,7 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
         }
     }
     free(g);
-    free(E.f);
-    free(E.fz);
-    free(E.tq);
-    free(E.mu_acc);
+    eval_free(&E);
     layout_free(&L);
     if (st)
         ocp_result_free(res);
@@ -917,18 +922,10 @@ void ocp_sample(const ocp_result *res, double t, double x[4], double u[2])
     double xs[4], us[2];
     if (res->method == OCP_HERMITE_SIMPSON) {
         int p0 = 2 * k, pm = p0 + 1, p1 = p0 + 2;
-        for (int r = 0; r < 4; r++) {
-            double f0 = res->f[p0][r], fm = res->f[pm][r], f1 = res->f[p1][r];
-            /* Cubic state of Hermite-Simpson (Kelly 2017): x' is the quadratic through
-             * f_k, f_m, f_k+1. */
-            xs[r] = res->x[p0][r] + h * (f0 * s + 0.5 * (-3.0 * f0 + 4.0 * fm - f1) * s * s +
-                                         (2.0 * f0 - 4.0 * fm + 2.0 * f1) * s * s * s / 3.0);
-        }
-        for (int i = 0; i < 2; i++) {
-            double u0 = res->u[p0][i], um = res->u[pm][i], u1 = res->u[p1][i];
-            us[i] = u0 * (2.0 * s - 1.0) * (s - 1.0) + um * 4.0 * s * (1.0 - s) +
-                    u1 * s * (2.0 * s - 1.0);
-        }
+        for (int r = 0; r < 4; r++)
+            xs[r] = hs_state(res->x[p0][r], res->f[p0][r], res->f[pm][r], res->f[p1][r], h, s);
+        for (int i = 0; i < 2; i++)
+            us[i] = hs_control(res->u[p0][i], res->u[pm][i], res->u[p1][i], s);
     } else {
         for (int r = 0; r < 4; r++) {
             double f0 = res->f[k][r], f1 = res->f[k + 1][r];
