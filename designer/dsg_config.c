@@ -451,15 +451,8 @@ static int build_model(const ctx_t *c, const raw_model *rm, dsg_config *cfg)
             need_finite(c, "model.damping", rm->damping, &p.damping))
             return -1;
     }
-    if (!(p.leg_mass > 0.0))
-        return fail(c, "model.leg_mass", "must be positive (got %g)", p.leg_mass);
-    if (!(p.leg_length > 0.0))
-        return fail(c, "model.leg_length", "must be positive (got %g)", p.leg_length);
-    if (!(p.gravity >= 0.0))
-        return fail(c, "model.gravity", "must be non-negative (got %g)", p.gravity);
-    if (!(p.damping >= 0.0))
-        return fail(c, "model.damping", "must be non-negative (got %g)", p.damping);
-    /* Bounds far beyond any robot, so that the model stays finite. */
+    /* Mass and length positive, the rest non-negative, within bounds far beyond any robot
+     * so that the model stays finite. */
     if (need_range(c, "model.leg_mass", p.leg_mass, 0.0, 1, 1e6) ||
         need_range(c, "model.leg_length", p.leg_length, 0.0, 1, 1e3) ||
         need_range(c, "model.gravity", p.gravity, 0.0, 0, 1e3) ||
@@ -544,20 +537,13 @@ static int build_ocp(const ctx_t *c, const raw_ocp *ro, ocp_options *o)
         need_finite(c, "ocp.period_min", ro->period_min, &o->period_min) ||
         need_finite(c, "ocp.period_max", ro->period_max, &o->period_max))
         return -1;
-    if (!(o->u_max > 0.0))
-        return fail(c, "ocp.u_max", "must be positive (got %g)", o->u_max);
-    if (!(o->tol > 0.0))
-        return fail(c, "ocp.tol", "must be positive (got %g)", o->tol);
     if (need_range(c, "ocp.u_max", o->u_max, 0.0, 1, 1e9) ||
         need_range(c, "ocp.tol", o->tol, 0.0, 1, 1.0) ||
         (ro->period_min && need_range(c, "ocp.period_min", o->period_min, 0.0, 1, 1e6)) ||
         (ro->period_max && need_range(c, "ocp.period_max", o->period_max, 0.0, 1, 1e6)))
         return -1;
-    if (ro->period_min && !(o->period_min > 0.0))
-        return fail(c, "ocp.period_min", "must be positive (got %g)", o->period_min);
-    if (ro->period_max && !(o->period_max > (ro->period_min ? o->period_min : 0.0)))
-        return fail(c, "ocp.period_max", "must be positive and above period_min (got %g)",
-                    o->period_max);
+    if (ro->period_max && ro->period_min && !(o->period_max > o->period_min))
+        return fail(c, "ocp.period_max", "must be above period_min (got %g)", o->period_max);
     if (ro->max_iter) {
         if (*ro->max_iter < 0)
             return fail(c, "ocp.max_iter", "must be non-negative (got %d)", *ro->max_iter);
@@ -622,8 +608,6 @@ static int check_gait(const ctx_t *c, int gi, const raw_gait *g, const gait_valu
         return fail(c, GPATH("alpha"), "must lie in (0, pi/2) (got %g)", alpha);
     if (!isnan(delta) && !(delta > 0.0 && delta <= 1.0))
         return fail(c, GPATH("delta"), "must lie in (0, 1] (got %g)", delta);
-    if (!isnan(gv->v[4]) && !(gv->v[4] > 0.0))
-        return fail(c, GPATH("u_max"), "must be positive (got %g)", gv->v[4]);
     if (!isnan(gv->v[4]) && need_range(c, GPATH("u_max"), gv->v[4], 0.0, 1, 1e9))
         return -1;
     if (need_whole(c, GPATH("max_iter")))
@@ -634,8 +618,6 @@ static int check_gait(const ctx_t *c, int gi, const raw_gait *g, const gait_valu
     case DYN_GAIT_WALKING:
         if (isnan(F_w))
             return fail(c, GPATH("F_w"), "a walking gait needs F_w (N)");
-        if (!(F_w > 0.0) || isinf(F_w))
-            return fail(c, GPATH("F_w"), "must be positive and finite (got %g)", F_w);
         if (need_range(c, GPATH("F_w"), F_w, 0.0, 1, 1e9))
             return -1;
         if (!isnan(delta) && delta != 1.0)
@@ -661,8 +643,6 @@ static int check_gait(const ctx_t *c, int gi, const raw_gait *g, const gait_valu
                         "a free gait has no ground contact");
         break;
     }
-    if (!isnan(gamma) && (!(gamma > 0.0) || isinf(gamma)))
-        return fail(c, GPATH("gamma"), "must be positive and finite (got %g)", gamma);
     if (!isnan(gamma) && need_range(c, GPATH("gamma"), gamma, 0.0, 1, 1e12))
         return -1;
 #undef GPATH

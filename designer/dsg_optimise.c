@@ -39,6 +39,14 @@ int dsg_write_gait_csv(const char *dir, const char *name, const dsg_gait *g, con
     return dsg_afile_commit(&af, err, errlen);
 }
 
+ocp_problem dsg_ocp_problem(const dsg_config *cfg, int gi, const dsg_row *row)
+{
+    return (ocp_problem){.model = &cfg->model,
+                         .contact = &cfg->gaits[gi].contact,
+                         .omega_guess = row->omega_ql,
+                         .mode = {row->mode_ql[0], row->mode_ql[1]}};
+}
+
 int dsg_optimise_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm,
                       dsg_row *row, ocp_result *res)
 {
@@ -51,10 +59,7 @@ int dsg_optimise_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_
      * not is restarted cold (dsg_run_gait) rather than left to wander. */
     if (warm && opt.max_iter > 100)
         opt.max_iter = 100;
-    ocp_problem prob = {.model = &cfg->model,
-                        .contact = &g->contact,
-                        .omega_guess = row->omega_ql,
-                        .mode = {row->mode_ql[0], row->mode_ql[1]}};
+    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
     char err[512];
     if (ocp_solve(&prob, &opt, warm, res, err, sizeof err)) {
         snprintf(row->status, sizeof row->status, "ocp:setup_failed");

@@ -38,6 +38,10 @@ typedef struct {
 /* Natural-frequency analysis of gait gi into row. Returns 0, or -1 (row->status says why). */
 int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row);
 
+/* The optimiser's problem for analysed gait gi: plant, contact, the quasi-linear
+ * oscillation as guess. */
+ocp_problem dsg_ocp_problem(const dsg_config *cfg, int gi, const dsg_row *row);
+
 /* Optimal gait of gait gi (after dsg_analyze_gait); writes DIR/<gait>.csv. Returns 0 when
  * the gait is done, 1 when it failed (row->status says why). `warm` may be NULL. */
 int dsg_optimise_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm,

@@ -249,19 +249,21 @@ static void script_gait(FILE *f, png_list *l, const dsg_gait *g, const dsg_row *
     set_output(f, l, png);
     fputs("set multiplot layout 3,1 title ", f);
     quoted(f, g->name);
-    fputs("\nset key inside right top\nset xlabel ''\nset ylabel 'q (rad)'\nplot ", f);
-    quoted(f, csv);
-    fputs(" using 1:2 with lines lw 2 title 'q1', '' using 1:3 with lines lw 2 title 'q2'\n"
-          "set ylabel 'dq/dt (rad/s)'\nplot ",
-          f);
-    quoted(f, csv);
-    fputs(" using 1:4 with lines lw 2 title 'dq1', '' using 1:5 with lines lw 2 title 'dq2'\n"
-          "set xlabel 't (s)'\nset ylabel 'u (N m)'\nplot ",
-          f);
-    quoted(f, csv);
-    fputs(" using 1:6 with lines lw 2 title 'u1', '' using 1:7 with lines lw 2 title 'u2'\n"
-          "unset multiplot\n",
-          f);
+    fputs("\nset key inside right top\n", f);
+    /* Angles, velocities, torques: columns 2-3, 4-5, 6-7 of the gait's file. */
+    static const struct {
+        const char *ylabel, *name;
+    } panel[3] = {{"q (rad)", "q"}, {"dq/dt (rad/s)", "dq"}, {"u (N m)", "u"}};
+    for (int k = 0; k < 3; k++) {
+        fprintf(f, "set xlabel '%s'\nset ylabel '%s'\nplot ", k == 2 ? "t (s)" : "",
+                panel[k].ylabel);
+        quoted(f, csv);
+        fprintf(f,
+                " using 1:%d with lines lw 2 title '%s1', '' using 1:%d with lines lw 2 title "
+                "'%s2'\n",
+                2 + 2 * k, panel[k].name, 3 + 2 * k, panel[k].name);
+    }
+    fputs("unset multiplot\n", f);
     if (r->track_sim_cycles <= 0)
         return;
     snprintf(png, sizeof png, "%s_track.png", g->name);

@@ -23,6 +23,41 @@ void dsg_warm_chains(const dsg_config *cfg, int chain_length, int warm, int *fro
     }
 }
 
+int dsg_optimise_chains(const dsg_config *cfg, int chain_length, int warm, double *T,
+                        double *effort, double *ms)
+{
+    int *from = malloc((size_t)(cfg->n_gaits ? cfg->n_gaits : 1) * sizeof *from);
+    if (!from)
+        return -1;
+    dsg_warm_chains(cfg, chain_length, warm, from);
+    ocp_warm prev = {0};
+    int total = 0;
+    for (int i = 0; i < cfg->n_gaits && total >= 0; i++) {
+        dsg_row row;
+        ocp_result res;
+        char err[256];
+        if (dsg_analyze_gait(cfg, i, &row)) {
+            total = -1;
+            break;
+        }
+        ocp_problem prob = dsg_ocp_problem(cfg, i, &row);
+        if (ocp_solve(&prob, &cfg->ocp, from[i] >= 0 ? &prev : NULL, &res, err, sizeof err)) {
+            total = -1;
+            break;
+        }
+        T[i] = res.T_opt;
+        effort[i] = res.effort_rms;
+        *ms += res.solve_ms;
+        total = strcmp(res.status_text, "ok") == 0 && ocp_warm_copy(&prev, &res.warm) == 0
+                    ? total + res.iterations
+                    : -1;
+        ocp_result_free(&res);
+    }
+    ocp_warm_free(&prev);
+    free(from);
+    return total;
+}
+
 static double now_ms(void)
 {
     struct timespec ts;

@@ -28,7 +28,14 @@ dsg_run_options dsg_run_options_default(void);
 int dsg_run_library(const dsg_config *cfg, const char *dir, const dsg_run_options *o, dsg_row *rows,
                     int *done, char *err, size_t errlen);
 
-/* Warm-start chains: chain_of[i] is the index of the gait gait i starts from, or -1. */
+/* The optimiser alone over every gait of cfg, one after another, warm-started along
+ * dsg_warm_chains (warm = 0: each from its natural oscillation). Fills T (s) and effort
+ * (N m) per gait and adds the solve time to *ms. Returns the total iterations, or -1 when
+ * a gait does not solve. */
+int dsg_optimise_chains(const dsg_config *cfg, int chain_length, int warm, double *T,
+                        double *effort, double *ms);
+
+/* Warm-start chains: from[i] is the index of the gait gait i starts from, or -1. */
 void dsg_warm_chains(const dsg_config *cfg, int chain_length, int warm, int *from);
 
 #endif

@@ -32,10 +32,7 @@ static int cmp(const void *a, const void *b)
 static int bench_one(const dsg_config *cfg, int gi, const dsg_row *row, ocp_options opt,
                      const char *label)
 {
-    ocp_problem prob = {.model = &cfg->model,
-                        .contact = &cfg->gaits[gi].contact,
-                        .omega_guess = row->omega_ql,
-                        .mode = {row->mode_ql[0], row->mode_ql[1]}};
+    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
     double ms[RUNS];
     ocp_result res;
     char err[256];
@@ -112,44 +109,6 @@ static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
     return 0;
 }
 
-/* One sweep solved gait after gait, warm-started along dsg_warm_chains. */
-static int bench_sweep(const dsg_config *cfg, int warm, int chain, double *ms_total, int *it_total,
-                       double *T_out)
-{
-    int *from = malloc((size_t)cfg->n_gaits * sizeof *from);
-    if (!from)
-        return -1;
-    dsg_warm_chains(cfg, chain, warm, from);
-    ocp_warm prev = {0};
-    *ms_total = 0.0;
-    *it_total = 0;
-    int st = 0;
-    for (int i = 0; i < cfg->n_gaits && !st; i++) {
-        dsg_row row;
-        dsg_analyze_gait(cfg, i, &row);
-        ocp_problem prob = {.model = &cfg->model,
-                            .contact = &cfg->gaits[i].contact,
-                            .omega_guess = row.omega_ql,
-                            .mode = {row.mode_ql[0], row.mode_ql[1]}};
-        ocp_result res;
-        char err[256];
-        if (ocp_solve(&prob, &cfg->ocp, from[i] >= 0 ? &prev : NULL, &res, err, sizeof err)) {
-            st = -1;
-            break;
-        }
-        *ms_total += res.solve_ms;
-        *it_total += res.iterations;
-        T_out[i] = res.T_opt;
-        if (strcmp(res.status_text, "ok") != 0)
-            st = -1;
-        ocp_warm_copy(&prev, &res.warm);
-        ocp_result_free(&res);
-    }
-    ocp_warm_free(&prev);
-    free(from);
-    return st;
-}
-
 static int bench_sweeps(void)
 {
     static const char yaml[] =
@@ -178,9 +137,9 @@ static int bench_sweeps(void)
              {"warm from neighbour, one chain", 1, 20}};
     int st = 0;
     for (size_t k = 0; k < sizeof v / sizeof v[0] && !st; k++) {
-        double ms = 0.0;
-        int it = 0;
-        st = bench_sweep(&cfg, v[k].warm, v[k].chain, &ms, &it, k ? T_warm : T_cold);
+        double ms = 0.0, effort[20];
+        int it = dsg_optimise_chains(&cfg, v[k].chain, v[k].warm, k ? T_warm : T_cold, effort, &ms);
+        st = it < 0 ? -1 : 0;
         double dT = 0.0;
         for (int i = 0; k && i < cfg.n_gaits; i++)
             dT = fmax(dT, fabs(T_warm[i] - T_cold[i]) / T_cold[i]);

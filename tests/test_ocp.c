@@ -35,10 +35,7 @@ static int load(fixture *fx, const char *yaml)
 
 static int solve(const fixture *fx, int gi, ocp_options opt, ocp_result *res)
 {
-    ocp_problem prob = {.model = &fx->cfg.model,
-                        .contact = &fx->cfg.gaits[gi].contact,
-                        .omega_guess = fx->rows[gi].omega_ql,
-                        .mode = {fx->rows[gi].mode_ql[0], fx->rows[gi].mode_ql[1]}};
+    ocp_problem prob = dsg_ocp_problem(&fx->cfg, gi, &fx->rows[gi]);
     char err[256];
     int st = ocp_solve(&prob, &opt, NULL, res, err, sizeof err);
     if (st)

@@ -18,28 +18,9 @@ enum { N_SWEEP = 8 };
 
 static int solve_sweep(const dsg_config *cfg, int warm, double *T, double *effort)
 {
-    int from[N_SWEEP], total = 0;
-    dsg_warm_chains(cfg, N_SWEEP, warm, from);
-    ocp_warm prev = {0};
-    for (int i = 0; i < cfg->n_gaits; i++) {
-        dsg_row row;
-        assert_int_equal(dsg_analyze_gait(cfg, i, &row), 0);
-        ocp_problem prob = {.model = &cfg->model,
-                            .contact = &cfg->gaits[i].contact,
-                            .omega_guess = row.omega_ql,
-                            .mode = {row.mode_ql[0], row.mode_ql[1]}};
-        ocp_result res;
-        char err[256];
-        assert_int_equal(
-            ocp_solve(&prob, &cfg->ocp, from[i] >= 0 ? &prev : NULL, &res, err, sizeof err), 0);
-        assert_string_equal(res.status_text, "ok");
-        T[i] = res.T_opt;
-        effort[i] = res.effort_rms;
-        total += res.iterations;
-        assert_int_equal(ocp_warm_copy(&prev, &res.warm), 0);
-        ocp_result_free(&res);
-    }
-    ocp_warm_free(&prev);
+    double ms = 0.0;
+    int total = dsg_optimise_chains(cfg, N_SWEEP, warm, T, effort, &ms);
+    assert_true(total > 0);
     return total;
 }
 

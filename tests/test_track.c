@@ -56,6 +56,27 @@ static void setup_free(fixture *f)
     f->tr.ref_ctx = &f->ref;
 }
 
+/* The free plant from q = (q0, -q0) at rest, the oscillator at omega0, for some cycles of
+ * the closed-form gait, 100 samples a cycle. */
+static dyn_track_scenario free_scenario(const fixture *f, double q0, double omega0, double cycles)
+{
+    double T = 2.0 * M_PI / f->ref.w;
+    return (dyn_track_scenario){.plant = &f->m,
+                                .contact = &f->c,
+                                .x0 = {q0, -q0, 0.0, 0.0},
+                                .omega0 = omega0,
+                                .t_end = cycles * T,
+                                .sample_dt = T / 100.0};
+}
+
+/* Simulates a scenario that must run to its end. */
+static void simulate_ok(const fixture *f, const dyn_track_scenario *sc, dyn_track_run *run)
+{
+    char err[128];
+    assert_int_equal(dyn_track_simulate(&f->tr, sc, run, err, sizeof err), 0);
+    assert_int_equal(run->stats.status, DYN_SIM_OK);
+}
+
 /* On the reference from the start: no error, period 2 pi / w, torque = feed-forward. */
 static void test_stays_on_exact_gait(void **state)
 {
@@ -63,16 +84,9 @@ static void test_stays_on_exact_gait(void **state)
     fixture f;
     setup_free(&f);
     double T = 2.0 * M_PI / f.ref.w;
-    dyn_track_scenario sc = {.plant = &f.m,
-                             .contact = &f.c,
-                             .x0 = {0.4, -0.4, 0.0, 0.0},
-                             .omega0 = f.ref.w,
-                             .t_end = 20.0 * T,
-                             .sample_dt = T / 100.0};
+    dyn_track_scenario sc = free_scenario(&f, 0.4, f.ref.w, 20.0);
     dyn_track_run run;
-    char err[128];
-    assert_int_equal(dyn_track_simulate(&f.tr, &sc, &run, err, sizeof err), 0);
-    assert_int_equal(run.stats.status, DYN_SIM_OK);
+    simulate_ok(&f, &sc, &run);
     double P, e, u;
     dyn_track_tail(&run, 10, &P, &e, &u);
     /* Mean squared torque |u|^2 of the closed form: j^2 alpha^2 (mu^2 wl^2 - mu^4 / 4). */
@@ -95,16 +109,9 @@ static void test_finds_the_frequency(void **state)
     fixture f;
     setup_free(&f);
     double T = 2.0 * M_PI / f.ref.w;
-    dyn_track_scenario sc = {.plant = &f.m,
-                             .contact = &f.c,
-                             .x0 = {0.1, -0.1, 0.0, 0.0},
-                             .omega0 = 1.08 * f.ref.w,
-                             .t_end = 40.0 * T,
-                             .sample_dt = T / 100.0};
+    dyn_track_scenario sc = free_scenario(&f, 0.1, 1.08 * f.ref.w, 40.0);
     dyn_track_run run;
-    char err[128];
-    assert_int_equal(dyn_track_simulate(&f.tr, &sc, &run, err, sizeof err), 0);
-    assert_int_equal(run.stats.status, DYN_SIM_OK);
+    simulate_ok(&f, &sc, &run);
     double P, e, u;
     dyn_track_tail(&run, 10, &P, &e, &u);
     int settled = dyn_track_settled_from(&run, 0, 0.02 * 0.4);
@@ -130,19 +137,13 @@ static void test_push_recovery(void **state)
     fixture f;
     setup_free(&f);
     double T = 2.0 * M_PI / f.ref.w;
-    dyn_track_scenario sc = {.plant = &f.m,
-                             .contact = &f.c,
-                             .x0 = {0.4, -0.4, 0.0, 0.0},
-                             .omega0 = f.ref.w,
-                             .t_end = 15.0 * T,
-                             .push_t0 = 5.0 * T,
-                             .push_t1 = 5.0 * T + 0.05,
-                             .push_u = {20.0, 0.0},
-                             .sample_dt = T / 200.0};
+    dyn_track_scenario sc = free_scenario(&f, 0.4, f.ref.w, 15.0);
+    sc.push_t0 = 5.0 * T;
+    sc.push_t1 = 5.0 * T + 0.05;
+    sc.push_u[0] = 20.0;
+    sc.sample_dt = T / 200.0;
     dyn_track_run run;
-    char err[128];
-    assert_int_equal(dyn_track_simulate(&f.tr, &sc, &run, err, sizeof err), 0);
-    assert_int_equal(run.stats.status, DYN_SIM_OK);
+    simulate_ok(&f, &sc, &run);
     double t_rec, peak;
     dyn_track_recovery(&run, sc.push_t0, 0.02 * 0.4, &t_rec, &peak);
     /* Before the push the loop is exact: the error there stays at the solver's level. */
