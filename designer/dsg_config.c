@@ -27,7 +27,7 @@ typedef struct {
 } raw_stage;
 
 typedef struct {
-    int *intervals;
+    int *intervals, *coarse_intervals;
     int *method;
     int *hessian;
     double *u_max, *tol, *period_min, *period_max;
@@ -107,6 +107,7 @@ static const cyaml_schema_value_t stage_entry = {
 
 static const cyaml_schema_field_t ocp_fields[] = {
     CYAML_FIELD_INT_PTR("intervals", OPT, raw_ocp, intervals),
+    CYAML_FIELD_INT_PTR("coarse_intervals", OPT, raw_ocp, coarse_intervals),
     CYAML_FIELD_ENUM_PTR("method", OPT | CYAML_FLAG_STRICT, raw_ocp, method, method_strings,
                          CYAML_ARRAY_LEN(method_strings)),
     CYAML_FIELD_ENUM_PTR("hessian", OPT | CYAML_FLAG_STRICT, raw_ocp, hessian, hessian_strings,
@@ -409,11 +410,11 @@ static int need_whole(const ctx_t *c, const char *path)
 static int check_number_texts(const ctx_t *c)
 {
     static const char *const numeric[] = {
-        "leg_mass", "leg_length", "gravity",    "leg_stiffness", "hip_stiffness", "damping",
-        "J",        "K",          "G",          "walking_gamma", "intervals",     "u_max",
-        "max_iter", "tol",        "period_min", "period_max",    "sigma_v",       "sigma_f",
-        "kp",       "kd",         "k_phase",    "k_freq",        "alpha",         "F_w",
-        "delta",    "gamma"};
+        "leg_mass", "leg_length", "gravity", "leg_stiffness", "hip_stiffness", "damping",
+        "J",        "K",          "G",       "walking_gamma", "intervals",     "coarse_intervals",
+        "u_max",    "max_iter",   "tol",     "period_min",    "period_max",    "sigma_v",
+        "sigma_f",  "kp",         "kd",      "k_phase",       "k_freq",        "alpha",
+        "F_w",      "delta",      "gamma"};
     for (int i = 0; i < c->ix->n; i++) {
         const key_line *e = &c->ix->v[i];
         if (!e->value[0])
@@ -521,12 +522,20 @@ static int build_ocp(const ctx_t *c, const raw_ocp *ro, ocp_options *o)
     *o = ocp_options_default();
     if (!ro)
         return 0;
-    if (need_whole(c, "ocp.intervals") || need_whole(c, "ocp.max_iter"))
+    if (need_whole(c, "ocp.intervals") || need_whole(c, "ocp.max_iter") ||
+        need_whole(c, "ocp.coarse_intervals"))
         return -1;
     if (ro->intervals) {
         if (*ro->intervals < 2 || *ro->intervals > 100000)
             return fail(c, "ocp.intervals", "must lie in [2, 100000] (got %d)", *ro->intervals);
         o->intervals = *ro->intervals;
+    }
+    if (ro->coarse_intervals) {
+        if (*ro->coarse_intervals < 0 || *ro->coarse_intervals == 1 ||
+            *ro->coarse_intervals > 100000)
+            return fail(c, "ocp.coarse_intervals", "must be 0 (off) or lie in [2, 100000] (got %d)",
+                        *ro->coarse_intervals);
+        o->coarse_intervals = *ro->coarse_intervals;
     }
     if (ro->method)
         o->method = (ocp_method)*ro->method;

@@ -6,6 +6,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 /* ---- Layout: variables, defect blocks and sparsity, built once per problem size. ---- */
 
@@ -399,7 +402,7 @@ ocp_options ocp_options_default(void)
                      .u_max = 500.0,
                      .max_iter = 500,
                      .stage_tol = 1e-6,
-                     .coarse_first = 1,
+                     .coarse_intervals = 25,
                      .tol = 1e-8,
                      .period_min = NAN,
                      .period_max = NAN,
@@ -607,8 +610,8 @@ static void set_options(IpoptProblem ip, const ocp_options *o, int stage, int ma
     /* The least-squares multiplier estimate costs a factorization as large as an
      * iteration's and did not reduce the iteration count on any gait measured. */
     AddIpoptNumOption(ip, "constr_mult_init_max", 0.0);
-    /* MUMPS does most of the work (9 factorisations, 2 analyses and about 24 solves of
-     * the KKT matrix per gait). Measured on the nominal walking gait at N = 100 by
+    /* MUMPS does most of the work (7 factorisations, 2 analyses and 12 solves of the KKT
+     * matrix per gait at N = 100). Measured on the nominal walking gait by
      * instruction counts (callgrind; wall times on this machine vary by 30 %), from
      * Ipopt's defaults: a workspace of 10 % over MUMPS' estimate instead of 1000 % (mostly
      * page faults at this size) and QAMD ordering, -11 %; no iterative refinement unless
@@ -683,13 +686,17 @@ static void eval_free(eval_ctx *E)
     E->f = E->fz = E->tq = E->mu_acc = NULL;
 }
 
-/* The first (widest) stage on half the mesh, its solution carried over to the full one,
- * primal and dual: the wide-smoothing problem is smooth, so half the intervals resolve
- * it, at a quarter of the cost per iteration. Hermite-Simpson only (N even): the coarse
- * points are every other fine point, the fine points between them come from the coarse
- * cubic, the Simpson multipliers (the costate, mesh-independent) from the coarse interval
- * that holds them, and the midpoint multipliers, which scale with h, halved. Returns the
- * Ipopt status of the coarse solve (its iterations in *iters), or -1 without memory. */
+/* The first (widest) stage on a coarse mesh (opt->coarse_intervals), its solution carried
+ * over to the full one, primal and dual: the wide-smoothing problem is smooth, so a coarse
+ * mesh resolves it, and its iterations cost next to nothing. Measured over the six
+ * built-in gaits at N = 100 to 800 (iterations weighted by mesh size): 25 coarse intervals
+ * cost 42 % of the continuation on the full mesh, and 22 % (N = 100) to 39 % (N = 800)
+ * less than half the mesh; 20 needs one fine iteration more on most gaits, 30 to 40 gain
+ * nothing. Hermite-Simpson only: the fine points come from the coarse cubic of the
+ * interval that holds them, the Simpson multipliers (the costate, mesh-independent) by
+ * linear interpolation between the coarse interval centres, and the midpoint multipliers,
+ * which scale with h, scaled by the ratio of the meshes. Returns the Ipopt status of the
+ * coarse solve (its iterations in *iters), or -1 without memory. */
 static int coarse_stage(const ocp_problem *prob, const ocp_options *opt, const layout *L,
                         double T_guess, double T_lo, double T_hi, ocp_warm *w, int *iters)
 {
@@ -698,7 +705,7 @@ static int coarse_stage(const ocp_problem *prob, const ocp_options *opt, const l
     ocp_warm cw = {0};
     double *g = NULL;
     int rs = -1;
-    if (layout_build(&C, L->N / 2, OCP_HERMITE_SIMPSON) || warm_alloc(&cw, C.n, C.m) ||
+    if (layout_build(&C, opt->coarse_intervals, OCP_HERMITE_SIMPSON) || warm_alloc(&cw, C.n, C.m) ||
         eval_alloc(&E, &C) || !(g = malloc((size_t)C.m * sizeof *g)))
         goto done;
     start_guess(prob, &C, opt, T_guess, T_lo, T_hi, cw.x);
@@ -718,16 +725,16 @@ static int coarse_stage(const ocp_problem *prob, const ocp_options *opt, const l
     double h = period_of(&E, cw.x) / (2.0 * C.N);
     for (int p = 0; p < L->P; p++) {
         double *z = w->x + NZ * p, *zl = w->z_L + NZ * p, *zu = w->z_U + NZ * p;
-        int cp = p / 2; /* coarse point at or before fine point p */
+        /* Fine point p lies at s in coarse interval k. */
+        double at = (double)p * C.N / (2.0 * L->N);
+        int k = (int)floor(at);
+        if (k >= C.N)
+            k = C.N - 1;
+        double sq = at - k;
+        int p0 = 2 * k, pm = p0 + 1, p1 = p0 + 2;
+        int cp = sq < 0.25 ? p0 : sq < 0.75 ? pm : p1; /* nearest coarse point */
         memcpy(zl, cw.z_L + NZ * cp, NZ * sizeof *zl);
         memcpy(zu, cw.z_U + NZ * cp, NZ * sizeof *zu);
-        if (p % 2 == 0) {
-            memcpy(z, cw.x + NZ * cp, NZ * sizeof *z);
-            continue;
-        }
-        /* A quarter point of coarse interval k: s = 1/4 or 3/4 of it. */
-        int k = p / 4, p0 = 2 * k, pm = p0 + 1, p1 = p0 + 2;
-        double sq = (p - 4 * k) / 4.0;
         for (int r = 0; r < 4; r++)
             z[r] = hs_state(cw.x[NZ * p0 + r], E.f[4 * p0 + r], E.f[4 * pm + r], E.f[4 * p1 + r], h,
                             sq);
@@ -738,22 +745,23 @@ static int coarse_stage(const ocp_problem *prob, const ocp_options *opt, const l
     w->x[L->iT] = cw.x[C.iT];
     w->z_L[L->iT] = cw.z_L[C.iT];
     w->z_U[L->iT] = cw.z_U[C.iT];
-    /* Multipliers are samples of smooth functions of time at the interval centres: a fine
-     * centre lies a quarter of a coarse interval before or after the coarse one, so it
-     * takes 3/4 of its own coarse interval's value and 1/4 of the neighbour's on that
-     * side (the other side at the ends). */
+    /* Multipliers are samples of smooth functions of time at the interval centres:
+     * linear interpolation between the coarse centres (extrapolation at the ends). */
     for (int k = 0; k < L->N; k++) {
-        int kc = k / 2, nb = k % 2 ? kc + 1 : kc - 1;
-        if (nb < 0 || nb >= C.N)
-            nb = k % 2 ? kc - 1 : kc + 1;
-        double wb = nb >= 0 && nb < C.N ? (nb > kc) == (k % 2) ? 0.25 : -0.25 : 0.0;
+        double c = (k + 0.5) * C.N / L->N - 0.5; /* fine centre in coarse-centre units */
+        int k0 = (int)floor(c);
+        if (k0 < 0)
+            k0 = 0;
+        if (k0 > C.N - 2)
+            k0 = C.N - 2;
+        double wb = c - k0;
         for (int r = 0; r < 4; r++) {
             for (int b = 0; b < 2; b++) {
-                double own = cw.lambda[4 * (2 * kc + b) + r];
-                double other = wb != 0.0 ? cw.lambda[4 * (2 * nb + b) + r] : own;
-                double v = own + wb * (other - own);
-                /* The midpoint (Hermite) multipliers scale with h: halved. */
-                w->lambda[4 * (2 * k + b) + r] = b == 0 ? 0.5 * v : v;
+                double a0 = cw.lambda[4 * (2 * k0 + b) + r],
+                       a1 = cw.lambda[4 * (2 * k0 + 2 + b) + r];
+                double v = a0 + wb * (a1 - a0);
+                /* The midpoint (Hermite) multipliers scale with h. */
+                w->lambda[4 * (2 * k + b) + r] = b == 0 ? v * C.N / L->N : v;
             }
         }
     }
@@ -765,9 +773,28 @@ done:
     return rs;
 }
 
+/* MUMPS allocates its workspace at every factorisation and frees it after, and glibc
+ * hands the freed top of the heap back to the kernel once it passes 128 kB: each
+ * factorisation then page-faults it in again. Measured by perf on the nominal walking
+ * gait: 204 page faults a solve at N = 100 (and 3100 at N = 800), about 20 % of the wall
+ * time; 10 (and 170) when the heap keeps up to 32 MB free and grows 16 MB at a time.
+ * Process-wide, set once: the tool is single-threaded. */
+static void keep_heap(void)
+{
+#ifdef __GLIBC__
+    static int done;
+    if (!done) {
+        mallopt(M_TOP_PAD, 16 << 20);
+        mallopt(M_TRIM_THRESHOLD, 32 << 20);
+        done = 1;
+    }
+#endif
+}
+
 int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *warm,
               ocp_result *res, char *err, size_t errlen)
 {
+    keep_heap();
     memset(res, 0, sizeof *res);
     res->T_opt = res->omega_opt = res->effort_rms = res->objective = NAN;
     res->defect_exact = NAN;
@@ -810,8 +837,8 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
     double t0 = now_ms();
     /* A warm start from a solved neighbour skips the wide stages. */
     int first = have_warm ? opt->n_stages - 1 : 0;
-    if (!st && !have_warm && opt->coarse_first && opt->method == OCP_HERMITE_SIMPSON &&
-        opt->n_stages >= 2 && L.N % 2 == 0 && L.N >= 20) {
+    if (!st && !have_warm && opt->coarse_intervals >= 2 && opt->method == OCP_HERMITE_SIMPSON &&
+        opt->n_stages >= 2 && 2 * opt->coarse_intervals <= L.N) {
         int it = 0;
         int rs = coarse_stage(prob, opt, &L, T_guess, T_lo, T_hi, w, &it);
         res->stage_iterations[0] = it;

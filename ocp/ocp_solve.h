@@ -22,7 +22,7 @@ typedef struct {
     int max_iter;                           /* Ipopt iterations per continuation stage */
     double tol;                             /* Ipopt tol */
     double stage_tol;                       /* Ipopt tol of the stages before the last */
-    int coarse_first;                       /* 1: the first stage on half the mesh */
+    int coarse_intervals;                   /* > 0: the first stage on this mesh */
     double period_min;                      /* s; NaN: 0.5 of the guess period */
     double period_max;                      /* s; NaN: 2 times the guess period */
     double fixed_period;                    /* s; > 0 fixes T (used to test optimality in T) */
@@ -72,7 +72,9 @@ ocp_options ocp_options_default(void);
 
 /* Solves the continuation. Returns 0 when the solve ran (its Ipopt status is in res), -1
  * on a setup failure with a message in err. `warm`, if not NULL and of matching size,
- * replaces the natural-oscillation guess. res must be released by ocp_result_free. */
+ * replaces the natural-oscillation guess. res must be released by ocp_result_free. The
+ * first call has glibc keep freed heap memory (up to 32 MB) rather than return it to the
+ * kernel: MUMPS frees and reallocates its workspace at every factorisation. */
 int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *warm,
               ocp_result *res, char *err, size_t errlen);
 

@@ -1,7 +1,7 @@
 /* Benchmark (not part of ctest): `cmake --build build --target bench`.
  * Optimiser: for the nominal walking and jogging gaits, iterations per continuation stage,
  * the median wall time of 5 runs, ms per iteration, the objective and T_opt at each N;
- * then, at N = 100, the first stage on the full mesh instead of half of it, and the exact
+ * then, at N = 100, the first stage on the full mesh instead of the coarse one, and the exact
  * Hessian against limited-memory.
  * Simulation: for the same gaits, the omega_nl simulation (natural-oscillation feedback)
  * and the controller's start scenario: simulated cycles per second of wall time, RHS
@@ -179,7 +179,7 @@ int main(void)
     for (int k = 0; k < 2; k++) {
         ocp_options o = cfg.ocp;
         o.intervals = 100;
-        o.coarse_first = 0;
+        o.coarse_intervals = 0;
         st |= bench_one(&cfg, gaits[k], &rows[k], o, "exact, 1 mesh");
     }
     for (int k = 0; k < 2; k++) {

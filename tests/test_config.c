@@ -140,6 +140,9 @@ static void test_invalid_configs(void **state)
          "gaits[0].alpha", 3},
         {"library: x\nocp: { intervals: 1.5 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
          "ocp.intervals", 2},
+        {"library: x\nocp: { coarse_intervals: 1 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 "
+         "}\n",
+         "ocp.coarse_intervals", 2},
         {"library: x\ngaits:\n  - { name: w, type: hopping, alpha: 0.4 }\n", "gaits[0].type", 3},
         /* missing required keys */
         {"library: x\ngaits:\n  - { name: w, type: walking, F_w: 100 }\n", "gaits[0].alpha", 3},

@@ -193,11 +193,11 @@ static void test_builtin_gaits(void **state)
             worst = fmax(worst, fabs(x[1] - y[0]) + fabs(x[0] - y[1]) + fabs(x[3] - y[2]));
         }
         assert_true(worst < 1e-12);
-        /* The first stage on half the mesh is only a path: the whole continuation on the
+        /* The first stage on the coarse mesh is only a path: the whole continuation on the
          * full mesh reaches the same optimum of the same discretisation. */
         ocp_result full;
         ocp_options of = o;
-        of.coarse_first = 0;
+        of.coarse_intervals = 0;
         assert_int_equal(solve(&fx, gi, of, &full), 0);
         assert_string_equal(full.status_text, "ok");
         printf("           coarse first stage: %d+%d iterations, full mesh: %d+%d; dT/T %.1e, "
@@ -208,6 +208,27 @@ static void test_builtin_gaits(void **state)
         assert_true(fabs(full.T_opt - res.T_opt) < 1e-8 * res.T_opt);
         assert_true(fabs(full.objective - res.objective) < 1e-8 * res.objective);
         ocp_result_free(&full);
+        /* The coarse solution carried to a mesh that is not a multiple of it (25 to 60
+         * intervals: fine points inside coarse intervals) starts the fine stage close to
+         * its optimum, which is again the full-mesh one. */
+        if (gi < 2) {
+            ocp_result r60, f60;
+            ocp_options o60 = o;
+            o60.intervals = 60;
+            assert_int_equal(solve(&fx, gi, o60, &r60), 0);
+            o60.coarse_intervals = 0;
+            assert_int_equal(solve(&fx, gi, o60, &f60), 0);
+            printf("           N = 60 over 25: %d+%d iterations, full mesh %d+%d; dT/T %.1e\n",
+                   r60.stage_iterations[0], r60.stage_iterations[1], f60.stage_iterations[0],
+                   f60.stage_iterations[1], fabs(f60.T_opt - r60.T_opt) / r60.T_opt);
+            assert_string_equal(r60.status_text, "ok");
+            assert_int_equal(r60.n_stages_run, 2);
+            assert_true(r60.stage_iterations[1] <= 3);
+            assert_true(fabs(f60.T_opt - r60.T_opt) < 1e-8 * r60.T_opt);
+            assert_true(fabs(f60.objective - r60.objective) < 1e-8 * r60.objective);
+            ocp_result_free(&r60);
+            ocp_result_free(&f60);
+        }
         /* Optimality in T: fixing the period 1% away costs effort. */
         for (int s = -1; s <= 1; s += 2) {
             ocp_result fixed;
