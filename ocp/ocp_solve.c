@@ -697,6 +697,8 @@ static void eval_free(eval_ctx *E)
  * linear interpolation between the coarse interval centres, and the midpoint multipliers,
  * which scale with h, scaled by the ratio of the meshes. Returns the Ipopt status of the
  * coarse solve (its iterations in *iters), or -1 without memory. */
+enum { COARSE_MAX_ITER = 50 };
+
 static int coarse_stage(const ocp_problem *prob, const ocp_options *opt, const layout *L,
                         double T_guess, double T_lo, double T_hi, ocp_warm *w, int *iters)
 {
@@ -713,7 +715,10 @@ static int coarse_stage(const ocp_problem *prob, const ocp_options *opt, const l
     IpoptProblem ip = make_ipopt(&C, prob, opt, T_lo, T_hi);
     if (!ip)
         goto done;
-    set_options(ip, opt, 0, opt->max_iter);
+    /* A coarse mesh that resolves the gait needs 5 to 6 iterations (every built-in and
+     * swept gait); one that takes many more does not resolve it, and the full mesh is
+     * cheaper than its struggle. */
+    set_options(ip, opt, 0, opt->max_iter < COARSE_MAX_ITER ? opt->max_iter : COARSE_MAX_ITER);
     SetIntermediateCallback(ip, cb_iter);
     AddIpoptNumOption(ip, "tol", fmax(opt->tol, opt->stage_tol));
     double obj;
@@ -836,7 +841,7 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
     }
     double t0 = now_ms();
     /* A warm start from a solved neighbour skips the wide stages. */
-    int first = have_warm ? opt->n_stages - 1 : 0;
+    int first = have_warm ? opt->n_stages - 1 : 0, from_coarse = 0;
     if (!st && !have_warm && opt->coarse_intervals >= 2 && opt->method == OCP_HERMITE_SIMPSON &&
         opt->n_stages >= 2 && 2 * opt->coarse_intervals <= L.N) {
         int it = 0;
@@ -845,38 +850,49 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
         res->iterations += it;
         if (rs == Solve_Succeeded || rs == Solved_To_Acceptable_Level) {
             first = 1; /* the full mesh starts at the second stage, warm */
+            from_coarse = 1;
         } else {
             /* The coarse stage failed: the full mesh does it from the natural guess. */
             start_guess(prob, &L, opt, T_guess, T_lo, T_hi, w->x);
         }
     }
-    for (int s = first; s < opt->n_stages && !st; s++) {
-        E.smooth = opt->schedule[s];
-        E.points_valid = 0;
-        IpoptProblem ip = make_ipopt(&L, prob, opt, T_lo, T_hi);
-        if (!ip) {
-            snprintf(err, errlen, "Ipopt refused the problem (N = %d)", opt->intervals);
-            st = -1;
-            break;
+    for (;;) {
+        for (int s = first; s < opt->n_stages && !st; s++) {
+            E.smooth = opt->schedule[s];
+            E.points_valid = 0;
+            IpoptProblem ip = make_ipopt(&L, prob, opt, T_lo, T_hi);
+            if (!ip) {
+                snprintf(err, errlen, "Ipopt refused the problem (N = %d)", opt->intervals);
+                st = -1;
+                break;
+            }
+            set_options(ip, opt, s - first + (have_warm || first > 0 ? 1 : 0), opt->max_iter);
+            SetIntermediateCallback(ip, cb_iter);
+            /* A wide stage only prepares the next one: solving it tighter than its own
+             * smoothing error buys nothing (one iteration less at the default schedule). */
+            if (s < opt->n_stages - 1)
+                AddIpoptNumOption(ip, "tol", fmax(opt->tol, opt->stage_tol));
+            E.last_iter = 0;
+            double obj = NAN;
+            enum ApplicationReturnStatus rs =
+                IpoptSolve(ip, w->x, g, &obj, w->lambda, w->z_L, w->z_U, &E);
+            FreeIpoptProblem(ip);
+            res->stage_iterations[s] += E.last_iter;
+            res->iterations += E.last_iter;
+            res->n_stages_run = s + 1;
+            res->status = rs;
+            res->objective = obj;
+            if (rs != Solve_Succeeded && rs != Solved_To_Acceptable_Level)
+                break;
         }
-        set_options(ip, opt, s - first + (have_warm || first > 0 ? 1 : 0), opt->max_iter);
-        SetIntermediateCallback(ip, cb_iter);
-        /* A wide stage only prepares the next one: solving it tighter than its own
-         * smoothing error buys nothing (one iteration less at the default schedule). */
-        if (s < opt->n_stages - 1)
-            AddIpoptNumOption(ip, "tol", fmax(opt->tol, opt->stage_tol));
-        E.last_iter = 0;
-        double obj = NAN;
-        enum ApplicationReturnStatus rs =
-            IpoptSolve(ip, w->x, g, &obj, w->lambda, w->z_L, w->z_U, &E);
-        FreeIpoptProblem(ip);
-        res->stage_iterations[s] += E.last_iter;
-        res->iterations += E.last_iter;
-        res->n_stages_run = s + 1;
-        res->status = rs;
-        res->objective = obj;
-        if (rs != Solve_Succeeded && rs != Solved_To_Acceptable_Level)
+        if (st || !from_coarse || res->status == Solve_Succeeded ||
+            res->status == Solved_To_Acceptable_Level)
             break;
+        /* The coarse optimum led the full mesh astray (a gait the coarse mesh does not
+         * resolve): the whole continuation again on the full mesh, from the natural guess. */
+        from_coarse = 0;
+        first = 0;
+        start_guess(prob, &L, opt, T_guess, T_lo, T_hi, w->x);
     }
     res->solve_ms = now_ms() - t0;
     if (!st) {

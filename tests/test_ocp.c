@@ -244,6 +244,35 @@ static void test_builtin_gaits(void **state)
     dsg_config_free(&fx.cfg);
 }
 
+/* A gait the coarse mesh does not resolve (wide, stiff jogging contact at alpha 0.8): the
+ * coarse stage gives up, and the continuation on the full mesh from the natural guess
+ * reaches the same optimum as without a coarse stage. */
+static void test_coarse_fallback(void **state)
+{
+    (void)state;
+    fixture fx;
+    assert_int_equal(load(&fx, "library: t\nocp: { intervals: 50 }\ngaits:\n"
+                               "  - { name: j8, type: jogging, alpha: 0.8, delta: 0.5, gamma: "
+                               "50000 }\n"),
+                     0);
+    ocp_result res, full;
+    ocp_options o = fx.cfg.ocp;
+    assert_int_equal(solve(&fx, 0, o, &res), 0);
+    o.coarse_intervals = 0;
+    assert_int_equal(solve(&fx, 0, o, &full), 0);
+    printf("coarse mesh unresolved: %d+%d iterations (full mesh alone %d+%d), dT/T %.1e\n",
+           res.stage_iterations[0], res.stage_iterations[1], full.stage_iterations[0],
+           full.stage_iterations[1], fabs(res.T_opt - full.T_opt) / full.T_opt);
+    assert_string_equal(full.status_text, "ok");
+    assert_string_equal(res.status_text, "ok");
+    assert_true(res.iterations > full.iterations);
+    assert_true(fabs(res.T_opt - full.T_opt) < 1e-10 * full.T_opt);
+    assert_true(fabs(res.objective - full.objective) < 1e-10 * full.objective);
+    ocp_result_free(&res);
+    ocp_result_free(&full);
+    dsg_config_free(&fx.cfg);
+}
+
 /* Failures are reported with their Ipopt status, never a crash. */
 static void test_failures_reported(void **state)
 {
@@ -280,6 +309,7 @@ int main(void)
         cmocka_unit_test(test_derivative_checker_walking),
         cmocka_unit_test(test_derivative_checker_jogging),
         cmocka_unit_test(test_builtin_gaits),
+        cmocka_unit_test(test_coarse_fallback),
         cmocka_unit_test(test_failures_reported),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
