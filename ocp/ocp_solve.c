@@ -781,7 +781,7 @@ done:
 /* MUMPS allocates its workspace at every factorisation and frees it after, and glibc
  * hands the freed top of the heap back to the kernel once it passes 128 kB: each
  * factorisation then page-faults it in again. Measured by perf on the nominal walking
- * gait: 204 page faults a solve at N = 100 (and 3100 at N = 800), about 20 % of the wall
+ * gait: 204 page faults a solve at N = 100 (and 3100 at N = 800), 10 to 20 % of the wall
  * time; 10 (and 170) when the heap keeps up to 32 MB free and grows 16 MB at a time.
  * Process-wide, set once: the tool is single-threaded. */
 static void keep_heap(void)
