@@ -127,6 +127,15 @@ static void set_output(FILE *f, png_list *l, const char *png)
     png_add(l, png);
 }
 
+/* A page of `rows` panels stacked under one title, keys inside at the top right. */
+static void multiplot(FILE *f, png_list *l, const char *png, int rows, const char *title)
+{
+    set_output(f, l, png);
+    fprintf(f, "set multiplot layout %d,1 title ", rows);
+    quoted(f, title);
+    fputs("\nset key inside right top\n", f);
+}
+
 static void script_figure1(FILE *f, png_list *l, const dsg_config *cfg, const dsg_row *rows,
                            const int *done)
 {
@@ -246,10 +255,7 @@ static void script_gait(FILE *f, png_list *l, const dsg_gait *g, const dsg_row *
     snprintf(png, sizeof png, "%s_cycle.png", g->name);
     snprintf(csv, sizeof csv, "%s.csv", g->name);
     fprintf(f, "\n# %s: one cycle of the optimal gait\n", g->name);
-    set_output(f, l, png);
-    fputs("set multiplot layout 3,1 title ", f);
-    quoted(f, g->name);
-    fputs("\nset key inside right top\n", f);
+    multiplot(f, l, png, 3, g->name);
     /* Angles, velocities, torques: columns 2-3, 4-5, 6-7 of the gait's file. */
     static const struct {
         const char *ylabel, *name;
@@ -269,13 +275,11 @@ static void script_gait(FILE *f, png_list *l, const dsg_gait *g, const dsg_row *
     snprintf(png, sizeof png, "%s_track.png", g->name);
     snprintf(csv, sizeof csv, "%s_track_cycles.csv", g->name);
     fprintf(f, "\n# %s: the entrainment controller settling from q = (0.1, -0.1)\n", g->name);
-    set_output(f, l, png);
-    fputs("set multiplot layout 2,1 title ", f);
-    quoted(f, g->name);
-    fprintf(f,
-            "\nset key inside right top\nset xlabel ''\nset ylabel 'period (s)'\n"
-            "plot %.10g with lines dt 2 lw 1 title 'T_opt', ",
-            r->T_opt);
+    multiplot(f, l, png, 2, g->name);
+    fprintf(
+        f,
+        "set xlabel ''\nset ylabel 'period (s)'\nplot %.10g with lines dt 2 lw 1 title 'T_opt', ",
+        r->T_opt);
     quoted(f, csv);
     fprintf(f,
             " using 1:3 with linespoints lw 2 title 'cycle period'\n"

@@ -43,6 +43,26 @@ static int solve(const fixture *fx, int gi, ocp_options opt, ocp_result *res)
     return st;
 }
 
+/* Solves gait gi again with every stage on the full mesh and checks that `res`, solved
+ * with the coarse first stage, reached its optimum to `rel`. Returns its iterations. */
+static int same_as_full_mesh(const fixture *fx, int gi, ocp_options o, const ocp_result *res,
+                             double rel, const char *what)
+{
+    ocp_result full;
+    o.coarse_intervals = 0;
+    assert_int_equal(solve(fx, gi, o, &full), 0);
+    assert_string_equal(full.status_text, "ok");
+    printf("           %s: %d+%d iterations, full mesh: %d+%d; dT/T %.1e, d obj %.1e\n", what,
+           res->stage_iterations[0], res->stage_iterations[1], full.stage_iterations[0],
+           full.stage_iterations[1], fabs(full.T_opt - res->T_opt) / res->T_opt,
+           fabs(full.objective - res->objective) / res->objective);
+    assert_true(fabs(full.T_opt - res->T_opt) < rel * res->T_opt);
+    assert_true(fabs(full.objective - res->objective) < rel * res->objective);
+    int it = full.iterations;
+    ocp_result_free(&full);
+    return it;
+}
+
 static const char free_yaml[] = "library: t\ngaits:\n  - { name: free, type: free, alpha: 0.4 }\n";
 
 /* SPEC 4: w^2 = omega_lin^2 - mu^2/2, mean squared torque j^2 a^2 (mu^2 w_lin^2 - mu^4/4). */
@@ -195,39 +215,20 @@ static void test_builtin_gaits(void **state)
         assert_true(worst < 1e-12);
         /* The first stage on the coarse mesh is only a path: the whole continuation on the
          * full mesh reaches the same optimum of the same discretisation. */
-        ocp_result full;
-        ocp_options of = o;
-        of.coarse_intervals = 0;
-        assert_int_equal(solve(&fx, gi, of, &full), 0);
-        assert_string_equal(full.status_text, "ok");
-        printf("           coarse first stage: %d+%d iterations, full mesh: %d+%d; dT/T %.1e, "
-               "d obj %.1e\n",
-               res.stage_iterations[0], res.stage_iterations[1], full.stage_iterations[0],
-               full.stage_iterations[1], fabs(full.T_opt - res.T_opt) / res.T_opt,
-               fabs(full.objective - res.objective) / res.objective);
-        assert_true(fabs(full.T_opt - res.T_opt) < 1e-8 * res.T_opt);
-        assert_true(fabs(full.objective - res.objective) < 1e-8 * res.objective);
-        ocp_result_free(&full);
+        same_as_full_mesh(&fx, gi, o, &res, 1e-8, "coarse first stage");
         /* The coarse solution carried to a mesh that is not a multiple of it (25 to 60
          * intervals: fine points inside coarse intervals) starts the fine stage close to
          * its optimum, which is again the full-mesh one. */
         if (gi < 2) {
-            ocp_result r60, f60;
+            ocp_result r60;
             ocp_options o60 = o;
             o60.intervals = 60;
             assert_int_equal(solve(&fx, gi, o60, &r60), 0);
-            o60.coarse_intervals = 0;
-            assert_int_equal(solve(&fx, gi, o60, &f60), 0);
-            printf("           N = 60 over 25: %d+%d iterations, full mesh %d+%d; dT/T %.1e\n",
-                   r60.stage_iterations[0], r60.stage_iterations[1], f60.stage_iterations[0],
-                   f60.stage_iterations[1], fabs(f60.T_opt - r60.T_opt) / r60.T_opt);
             assert_string_equal(r60.status_text, "ok");
             assert_int_equal(r60.n_stages_run, 2);
             assert_true(r60.stage_iterations[1] <= 3);
-            assert_true(fabs(f60.T_opt - r60.T_opt) < 1e-8 * r60.T_opt);
-            assert_true(fabs(f60.objective - r60.objective) < 1e-8 * r60.objective);
+            same_as_full_mesh(&fx, gi, o60, &r60, 1e-8, "N = 60 over 25");
             ocp_result_free(&r60);
-            ocp_result_free(&f60);
         }
         /* Optimality in T: fixing the period 1% away costs effort. */
         for (int s = -1; s <= 1; s += 2) {
@@ -255,21 +256,12 @@ static void test_coarse_fallback(void **state)
                                "  - { name: j8, type: jogging, alpha: 0.8, delta: 0.5, gamma: "
                                "50000 }\n"),
                      0);
-    ocp_result res, full;
-    ocp_options o = fx.cfg.ocp;
-    assert_int_equal(solve(&fx, 0, o, &res), 0);
-    o.coarse_intervals = 0;
-    assert_int_equal(solve(&fx, 0, o, &full), 0);
-    printf("coarse mesh unresolved: %d+%d iterations (full mesh alone %d+%d), dT/T %.1e\n",
-           res.stage_iterations[0], res.stage_iterations[1], full.stage_iterations[0],
-           full.stage_iterations[1], fabs(res.T_opt - full.T_opt) / full.T_opt);
-    assert_string_equal(full.status_text, "ok");
+    ocp_result res;
+    assert_int_equal(solve(&fx, 0, fx.cfg.ocp, &res), 0);
     assert_string_equal(res.status_text, "ok");
-    assert_true(res.iterations > full.iterations);
-    assert_true(fabs(res.T_opt - full.T_opt) < 1e-10 * full.T_opt);
-    assert_true(fabs(res.objective - full.objective) < 1e-10 * full.objective);
+    int full_it = same_as_full_mesh(&fx, 0, fx.cfg.ocp, &res, 1e-10, "coarse mesh unresolved");
+    assert_true(res.iterations > full_it);
     ocp_result_free(&res);
-    ocp_result_free(&full);
     dsg_config_free(&fx.cfg);
 }
 
