@@ -95,6 +95,38 @@ void dyn_model_accel(const dyn_model *m, const double q[2], const double dq[2], 
         ddq[i] = m->Jinv[i][0] * r[0] + m->Jinv[i][1] * r[1] - m->mu * dq[i];
 }
 
+void dyn_model_field(const dyn_model *m, const double x[4], const double tau[2], const double u[2],
+                     double f[4])
+{
+    f[0] = x[2];
+    f[1] = x[3];
+    dyn_model_accel(m, x, x + 2, tau, u, f + 2);
+}
+
+void dyn_model_field_jac(const dyn_model *m, const double tau_q[2], const double tau_v[2],
+                         double f_x[4][4], double f_u[4][2])
+{
+    for (int r = 0; r < 4; r++)
+        for (int k = 0; k < 4; k++)
+            f_x[r][k] = (r < 2 && k == r + 2) ? 1.0 : 0.0;
+    for (int i = 0; i < 2; i++) {
+        for (int k = 0; k < 2; k++) {
+            /* d/dq_k and d/dq_k' of J^-1 (tau + u - (K + G) q) - mu q'. */
+            double kg = m->Jinv[i][0] * (m->K[0][k] + m->G[0][k]) +
+                        m->Jinv[i][1] * (m->K[1][k] + m->G[1][k]);
+            f_x[2 + i][k] = m->Jinv[i][k] * tau_q[k] - kg;
+            f_x[2 + i][2 + k] = m->Jinv[i][k] * tau_v[k] - (i == k ? m->mu : 0.0);
+        }
+    }
+    if (!f_u)
+        return;
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 2; k++) {
+            f_u[i][k] = 0.0;
+            f_u[2 + i][k] = m->Jinv[i][k];
+        }
+}
+
 void dyn_model_inverse(const dyn_model *m, const double q[2], const double dq[2],
                        const double ddq[2], const double tau[2], double u[2])
 {

@@ -38,6 +38,18 @@ int dyn_model_from_matrices(const double J[2][2], const double K[2][2], const do
 void dyn_model_accel(const dyn_model *m, const double q[2], const double dq[2], const double tau[2],
                      const double u[2], double ddq[2]);
 
+/* Equation (1) as a first-order field, the one place the optimiser, the simulator and the
+ * analysis take it from: x = (q1, q2, q1', q2'), f = (q', q''), with the contact torque
+ * tau (N m) and the actuation u (N m) given. */
+void dyn_model_field(const dyn_model *m, const double x[4], const double tau[2], const double u[2],
+                     double f[4]);
+
+/* Jacobians of dyn_model_field, given the contact torque's slopes tau_q = d tau_i/d q_i
+ * and tau_v = d tau_i/d q_i' (each torque depends on its own leg only): f_x (4 x 4) and
+ * f_u (4 x 2, may be NULL). The field is linear in u, so f_u = (0; J^-1). */
+void dyn_model_field_jac(const dyn_model *m, const double tau_q[2], const double tau_v[2],
+                         double f_x[4][4], double f_u[4][2]);
+
 /* Torque u that produces q'' along (q, q') with contact torque tau: inverse dynamics. */
 void dyn_model_inverse(const dyn_model *m, const double q[2], const double dq[2],
                        const double ddq[2], const double tau[2], double u[2]);

@@ -69,35 +69,23 @@ static void plant(const sim_ctx *c, double t, const double *x, double *f, double
     double tau[2], dtau[2];
     for (int i = 0; i < 2; i++)
         held_torque(c, i, x[i], &tau[i], &dtau[i]);
-    double ddq[2];
-    dyn_model_accel(m, x, x + 2, tau, u, ddq);
-    f[0] = x[2];
-    f[1] = x[3];
-    f[2] = ddq[0];
-    f[3] = ddq[1];
+    dyn_model_field(m, x, tau, u, f);
     double cjac[DYN_SIM_MAX_CTRL * NX_MAX];
     if (nc)
         s->ctrl(s->feedback_ctx, t, x, x + 4, f + 4, J ? cjac : NULL);
     if (!J)
         return;
+    /* The plant's own Jacobian, then the chain rule through the feedback u(x, xc). */
+    const double zero[2] = {0.0, 0.0};
+    double f_x[4][4], f_u[4][2];
+    dyn_model_field_jac(m, dtau, zero, f_x, f_u);
     memset(J, 0, (size_t)(n * n) * sizeof(double));
-    J[0 * n + 2] = J[1 * n + 3] = 1.0;
-    for (int i = 0; i < 2; i++) {
+    for (int r = 0; r < 4; r++) {
         for (int k = 0; k < n; k++) {
-            /* d/dx_k of J^-1 (tau + u - (K + G) q) - mu v. */
-            double sum = 0.0;
-            for (int j = 0; j < 2; j++) {
-                double dr = k < 4 ? du[j][k] : du_c[j * nc + (k - 4)];
-                if (k < 2) {
-                    dr -= m->K[j][k] + m->G[j][k];
-                    if (j == k)
-                        dr += dtau[j];
-                }
-                sum += m->Jinv[i][j] * dr;
-            }
-            if (k == 2 + i)
-                sum -= m->mu;
-            J[(2 + i) * n + k] = sum;
+            double v = k < 4 ? f_x[r][k] : 0.0;
+            for (int j = 0; j < 2; j++)
+                v += f_u[r][j] * (k < 4 ? du[j][k] : du_c[j * nc + (k - 4)]);
+            J[r * n + k] = v;
         }
     }
     for (int r = 0; r < nc; r++)

@@ -176,10 +176,6 @@ static void eval_points(eval_ctx *E, const double *x)
 {
     const dyn_model *m = E->prob->model;
     const dyn_contact *c = E->prob->contact;
-    double KG[2][2];
-    for (int i = 0; i < 2; i++)
-        for (int k = 0; k < 2; k++)
-            KG[i][k] = m->K[i][k] + m->G[i][k];
     for (int p = 0; p < E->L->P; p++) {
         const double *z = x + NZ * p;
         dyn_tau_d d[2];
@@ -191,22 +187,18 @@ static void eval_points(eval_ctx *E, const double *x)
             }
         }
         double *f = E->f + 4 * p, *fz = E->fz + 24 * p, *tq = E->tq + 6 * p;
-        memset(fz, 0, 24 * sizeof *fz);
-        double r[2];
-        for (int i = 0; i < 2; i++)
-            r[i] = d[i].tau + z[VU1 + i] - KG[i][0] * z[VQ1] - KG[i][1] * z[VQ2];
+        const double tau[2] = {d[0].tau, d[1].tau}, tau_q[2] = {d[0].tau_q, d[1].tau_q},
+                     tau_v[2] = {d[0].tau_v, d[1].tau_v};
+        double f_x[4][4], f_u[4][2];
+        dyn_model_field(m, z, tau, z + VU1, f);
+        dyn_model_field_jac(m, tau_q, tau_v, f_x, f_u);
+        for (int r = 0; r < 4; r++) {
+            for (int k = 0; k < 4; k++)
+                fz[6 * r + k] = f_x[r][k];
+            fz[6 * r + VU1] = f_u[r][0];
+            fz[6 * r + VU2] = f_u[r][1];
+        }
         for (int i = 0; i < 2; i++) {
-            f[i] = z[VV1 + i];
-            fz[6 * i + VV1 + i] = 1.0;
-            /* (1): v_i' = sum_j Jinv_ij (tau_j + u_j - (K + G)_j. q) - mu v_i. */
-            f[2 + i] = m->Jinv[i][0] * r[0] + m->Jinv[i][1] * r[1] - m->mu * z[VV1 + i];
-            double *row = fz + 6 * (2 + i);
-            for (int k = 0; k < 2; k++) {
-                row[VQ1 + k] = m->Jinv[i][k] * d[k].tau_q -
-                               (m->Jinv[i][0] * KG[0][k] + m->Jinv[i][1] * KG[1][k]);
-                row[VV1 + k] = m->Jinv[i][k] * d[k].tau_v - (i == k ? m->mu : 0.0);
-                row[VU1 + k] = m->Jinv[i][k];
-            }
             tq[3 * i + 0] = d[i].tau_qq;
             tq[3 * i + 1] = d[i].tau_qv;
             tq[3 * i + 2] = d[i].tau_vv;
