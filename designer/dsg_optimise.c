@@ -4,7 +4,7 @@
 
 #include "dsg_io.h"
 #include "dsg_pipeline.h"
-#include "dyn_sim.h"
+#include "dyn_natural.h"
 
 /* Normal force of the exact model (2): phi(q) while the leg swings backward, else 0. */
 static double normal_force(const dyn_contact *c, double q, double v)

@@ -145,3 +145,18 @@ double dyn_model_energy(const dyn_model *m, const double q[2], const double dq[2
             e += 0.5 * (dq[i] * m->J[i][k] * dq[k] + q[i] * (m->K[i][k] + m->G[i][k]) * q[k]);
     return e;
 }
+
+double dyn_gait_direction(const dyn_model *m, const double z[2], double Jz[2])
+{
+    Jz[0] = m->J[0][0] * z[0] + m->J[0][1] * z[1];
+    Jz[1] = m->J[1][0] * z[0] + m->J[1][1] * z[1];
+    return z[0] * Jz[0] + z[1] * Jz[1];
+}
+
+void dyn_gait_coordinate(const dyn_model *m, const double z[2], const double x[4], double *eta,
+                         double *deta)
+{
+    double Jz[2], zJz = dyn_gait_direction(m, z, Jz);
+    *eta = (Jz[0] * x[0] + Jz[1] * x[1]) / zJz;
+    *deta = (Jz[0] * x[2] + Jz[1] * x[3]) / zJz;
+}

@@ -57,4 +57,12 @@ void dyn_model_inverse(const dyn_model *m, const double q[2], const double dq[2]
 /* Kinetic plus potential energy of the linear part, (q' J q' + q (K + G) q) / 2 (J). */
 double dyn_model_energy(const dyn_model *m, const double q[2], const double dq[2]);
 
+/* The gait-mode coordinate is eta = z' J q / (z' J z); J z is also the direction of a
+ * torque along the mode. Fills Jz and returns z' J z. */
+double dyn_gait_direction(const dyn_model *m, const double z[2], double Jz[2]);
+
+/* Gait-mode coordinate eta = z' J q / (z' J z) and its rate. */
+void dyn_gait_coordinate(const dyn_model *m, const double z[2], const double x[4], double *eta,
+                         double *deta);
+
 #endif

@@ -1,7 +1,7 @@
 /* Entrainment controller of SPEC 5.2: an adaptive-frequency phase oscillator, entrained to
  * the measured phase of the gait mode, plays back a periodic gait (feed-forward torque and
  * reference state, by phase) with PD feedback on the reference. The oscillator's phase psi
- * and frequency omega_c are integrated by CVODE with the plant. */
+ * and frequency omega_c are integrated with the plant. */
 #ifndef DYN_TRACK_H
 #define DYN_TRACK_H
 

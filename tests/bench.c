@@ -19,7 +19,7 @@
 #include "dsg_config.h"
 #include "dsg_pipeline.h"
 #include "dsg_run.h"
-#include "dyn_sim.h"
+#include "dyn_natural.h"
 
 enum { RUNS = 5 };
 

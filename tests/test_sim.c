@@ -11,7 +11,7 @@
 #include <cmocka.h>
 
 #include "dyn_freq.h"
-#include "dyn_sim.h"
+#include "dyn_natural.h"
 
 static dyn_model model_with(double mu, double ks, double kc)
 {

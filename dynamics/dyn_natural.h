@@ -1,0 +1,42 @@
+/* The natural-oscillation controller of SPEC 5.1 and the omega_nl measurement (SPEC 3):
+ * negative damping along the gait mode with amplitude regulation, no clock, simulated by
+ * dyn_simulate with the exact contact. */
+#ifndef DYN_NATURAL_H
+#define DYN_NATURAL_H
+
+#include "dyn_sim.h"
+
+/* Natural-oscillation feedback of SPEC 5.1: u = J z eta' (mu + kappa), eta the gait-mode
+ * coordinate: negative damping along the gait mode only, no clock, no reference. kappa
+ * is set at each turning point of the gait mode (eta' = 0) by a PI law on the error of
+ * |eta| from alpha (the amplitude obeys d ln A / dt = kappa / 2: an integrator, so PI is
+ * stable). Runs with n_ctrl = 0 and dyn_natural_root / dyn_natural_turn as controller
+ * event. */
+typedef struct {
+    const dyn_model *model;
+    double z[2];      /* gait mode shape, z1 = 1 */
+    double alpha;     /* rad, amplitude to regulate */
+    double gain_p;    /* 1/s per unit relative amplitude error */
+    double gain_i;    /* 1/s per unit relative amplitude error, added at each turning point */
+    double kappa_i;   /* 1/s, integral part (removes the steady amplitude error) */
+    double kappa;     /* 1/s, current excess of negative damping: kappa_i + gain_p error */
+    double *turn_eta; /* |eta| at each turning point (grown by the callbacks) */
+    int n_turn_eta, cap_turn_eta;
+} dyn_natural_fb;
+
+void dyn_natural_feedback(void *ctx, double t, const double x[4], const double *xc, double u[2],
+                          double du_dx[2][4], double *du_dxc);
+
+/* The controller event of dyn_natural_fb (eta' = 0) and its adaptation step. */
+double dyn_natural_root(void *ctx, const double x[4], const double *xc);
+void dyn_natural_turn(void *ctx, double t, const double x[4], const double *xc, int dir);
+
+/* omega_nl and amp_nl: simulates the natural-oscillation feedback from a small swing until
+ * steady and measures the last `cycles` periods; spread is the largest relative deviation
+ * of one of those periods from their mean, or of one turning amplitude from amp_nl (of
+ * alpha): near 0 on a periodic orbit. Returns the simulation status. */
+dyn_sim_status dyn_measure_omega_nl(const dyn_model *m, const dyn_contact *c, const double mode[2],
+                                    double omega0, int cycles, double *omega_nl, double *amp_nl,
+                                    double *spread, dyn_sim_stats *stats);
+
+#endif

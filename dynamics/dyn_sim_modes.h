@@ -1,0 +1,57 @@
+/* Contact modes of the event-driven simulation (SPEC 5), plain code without an integrator:
+ * which mode each leg is in (contact on or off, region of the force law), the field of
+ * plant and controller with the modes held, the root functions that end a mode, the
+ * switch at an event, and the test for a leg that sticks. */
+#ifndef DYN_SIM_MODES_H
+#define DYN_SIM_MODES_H
+
+#include "dyn_sim.h"
+
+/* Root functions: each leg's velocity, its two contact boundaries and two saturation
+ * boundaries, the gait crossing q1 - q2 and the controller's own event. */
+enum {
+    DYN_ROOT_V = 0,
+    DYN_ROOT_XC = 2,
+    DYN_ROOT_XS = 6,
+    DYN_ROOT_GAIT = 10,
+    DYN_ROOT_CTRL = 11,
+    DYN_N_ROOTS = 12
+};
+enum { DYN_SIM_NX_MAX = 4 + DYN_SIM_MAX_CTRL };
+enum { DYN_REGION_FLIGHT, DYN_REGION_SPRING, DYN_REGION_SATURATED };
+
+typedef struct {
+    const dyn_sim_setup *s;
+    const dyn_contact *k;
+    int n;          /* 4 + n_ctrl */
+    int contact[2]; /* c(q_i') held between events */
+    int region[2];
+    int has_sat; /* saturation boundary distinct from the contact boundary */
+    int dist_on; /* disturbance torque applied, held between breakpoints */
+} dyn_sim_modes;
+
+/* The modes of state x (plant then controller states) under setup s. */
+void dyn_sim_modes_init(dyn_sim_modes *c, const dyn_sim_setup *s, const double *x);
+
+/* Total applied torque (N m): feedback plus disturbance. */
+void dyn_sim_modes_torque(const dyn_sim_modes *c, double t, const double *x, double u[2]);
+
+/* Field of plant and controller with the modes held, and its Jacobian (n x n, row-major)
+ * when J is not NULL. */
+void dyn_sim_modes_field(const dyn_sim_modes *c, double t, const double *x, double *f, double *J);
+
+/* The DYN_N_ROOTS root functions at x. */
+void dyn_sim_modes_roots(const dyn_sim_modes *c, const double *x, double *g);
+
+/* Whether any contact root function is among those found. */
+int dyn_sim_modes_contact_event(const dyn_sim_modes *c, const int *found);
+
+/* Modes after an event: from the state, except that a leg on a boundary takes the side its
+ * root function (found, may be NULL) is crossing to. */
+void dyn_sim_modes_update(dyn_sim_modes *c, const double *x, const int *found);
+
+/* Whether leg i, at q_i' = 0, is in a sliding mode: contact on pushes it forward, contact
+ * off pulls it back. */
+int dyn_sim_modes_sticks(dyn_sim_modes *c, double t, const double *x, int i);
+
+#endif
