@@ -6,7 +6,8 @@ add_custom_command(
   DEPENDS ${PROJECT_SOURCE_DIR}/configs/paper.yaml ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
   COMMENT "Embedding configs/paper.yaml")
 
-add_library(gd_designer STATIC dsg_config.c dsg_io.c dsg_pipeline.c dsg_optimise.c dsg_track.c dsg_run.c dsg_plot.c
+add_library(gd_designer STATIC dsg_config.c dsg_config_schema.c dsg_config_lines.c
+            dsg_config_check.c dsg_config_expand.c dsg_io.c dsg_pipeline.c dsg_optimise.c dsg_track.c dsg_run.c dsg_plot.c
             ${CMAKE_CURRENT_BINARY_DIR}/builtin_paper.c)
 target_include_directories(gd_designer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gd_designer PUBLIC gd_ocp PkgConfig::CYAML PkgConfig::LIBYAML)

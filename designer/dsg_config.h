@@ -1,5 +1,10 @@
 /* Gait-library configuration (SPEC 7): YAML through libcyaml, validated, with every error
- * naming the file, the line and the key. */
+ * naming the file, the line and the key.
+ *
+ * The loader is in parts (dsg_config_parts.h): schema, line index, validation, expansion.
+ * A new library-wide key is a raw_* field plus a schema entry (dsg_config_schema.c) and its
+ * check (dsg_config_check.c); a new sweepable gait key is one entry in dsg_cfg_sweep_keys
+ * (dsg_config_expand.c) and its slot in dsg_cfg_values. */
 #ifndef DSG_CONFIG_H
 #define DSG_CONFIG_H
 

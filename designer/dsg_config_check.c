@@ -1,0 +1,238 @@
+/* Validation of a config's numbers and of its library-wide sections (model, contact, ocp,
+ * control), each error naming file, line and key. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dsg_config_parts.h"
+
+int dsg_cfg_need_finite(const dsg_cfg_ctx *c, const char *path, const double *v, double *out)
+{
+    if (!v)
+        return 0;
+    if (!isfinite(*v))
+        return dsg_cfg_fail(c, path, "must be a finite number");
+    *out = *v;
+    return 0;
+}
+
+int dsg_cfg_need_range(const dsg_cfg_ctx *c, const char *path, double v, double lo, int lo_open,
+                       double hi)
+{
+    if (isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi)
+        return 0;
+    return dsg_cfg_fail(c, path, "must lie in %s%g, %g] (got %g)", lo_open ? "(" : "[", lo, hi, v);
+}
+
+int dsg_cfg_need_whole(const dsg_cfg_ctx *c, const char *path)
+{
+    const char *t = dsg_cfg_index_text(c->ix, path);
+    if (!t || !*t)
+        return 0;
+    const char *d = t + (*t == '+' || *t == '-');
+    if (*d && strspn(d, "0123456789") == strlen(d) && strlen(d) <= 9)
+        return 0;
+    return dsg_cfg_fail(c, path, "must be a whole number below 1e9 (got '%s')", t);
+}
+
+int dsg_cfg_name_ok(const char *s)
+{
+    for (; *s; s++)
+        if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
+              *s == '_' || *s == '-' || *s == '.'))
+            return 0;
+    return 1;
+}
+
+/* The numeric keys besides the sweepable ones (dsg_cfg_sweep_keys). */
+static const char *const numeric_keys[] = {
+    "leg_mass", "leg_length", "gravity", "leg_stiffness", "hip_stiffness", "damping",
+    "J",        "K",          "G",       "walking_gamma", "intervals",     "coarse_intervals",
+    "u_max",    "max_iter",   "tol",     "period_min",    "period_max",    "sigma_v",
+    "sigma_f",  "kp",         "kd",      "k_phase",       "k_freq"};
+
+static int is_numeric_key(const char *name)
+{
+    for (size_t k = 0; k < sizeof numeric_keys / sizeof numeric_keys[0]; k++)
+        if (strcmp(name, numeric_keys[k]) == 0)
+            return 1;
+    for (int k = 0; k < dsg_cfg_n_sweep_keys; k++)
+        if (strcmp(name, dsg_cfg_sweep_keys[k].key) == 0)
+            return 1;
+    return 0;
+}
+
+/* cyaml reads "1e3x" as 1000 and "1e308" for an integer as 1, so the text of each numeric
+ * key is checked here. */
+int dsg_cfg_check_number_texts(const dsg_cfg_ctx *c)
+{
+    for (int i = 0; i < c->ix->n; i++) {
+        const dsg_cfg_key_line *e = &c->ix->v[i];
+        if (!e->value[0])
+            continue;
+        char leaf[160];
+        snprintf(leaf, sizeof leaf, "%s", e->path);
+        char *br = strrchr(leaf, '[');
+        if (br && br[strlen(br) - 1] == ']')
+            *br = '\0';
+        const char *name = strrchr(leaf, '.') ? strrchr(leaf, '.') + 1 : leaf;
+        if (!is_numeric_key(name))
+            continue;
+        char *end = NULL;
+        errno = 0;
+        double v = strtod(e->value, &end);
+        (void)v;
+        if (end == e->value || *end != '\0' || errno == ERANGE)
+            return dsg_cfg_fail(c, e->path, "'%s' is not a number that fits a double", e->value);
+    }
+    return 0;
+}
+
+int dsg_cfg_build_model(const dsg_cfg_ctx *c, const raw_model *rm, dsg_config *cfg)
+{
+    dyn_physical p = dyn_physical_nominal();
+    if (rm) {
+        if (dsg_cfg_need_finite(c, "model.leg_mass", rm->leg_mass, &p.leg_mass) ||
+            dsg_cfg_need_finite(c, "model.leg_length", rm->leg_length, &p.leg_length) ||
+            dsg_cfg_need_finite(c, "model.gravity", rm->gravity, &p.gravity) ||
+            dsg_cfg_need_finite(c, "model.leg_stiffness", rm->leg_stiffness, &p.leg_stiffness) ||
+            dsg_cfg_need_finite(c, "model.hip_stiffness", rm->hip_stiffness, &p.hip_stiffness) ||
+            dsg_cfg_need_finite(c, "model.damping", rm->damping, &p.damping))
+            return -1;
+    }
+    /* Mass and length positive, the rest non-negative, within bounds far beyond any robot
+     * so that the model stays finite. */
+    if (dsg_cfg_need_range(c, "model.leg_mass", p.leg_mass, 0.0, 1, 1e6) ||
+        dsg_cfg_need_range(c, "model.leg_length", p.leg_length, 0.0, 1, 1e3) ||
+        dsg_cfg_need_range(c, "model.gravity", p.gravity, 0.0, 0, 1e3) ||
+        dsg_cfg_need_range(c, "model.leg_stiffness", p.leg_stiffness, 0.0, 0, 1e9) ||
+        dsg_cfg_need_range(c, "model.hip_stiffness", p.hip_stiffness, 0.0, 0, 1e9) ||
+        dsg_cfg_need_range(c, "model.damping", p.damping, 0.0, 0, 1e6))
+        return -1;
+    for (int i = 0; rm && i < 4; i++) {
+        const double *m[3] = {rm->J, rm->K, rm->G};
+        const char *name[3] = {"model.J", "model.K", "model.G"};
+        for (int k = 0; k < 3; k++)
+            if (m[k] && dsg_cfg_need_range(c, name[k], m[k][i], -1e9, 0, 1e9))
+                return -1;
+    }
+    char why[200];
+    int given = rm && (rm->J || rm->K || rm->G);
+    if (!given) {
+        if (dyn_model_from_physical(&p, &cfg->model, why, sizeof why))
+            return dsg_cfg_fail(c, "model", "%s", why);
+        return 0;
+    }
+    if (!(rm->J && rm->K && rm->G))
+        return dsg_cfg_fail(c, rm->J ? (rm->K ? "model.G" : "model.K") : "model.J",
+                            "J, K and G must be given together (2x2, four numbers row by row)");
+    double J[2][2], K[2][2], G[2][2];
+    for (int i = 0; i < 4; i++) {
+        J[i / 2][i % 2] = rm->J[i];
+        K[i / 2][i % 2] = rm->K[i];
+        G[i / 2][i % 2] = rm->G[i];
+    }
+    if (dyn_model_from_matrices(J, K, G, p.damping, p.leg_length, &cfg->model, why, sizeof why))
+        return dsg_cfg_fail(c, strstr(why, "J must") ? "model.J" : "model.K", "%s", why);
+    return 0;
+}
+
+int dsg_cfg_build_contact(const dsg_cfg_ctx *c, const raw_contact *rc, dsg_config *cfg)
+{
+    cfg->walking_gamma = 20000.0;
+    if (!rc || !rc->walking_gamma)
+        return 0;
+    cfg->walking_gamma = *rc->walking_gamma;
+    return dsg_cfg_need_range(c, "contact.walking_gamma", cfg->walking_gamma, 0.0, 1, 1e12);
+}
+
+/* Controller gains: NaN keeps the controller's default. */
+int dsg_cfg_build_control(const dsg_cfg_ctx *c, const raw_control *rc, dsg_control *o)
+{
+    *o = (dsg_control){.kp = NAN, .kd = NAN, .k_phase = NAN, .k_freq = NAN};
+    if (!rc)
+        return 0;
+    const struct {
+        const char *key;
+        const double *v;
+        double *out;
+    } f[] = {{"control.kp", rc->kp, &o->kp},
+             {"control.kd", rc->kd, &o->kd},
+             {"control.k_phase", rc->k_phase, &o->k_phase},
+             {"control.k_freq", rc->k_freq, &o->k_freq}};
+    for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) {
+        if (!f[k].v)
+            continue;
+        if (!(*f[k].v >= 0.0) || !isfinite(*f[k].v) || *f[k].v > 1e6)
+            return dsg_cfg_fail(c, f[k].key, "must be a gain in [0, 1e6] (got %g)", *f[k].v);
+        *f[k].out = *f[k].v;
+    }
+    if (!isnan(o->k_freq) && o->k_freq > 0.0 && !isnan(o->k_phase) && o->k_phase == 0.0)
+        return dsg_cfg_fail(c, "control.k_phase",
+                            "must be positive when k_freq is (the oscillator "
+                            "would not lock)");
+    return 0;
+}
+
+int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o)
+{
+    *o = ocp_options_default();
+    if (!ro)
+        return 0;
+    if (dsg_cfg_need_whole(c, "ocp.intervals") || dsg_cfg_need_whole(c, "ocp.max_iter") ||
+        dsg_cfg_need_whole(c, "ocp.coarse_intervals"))
+        return -1;
+    if (ro->intervals) {
+        if (*ro->intervals < 2 || *ro->intervals > 100000)
+            return dsg_cfg_fail(c, "ocp.intervals", "must lie in [2, 100000] (got %d)",
+                                *ro->intervals);
+        o->intervals = *ro->intervals;
+    }
+    if (ro->coarse_intervals) {
+        if (*ro->coarse_intervals < 0 || *ro->coarse_intervals == 1 ||
+            *ro->coarse_intervals > 100000)
+            return dsg_cfg_fail(c, "ocp.coarse_intervals",
+                                "must be 0 (off) or lie in [2, 100000] (got %d)",
+                                *ro->coarse_intervals);
+        o->coarse_intervals = *ro->coarse_intervals;
+    }
+    if (ro->method)
+        o->method = (ocp_method)*ro->method;
+    if (ro->hessian)
+        o->hessian = (ocp_hessian)*ro->hessian;
+    if (dsg_cfg_need_finite(c, "ocp.u_max", ro->u_max, &o->u_max) ||
+        dsg_cfg_need_finite(c, "ocp.tol", ro->tol, &o->tol) ||
+        dsg_cfg_need_finite(c, "ocp.period_min", ro->period_min, &o->period_min) ||
+        dsg_cfg_need_finite(c, "ocp.period_max", ro->period_max, &o->period_max))
+        return -1;
+    if (dsg_cfg_need_range(c, "ocp.u_max", o->u_max, 0.0, 1, 1e9) ||
+        dsg_cfg_need_range(c, "ocp.tol", o->tol, 0.0, 1, 1.0) ||
+        (ro->period_min && dsg_cfg_need_range(c, "ocp.period_min", o->period_min, 0.0, 1, 1e6)) ||
+        (ro->period_max && dsg_cfg_need_range(c, "ocp.period_max", o->period_max, 0.0, 1, 1e6)))
+        return -1;
+    if (ro->period_max && ro->period_min && !(o->period_max > o->period_min))
+        return dsg_cfg_fail(c, "ocp.period_max", "must be above period_min (got %g)",
+                            o->period_max);
+    if (ro->max_iter) {
+        if (*ro->max_iter < 0)
+            return dsg_cfg_fail(c, "ocp.max_iter", "must be non-negative (got %d)", *ro->max_iter);
+        o->max_iter = *ro->max_iter;
+    }
+    if (ro->smoothing) {
+        o->n_stages = (int)ro->smoothing_count;
+        for (unsigned k = 0; k < ro->smoothing_count; k++) {
+            char p[64];
+            double sv = *ro->smoothing[k].sigma_v, sf = *ro->smoothing[k].sigma_f;
+            snprintf(p, sizeof p, "ocp.smoothing[%u].sigma_v", k);
+            if (dsg_cfg_need_range(c, p, sv, 0.0, 1, 1e3))
+                return -1;
+            snprintf(p, sizeof p, "ocp.smoothing[%u].sigma_f", k);
+            if (dsg_cfg_need_range(c, p, sf, 0.0, 1, 1e6))
+                return -1;
+            o->schedule[k] = (dyn_smoothing){.sigma_v = sv, .sigma_f = sf};
+        }
+    }
+    return 0;
+}

@@ -1,0 +1,364 @@
+/* Gaits of a config: the sweepable-key table, sweep expansion (SPEC 7) and each gait's
+ * contact, with jogging partners matched to their walking gait value by value. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dsg_config_parts.h"
+
+#define SLOT(field) offsetof(dsg_cfg_values, field)
+
+/* The keys a gait may give and its sweep: may vary, in the order names list them. */
+const dsg_cfg_sweep_key dsg_cfg_sweep_keys[] = {
+    {"alpha", SLOT(alpha), 0.0, M_PI / 2, 1, 1, "(0, pi/2)", DSG_CFG_REQUIRED},
+    {"F_w", SLOT(F_w), 0.0, 1e9, 1, 0, NULL, DSG_CFG_PAIRED},
+    {"delta", SLOT(delta), 0.0, 1.0, 1, 0, NULL, 0},
+    {"gamma", SLOT(gamma), 0.0, 1e12, 1, 0, NULL, DSG_CFG_PAIRED},
+    {"u_max", SLOT(u_max), 0.0, 1e9, 1, 0, NULL, 0},
+};
+const int dsg_cfg_n_sweep_keys = sizeof dsg_cfg_sweep_keys / sizeof dsg_cfg_sweep_keys[0];
+_Static_assert(sizeof dsg_cfg_sweep_keys / sizeof dsg_cfg_sweep_keys[0] <= DSG_CFG_SWEEP_MAX,
+               "raise DSG_CFG_SWEEP_MAX");
+
+/* The value of sweepable key k in v (its slot), read and written. */
+static double value_of(const dsg_cfg_values *v, int k)
+{
+    double x;
+    memcpy(&x, (const char *)v + dsg_cfg_sweep_keys[k].slot, sizeof x);
+    return x;
+}
+
+static void set_value(dsg_cfg_values *v, int k, double x)
+{
+    memcpy((char *)v + dsg_cfg_sweep_keys[k].slot, &x, sizeof x);
+}
+
+static int key_in_range(const dsg_cfg_ctx *c, const char *path, int k, double v)
+{
+    const dsg_cfg_sweep_key *e = &dsg_cfg_sweep_keys[k];
+    if (isfinite(v) && (e->lo_open ? v > e->lo : v >= e->lo) &&
+        (e->hi_open ? v < e->hi : v <= e->hi))
+        return 0;
+    char range[64];
+    if (e->range)
+        snprintf(range, sizeof range, "%s", e->range);
+    else
+        snprintf(range, sizeof range, "%s%g, %g%s", e->lo_open ? "(" : "[", e->lo, e->hi,
+                 e->hi_open ? ")" : "]");
+    return dsg_cfg_fail(c, path, "must lie in %s (got %g)", range, v);
+}
+
+/* A gait before its contact: values, its config entry, and its place in the sweep. */
+typedef struct {
+    dsg_cfg_values v;
+    int max_iter; /* -1: not given */
+    int entry;
+    char suffix[64];
+    int sweep_index; /* position in its entry's sweep product */
+    int sweep_total;
+    int last_key; /* fastest-varying swept key, -1 when not swept */
+    double sweep_value;
+} expanded;
+
+typedef struct {
+    expanded *v;
+    int n, cap;
+} expanded_list;
+
+/* Checks one gait's values (before its contact is built). */
+static int check_gait(const dsg_cfg_ctx *c, int gi, const raw_gait *g, const expanded *e)
+{
+    char p[128];
+#define GPATH(key) (snprintf(p, sizeof p, "gaits[%d].%s", gi, key), p)
+    for (int k = 0; k < dsg_cfg_n_sweep_keys; k++) {
+        double v = value_of(&e->v, k);
+        if (!isnan(v) && key_in_range(c, GPATH(dsg_cfg_sweep_keys[k].key), k, v))
+            return -1;
+    }
+    double F_w = e->v.F_w, delta = e->v.delta, gamma = e->v.gamma;
+    if (dsg_cfg_need_whole(c, GPATH("max_iter")))
+        return -1;
+    if (g->max_iter && (*g->max_iter < 0 || *g->max_iter > 1000000))
+        return dsg_cfg_fail(c, GPATH("max_iter"), "must lie in [0, 1000000] (got %d)",
+                            *g->max_iter);
+    switch ((dyn_gait_type)*g->type) {
+    case DYN_GAIT_WALKING:
+        if (isnan(F_w))
+            return dsg_cfg_fail(c, GPATH("F_w"), "a walking gait needs F_w (N)");
+        if (!isnan(delta) && delta != 1.0)
+            return dsg_cfg_fail(c, GPATH("delta"), "a walking gait has delta = 1 (got %g)", delta);
+        if (g->match_area)
+            return dsg_cfg_fail(c, GPATH("match_area"), "only a jogging gait matches an area");
+        break;
+    case DYN_GAIT_JOGGING:
+        if (isnan(delta))
+            return dsg_cfg_fail(c, GPATH("delta"), "a jogging gait needs delta in (0, 1)");
+        if (!isnan(F_w))
+            return dsg_cfg_fail(c, GPATH("F_w"), "a jogging gait has no saturation (F = inf)");
+        if (g->match_area && !isnan(gamma))
+            return dsg_cfg_fail(c, GPATH("gamma"), "give either gamma or match_area, not both");
+        if (!g->match_area && isnan(gamma))
+            return dsg_cfg_fail(c, GPATH("gamma"),
+                                "a jogging gait needs gamma (N/m) or match_area");
+        break;
+    case DYN_GAIT_FREE:
+        if (!isnan(F_w) || !isnan(gamma) || g->match_area)
+            return dsg_cfg_fail(c,
+                                isnan(F_w) ? (isnan(gamma) ? GPATH("match_area") : GPATH("gamma"))
+                                           : GPATH("F_w"),
+                                "a free gait has no ground contact");
+        break;
+    }
+#undef GPATH
+    return 0;
+}
+
+static int same_sweep(const raw_sweep *a, const raw_sweep *b)
+{
+    for (int k = 0; k < dsg_cfg_n_sweep_keys; k++) {
+        if (!a->v[k] != !b->v[k] || (a->v[k] && a->n[k] != b->n[k]))
+            return 0;
+        for (unsigned i = 0; a->v[k] && i < a->n[k]; i++)
+            if (a->v[k][i] != b->v[k][i])
+                return 0;
+    }
+    return 1;
+}
+
+/* The sweep of entry gi: its own, or that of the swept gait its area matches (SPEC 7).
+ * *inherit is set when the sweep is the partner's. */
+static int entry_sweep(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi,
+                       const raw_sweep **sw, int *inherit)
+{
+    const raw_gait *g = &rc->gaits[gi];
+    *sw = g->sweep;
+    *inherit = 0;
+    if (!g->match_area)
+        return 0;
+    for (unsigned t = 0; t < rc->gaits_count; t++) {
+        const raw_gait *w = &rc->gaits[t];
+        if (t == gi || !w->sweep || !w->name || strcmp(w->name, g->match_area) != 0)
+            continue;
+        if (g->sweep && !same_sweep(g->sweep, w->sweep)) {
+            char p[64];
+            snprintf(p, sizeof p, "gaits[%u].sweep", gi);
+            return dsg_cfg_fail(c, p,
+                                "differs from the sweep of '%s', which it pairs with value "
+                                "by value (give the same sweep, or none)",
+                                g->match_area);
+        }
+        *sw = w->sweep;
+        *inherit = 1;
+    }
+    return 0;
+}
+
+static int push(const dsg_cfg_ctx *c, expanded_list *l, const expanded *e)
+{
+    if (l->n == l->cap) {
+        int cap = l->cap ? 2 * l->cap : 16;
+        expanded *v = realloc(l->v, (size_t)cap * sizeof *v);
+        if (!v)
+            return dsg_cfg_fail(c, "gaits", "out of memory");
+        l->v = v;
+        l->cap = cap;
+    }
+    l->v[l->n++] = *e;
+    return 0;
+}
+
+/* Entry gi expanded to the Cartesian product of its sweep, first key slowest. */
+static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi, expanded_list *out)
+{
+    const raw_gait *g = &rc->gaits[gi];
+    char p[128];
+    if (!dsg_cfg_name_ok(g->name)) {
+        snprintf(p, sizeof p, "gaits[%u].name", gi);
+        return dsg_cfg_fail(c, p, "'%s': use letters, digits, '_', '-' and '.' only", g->name);
+    }
+    expanded base = {.max_iter = g->max_iter ? *g->max_iter : -1, .entry = (int)gi};
+    for (int k = 0; k < dsg_cfg_n_sweep_keys; k++) {
+        const double *given = g->value[k];
+        if (given && !isfinite(*given)) {
+            snprintf(p, sizeof p, "gaits[%u].%s", gi, dsg_cfg_sweep_keys[k].key);
+            return dsg_cfg_fail(c, p, "must be a finite number");
+        }
+        set_value(&base.v, k, given ? *given : NAN);
+    }
+    const raw_sweep *sw;
+    int inherit;
+    if (entry_sweep(c, rc, gi, &sw, &inherit))
+        return -1;
+    int keys[DSG_CFG_SWEEP_MAX], nk = 0;
+    long total = 1;
+    for (int k = 0; sw && k < dsg_cfg_n_sweep_keys; k++)
+        if (sw->v[k]) {
+            keys[nk++] = k;
+            total *= sw->n[k];
+        }
+    if (total > 10000) {
+        snprintf(p, sizeof p, "gaits[%u].sweep", gi);
+        return dsg_cfg_fail(c, p, "expands to %ld gaits (at most 10000)", total);
+    }
+    base.sweep_total = (int)total;
+    base.last_key = nk ? keys[nk - 1] : -1;
+    for (long s = 0; s < total; s++) {
+        expanded e = base;
+        e.sweep_index = (int)s;
+        long r = s;
+        double val_of[DSG_CFG_SWEEP_MAX] = {0};
+        for (int kk = nk - 1; kk >= 0; kk--) {
+            int k = keys[kk];
+            unsigned idx = (unsigned)(r % sw->n[k]);
+            r /= sw->n[k];
+            val_of[k] = sw->v[k][idx];
+            /* An inherited walking-only key names the pair, not the jog. */
+            if (!(inherit && (dsg_cfg_sweep_keys[k].flags & DSG_CFG_PAIRED)))
+                set_value(&e.v, k, val_of[k]);
+        }
+        if (nk)
+            e.sweep_value = val_of[keys[nk - 1]];
+        size_t off = 0;
+        for (int kk = 0; kk < nk; kk++) {
+            char val[32];
+            snprintf(val, sizeof val, "%.10g", val_of[keys[kk]]);
+            off += (size_t)snprintf(e.suffix + off, sizeof e.suffix - off, "_%s%s",
+                                    dsg_cfg_sweep_keys[keys[kk]].key, val);
+            if (off >= sizeof e.suffix)
+                off = sizeof e.suffix - 1;
+        }
+        if (check_gait(c, (int)gi, g, &e) || push(c, out, &e))
+            return -1;
+    }
+    return 0;
+}
+
+static int find_gait(const dsg_config *cfg, const char *name)
+{
+    for (int i = 0; i < cfg->n_gaits; i++)
+        if (strcmp(cfg->gaits[i].name, name) == 0)
+            return i;
+    return -1;
+}
+
+/* The contact of a jogging gait that matches the area of the gait named by its entry. */
+static int matched_contact(const dsg_cfg_ctx *c, const raw_gait *g, const expanded *e,
+                           const dsg_config *cfg, dsg_gait *out, char *why, size_t whylen)
+{
+    /* A jogging partner of a swept gait pairs with it value by value. */
+    char target[DSG_NAME_MAX], p[128];
+    snprintf(target, sizeof target, "%s%s", g->match_area, e->suffix);
+    int t = find_gait(cfg, target);
+    if (t < 0)
+        t = find_gait(cfg, g->match_area);
+    snprintf(p, sizeof p, "gaits[%d].match_area", e->entry);
+    if (t < 0 || cfg->gaits[t].match[0])
+        return dsg_cfg_fail(c, p, "no walking or jogging gait named '%s' to match", g->match_area);
+    if (cfg->gaits[t].contact.type == DYN_GAIT_FREE)
+        return dsg_cfg_fail(c, p, "'%s' is a free gait: it has no contact area", g->match_area);
+    snprintf(out->match, sizeof out->match, "%s", cfg->gaits[t].name);
+    if (dyn_contact_jogging_matched(e->v.alpha, e->v.delta,
+                                    dyn_contact_area(&cfg->gaits[t].contact), cfg->model.leg_length,
+                                    &out->contact, why, whylen))
+        return dsg_cfg_fail(c, p, "%s", why);
+    return 0;
+}
+
+/* The gait of an expanded entry with its contact; matched gaits need their partner in cfg. */
+static int resolve_gait(const dsg_cfg_ctx *c, const raw_gait *g, const expanded *e,
+                        const dsg_config *cfg, dsg_gait *out)
+{
+    *out = (dsg_gait){.u_max = isnan(e->v.u_max) ? cfg->ocp.u_max : e->v.u_max,
+                      .max_iter = e->max_iter >= 0 ? e->max_iter : cfg->ocp.max_iter,
+                      .entry = e->entry,
+                      .sweep_index = e->sweep_index,
+                      .sweep_total = e->sweep_total};
+    snprintf(out->name, sizeof out->name, "%s%s", g->name, e->suffix);
+    snprintf(out->base, sizeof out->base, "%s", g->name);
+    if (e->last_key >= 0) {
+        snprintf(out->sweep_key, sizeof out->sweep_key, "%s", dsg_cfg_sweep_keys[e->last_key].key);
+        out->sweep_value = e->sweep_value;
+    }
+    char p[128], why[200];
+    double l = cfg->model.leg_length;
+    int st = 0;
+    snprintf(p, sizeof p, "gaits[%d]", e->entry);
+    switch ((dyn_gait_type)*g->type) {
+    case DYN_GAIT_WALKING:
+        st = dyn_contact_walking(e->v.alpha, e->v.F_w,
+                                 isnan(e->v.gamma) ? cfg->walking_gamma : e->v.gamma, l,
+                                 &out->contact, why, sizeof why);
+        break;
+    case DYN_GAIT_FREE:
+        st = dyn_contact_free(e->v.alpha, l, &out->contact, why, sizeof why);
+        break;
+    case DYN_GAIT_JOGGING:
+        if (g->match_area)
+            return matched_contact(c, g, e, cfg, out, why, sizeof why);
+        st = dyn_contact_jogging(e->v.alpha, e->v.delta, e->v.gamma, l, &out->contact, why,
+                                 sizeof why);
+        break;
+    }
+    return st ? dsg_cfg_fail(c, p, "%s", why) : 0;
+}
+
+static int add_gait(dsg_config *cfg, int *cap, const dsg_gait *g)
+{
+    if (cfg->n_gaits == *cap) {
+        int nc = *cap ? 2 * *cap : 16;
+        dsg_gait *v = realloc(cfg->gaits, (size_t)nc * sizeof *v);
+        if (!v)
+            return -1;
+        cfg->gaits = v;
+        *cap = nc;
+    }
+    cfg->gaits[cfg->n_gaits++] = *g;
+    return 0;
+}
+
+/* Back to the config's order: walking-first resolution put matched gaits last. */
+static int restore_order(const dsg_cfg_ctx *c, const raw_config *rc, const expanded_list *ex,
+                         dsg_config *cfg)
+{
+    dsg_gait *ordered = malloc((size_t)cfg->n_gaits * sizeof *ordered);
+    if (!ordered)
+        return dsg_cfg_fail(c, "gaits", "out of memory");
+    for (int i = 0; i < ex->n; i++) {
+        char name[DSG_NAME_MAX];
+        snprintf(name, sizeof name, "%s%s", rc->gaits[ex->v[i].entry].name, ex->v[i].suffix);
+        ordered[i] = cfg->gaits[find_gait(cfg, name)];
+    }
+    free(cfg->gaits);
+    cfg->gaits = ordered;
+    return 0;
+}
+
+int dsg_cfg_expand_gaits(const dsg_cfg_ctx *c, const raw_config *rc, dsg_config *cfg)
+{
+    expanded_list ex = {0};
+    int status = 0, cap = 0;
+    for (unsigned gi = 0; gi < rc->gaits_count && !status; gi++)
+        status = expand_entry(c, rc, gi, &ex);
+    /* Contacts: walking (and unmatched) gaits first, then the gaits matching their area. */
+    for (int pass = 0; pass < 2 && !status; pass++) {
+        for (int i = 0; i < ex.n && !status; i++) {
+            const raw_gait *g = &rc->gaits[ex.v[i].entry];
+            if ((g->match_area != NULL) != pass)
+                continue;
+            dsg_gait out;
+            status = resolve_gait(c, g, &ex.v[i], cfg, &out);
+            if (!status && find_gait(cfg, out.name) >= 0) {
+                char p[128];
+                snprintf(p, sizeof p, "gaits[%d].name", ex.v[i].entry);
+                status = dsg_cfg_fail(c, p, "gait name '%s' is used twice", out.name);
+            }
+            if (!status && add_gait(cfg, &cap, &out))
+                status = dsg_cfg_fail(c, "gaits", "out of memory");
+        }
+    }
+    if (!status)
+        status = restore_order(c, rc, &ex, cfg);
+    free(ex.v);
+    return status;
+}

@@ -1,0 +1,203 @@
+/* The line index of a config (every mapping key's path, "gaits[1].alpha", with its line and
+ * scalar text, read with libyaml) and the error messages that name file, line and key. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <yaml.h>
+
+#include "dsg_config_parts.h"
+
+static void index_add(dsg_cfg_index *ix, const char *path, int line)
+{
+    if (ix->n == ix->cap) {
+        int cap = ix->cap ? 2 * ix->cap : 64;
+        dsg_cfg_key_line *v = realloc(ix->v, (size_t)cap * sizeof *v);
+        if (!v)
+            return;
+        ix->v = v;
+        ix->cap = cap;
+    }
+    snprintf(ix->v[ix->n].path, sizeof ix->v[ix->n].path, "%s", path);
+    ix->v[ix->n].line = line;
+    ix->v[ix->n].value[0] = '\0';
+    ix->n++;
+}
+
+/* Records the text of the scalar at the last entry named path. */
+static void index_value(dsg_cfg_index *ix, const char *path, const char *text)
+{
+    for (int i = ix->n - 1; i >= 0; i--)
+        if (strcmp(ix->v[i].path, path) == 0) {
+            snprintf(ix->v[i].value, sizeof ix->v[i].value, "%s", text);
+            return;
+        }
+}
+
+enum { IX_DEPTH = 16 };
+
+void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix)
+{
+    yaml_parser_t parser;
+    if (!yaml_parser_initialize(&parser))
+        return;
+    yaml_parser_set_input_string(&parser, (const unsigned char *)yaml, len);
+    /* Stack of containers: path prefix, is-mapping, expecting-key, next sequence index. */
+    struct {
+        char path[160];
+        int is_map, want_key, seq_i;
+    } st[IX_DEPTH];
+    memset(st, 0, sizeof st);
+    int depth = -1, too_deep = 0;
+    char key_path[160] = "";
+    for (;;) {
+        yaml_event_t ev;
+        if (!yaml_parser_parse(&parser, &ev))
+            break;
+        yaml_event_type_t t = ev.type;
+        int line = (int)ev.start_mark.line + 1;
+        char here[160] = "";
+        int is_value = 0;
+        if (depth >= 0 && !too_deep &&
+            (t == YAML_SCALAR_EVENT || t == YAML_MAPPING_START_EVENT ||
+             t == YAML_SEQUENCE_START_EVENT)) {
+            if (st[depth].is_map && st[depth].want_key && t == YAML_SCALAR_EVENT) {
+                snprintf(key_path, sizeof key_path, "%s%s%s", st[depth].path,
+                         st[depth].path[0] ? "." : "", (const char *)ev.data.scalar.value);
+                index_add(ix, key_path, line);
+                st[depth].want_key = 0;
+            } else if (st[depth].is_map) {
+                snprintf(here, sizeof here, "%s", key_path);
+                st[depth].want_key = 1;
+                is_value = 1;
+            } else {
+                snprintf(here, sizeof here, "%s[%d]", st[depth].path, st[depth].seq_i++);
+                index_add(ix, here, line);
+                is_value = 1;
+            }
+            if (is_value && t == YAML_SCALAR_EVENT)
+                index_value(ix, here, (const char *)ev.data.scalar.value);
+        }
+        if ((t == YAML_MAPPING_START_EVENT || t == YAML_SEQUENCE_START_EVENT) &&
+            (depth + 1 >= IX_DEPTH || too_deep)) {
+            too_deep++; /* nesting no config has: not indexed, but balanced */
+        } else if (t == YAML_MAPPING_START_EVENT || t == YAML_SEQUENCE_START_EVENT) {
+            depth++;
+            snprintf(st[depth].path, sizeof st[depth].path, "%s", is_value ? here : "");
+            st[depth].is_map = t == YAML_MAPPING_START_EVENT;
+            st[depth].want_key = 1;
+            st[depth].seq_i = 0;
+        } else if ((t == YAML_MAPPING_END_EVENT || t == YAML_SEQUENCE_END_EVENT) && too_deep) {
+            too_deep--;
+        } else if ((t == YAML_MAPPING_END_EVENT || t == YAML_SEQUENCE_END_EVENT) && depth >= 0) {
+            depth--;
+        }
+        yaml_event_delete(&ev);
+        if (t == YAML_STREAM_END_EVENT)
+            break;
+    }
+    yaml_parser_delete(&parser);
+}
+
+void dsg_cfg_index_free(dsg_cfg_index *ix)
+{
+    free(ix->v);
+    *ix = (dsg_cfg_index){0};
+}
+
+int dsg_cfg_index_line(const dsg_cfg_index *ix, const char *path)
+{
+    for (int i = 0; i < ix->n; i++)
+        if (strcmp(ix->v[i].path, path) == 0)
+            return ix->v[i].line;
+    return 0;
+}
+
+const char *dsg_cfg_index_text(const dsg_cfg_index *ix, const char *path)
+{
+    for (int i = 0; i < ix->n; i++)
+        if (strcmp(ix->v[i].path, path) == 0)
+            return ix->v[i].value;
+    return NULL;
+}
+
+int dsg_cfg_fail(const dsg_cfg_ctx *c, const char *path, const char *fmt, ...)
+{
+    char p[160];
+    snprintf(p, sizeof p, "%s", path);
+    int line = 0;
+    while (!(line = dsg_cfg_index_line(c->ix, p))) {
+        char *cut = strrchr(p, '.');
+        char *br = strrchr(p, '[');
+        if (br && (!cut || br > cut))
+            cut = br;
+        if (!cut)
+            break;
+        *cut = '\0';
+    }
+    if (line == 0)
+        line = 1; /* a key the file lacks altogether: the document starts at line 1 */
+    char reason[400];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(reason, sizeof reason, fmt, ap);
+    va_end(ap);
+    snprintf(c->err, c->errlen, "%s:%d: key '%s': %s", c->source, line, path, reason);
+    return -1;
+}
+
+void dsg_cfg_capture_log(cyaml_log_t level, void *ctx, const char *fmt, va_list args)
+{
+    dsg_cfg_cyaml_log *b = ctx;
+    if (level < CYAML_LOG_ERROR)
+        return;
+    char msg[256];
+    vsnprintf(msg, sizeof msg, fmt, args);
+    msg[strcspn(msg, "\n")] = '\0';
+    const char *in = strstr(msg, "in mapping field '");
+    const char *ln = strstr(msg, "(line: ");
+    if (in && b->n_trace < 8) {
+        const char *k = in + strlen("in mapping field '");
+        size_t n = strcspn(k, "'");
+        snprintf(b->trace[b->n_trace], sizeof b->trace[0], "%.*s", (int)n, k);
+        b->trace_line[b->n_trace++] = ln ? atoi(ln + 7) : 0;
+    } else if (strstr(msg, "in sequence entry '") && b->n_trace < 8) {
+        const char *k = strstr(msg, "in sequence entry '") + strlen("in sequence entry '");
+        /* cyaml counts sequence entries from 1; paths here count from 0. */
+        snprintf(b->trace[b->n_trace], sizeof b->trace[0], "[%d]", atoi(k) - 1);
+        b->trace_line[b->n_trace++] = ln ? atoi(ln + 7) : 0;
+    } else if (!b->first[0] && strncmp(msg, "  in", 4) != 0) {
+        snprintf(b->first, sizeof b->first, "%s", strncmp(msg, "Load: ", 6) ? msg : msg + 6);
+    }
+}
+
+void dsg_cfg_cyaml_message(const dsg_cfg_ctx *c, const dsg_cfg_cyaml_log *b, cyaml_err_t e)
+{
+    char path[160] = "";
+    /* A missing field is found at the end of its mapping, after the last field read. */
+    int innermost = 0;
+    if (strstr(b->first, "Missing required") && b->n_trace > 0 && b->trace[0][0] != '[')
+        innermost = 1;
+    for (int i = b->n_trace - 1; i >= innermost; i--) {
+        size_t n = strlen(path);
+        snprintf(path + n, sizeof path - n, "%s%s", (b->trace[i][0] != '[' && n) ? "." : "",
+                 b->trace[i]);
+    }
+    const char *reason = b->first[0] ? b->first : cyaml_strerror(e);
+    /* An unexpected or missing key names itself: append it to the path. */
+    const char *colon = strrchr(reason, ':');
+    char key[96] = "";
+    if (colon && (strstr(reason, "Unexpected key") || strstr(reason, "Missing required")))
+        snprintf(key, sizeof key, "%s", colon + 2);
+    char full[256];
+    snprintf(full, sizeof full, "%s%s%s", path, (path[0] && key[0]) ? "." : "", key);
+    int line = b->n_trace > innermost ? b->trace_line[innermost] : 0;
+    if (key[0] && strstr(reason, "Unexpected key")) {
+        int l2 = dsg_cfg_index_line(c->ix, full);
+        if (l2)
+            line = l2;
+    }
+    if (line == 0)
+        line = 1; /* the top-level mapping starts the document */
+    snprintf(c->err, c->errlen, "%s:%d: key '%s': %s", c->source, line,
+             full[0] ? full : "(document)", reason);
+}

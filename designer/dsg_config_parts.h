@@ -1,0 +1,195 @@
+/* The config loader's parts, private to it (dsg_config.h is the public face):
+ *   dsg_config_schema.c  the raw schema: what the YAML may hold, read by libcyaml;
+ *   dsg_config_lines.c   the line index (key path -> line, scalar text) and error messages;
+ *   dsg_config_check.c   validation and resolution of the library-wide sections;
+ *   dsg_config_expand.c  the sweepable-key table, sweep expansion and gait contacts.
+ *
+ * Adding a library-wide config key: a field in its raw_* struct and one schema entry
+ * (dsg_config_schema.c), its check and its place in dsg_config (dsg_config_check.c), and
+ * its name in dsg_cfg_numeric_keys when it is a number.
+ * Adding a sweepable gait key: one entry in dsg_cfg_sweep_keys (dsg_config_expand.c) and
+ * its slot in dsg_cfg_values; the gait field, the sweep: field, the number check, the range
+ * check, the expansion and the names all follow from that entry. */
+#ifndef DSG_CONFIG_PARTS_H
+#define DSG_CONFIG_PARTS_H
+
+#include <cyaml/cyaml.h>
+#include <stdarg.h>
+#include <stddef.h>
+
+#include "dsg_config.h"
+
+/* ---- Sweepable gait keys ---- */
+
+enum { DSG_CFG_SWEEP_MAX = 16 };
+
+/* The numbers of one gait a sweep may vary; NaN: not given. */
+typedef struct {
+    double alpha; /* rad */
+    double F_w;   /* N */
+    double delta; /* contact-duty fraction */
+    double gamma; /* N/m */
+    double u_max; /* N m */
+} dsg_cfg_values;
+
+enum {
+    DSG_CFG_REQUIRED = 1, /* every gait gives it */
+    DSG_CFG_PAIRED = 2    /* a walking-gait key: inherited by a jogging partner, it names the
+                             pair and leaves the jog's own value alone */
+};
+
+typedef struct {
+    const char *key; /* as written on a gait and under its sweep: */
+    size_t slot;     /* offsetof(dsg_cfg_values, ...): where the value goes */
+    double lo, hi;   /* the valid range */
+    int lo_open, hi_open;
+    const char *range; /* the range as messages write it, NULL: from lo and hi */
+    unsigned flags;    /* DSG_CFG_* */
+} dsg_cfg_sweep_key;
+
+extern const dsg_cfg_sweep_key dsg_cfg_sweep_keys[];
+extern const int dsg_cfg_n_sweep_keys;
+
+/* ---- Raw schema: what the YAML holds, every optional value a pointer (NULL: absent) ---- */
+
+typedef struct {
+    double *leg_mass, *leg_length, *gravity, *leg_stiffness, *hip_stiffness, *damping;
+    double *J, *K, *G; /* 2x2 row-major, four numbers */
+    unsigned J_count, K_count, G_count;
+} raw_model;
+
+typedef struct {
+    double *walking_gamma;
+} raw_contact;
+
+typedef struct {
+    double *sigma_v, *sigma_f;
+} raw_stage;
+
+typedef struct {
+    int *intervals, *coarse_intervals;
+    int *method;
+    int *hessian;
+    double *u_max, *tol, *period_min, *period_max;
+    int *max_iter;
+    raw_stage *smoothing;
+    unsigned smoothing_count;
+} raw_ocp;
+
+typedef struct {
+    double *kp, *kd, *k_phase, *k_freq;
+} raw_control;
+
+/* Lists of values per sweepable key, in the order of dsg_cfg_sweep_keys. */
+typedef struct {
+    double *v[DSG_CFG_SWEEP_MAX];
+    unsigned n[DSG_CFG_SWEEP_MAX];
+} raw_sweep;
+
+typedef struct {
+    char *name;
+    int *type;
+    double *value[DSG_CFG_SWEEP_MAX]; /* the gait's own sweepable keys */
+    int *max_iter;
+    char *match_area;
+    raw_sweep *sweep;
+} raw_gait;
+
+typedef struct {
+    char *library;
+    raw_model *model;
+    raw_contact *contact;
+    raw_ocp *ocp;
+    raw_control *control;
+    raw_gait *gaits;
+    unsigned gaits_count;
+} raw_config;
+
+/* The schema, built at load time from the fixed fields and the sweepable-key table. */
+typedef struct {
+    cyaml_schema_field_t sweep_fields[DSG_CFG_SWEEP_MAX + 1];
+    cyaml_schema_field_t gait_fields[DSG_CFG_SWEEP_MAX + 8];
+    cyaml_schema_value_t gait_entry;
+    cyaml_schema_field_t top_fields[8];
+    cyaml_schema_value_t top;
+} dsg_cfg_schema;
+
+/* Fills s; s->top is the schema of a whole config. */
+void dsg_cfg_schema_init(dsg_cfg_schema *s);
+
+/* ---- Line index and errors ---- */
+
+typedef struct {
+    char path[160]; /* "gaits[1].alpha" */
+    int line;
+    char value[40]; /* the scalar's text, when the entry holds one (else "") */
+} dsg_cfg_key_line;
+
+typedef struct {
+    dsg_cfg_key_line *v;
+    int n, cap;
+} dsg_cfg_index;
+
+/* Indexes every mapping key and sequence entry of the document with its line. */
+void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix);
+void dsg_cfg_index_free(dsg_cfg_index *ix);
+
+/* Line of path, 0 when absent; the scalar text written at path, NULL when absent. */
+int dsg_cfg_index_line(const dsg_cfg_index *ix, const char *path);
+const char *dsg_cfg_index_text(const dsg_cfg_index *ix, const char *path);
+
+typedef struct {
+    const char *source;
+    const dsg_cfg_index *ix;
+    char *err;
+    size_t errlen;
+} dsg_cfg_ctx;
+
+/* "FILE:LINE: key 'PATH': reason" at the line of PATH, or of its nearest listed parent.
+ * Returns -1. */
+int dsg_cfg_fail(const dsg_cfg_ctx *c, const char *path, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/* libcyaml's log, captured: the first error line, then a backtrace, innermost first. */
+typedef struct {
+    char first[256];
+    char trace[8][96];
+    int trace_line[8];
+    int n_trace;
+} dsg_cfg_cyaml_log;
+
+void dsg_cfg_capture_log(cyaml_log_t level, void *ctx, const char *fmt, va_list args);
+
+/* Turns a failed cyaml load into "FILE:LINE: key 'PATH': reason" in c->err. */
+void dsg_cfg_cyaml_message(const dsg_cfg_ctx *c, const dsg_cfg_cyaml_log *b, cyaml_err_t e);
+
+/* ---- Validation ---- */
+
+/* v (when given) finite, copied to out. */
+int dsg_cfg_need_finite(const dsg_cfg_ctx *c, const char *path, const double *v, double *out);
+
+/* v within [lo, hi] (lo excluded when lo_open): huge numbers are errors too. */
+int dsg_cfg_need_range(const dsg_cfg_ctx *c, const char *path, double v, double lo, int lo_open,
+                       double hi);
+
+/* An integer key written as a whole number (cyaml would read "1e308" as 1). */
+int dsg_cfg_need_whole(const dsg_cfg_ctx *c, const char *path);
+
+/* Letters, digits, '_', '-' and '.' only. */
+int dsg_cfg_name_ok(const char *s);
+
+/* Every number as written parses whole (cyaml reads "1e3x" as 1000). */
+int dsg_cfg_check_number_texts(const dsg_cfg_ctx *c);
+
+/* The library-wide sections into cfg: model, contact, ocp, control. */
+int dsg_cfg_build_model(const dsg_cfg_ctx *c, const raw_model *rm, dsg_config *cfg);
+int dsg_cfg_build_contact(const dsg_cfg_ctx *c, const raw_contact *rc, dsg_config *cfg);
+int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o);
+int dsg_cfg_build_control(const dsg_cfg_ctx *c, const raw_control *rc, dsg_control *o);
+
+/* ---- Expansion ---- */
+
+/* The gaits of rc, swept and with their contacts, appended to cfg in the config's order. */
+int dsg_cfg_expand_gaits(const dsg_cfg_ctx *c, const raw_config *rc, dsg_config *cfg);
+
+#endif

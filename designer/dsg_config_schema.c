@@ -1,0 +1,107 @@
+/* The raw schema of a config (SPEC 7) for libcyaml: the fixed sections as static tables,
+ * the gait fields and the sweep: map from the sweepable-key table. */
+#include "dsg_config_parts.h"
+
+static const cyaml_strval_t gait_type_strings[] = {
+    {"walking", DYN_GAIT_WALKING}, {"jogging", DYN_GAIT_JOGGING}, {"free", DYN_GAIT_FREE}};
+static const cyaml_strval_t method_strings[] = {{"hermite-simpson", OCP_HERMITE_SIMPSON},
+                                                {"trapezoidal", OCP_TRAPEZOIDAL}};
+static const cyaml_strval_t hessian_strings[] = {{"exact", OCP_HESSIAN_EXACT},
+                                                 {"limited-memory", OCP_HESSIAN_LIMITED_MEMORY}};
+
+#define OPT (CYAML_FLAG_OPTIONAL | CYAML_FLAG_POINTER)
+
+static const cyaml_schema_value_t float_entry = {CYAML_VALUE_FLOAT(CYAML_FLAG_DEFAULT, double)};
+
+static const cyaml_schema_field_t model_fields[] = {
+    CYAML_FIELD_FLOAT_PTR("leg_mass", OPT, raw_model, leg_mass),
+    CYAML_FIELD_FLOAT_PTR("leg_length", OPT, raw_model, leg_length),
+    CYAML_FIELD_FLOAT_PTR("gravity", OPT, raw_model, gravity),
+    CYAML_FIELD_FLOAT_PTR("leg_stiffness", OPT, raw_model, leg_stiffness),
+    CYAML_FIELD_FLOAT_PTR("hip_stiffness", OPT, raw_model, hip_stiffness),
+    CYAML_FIELD_FLOAT_PTR("damping", OPT, raw_model, damping),
+    CYAML_FIELD_SEQUENCE("J", OPT, raw_model, J, &float_entry, 4, 4),
+    CYAML_FIELD_SEQUENCE("K", OPT, raw_model, K, &float_entry, 4, 4),
+    CYAML_FIELD_SEQUENCE("G", OPT, raw_model, G, &float_entry, 4, 4),
+    CYAML_FIELD_END};
+
+static const cyaml_schema_field_t control_fields[] = {
+    CYAML_FIELD_FLOAT_PTR("kp", OPT, raw_control, kp),
+    CYAML_FIELD_FLOAT_PTR("kd", OPT, raw_control, kd),
+    CYAML_FIELD_FLOAT_PTR("k_phase", OPT, raw_control, k_phase),
+    CYAML_FIELD_FLOAT_PTR("k_freq", OPT, raw_control, k_freq), CYAML_FIELD_END};
+
+static const cyaml_schema_field_t contact_fields[] = {
+    CYAML_FIELD_FLOAT_PTR("walking_gamma", OPT, raw_contact, walking_gamma), CYAML_FIELD_END};
+
+static const cyaml_schema_field_t stage_fields[] = {
+    CYAML_FIELD_FLOAT_PTR("sigma_v", CYAML_FLAG_POINTER, raw_stage, sigma_v),
+    CYAML_FIELD_FLOAT_PTR("sigma_f", CYAML_FLAG_POINTER, raw_stage, sigma_f), CYAML_FIELD_END};
+static const cyaml_schema_value_t stage_entry = {
+    CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_stage, stage_fields)};
+
+static const cyaml_schema_field_t ocp_fields[] = {
+    CYAML_FIELD_INT_PTR("intervals", OPT, raw_ocp, intervals),
+    CYAML_FIELD_INT_PTR("coarse_intervals", OPT, raw_ocp, coarse_intervals),
+    CYAML_FIELD_ENUM_PTR("method", OPT | CYAML_FLAG_STRICT, raw_ocp, method, method_strings,
+                         CYAML_ARRAY_LEN(method_strings)),
+    CYAML_FIELD_ENUM_PTR("hessian", OPT | CYAML_FLAG_STRICT, raw_ocp, hessian, hessian_strings,
+                         CYAML_ARRAY_LEN(hessian_strings)),
+    CYAML_FIELD_FLOAT_PTR("u_max", OPT, raw_ocp, u_max),
+    CYAML_FIELD_INT_PTR("max_iter", OPT, raw_ocp, max_iter),
+    CYAML_FIELD_FLOAT_PTR("tol", OPT, raw_ocp, tol),
+    CYAML_FIELD_FLOAT_PTR("period_min", OPT, raw_ocp, period_min),
+    CYAML_FIELD_FLOAT_PTR("period_max", OPT, raw_ocp, period_max),
+    CYAML_FIELD_SEQUENCE("smoothing", OPT, raw_ocp, smoothing, &stage_entry, 1, OCP_MAX_STAGES),
+    CYAML_FIELD_END};
+
+void dsg_cfg_schema_init(dsg_cfg_schema *s)
+{
+    int n = dsg_cfg_n_sweep_keys;
+    for (int i = 0; i < n; i++)
+        s->sweep_fields[i] = (cyaml_schema_field_t){
+            .key = dsg_cfg_sweep_keys[i].key,
+            .data_offset = offsetof(raw_sweep, v) + (size_t)i * sizeof(double *),
+            .count_offset = offsetof(raw_sweep, n) + (size_t)i * sizeof(unsigned),
+            .count_size = sizeof(unsigned),
+            .value = {CYAML_VALUE_SEQUENCE(OPT, double, &float_entry, 1, CYAML_UNLIMITED)}};
+    s->sweep_fields[n] = (cyaml_schema_field_t)CYAML_FIELD_END;
+
+    cyaml_schema_field_t *f = s->gait_fields;
+    *f++ = (cyaml_schema_field_t)CYAML_FIELD_STRING_PTR("name", CYAML_FLAG_POINTER, raw_gait, name,
+                                                        1, 60);
+    *f++ = (cyaml_schema_field_t)CYAML_FIELD_ENUM_PTR(
+        "type", CYAML_FLAG_POINTER | CYAML_FLAG_STRICT, raw_gait, type, gait_type_strings,
+        CYAML_ARRAY_LEN(gait_type_strings));
+    for (int i = 0; i < n; i++) {
+        unsigned flags =
+            (dsg_cfg_sweep_keys[i].flags & DSG_CFG_REQUIRED) ? CYAML_FLAG_POINTER : OPT;
+        *f++ = (cyaml_schema_field_t){.key = dsg_cfg_sweep_keys[i].key,
+                                      .data_offset =
+                                          offsetof(raw_gait, value) + (size_t)i * sizeof(double *),
+                                      .value = {CYAML_VALUE_FLOAT(flags, double)}};
+    }
+    *f++ = (cyaml_schema_field_t)CYAML_FIELD_INT_PTR("max_iter", OPT, raw_gait, max_iter);
+    *f++ = (cyaml_schema_field_t)CYAML_FIELD_STRING_PTR("match_area", OPT, raw_gait, match_area, 1,
+                                                        60);
+    *f++ = (cyaml_schema_field_t)CYAML_FIELD_MAPPING_PTR("sweep", OPT, raw_gait, sweep,
+                                                         s->sweep_fields);
+    *f = (cyaml_schema_field_t)CYAML_FIELD_END;
+    s->gait_entry =
+        (cyaml_schema_value_t){CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_gait, s->gait_fields)};
+
+    const cyaml_schema_field_t top[] = {
+        CYAML_FIELD_STRING_PTR("library", CYAML_FLAG_POINTER, raw_config, library, 1,
+                               DSG_NAME_MAX - 1),
+        CYAML_FIELD_MAPPING_PTR("model", OPT, raw_config, model, model_fields),
+        CYAML_FIELD_MAPPING_PTR("contact", OPT, raw_config, contact, contact_fields),
+        CYAML_FIELD_MAPPING_PTR("ocp", OPT, raw_config, ocp, ocp_fields),
+        CYAML_FIELD_MAPPING_PTR("control", OPT, raw_config, control, control_fields),
+        CYAML_FIELD_SEQUENCE("gaits", CYAML_FLAG_POINTER, raw_config, gaits, &s->gait_entry, 1,
+                             CYAML_UNLIMITED),
+        CYAML_FIELD_END};
+    for (size_t i = 0; i < sizeof top / sizeof top[0]; i++)
+        s->top_fields[i] = top[i];
+    s->top =
+        (cyaml_schema_value_t){CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_config, s->top_fields)};
+}
