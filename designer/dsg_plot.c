@@ -1,33 +1,19 @@
 #include "dsg_plot.h"
 
-#include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include "dsg_gnuplot.h"
 #include "dsg_io.h"
+#include "dsg_outputs.h"
 
-enum { MAX_PLOTS = 4096 };
-
-/* The PNG files the script draws, to be renamed into place after gnuplot succeeds. */
-typedef struct {
-    char (*names)[DSG_NAME_MAX + 32];
-    int n;
-} png_list;
-
-static void png_add(png_list *l, const char *name)
-{
-    if (l->n < MAX_PLOTS)
-        snprintf(l->names[l->n++], sizeof l->names[0], "%s", name);
-}
-
+/* Plotted: the gaits of this run whose cycle file it wrote (a failed solve has none). */
 static int solved(const dsg_row *r, const int *done, int i)
 {
-    return done[i] && isfinite(r[i].T_opt);
+    return done[i] && isfinite(r[i].T_opt) &&
+           dsg_output_present(&r[i], dsg_output_index(".csv"), 0);
 }
 
 /* Figure 1(b) data: the exact normal force phi(q) of every gait with contact. */
@@ -107,38 +93,10 @@ static int write_sweep(const char *dir, const dsg_config *cfg, const dsg_row *ro
     return dsg_afile_commit(&af, err, errlen);
 }
 
-/* gnuplot single-quoted string: doubles any quote. */
-static void quoted(FILE *f, const char *s)
-{
-    fputc('\'', f);
-    for (; *s; s++) {
-        if (*s == '\'')
-            fputc('\'', f);
-        fputc(*s, f);
-    }
-    fputc('\'', f);
-}
-
-static void set_output(FILE *f, png_list *l, const char *png)
-{
-    fputs("set output prefix.", f);
-    quoted(f, png);
-    fputc('\n', f);
-    png_add(l, png);
-}
-
-/* A page of `rows` panels stacked under one title, keys inside at the top right. */
-static void multiplot(FILE *f, png_list *l, const char *png, int rows, const char *title)
-{
-    set_output(f, l, png);
-    fprintf(f, "set multiplot layout %d,1 title ", rows);
-    quoted(f, title);
-    fputs("\nset key inside right top\n", f);
-}
-
-static void script_figure1(FILE *f, png_list *l, const dsg_config *cfg, const dsg_row *rows,
+static void script_figure1(dsg_gp_script *l, const dsg_config *cfg, const dsg_row *rows,
                            const int *done)
 {
+    FILE *f = l->f;
     int any = 0;
     for (int i = 0; i < cfg->n_gaits; i++)
         any |= solved(rows, done, i);
@@ -146,7 +104,7 @@ static void script_figure1(FILE *f, png_list *l, const dsg_config *cfg, const ds
         fputs("\n# Figure 1(a): leg angle over one cycle, walking (solid) against jogging "
               "(dashed): the walking cycles last longer\n",
               f);
-        set_output(f, l, "fig1a_angle.png");
+        dsg_gp_output(l, "fig1a_angle.png");
         fputs("set title 'Leg angle over one cycle of the optimal gait'\n"
               "set xlabel 't (s)'\nset ylabel 'q1 (rad)'\nset key outside right\nplot ",
               f);
@@ -157,10 +115,10 @@ static void script_figure1(FILE *f, png_list *l, const dsg_config *cfg, const ds
             char csv[DSG_NAME_MAX + 8];
             snprintf(csv, sizeof csv, "%s.csv", cfg->gaits[i].name);
             fputs(first ? "" : ", \\\n     ", f);
-            quoted(f, csv);
+            dsg_gp_quoted(f, csv);
             fprintf(f, " using 1:2 with lines lw 2 dt %d title ",
                     cfg->gaits[i].contact.type == DYN_GAIT_JOGGING ? 2 : 1);
-            quoted(f, cfg->gaits[i].name);
+            dsg_gp_quoted(f, cfg->gaits[i].name);
             first = 0;
         }
         fputs("\nunset title\n", f);
@@ -170,7 +128,7 @@ static void script_figure1(FILE *f, png_list *l, const dsg_config *cfg, const ds
     fputs("\n# Figure 1(b): normal contact force against leg angle; each walking gait "
           "(solid) with its equal-area jogging partner (dashed)\n",
           f);
-    set_output(f, l, "fig1b_force.png");
+    dsg_gp_output(l, "fig1b_force.png");
     fputs("set title 'Normal contact force of the exact model (equal areas per colour)'\n"
           "set xlabel 'q (rad)'\nset ylabel 'phi (N)'\nset key outside right\nplot ",
           f);
@@ -187,7 +145,7 @@ static void script_figure1(FILE *f, png_list *l, const dsg_config *cfg, const ds
             fputs(first ? "" : ", \\\n     ", f);
             fprintf(f, "'contact_forces.csv' using 1:%d with lines lw 2 lc %d dt %d title ", j + 2,
                     colour, j == i ? 1 : 2);
-            quoted(f, h->name);
+            dsg_gp_quoted(f, h->name);
             first = 0;
         }
     }
@@ -198,7 +156,7 @@ static void script_figure1(FILE *f, png_list *l, const dsg_config *cfg, const ds
             continue;
         fputs(first ? "" : ", \\\n     ", f);
         fprintf(f, "'contact_forces.csv' using 1:%d with lines lw 2 dt 3 title ", j + 2);
-        quoted(f, h->name);
+        dsg_gp_quoted(f, h->name);
         first = 0;
     }
     if (first)
@@ -220,7 +178,7 @@ static void script_figure1(FILE *f, png_list *l, const dsg_config *cfg, const ds
         return;
     double pad = 0.15 * (hi - lo) + 1e-3 * hi;
     fputs("\n# Figure 1(c): the four natural frequencies of each gait\n", f);
-    set_output(f, l, "fig1c_frequencies.png");
+    dsg_gp_output(l, "fig1c_frequencies.png");
     fprintf(f,
             "set title 'Natural frequency: linear, quasi-linear, simulated, optimal'\n"
             "set style data histograms\nset style histogram clustered gap 1\n"
@@ -249,110 +207,39 @@ static void script_figure1(FILE *f, png_list *l, const dsg_config *cfg, const ds
           f);
 }
 
-static void script_gait(FILE *f, png_list *l, const dsg_gait *g, const dsg_row *r)
+/* The images of gait i named in the outputs table, each drawn from its data file. */
+static void script_gait(dsg_gp_script *l, const dsg_row *r)
 {
-    char png[DSG_NAME_MAX + 32], csv[DSG_NAME_MAX + 32];
-    snprintf(png, sizeof png, "%s_cycle.png", g->name);
-    snprintf(csv, sizeof csv, "%s.csv", g->name);
-    fprintf(f, "\n# %s: one cycle of the optimal gait\n", g->name);
-    multiplot(f, l, png, 3, g->name);
-    /* Angles, velocities, torques: columns 2-3, 4-5, 6-7 of the gait's file. */
-    static const struct {
-        const char *ylabel, *name;
-    } panel[3] = {{"q (rad)", "q"}, {"dq/dt (rad/s)", "dq"}, {"u (N m)", "u"}};
-    for (int k = 0; k < 3; k++) {
-        fprintf(f, "set xlabel '%s'\nset ylabel '%s'\nplot ", k == 2 ? "t (s)" : "",
-                panel[k].ylabel);
-        quoted(f, csv);
-        fprintf(f,
-                " using 1:%d with lines lw 2 title '%s1', '' using 1:%d with lines lw 2 title "
-                "'%s2'\n",
-                2 + 2 * k, panel[k].name, 3 + 2 * k, panel[k].name);
+    for (int k = 0; k < dsg_n_gait_outputs; k++) {
+        const dsg_gait_output *o = dsg_gait_outputs[k];
+        int from = o->plot ? dsg_output_index(o->from) : -1;
+        if (from < 0 || !dsg_output_present(r, from, 0))
+            continue;
+        char file[DSG_NAME_MAX + 64], from_file[DSG_NAME_MAX + 64];
+        dsg_output_file(file, sizeof file, r->gait, k);
+        dsg_output_file(from_file, sizeof from_file, r->gait, from);
+        o->plot(l, file, from_file, r);
     }
-    fputs("unset multiplot\n", f);
-    if (r->track_sim_cycles <= 0)
-        return;
-    snprintf(png, sizeof png, "%s_track.png", g->name);
-    snprintf(csv, sizeof csv, "%s_track_cycles.csv", g->name);
-    fprintf(f, "\n# %s: the entrainment controller settling from q = (0.1, -0.1)\n", g->name);
-    multiplot(f, l, png, 2, g->name);
-    fprintf(
-        f,
-        "set xlabel ''\nset ylabel 'period (s)'\nplot %.10g with lines dt 2 lw 1 title 'T_opt', ",
-        r->T_opt);
-    quoted(f, csv);
-    fprintf(f,
-            " using 1:3 with linespoints lw 2 title 'cycle period'\n"
-            "set xlabel 'cycle'\nset ylabel 'RMS |q - q_ref| (rad)'\nset logscale y\n"
-            "plot %.10g with lines dt 2 lw 1 title '2%% of alpha', ",
-            0.02 * g->contact.alpha);
-    quoted(f, csv);
-    fputs(" using 1:4 with linespoints lw 2 title 'tracking error'\nunset logscale y\n"
-          "unset multiplot\n",
-          f);
 }
 
-static void script_sweep(FILE *f, png_list *l, const dsg_gait *g)
+static void script_sweep(dsg_gp_script *l, const dsg_gait *g)
 {
+    FILE *f = l->f;
     char png[DSG_NAME_MAX + 32], csv[DSG_NAME_MAX + 32];
     snprintf(png, sizeof png, "sweep_%s.png", g->base);
     snprintf(csv, sizeof csv, "sweep_%s.csv", g->base);
     fprintf(f, "\n# sweep %s: the frequencies against %s\n", g->base, g->sweep_key);
-    set_output(f, l, png);
+    dsg_gp_output(l, png);
     fputs("set title ", f);
-    quoted(f, g->base);
+    dsg_gp_quoted(f, g->base);
     fputs("\nset xlabel ", f);
-    quoted(f, g->sweep_key);
+    dsg_gp_quoted(f, g->sweep_key);
     fputs("\nset ylabel 'omega (rad/s)'\nset key outside right\nplot ", f);
-    quoted(f, csv);
+    dsg_gp_quoted(f, csv);
     fputs(" using 1:2 with linespoints lw 2 title 'omega_lin', '' using 1:3 with linespoints "
           "lw 2 title 'omega_ql', \\\n     '' using 1:4 with linespoints lw 2 title "
           "'omega_nl', '' using 1:5 with linespoints lw 2 title 'omega_opt'\nunset title\n",
           f);
-}
-
-/* 1 when gnuplot is on the PATH. */
-static int have_gnuplot(void)
-{
-    const char *path = getenv("PATH");
-    if (!path)
-        return 0;
-    char buf[4096];
-    snprintf(buf, sizeof buf, "%s", path);
-    for (char *save = NULL, *d = strtok_r(buf, ":", &save); d; d = strtok_r(NULL, ":", &save)) {
-        char p[4200];
-        snprintf(p, sizeof p, "%s/gnuplot", *d ? d : ".");
-        if (access(p, X_OK) == 0)
-            return 1;
-    }
-    return 0;
-}
-
-/* Runs gnuplot on the script in dir with the temporary prefix; its output goes to log. */
-static int run_gnuplot(const char *dir, const char *prefix, const char *log)
-{
-    pid_t pid = fork();
-    if (pid < 0)
-        return -1;
-    if (pid == 0) {
-        if (chdir(dir) != 0)
-            _exit(126);
-        int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) {
-            dup2(fd, 1);
-            dup2(fd, 2);
-            close(fd);
-        }
-        char arg[256];
-        snprintf(arg, sizeof arg, "prefix='%s'", prefix);
-        execlp("gnuplot", "gnuplot", "-e", arg, "plots.gp", (char *)NULL);
-        _exit(127);
-    }
-    int status;
-    while (waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR)
-            return -1;
-    return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
 }
 
 int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
@@ -366,87 +253,46 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
             write_sweep(dir, cfg, rows, i, i + g->sweep_total - 1, err, errlen))
             return -1;
     }
-    png_list l = {.names = calloc(MAX_PLOTS, sizeof *l.names)};
-    /* Plotted: the gaits whose trajectory file this run wrote (a failed solve has none). */
-    int *have = calloc((size_t)(cfg->n_gaits ? cfg->n_gaits : 1), sizeof *have);
-    if (!l.names || !have) {
-        free(l.names);
-        free(have);
+    dsg_gp_script l = {.files = calloc(DSG_GP_MAX_FILES, sizeof *l.files)};
+    if (!l.files) {
         snprintf(err, errlen, "out of memory for the plot list");
         return -1;
     }
-    for (int i = 0; i < cfg->n_gaits; i++) {
-        char p[2048];
-        snprintf(p, sizeof p, "%s/%s.csv", dir, cfg->gaits[i].name);
-        have[i] = done[i] && access(p, R_OK) == 0;
-    }
-    done = have;
     dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, "plots.gp", err, errlen)) {
-        free(l.names);
-        free(have);
+        free(l.files);
         return -1;
     }
-    FILE *f = af.f;
-    fprintf(f,
+    l.f = af.f;
+    fprintf(l.f,
             "# Plots of the gait library '%s', written by gaitdesign: run `gnuplot plots.gp`\n"
             "# in this directory to redraw them (it reads the CSV files next to it).\n"
             "if (!exists('prefix')) prefix = ''\n"
             "set terminal pngcairo size 1000,650 noenhanced font 'sans,11'\n"
             "set datafile separator ','\nset grid\nset style data lines\n",
             cfg->library);
-    script_figure1(f, &l, cfg, rows, done);
+    script_figure1(&l, cfg, rows, done);
     for (int i = 0; i < cfg->n_gaits; i++)
         if (solved(rows, done, i))
-            script_gait(f, &l, &cfg->gaits[i], &rows[i]);
+            script_gait(&l, &rows[i]);
     for (int i = 0; i < cfg->n_gaits; i++)
         if (cfg->gaits[i].sweep_total > 1 && cfg->gaits[i].sweep_index == 0)
-            script_sweep(f, &l, &cfg->gaits[i]);
-    fputs("set output\n", f);
-    free(have);
+            script_sweep(&l, &cfg->gaits[i]);
+    fputs("set output\n", l.f);
     if (dsg_afile_commit(&af, err, errlen)) {
-        free(l.names);
+        free(l.files);
         return -1;
     }
-    if (!have_gnuplot()) {
+    if (!dsg_gp_available()) {
         if (msg)
             fprintf(msg,
                     "gaitdesign: gnuplot is not installed: wrote the plot data and %s/plots.gp "
                     "(run `gnuplot plots.gp` there to draw them)\n",
                     dir);
-        free(l.names);
+        free(l.files);
         return 1;
     }
-    char prefix[64], log[96];
-    snprintf(prefix, sizeof prefix, ".gd-tmp-%ld-", (long)getpid());
-    snprintf(log, sizeof log, "%sgnuplot.log", prefix);
-    int st = run_gnuplot(dir, prefix, log);
-    char path[2048], tmp[2048];
-    for (int k = 0; k < l.n; k++) {
-        snprintf(tmp, sizeof tmp, "%s/%s%s", dir, prefix, l.names[k]);
-        snprintf(path, sizeof path, "%s/%s", dir, l.names[k]);
-        struct stat sb;
-        if (st == 0 && stat(tmp, &sb) == 0 && sb.st_size > 0) {
-            if (rename(tmp, path) != 0)
-                st = -1;
-        } else {
-            unlink(tmp);
-            st = -1;
-        }
-    }
-    snprintf(tmp, sizeof tmp, "%s/%s", dir, log);
-    if (st) {
-        /* gnuplot's first complaint, for the message. */
-        FILE *lf = fopen(tmp, "r");
-        char line[200] = "";
-        while (lf && fgets(line, sizeof line, lf) && strspn(line, " \t\n^") == strlen(line))
-            ;
-        if (lf)
-            fclose(lf);
-        line[strcspn(line, "\n")] = '\0';
-        snprintf(err, errlen, "gnuplot failed on %s/plots.gp%s%s", dir, line[0] ? ": " : "", line);
-    }
-    unlink(tmp);
-    free(l.names);
-    return st ? -1 : 0;
+    int st = dsg_gp_draw(dir, "plots.gp", &l, err, errlen);
+    free(l.files);
+    return st;
 }

@@ -8,7 +8,7 @@
 #include <stdio.h>
 
 #include "dsg_config.h"
-#include "dsg_pipeline.h"
+#include "dsg_summary.h"
 
 /* The plots of a finished run in dir (rows[i] for every gait, done[i] set when it ran).
  * Returns 0 when the PNG files were drawn, 1 when gnuplot is not installed (the data and

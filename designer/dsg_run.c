@@ -8,6 +8,10 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "dsg_freq.h"
+#include "dsg_gait.h"
+#include "dsg_optimise.h"
+
 dsg_run_options dsg_run_options_default(void)
 {
     return (dsg_run_options){.jobs = 1, .warm_sweeps = 1, .chain_length = 5};

@@ -7,7 +7,8 @@
 #include <signal.h>
 #include <stdio.h>
 
-#include "dsg_pipeline.h"
+#include "dsg_config.h"
+#include "dsg_summary.h"
 
 typedef struct {
     int jobs;         /* worker processes; 1 runs in this process */

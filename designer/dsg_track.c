@@ -1,14 +1,9 @@
-/* The entrainment-controller scenarios of SPEC 5.2 for one optimal gait: start, push and
- * model mismatch, their summary figures and DIR/<gait>_track.csv. */
+#include "dsg_track.h"
+
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-#include "dsg_io.h"
-#include "dsg_pipeline.h"
-#include "dyn_track.h"
 
 enum {
     TRACK_CYCLES = 40,  /* simulated cycles of the start and mismatch scenarios */
@@ -32,37 +27,6 @@ static void ocp_reference(void *ctx, double psi, double x[4], double u[2])
     ocp_sample(res, s * res->T_opt, x, u);
 }
 
-static int write_track_csv(const char *dir, const char *name, const dyn_track_run *run, char *err,
-                           size_t errlen)
-{
-    char file[256];
-    snprintf(file, sizeof file, "%s_track.csv", name);
-    return dsg_write_table(dir, file, "t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c", run->samples,
-                           run->n_samples, DYN_TRACK_COLS, err, errlen);
-}
-
-/* The start scenario cycle by cycle, for the settling plot. */
-static int write_cycles_csv(const char *dir, const char *name, const dyn_track_run *run, char *err,
-                            size_t errlen)
-{
-    char file[256];
-    snprintf(file, sizeof file, "%s_track_cycles.csv", name);
-    double *t = malloc((size_t)(run->n_cycles ? run->n_cycles : 1) * 5 * sizeof *t);
-    if (!t) {
-        snprintf(err, errlen, "out of memory for %s", file);
-        return -1;
-    }
-    for (int k = 0; k < run->n_cycles; k++) {
-        const double row[5] = {k, run->cycle_start[k], run->period[k], run->err_rms[k],
-                               run->effort_rms[k]};
-        memcpy(t + 5 * k, row, sizeof row);
-    }
-    int st = dsg_write_table(dir, file, "cycle,t_start,period,err_rms,effort_rms", t, run->n_cycles,
-                             5, err, errlen);
-    free(t);
-    return st;
-}
-
 /* Largest relative deviation of the last n periods from their mean. */
 static double period_spread(const dyn_track_run *run, int n, double mean)
 {
@@ -72,8 +36,8 @@ static double period_spread(const dyn_track_run *run, int n, double mean)
     return d;
 }
 
-int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_result *res,
-                   dsg_row *row)
+int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,
+                   dyn_track_run *start)
 {
     const dsg_gait *g = &cfg->gaits[gi];
     const dyn_contact *c = &g->contact;
@@ -101,7 +65,8 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_res
     dyn_track_run run;
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);
-    int setup_failed = dyn_track_simulate(&tr, &sc, &run, err, sizeof err);
+    memset(start, 0, sizeof *start);
+    int setup_failed = dyn_track_simulate(&tr, &sc, start, err, sizeof err);
     clock_gettime(CLOCK_MONOTONIC, &w1);
     row->track_sim_ms =
         1e3 * (double)(w1.tv_sec - w0.tv_sec) + 1e-6 * (double)(w1.tv_nsec - w0.tv_nsec);
@@ -109,32 +74,22 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_res
         snprintf(row->track_status, sizeof row->track_status, "sim:setup_failed");
         return 1;
     }
-    row->track_rhs_evals = run.stats.rhs_evals;
-    row->track_jac_evals = run.stats.jac_evals;
-    row->track_events = run.stats.events;
-    row->track_steps = run.stats.steps;
-    row->track_sim_cycles = run.n_cycles;
-    int failed = 0;
-    if (run.stats.status != DYN_SIM_OK) {
+    row->track_rhs_evals = start->stats.rhs_evals;
+    row->track_jac_evals = start->stats.jac_evals;
+    row->track_events = start->stats.events;
+    row->track_steps = start->stats.steps;
+    row->track_sim_cycles = start->n_cycles;
+    if (start->stats.status != DYN_SIM_OK) {
         snprintf(row->track_status, sizeof row->track_status, "%s",
-                 dsg_sim_reason(run.stats.status, "ok"));
-        failed = 1;
-    } else {
-        dyn_track_tail(&run, TRACK_TAIL, &row->track_period, &row->track_err_rms,
-                       &row->track_effort_rms);
-        row->track_settle_cycles = dyn_track_settled_from(&run, 0, SETTLE_ERR * alpha);
-        if (row->track_settle_cycles < 0)
-            snprintf(row->track_status, sizeof row->track_status, "unsettled");
-    }
-    if (write_track_csv(dir, g->name, &run, err, sizeof err) ||
-        write_cycles_csv(dir, g->name, &run, err, sizeof err)) {
-        snprintf(row->track_status, sizeof row->track_status, "io:cannot_write_track_csv");
-        failed = 1;
-    }
-    double t_push = run.n_cycles > PUSH_AT_CYCLE ? run.cycle_start[PUSH_AT_CYCLE] : NAN;
-    dyn_track_run_free(&run);
-    if (failed)
+                 dyn_sim_status_text(start->stats.status));
         return 1;
+    }
+    dyn_track_tail(start, TRACK_TAIL, &row->track_period, &row->track_err_rms,
+                   &row->track_effort_rms);
+    row->track_settle_cycles = dyn_track_settled_from(start, 0, SETTLE_ERR * alpha);
+    if (row->track_settle_cycles < 0)
+        snprintf(row->track_status, sizeof row->track_status, "unsettled");
+    double t_push = start->n_cycles > PUSH_AT_CYCLE ? start->cycle_start[PUSH_AT_CYCLE] : NAN;
 
     /* Push: the same start, a torque impulse on leg 1 at the start of a settled cycle. */
     if (isfinite(t_push)) {
@@ -151,7 +106,7 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_res
                 row->track_push_cycles = t_rec / T;
             } else {
                 snprintf(row->track_status, sizeof row->track_status, "push:%s",
-                         dsg_sim_reason(run.stats.status, "ok"));
+                         dyn_sim_status_text(run.stats.status));
             }
             dyn_track_run_free(&run);
         }
@@ -180,7 +135,7 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_res
                 snprintf(row->track_status, sizeof row->track_status, "mismatch:unsteady");
         } else {
             snprintf(row->track_status, sizeof row->track_status, "mismatch:%s",
-                     dsg_sim_reason(run.stats.status, "ok"));
+                     dyn_sim_status_text(run.stats.status));
         }
         dyn_track_run_free(&run);
     }

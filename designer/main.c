@@ -6,10 +6,11 @@
 #include <string.h>
 
 #include "dsg_config.h"
+#include "dsg_finish.h"
+#include "dsg_freq.h"
 #include "dsg_io.h"
-#include "dsg_pipeline.h"
-#include "dsg_plot.h"
 #include "dsg_run.h"
+#include "dsg_summary.h"
 
 /* Set by SIGINT/SIGTERM: the run stops between gaits and keeps the previous results. */
 static volatile sig_atomic_t interrupted = 0;
@@ -126,7 +127,7 @@ int main(int argc, char **argv)
     int rc = 0;
     if (strcmp(a.command, "analyze") == 0) {
         dsg_print_analysis(stdout, &cfg, rows);
-        if (dsg_write_analysis(dir, &cfg, rows, err, sizeof err)) {
+        if (dsg_write_analysis(dir, rows, cfg.n_gaits, err, sizeof err)) {
             fprintf(stderr, "gaitdesign: %s\n", err);
             rc = 2;
         } else if (!a.quiet) {
@@ -162,22 +163,13 @@ int main(int argc, char **argv)
                             "were\n");
             rc = 130;
         } else {
-            dsg_print_summary(stdout, &cfg, rows, cfg.n_gaits);
-            if (dsg_write_analysis(dir, &cfg, rows, err, sizeof err) ||
-                dsg_write_summary(dir, &cfg, rows, cfg.n_gaits, err, sizeof err)) {
+            dsg_print_summary(stdout, rows, cfg.n_gaits);
+            if (dsg_finish_library(dir, &cfg, rows, done, a.quiet ? NULL : stderr, err,
+                                   sizeof err)) {
                 fprintf(stderr, "gaitdesign: %s\n", err);
                 rc = 2;
             } else {
                 rc = failed;
-                if (!a.quiet)
-                    fprintf(stderr, "wrote %s/summary.csv and %d gait files\n", dir, cfg.n_gaits);
-                /* Plots are a view of the results: a failure is reported, not fatal. */
-                int ps = dsg_plot_library(dir, &cfg, rows, done, a.quiet ? NULL : stderr, err,
-                                          sizeof err);
-                if (ps < 0)
-                    fprintf(stderr, "gaitdesign: plots not drawn: %s\n", err);
-                else if (ps == 0 && !a.quiet)
-                    fprintf(stderr, "drew the plots (%s/*.png, script %s/plots.gp)\n", dir, dir);
             }
         }
         free(done);

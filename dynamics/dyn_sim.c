@@ -68,6 +68,14 @@ void dyn_sim_log_free(dyn_sim_log *log)
     memset(log, 0, sizeof *log);
 }
 
+const char *dyn_sim_status_text(dyn_sim_status s)
+{
+    return s == DYN_SIM_OK        ? "ok"
+           : s == DYN_SIM_SLIDING ? "sliding"
+           : s == DYN_SIM_LIMIT   ? "sim:limit"
+                                  : "sim:solver_error";
+}
+
 /* Dense output at the sample times in (t0, t1] of the step just taken. */
 static void emit_samples(const dyn_sim_modes *c, const dyn_sim_integrator *ig, void *mem, double t1,
                          double *next)

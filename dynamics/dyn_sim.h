@@ -39,6 +39,10 @@ const char *dyn_sim_integrator_name(const dyn_sim_integrator *ig);
 
 typedef enum { DYN_SIM_OK, DYN_SIM_SLIDING, DYN_SIM_SOLVER_ERROR, DYN_SIM_LIMIT } dyn_sim_status;
 
+/* The status as it appears in the results: "ok", "sliding", "sim:solver_error",
+ * "sim:limit". */
+const char *dyn_sim_status_text(dyn_sim_status s);
+
 /* What a simulation records: the times of the increasing zero crossings of q1 - q2, and
  * q1 at every velocity reversal of leg 1. */
 typedef struct {

@@ -17,7 +17,10 @@
 #include <unistd.h>
 
 #include "dsg_config.h"
-#include "dsg_pipeline.h"
+#include "dsg_freq.h"
+#include "dsg_gait.h"
+#include "dsg_optimise.h"
+#include "dsg_outputs.h"
 #include "dsg_run.h"
 #include "dyn_natural.h"
 
@@ -93,13 +96,7 @@ static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
     if (!mkdtemp(dir))
         return -1;
     int failed = dsg_run_gait(cfg, gi, dir, NULL, row, NULL);
-    char path[600];
-    snprintf(path, sizeof path, "%s/%s.csv", dir, g->name);
-    remove(path);
-    snprintf(path, sizeof path, "%s/%s_track.csv", dir, g->name);
-    remove(path);
-    snprintf(path, sizeof path, "%s/%s_track_cycles.csv", dir, g->name);
-    remove(path);
+    dsg_remove_gait_outputs(dir, g->name);
     rmdir(dir);
     if (failed)
         return -1;

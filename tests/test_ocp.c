@@ -12,7 +12,8 @@
 #include <cmocka.h>
 
 #include "dsg_config.h"
-#include "dsg_pipeline.h"
+#include "dsg_freq.h"
+#include "dsg_optimise.h"
 #include "dyn_freq.h"
 
 typedef struct {
@@ -278,12 +279,12 @@ static void test_failures_reported(void **state)
     char dir[] = "/tmp/gd-fail-XXXXXX";
     assert_non_null(mkdtemp(dir));
     ocp_result res;
-    int failed = dsg_optimise_gait(&fx.cfg, 0, dir, NULL, &fx.rows[0], &res);
+    int failed = dsg_optimise_gait(&fx.cfg, 0, NULL, &fx.rows[0], &res);
     printf("u_max 0.5: %s\n", fx.rows[0].status);
     assert_int_equal(failed, 1);
     assert_true(strncmp(fx.rows[0].status, "ipopt:", 6) == 0);
     ocp_result_free(&res);
-    failed = dsg_optimise_gait(&fx.cfg, 1, dir, NULL, &fx.rows[1], &res);
+    failed = dsg_optimise_gait(&fx.cfg, 1, NULL, &fx.rows[1], &res);
     assert_int_equal(failed, 1);
     assert_string_equal(fx.rows[1].status, "ipopt:Maximum_Iterations_Exceeded");
     ocp_result_free(&res);

@@ -14,7 +14,9 @@
 #include <cmocka.h>
 
 #include "dsg_config.h"
-#include "dsg_pipeline.h"
+#include "dsg_freq.h"
+#include "dsg_gait.h"
+#include "dsg_outputs.h"
 
 static void test_builtin_targets(void **state)
 {
@@ -60,11 +62,7 @@ static void test_builtin_targets(void **state)
         assert_non_null(fgets(line, sizeof line, f));
         assert_string_equal(line, "t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c\n");
         fclose(f);
-        remove(path);
-        snprintf(path, sizeof path, "%s/%s.csv", dir, cfg.gaits[i].name);
-        remove(path);
-        snprintf(path, sizeof path, "%s/%s_track_cycles.csv", dir, cfg.gaits[i].name);
-        remove(path);
+        dsg_remove_gait_outputs(dir, cfg.gaits[i].name);
     }
     dsg_config_free(&cfg);
     assert_int_equal(rmdir(dir), 0);

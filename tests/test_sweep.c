@@ -11,7 +11,8 @@
 #include <cmocka.h>
 
 #include "dsg_config.h"
-#include "dsg_pipeline.h"
+#include "dsg_freq.h"
+#include "dsg_optimise.h"
 #include "dsg_run.h"
 
 enum { N_SWEEP = 8 };

@@ -1,0 +1,19 @@
+/* Finishing a library: from the rows of its gaits, the files that describe it as a whole
+ * (analysis.csv, summary.csv, the plots). */
+#ifndef DSG_FINISH_H
+#define DSG_FINISH_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "dsg_config.h"
+#include "dsg_summary.h"
+
+/* Writes DIR/analysis.csv and DIR/summary.csv from rows (one per gait of cfg; done[i]
+ * set for every gait that ran), then the plots. Notes (gnuplot missing or failing) go to
+ * msg (may be NULL). Returns 0, or -1 with a message when the summary could not be
+ * written. */
+int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
+                       FILE *msg, char *err, size_t errlen);
+
+#endif

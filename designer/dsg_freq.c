@@ -1,0 +1,54 @@
+#include "dsg_freq.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#include "dyn_freq.h"
+#include "dyn_natural.h"
+
+int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row)
+{
+    dsg_row_init(row, cfg, gi);
+    const dyn_contact *c = &cfg->gaits[gi].contact;
+    row->area = dyn_contact_area(c);
+    row->N_df = dyn_describing_function(c);
+    dyn_modes lin, ql;
+    char why[80];
+    if (dyn_modes_solve(&cfg->model, 0.0, &lin, why, sizeof why)) {
+        snprintf(row->status, sizeof row->status, "analysis:%s", why);
+        return -1;
+    }
+    row->omega_lin = lin.omega[lin.gait];
+    row->omega_inphase = lin.omega[1 - lin.gait];
+    if (dyn_modes_solve(&cfg->model, row->N_df, &ql, why, sizeof why)) {
+        snprintf(row->status, sizeof row->status, "analysis:%s", why);
+        return -1;
+    }
+    row->omega_ql = ql.omega[ql.gait];
+    row->mode_ql[0] = ql.z[ql.gait][0];
+    row->mode_ql[1] = ql.z[ql.gait][1];
+    if (isnan(row->omega_ql)) {
+        snprintf(row->status, sizeof row->status, "analysis:contact_gain_exceeds_stiffness");
+        return -1;
+    }
+    return 0;
+}
+
+int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
+{
+    const dsg_gait *g = &cfg->gaits[gi];
+    dyn_sim_stats st;
+    dyn_sim_status s = dyn_measure_omega_nl(&cfg->model, &g->contact, row->mode_ql, row->omega_ql,
+                                            10, &row->omega_nl, &row->amp_nl, &row->nl_spread, &st);
+    row->sim_events = st.events;
+    row->sim_steps = st.steps;
+    row->sim_rhs = st.rhs_evals;
+    row->sim_jac = st.jac_evals;
+    /* A natural oscillation that has not settled on one periodic orbit (1 %) is not the
+     * gait: its frequency is reported, but as a failure. */
+    if (s == DYN_SIM_OK && !isnan(row->omega_nl) && row->nl_spread < 0.01)
+        return 0;
+    snprintf(row->status, sizeof row->status, "%s",
+             s == DYN_SIM_OK ? "sim:no_steady_oscillation" : dyn_sim_status_text(s));
+    return 1;
+}

@@ -1,0 +1,17 @@
+/* The natural frequencies of one gait: linear and quasi-linear from the modes (SPEC 3),
+ * omega_nl from the simulated natural oscillation (SPEC 5.1). */
+#ifndef DSG_FREQ_H
+#define DSG_FREQ_H
+
+#include "dsg_config.h"
+#include "dsg_summary.h"
+
+/* Starts row for gait gi (dsg_row_init) and fills its natural-frequency analysis. Returns
+ * 0, or -1 (row->status says why). */
+int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row);
+
+/* omega_nl and amp_nl of gait gi by simulating the natural-oscillation feedback (SPEC 5.1)
+ * with the exact contact. Returns 0, or 1 with the reason in row->status. */
+int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row);
+
+#endif

@@ -1,0 +1,60 @@
+#include "dsg_gait.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "dsg_freq.h"
+#include "dsg_optimise.h"
+#include "dsg_outputs.h"
+#include "dsg_track.h"
+
+int dsg_run_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm, dsg_row *row,
+                 ocp_warm *warm_out)
+{
+    if (strcmp(row->status, "ok") != 0) {
+        dsg_remove_gait_outputs(dir, row->gait);
+        return 1;
+    }
+    ocp_result res;
+    int failed = dsg_optimise_gait(cfg, gi, warm, row, &res);
+    if (failed && warm) {
+        /* A neighbour's solution can be a poor start (far from this gait, or infeasible
+         * for it): the gait gets a second chance from its natural oscillation. */
+        ocp_result_free(&res);
+        int it = row->iterations;
+        double ms = row->solve_ms;
+        snprintf(row->status, sizeof row->status, "ok");
+        failed = dsg_optimise_gait(cfg, gi, NULL, row, &res);
+        row->iterations += it;
+        row->solve_ms += ms;
+    }
+    /* A failed solve keeps its status; the simulation still reports. */
+    char keep[sizeof row->status];
+    snprintf(keep, sizeof keep, "%s", row->status);
+    int solved = strcmp(keep, "ok") == 0;
+    failed |= dsg_natural_gait(cfg, gi, row);
+    dyn_track_run start = {0};
+    int tracked = 0;
+    if (solved && isfinite(res.T_opt)) {
+        failed |= dsg_track_gait(cfg, gi, &res, row, &start);
+        tracked = start.samples != NULL;
+    }
+    if (solved) {
+        dsg_gait_result r = {
+            .cfg = cfg, .gi = gi, .row = row, .opt = &res, .track = tracked ? &start : NULL};
+        if (dsg_write_gait_outputs(&r, dir, row)) {
+            dsg_remove_gait_outputs(dir, row->gait);
+            row->outputs = 0;
+            failed = 1;
+        }
+    } else {
+        snprintf(row->status, sizeof row->status, "%s", keep);
+        dsg_remove_gait_outputs(dir, row->gait);
+    }
+    dyn_track_run_free(&start);
+    if (warm_out && solved)
+        ocp_warm_copy(warm_out, &res.warm);
+    ocp_result_free(&res);
+    return failed;
+}

@@ -1,0 +1,37 @@
+/* gnuplot scripts: the files a script draws (under a temporary prefix, renamed into place
+ * when gnuplot succeeds, so that every image is whole or absent) and running gnuplot. */
+#ifndef DSG_GNUPLOT_H
+#define DSG_GNUPLOT_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "dsg_config.h"
+
+enum { DSG_GP_MAX_FILES = 4096 };
+
+typedef struct {
+    FILE *f;                          /* the script being written */
+    char (*files)[DSG_NAME_MAX + 32]; /* what it draws, DSG_GP_MAX_FILES of them */
+    int n;
+} dsg_gp_script;
+
+/* A gnuplot single-quoted string (quotes doubled). */
+void dsg_gp_quoted(FILE *f, const char *s);
+
+/* `set output` to DIR/<prefix>file, and file on the script's list. */
+void dsg_gp_output(dsg_gp_script *s, const char *file);
+
+/* A page of `rows` panels stacked under one title, keys inside at the top right. */
+void dsg_gp_multiplot(dsg_gp_script *s, const char *png, int rows, const char *title);
+
+/* 1 when gnuplot is on the PATH. */
+int dsg_gp_available(void);
+
+/* Runs gnuplot on DIR/script (prefix set to a temporary one) and renames every file of s
+ * into place. Returns 0, or -1 with gnuplot's first complaint in err (nothing renamed is
+ * left half-drawn). */
+int dsg_gp_draw(const char *dir, const char *script, const dsg_gp_script *s, char *err,
+                size_t errlen);
+
+#endif

@@ -1,0 +1,80 @@
+#include "dsg_outputs.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+/* Data files before the images drawn from them; bit k of dsg_row.outputs is entry k. */
+const dsg_gait_output *const dsg_gait_outputs[] = {
+    &dsg_output_cycle_csv, &dsg_output_track_csv, &dsg_output_track_cycles_csv,
+    &dsg_output_cycle_png, &dsg_output_track_png,
+};
+const int dsg_n_gait_outputs = (int)(sizeof dsg_gait_outputs / sizeof dsg_gait_outputs[0]);
+
+/* row->outputs has a bit per entry. */
+_Static_assert(sizeof dsg_gait_outputs / sizeof dsg_gait_outputs[0] <= 8 * sizeof(unsigned),
+               "more per-gait outputs than bits in dsg_row.outputs");
+
+void dsg_output_file(char *buf, size_t len, const char *gait, int k)
+{
+    snprintf(buf, len, "%s%s", gait, dsg_gait_outputs[k]->suffix);
+}
+
+int dsg_output_index(const char *suffix)
+{
+    for (int k = 0; k < dsg_n_gait_outputs; k++)
+        if (strcmp(dsg_gait_outputs[k]->suffix, suffix) == 0)
+            return k;
+    return -1;
+}
+
+static void remove_output(const char *dir, const char *gait, int k)
+{
+    char file[DSG_NAME_MAX + 64], p[2048];
+    dsg_output_file(file, sizeof file, gait, k);
+    snprintf(p, sizeof p, "%s/%s", dir, file);
+    unlink(p);
+}
+
+int dsg_write_gait_outputs(const dsg_gait_result *r, const char *dir, dsg_row *row)
+{
+    int failed = 0;
+    row->outputs = 0;
+    for (int k = 0; k < dsg_n_gait_outputs; k++) {
+        const dsg_gait_output *o = dsg_gait_outputs[k];
+        if (!o->write)
+            continue;
+        char file[DSG_NAME_MAX + 64], err[512];
+        dsg_output_file(file, sizeof file, row->gait, k);
+        int st = o->write(r, dir, file, err, sizeof err);
+        if (st == 0) {
+            row->outputs |= 1u << k;
+            continue;
+        }
+        remove_output(dir, row->gait, k);
+        if (st < 0 && !failed) {
+            snprintf(row->status, sizeof row->status, "io:cannot_write:%s", o->suffix);
+            failed = 1;
+        }
+    }
+    /* An image whose data this gait does not have would be an earlier run's. */
+    for (int k = 0; k < dsg_n_gait_outputs; k++)
+        if (!dsg_gait_outputs[k]->write && !dsg_output_present(row, k, 1))
+            remove_output(dir, row->gait, k);
+    return failed;
+}
+
+void dsg_remove_gait_outputs(const char *dir, const char *gait)
+{
+    for (int k = 0; k < dsg_n_gait_outputs; k++)
+        remove_output(dir, gait, k);
+}
+
+int dsg_output_present(const dsg_row *row, int k, int plots_drawn)
+{
+    const dsg_gait_output *o = dsg_gait_outputs[k];
+    if (o->write)
+        return (row->outputs >> k) & 1u;
+    int from = dsg_output_index(o->from);
+    return plots_drawn && from >= 0 && ((row->outputs >> from) & 1u);
+}

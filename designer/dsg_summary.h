@@ -1,0 +1,89 @@
+/* The summary of a library: one row per gait (dsg_row) and the table of its columns, read
+ * by the writers of summary.csv and analysis.csv, the printed tables, row_init and the
+ * report page.
+ *
+ * Adding a summary column: add its field to dsg_row and one entry to dsg_summary_columns
+ * in dsg_summary.c (after the existing ones, SPEC 9). A DSG_COL_NUM field starts as NaN,
+ * DSG_COL_INT and DSG_COL_LONG at the entry's `init`, a DSG_COL_TEXT field (a char array)
+ * as its `text_init`; the stage that computes it fills it in. */
+#ifndef DSG_SUMMARY_H
+#define DSG_SUMMARY_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "dsg_config.h"
+
+/* One row of the summary: NaN where a stage did not run or failed. */
+typedef struct {
+    /* The gait's config (so that a row alone is a summary line). */
+    char gait[DSG_NAME_MAX];
+    char type[16];
+    double alpha; /* rad */
+    double delta; /* fraction of alpha in contact */
+    double gamma; /* N/m */
+    double eps;   /* 1 - cos(delta alpha) */
+    double F_max; /* N, 0 for a free gait, inf for jogging */
+    char match[DSG_NAME_MAX];
+
+    double area;          /* N rad */
+    double N_df;          /* N m/rad */
+    double omega_lin;     /* rad/s, gait mode */
+    double omega_inphase; /* rad/s, the other (in-phase) linear mode */
+    double omega_ql;      /* rad/s */
+    double mode_ql[2];    /* gait mode shape of the quasi-linear model */
+    double omega_nl, amp_nl;
+    double nl_spread; /* relative spread of the omega_nl cycles (0: one periodic orbit) */
+    double omega_opt, T_opt, effort_rms, solve_ms, defect_exact;
+    int iterations;
+    unsigned outputs; /* bit k: dsg_gait_outputs[k] was written for this gait */
+    double track_period, track_err_rms, track_effort_rms; /* start scenario, last cycles */
+    int track_settle_cycles;    /* first cycle of the start scenario under 2 % of alpha */
+    double track_push_cycles;   /* cycles of T_opt until |q - q_ref| < 2 % alpha for good
+                                 * after the push (NaN: not recovered) */
+    double track_push_err_peak; /* rad, largest |q - q_ref| after the push */
+    double track_mis_period, track_mis_err_rms, track_mis_effort_rms; /* mismatched plant */
+    long track_rhs_evals, track_jac_evals, track_events, track_steps; /* CVODE, start scenario */
+    int track_sim_cycles;
+    double track_sim_ms;                          /* wall time of the start scenario */
+    char track_status[48];                        /* "ok" or what went wrong in a scenario */
+    long sim_events, sim_steps, sim_rhs, sim_jac; /* CVODE, the omega_nl simulation */
+    double wall_ms;  /* wall time of the whole gait (optimiser and simulations) */
+    char status[96]; /* "ok" or a short reason */
+} dsg_row;
+
+typedef enum { DSG_COL_NUM, DSG_COL_INT, DSG_COL_LONG, DSG_COL_TEXT } dsg_col_type;
+
+/* One column of summary.csv. */
+typedef struct {
+    const char *name;      /* header of the CSV file */
+    const char *unit;      /* "" when the number has none */
+    size_t field;          /* offsetof(dsg_row, ...) */
+    size_t size;           /* sizeof the field */
+    const char *print;     /* printf format in the table on stdout, NULL: not printed */
+    const char *text_init; /* start value of a text field (NULL: "") */
+    long init;             /* start value of an int or long field */
+    dsg_col_type type;     /* of the field: double, int, long or a char array */
+    int analysis;          /* 1: also a column of analysis.csv */
+} dsg_summary_column;
+
+extern const dsg_summary_column dsg_summary_columns[];
+extern const int dsg_n_summary_columns;
+
+/* A fresh row for gait gi of cfg: its config copied, every column at its start value. */
+void dsg_row_init(dsg_row *row, const dsg_config *cfg, int gi);
+
+/* Column c of a row as CSV text (numbers at full precision, "nan" and "inf" spelled out). */
+void dsg_put_column(FILE *f, const dsg_summary_column *c, const dsg_row *row);
+
+/* Writes DIR/analysis.csv atomically. Returns 0, or -1 with a message. */
+int dsg_write_analysis(const char *dir, const dsg_row *rows, int n_rows, char *err, size_t errlen);
+
+/* Writes DIR/summary.csv atomically. Returns 0, or -1 with a message. */
+int dsg_write_summary(const char *dir, const dsg_row *rows, int n_rows, char *err, size_t errlen);
+
+/* Readable tables on a stream. */
+void dsg_print_analysis(FILE *out, const dsg_config *cfg, const dsg_row *rows);
+void dsg_print_summary(FILE *out, const dsg_row *rows, int n_rows);
+
+#endif
