@@ -39,6 +39,12 @@ typedef struct {
     double k_freq;  /* 1/s^2 */
 } dsg_control;
 
+/* The band of the resonance curve (SPEC 9.2): fractions of omega_opt; 0 points: off. */
+typedef struct {
+    double from, to;
+    int points;
+} dsg_resonance_band;
+
 typedef struct {
     char source[512]; /* file name for messages, "<built-in paper.yaml>" */
     char library[DSG_NAME_MAX];
@@ -46,6 +52,7 @@ typedef struct {
     double walking_gamma; /* N/m */
     ocp_options ocp;      /* defaults of the optimiser (per-gait u_max, max_iter aside) */
     dsg_control control;
+    dsg_resonance_band resonance;
     dsg_gait *gaits;
     int n_gaits;
 } dsg_config;

@@ -236,3 +236,30 @@ int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o)
     }
     return 0;
 }
+
+/* The resonance band (SPEC 9.2): default 0.7 to 1.3 of omega_opt, 61 points. */
+int dsg_cfg_build_resonance(const dsg_cfg_ctx *c, const raw_analysis *ra, dsg_resonance_band *b)
+{
+    *b = (dsg_resonance_band){.from = 0.7, .to = 1.3, .points = 61};
+    const raw_resonance *rr = ra ? ra->resonance : NULL;
+    if (!rr)
+        return 0;
+    if (dsg_cfg_need_whole(c, "analysis.resonance.points"))
+        return -1;
+    if (rr->points) {
+        if (*rr->points < 0 || *rr->points > 10000)
+            return dsg_cfg_fail(c, "analysis.resonance.points", "must lie in [0, 10000] (got %d)",
+                                *rr->points);
+        b->points = *rr->points;
+    }
+    if (rr->from && dsg_cfg_need_range(c, "analysis.resonance.from", *rr->from, 0.0, 1, 10.0))
+        return -1;
+    if (rr->to && dsg_cfg_need_range(c, "analysis.resonance.to", *rr->to, 0.0, 1, 10.0))
+        return -1;
+    b->from = rr->from ? *rr->from : b->from;
+    b->to = rr->to ? *rr->to : b->to;
+    if (!(b->from < b->to))
+        return dsg_cfg_fail(c, rr->to ? "analysis.resonance.to" : "analysis.resonance.from",
+                            "the band needs from < to (got %g to %g)", b->from, b->to);
+    return 0;
+}

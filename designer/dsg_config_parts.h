@@ -80,6 +80,15 @@ typedef struct {
     double *kp, *kd, *k_phase, *k_freq;
 } raw_control;
 
+typedef struct {
+    double *from, *to;
+    int *points;
+} raw_resonance;
+
+typedef struct {
+    raw_resonance *resonance;
+} raw_analysis;
+
 /* Lists of values per sweepable key, in the order of dsg_cfg_sweep_keys. */
 typedef struct {
     double *v[DSG_CFG_SWEEP_MAX];
@@ -101,6 +110,7 @@ typedef struct {
     raw_contact *contact;
     raw_ocp *ocp;
     raw_control *control;
+    raw_analysis *analysis;
     raw_gait *gaits;
     unsigned gaits_count;
 } raw_config;
@@ -110,7 +120,7 @@ typedef struct {
     cyaml_schema_field_t sweep_fields[DSG_CFG_SWEEP_MAX + 1];
     cyaml_schema_field_t gait_fields[DSG_CFG_SWEEP_MAX + 8];
     cyaml_schema_value_t gait_entry;
-    cyaml_schema_field_t top_fields[8];
+    cyaml_schema_field_t top_fields[12];
     cyaml_schema_value_t top;
 } dsg_cfg_schema;
 
@@ -186,6 +196,8 @@ int dsg_cfg_build_model(const dsg_cfg_ctx *c, const raw_model *rm, dsg_config *c
 int dsg_cfg_build_contact(const dsg_cfg_ctx *c, const raw_contact *rc, dsg_config *cfg);
 int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o);
 int dsg_cfg_build_control(const dsg_cfg_ctx *c, const raw_control *rc, dsg_control *o);
+/* The resonance band of analysis: (SPEC 9.2), its defaults when absent. */
+int dsg_cfg_build_resonance(const dsg_cfg_ctx *c, const raw_analysis *ra, dsg_resonance_band *b);
 
 /* ---- Expansion ---- */
 

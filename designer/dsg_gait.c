@@ -7,6 +7,7 @@
 #include "dsg_freq.h"
 #include "dsg_optimise.h"
 #include "dsg_outputs.h"
+#include "dsg_resonance.h"
 #include "dsg_track.h"
 
 int dsg_run_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm, dsg_row *row,
@@ -40,9 +41,16 @@ int dsg_run_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm 
         failed |= dsg_track_gait(cfg, gi, &res, row, &start);
         tracked = start.samples != NULL;
     }
+    dsg_resonance_curve curve = {0};
+    if (solved && isfinite(res.T_opt))
+        failed |= dsg_resonance_gait(cfg, gi, &res, row, &curve);
     if (solved) {
-        dsg_gait_result r = {
-            .cfg = cfg, .gi = gi, .row = row, .opt = &res, .track = tracked ? &start : NULL};
+        dsg_gait_result r = {.cfg = cfg,
+                             .gi = gi,
+                             .row = row,
+                             .opt = &res,
+                             .track = tracked ? &start : NULL,
+                             .resonance = &curve};
         if (dsg_write_gait_outputs(&r, dir, row)) {
             dsg_remove_gait_outputs(dir, row->gait);
             row->outputs = 0;
@@ -53,6 +61,7 @@ int dsg_run_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm 
         dsg_remove_gait_outputs(dir, row->gait);
     }
     dyn_track_run_free(&start);
+    dsg_resonance_curve_free(&curve);
     if (warm_out && solved)
         ocp_warm_copy(warm_out, &res.warm);
     ocp_result_free(&res);

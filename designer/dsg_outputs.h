@@ -13,6 +13,7 @@
 
 #include "dsg_config.h"
 #include "dsg_gnuplot.h"
+#include "dsg_resonance.h"
 #include "dsg_summary.h"
 #include "dyn_track.h"
 #include "ocp_solve.h"
@@ -22,8 +23,9 @@ typedef struct {
     const dsg_config *cfg;
     int gi;
     const dsg_row *row;
-    const ocp_result *opt;      /* the solved gait */
-    const dyn_track_run *track; /* the controller's start scenario, or NULL */
+    const ocp_result *opt;                /* the solved gait */
+    const dyn_track_run *track;           /* the controller's start scenario, or NULL */
+    const dsg_resonance_curve *resonance; /* the resonance curve, or NULL */
 } dsg_gait_result;
 
 typedef struct {
@@ -46,6 +48,7 @@ extern const int dsg_n_gait_outputs;
 extern const dsg_gait_output dsg_output_cycle_csv, dsg_output_cycle_png;
 extern const dsg_gait_output dsg_output_track_csv, dsg_output_track_cycles_csv,
     dsg_output_track_png;
+extern const dsg_gait_output dsg_output_resonance_csv, dsg_output_resonance_png;
 
 /* "<gait><suffix>" of output k. */
 void dsg_output_file(char *buf, size_t len, const char *gait, int k);

@@ -242,6 +242,37 @@ static void script_sweep(dsg_gp_script *l, const dsg_gait *g)
           f);
 }
 
+/* All gaits' resonance curves on one page, each normalised by its own optimum. */
+static void script_resonance_library(dsg_gp_script *l, const dsg_row *rows, const int *done, int n)
+{
+    FILE *f = l->f;
+    int k = dsg_output_index("_resonance.csv"), first = 1;
+    for (int i = 0; i < n; i++) {
+        if (!done[i] || !dsg_output_present(&rows[i], k, 0))
+            continue;
+        if (first) {
+            fputs("\n# Resonance: every gait's curve, effort / effort_rms against "
+                  "omega / omega_opt\n",
+                  f);
+            dsg_gp_output(l, "resonance.png");
+            fputs("set title 'Minimum effort at a fixed period, normalised by the optimum'\n"
+                  "set xlabel 'omega / omega_opt'\nset ylabel 'effort / effort_rms'\n"
+                  "set logscale y\nset key outside right\nplot ",
+                  f);
+        }
+        char csv[DSG_NAME_MAX + 64];
+        dsg_output_file(csv, sizeof csv, rows[i].gait, k);
+        fputs(first ? "" : ", \\\n     ", f);
+        dsg_gp_quoted(f, csv);
+        fprintf(f, " using ($1/%.10g):($3/%.10g) with lines lw 2 dt %d title ", rows[i].omega_opt,
+                rows[i].effort_rms, strcmp(rows[i].type, "jogging") == 0 ? 2 : 1);
+        dsg_gp_quoted(f, rows[i].gait);
+        first = 0;
+    }
+    if (!first)
+        fputs("\nunset title\nunset logscale y\n", f);
+}
+
 int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
                      FILE *msg, char *err, size_t errlen)
 {
@@ -278,6 +309,7 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
     for (int i = 0; i < cfg->n_gaits; i++)
         if (cfg->gaits[i].sweep_total > 1 && cfg->gaits[i].sweep_index == 0)
             script_sweep(&l, &cfg->gaits[i]);
+    script_resonance_library(&l, rows, done, cfg->n_gaits);
     fputs("set output\n", l.f);
     if (dsg_afile_commit(&af, err, errlen)) {
         free(l.files);

@@ -48,6 +48,8 @@ typedef struct {
     double track_sim_ms;                          /* wall time of the start scenario */
     char track_status[48];                        /* "ok" or what went wrong in a scenario */
     long sim_events, sim_steps, sim_rhs, sim_jac; /* CVODE, the omega_nl simulation */
+    /* N m, the optimum with T fixed at 2 pi / omega_lin, omega_ql, omega_nl (SPEC 9.2) */
+    double effort_at_lin, effort_at_ql, effort_at_nl;
     double wall_ms;  /* wall time of the whole gait (optimiser and simulations) */
     char status[96]; /* "ok" or a short reason */
 } dsg_row;

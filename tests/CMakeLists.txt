@@ -18,6 +18,7 @@ gd_test(test_sim)
 gd_test(test_track)
 gd_test(test_pipeline)
 gd_test(test_sweep)
+gd_test(test_resonance)
 
 # Every seed and every input the fuzzer ever crashed on loads or fails cleanly.
 gd_test(test_corpus)

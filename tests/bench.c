@@ -7,7 +7,9 @@
  * and the controller's start scenario: simulated cycles per second of wall time, RHS
  * evaluations, steps and events per cycle.
  * Sweep: a 20-value F_w walking sweep solved cold, and warm-started from each solved
- * neighbour (chains of 5, the default, and one chain of 20): iterations and ms per gait. */
+ * neighbour (chains of 5, the default, and one chain of 20): iterations and ms per gait.
+ * Resonance: the nominal walking gait's curve (61 points), by continuation in T from the
+ * optimum against a cold fixed-period solve at every point: iterations and ms per point. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,6 +23,7 @@
 #include "dsg_gait.h"
 #include "dsg_optimise.h"
 #include "dsg_outputs.h"
+#include "dsg_resonance.h"
 #include "dsg_run.h"
 #include "dyn_natural.h"
 
@@ -147,6 +150,60 @@ static int bench_sweeps(void)
     return st;
 }
 
+/* The resonance curve of gait gi by continuation, then each point solved cold. */
+static int bench_resonance(const dsg_config *cfg, int gi, const dsg_row *row)
+{
+    enum { P = 61 };
+    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
+    ocp_result opt;
+    char err[256];
+    if (ocp_solve(&prob, &cfg->ocp, NULL, &opt, err, sizeof err)) {
+        fprintf(stderr, "bench: %s\n", err);
+        return -1;
+    }
+    double omega[P];
+    dsg_resonance_point warm[P];
+    dsg_resonance_grid(opt.omega_opt, 0.7, 1.3, P, omega);
+    int st =
+        dsg_resonance_solve(&prob, &cfg->ocp, &opt, P, omega, warm, 0, NULL, NULL, err, sizeof err);
+    int it_w = 0, it_c = 0, ok_w = 0, ok_c = 0;
+    double ms_w = 0.0, ms_c = 0.0, diff = 0.0;
+    for (int k = 0; k < P && !st; k++) {
+        it_w += warm[k].iterations;
+        ms_w += warm[k].solve_ms;
+        ok_w += strcmp(warm[k].status_text, "ok") == 0;
+        ocp_options o = cfg->ocp;
+        o.fixed_period = 2.0 * M_PI / omega[k];
+        ocp_result res;
+        if (ocp_solve(&prob, &o, NULL, &res, err, sizeof err)) {
+            st = -1;
+            break;
+        }
+        it_c += res.iterations;
+        ms_c += res.solve_ms;
+        if (strcmp(res.status_text, "ok") == 0) {
+            ok_c++;
+            diff = fmax(diff, fabs(res.effort_rms - warm[k].effort_rms) / res.effort_rms);
+        }
+        ocp_result_free(&res);
+    }
+    ocp_result_free(&opt);
+    if (st)
+        return -1;
+    char title[64];
+    snprintf(title, sizeof title, "resonance curve of %s, %d points", cfg->gaits[gi].name, P);
+    printf("\n| %-39s | solved | it / point | ms / point | total ms | max |d effort| / effort |\n",
+           title);
+    printf(
+        "|-----------------------------------------|--------|------------|------------|----------|"
+        "------------------------|\n");
+    printf("| %-39s | %6d | %10.2f | %10.2f | %8.1f | %22s |\n",
+           "continuation in T from the optimum", ok_w, (double)it_w / P, ms_w / P, ms_w, "");
+    printf("| %-39s | %6d | %10.2f | %10.2f | %8.1f | %22.2e |\n", "cold fixed-period solve", ok_c,
+           (double)it_c / P, ms_c / P, ms_c, diff);
+    return 0;
+}
+
 int main(void)
 {
     dsg_config cfg;
@@ -193,6 +250,7 @@ int main(void)
     for (int k = 0; k < 2; k++)
         st |= bench_sim(&cfg, gaits[k], &rows[k]);
     st |= bench_sweeps();
+    st |= bench_resonance(&cfg, gaits[0], &rows[0]);
     dsg_config_free(&cfg);
     return st ? 1 : 0;
 }

@@ -180,6 +180,19 @@ static void test_invalid_configs(void **state)
         {"library: x\nocp: { smoothing: [ { sigma_v: 0.1, sigma_f: -1 } ] }\n"
          "gaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
          "ocp.smoothing[0].sigma_f", 2},
+        /* the resonance band */
+        {"library: x\nanalysis:\n  resonance: { from: 1.2, to: 0.8 }\n"
+         "gaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "analysis.resonance.to", 3},
+        {"library: x\nanalysis:\n  resonance: { points: -1 }\n"
+         "gaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "analysis.resonance.points", 3},
+        {"library: x\nanalysis:\n  resonance: { points: 2.5 }\n"
+         "gaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "analysis.resonance.points", 3},
+        {"library: x\nanalysis:\n  resonance: { from: 0 }\n"
+         "gaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "analysis.resonance.from", 3},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         dsg_config cfg;

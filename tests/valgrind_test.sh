@@ -10,6 +10,7 @@ trap 'rm -rf "$tmp"' EXIT
 cat >"$tmp/small.yaml" <<'YAML'
 library: small
 ocp: { intervals: 20 }
+analysis: { resonance: { points: 7 } }
 gaits:
   - { name: walk, type: walking, alpha: 0.4, F_w: 100 }
   - { name: free, type: free, alpha: 0.4 }
