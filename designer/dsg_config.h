@@ -20,6 +20,8 @@ enum { DSG_NAME_MAX = 128, DSG_MAX_SMOOTHING = 8 };
 typedef struct {
     char name[DSG_NAME_MAX];
     dyn_contact contact;
+    dyn_model model;          /* the gait's robot: the library's, or its own (SPEC 9.6) */
+    double walking_gamma;     /* N/m, the walking contact's stiffness when gamma is not given */
     double u_max;             /* N m, torque bound of the optimiser */
     int max_iter;             /* Ipopt iterations per continuation stage */
     char match[DSG_NAME_MAX]; /* walking gait whose area a jogging gait matches, or "" */
@@ -48,9 +50,11 @@ typedef struct {
 typedef struct {
     char source[512]; /* file name for messages, "<built-in paper.yaml>" */
     char library[DSG_NAME_MAX];
-    dyn_model model;
-    double walking_gamma; /* N/m */
-    ocp_options ocp;      /* defaults of the optimiser (per-gait u_max, max_iter aside) */
+    dyn_model model;       /* the library's robot; a gait may have its own (dsg_gait.model) */
+    dyn_physical physical; /* its physical parameters (nominal where J, K, G are given) */
+    int model_matrices;    /* 1: the model was given as J, K, G */
+    double walking_gamma;  /* N/m */
+    ocp_options ocp;       /* defaults of the optimiser (per-gait u_max, max_iter aside) */
     dsg_control control;
     dsg_resonance_band resonance;
     dsg_gait *gaits;

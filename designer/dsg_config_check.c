@@ -103,13 +103,23 @@ int dsg_cfg_build_model(const dsg_cfg_ctx *c, const raw_model *rm, dsg_config *c
             return -1;
     }
     /* Mass and length positive, the rest non-negative, within bounds far beyond any robot
-     * so that the model stays finite. */
-    if (dsg_cfg_need_range(c, "model.leg_mass", p.leg_mass, 0.0, 1, 1e6) ||
-        dsg_cfg_need_range(c, "model.leg_length", p.leg_length, 0.0, 1, 1e3) ||
-        dsg_cfg_need_range(c, "model.gravity", p.gravity, 0.0, 0, 1e3) ||
-        dsg_cfg_need_range(c, "model.leg_stiffness", p.leg_stiffness, 0.0, 0, 1e9) ||
-        dsg_cfg_need_range(c, "model.hip_stiffness", p.hip_stiffness, 0.0, 0, 1e9) ||
-        dsg_cfg_need_range(c, "model.damping", p.damping, 0.0, 0, 1e6))
+     * so that the model stays finite: the ranges of the sweepable-key table, which a gait's
+     * own robot meets too. */
+    const struct {
+        const char *key;
+        double v;
+    } robot[] = {{"leg_mass", p.leg_mass},
+                 {"leg_length", p.leg_length},
+                 {"leg_stiffness", p.leg_stiffness},
+                 {"hip_stiffness", p.hip_stiffness},
+                 {"damping", p.damping}};
+    for (size_t k = 0; k < sizeof robot / sizeof robot[0]; k++) {
+        char path[64];
+        snprintf(path, sizeof path, "model.%s", robot[k].key);
+        if (dsg_cfg_check_key(c, path, dsg_cfg_sweep_key_find(robot[k].key), robot[k].v))
+            return -1;
+    }
+    if (dsg_cfg_need_range(c, "model.gravity", p.gravity, 0.0, 0, 1e3))
         return -1;
     for (int i = 0; rm && i < 4; i++) {
         const double *m[3] = {rm->J, rm->K, rm->G};
@@ -120,6 +130,8 @@ int dsg_cfg_build_model(const dsg_cfg_ctx *c, const raw_model *rm, dsg_config *c
     }
     char why[200];
     int given = rm && (rm->J || rm->K || rm->G);
+    cfg->physical = p;
+    cfg->model_matrices = given;
     if (!given) {
         if (dyn_model_from_physical(&p, &cfg->model, why, sizeof why))
             return dsg_cfg_fail(c, "model", "%s", why);
@@ -145,7 +157,8 @@ int dsg_cfg_build_contact(const dsg_cfg_ctx *c, const raw_contact *rc, dsg_confi
     if (!rc || !rc->walking_gamma)
         return 0;
     cfg->walking_gamma = *rc->walking_gamma;
-    return dsg_cfg_need_range(c, "contact.walking_gamma", cfg->walking_gamma, 0.0, 1, 1e12);
+    return dsg_cfg_check_key(c, "contact.walking_gamma", dsg_cfg_sweep_key_find("walking_gamma"),
+                             cfg->walking_gamma);
 }
 
 /* Controller gains: NaN keeps the controller's default. */

@@ -16,6 +16,12 @@ const dsg_cfg_sweep_key dsg_cfg_sweep_keys[] = {
     {"delta", SLOT(delta), 0.0, 1.0, 1, 0, NULL, 0},
     {"gamma", SLOT(gamma), 0.0, 1e12, 1, 0, NULL, DSG_CFG_PAIRED},
     {"u_max", SLOT(u_max), 0.0, 1e9, 1, 0, NULL, 0},
+    {"leg_mass", SLOT(leg_mass), 0.0, 1e6, 1, 0, NULL, DSG_CFG_ROBOT},
+    {"leg_length", SLOT(leg_length), 0.0, 1e3, 1, 0, NULL, DSG_CFG_ROBOT},
+    {"leg_stiffness", SLOT(leg_stiffness), 0.0, 1e9, 0, 0, NULL, DSG_CFG_ROBOT},
+    {"hip_stiffness", SLOT(hip_stiffness), 0.0, 1e9, 0, 0, NULL, DSG_CFG_ROBOT},
+    {"damping", SLOT(damping), 0.0, 1e6, 0, 0, NULL, DSG_CFG_ROBOT},
+    {"walking_gamma", SLOT(walking_gamma), 0.0, 1e12, 1, 0, NULL, DSG_CFG_PAIRED},
 };
 const int dsg_cfg_n_sweep_keys = sizeof dsg_cfg_sweep_keys / sizeof dsg_cfg_sweep_keys[0];
 _Static_assert(sizeof dsg_cfg_sweep_keys / sizeof dsg_cfg_sweep_keys[0] <= DSG_CFG_SWEEP_MAX,
@@ -34,7 +40,15 @@ static void set_value(dsg_cfg_values *v, int k, double x)
     memcpy((char *)v + dsg_cfg_sweep_keys[k].slot, &x, sizeof x);
 }
 
-static int key_in_range(const dsg_cfg_ctx *c, const char *path, int k, double v)
+int dsg_cfg_sweep_key_find(const char *key)
+{
+    for (int k = 0; k < dsg_cfg_n_sweep_keys; k++)
+        if (strcmp(dsg_cfg_sweep_keys[k].key, key) == 0)
+            return k;
+    return -1;
+}
+
+int dsg_cfg_check_key(const dsg_cfg_ctx *c, const char *path, int k, double v)
 {
     const dsg_cfg_sweep_key *e = &dsg_cfg_sweep_keys[k];
     if (isfinite(v) && (e->lo_open ? v > e->lo : v >= e->lo) &&
@@ -54,6 +68,8 @@ typedef struct {
     dsg_cfg_values v;
     int max_iter; /* -1: not given */
     int entry;
+    int sweep_entry;           /* the entry whose sweep: gave the swept values */
+    int at[DSG_CFG_SWEEP_MAX]; /* per key: its index in that sweep, -1: the gait's own */
     char suffix[64];
     int sweep_index; /* position in its entry's sweep product */
     int sweep_total;
@@ -66,6 +82,17 @@ typedef struct {
     int n, cap;
 } expanded_list;
 
+/* Where key k of gait e is written: its entry under sweep: or the gait's own key. */
+static const char *value_path(const expanded *e, int k, char *p, size_t len)
+{
+    if (e->at[k] >= 0)
+        snprintf(p, len, "gaits[%d].sweep.%s[%d]", e->sweep_entry, dsg_cfg_sweep_keys[k].key,
+                 e->at[k]);
+    else
+        snprintf(p, len, "gaits[%d].%s", e->entry, dsg_cfg_sweep_keys[k].key);
+    return p;
+}
+
 /* Checks one gait's values (before its contact is built). */
 static int check_gait(const dsg_cfg_ctx *c, int gi, const raw_gait *g, const expanded *e)
 {
@@ -73,7 +100,7 @@ static int check_gait(const dsg_cfg_ctx *c, int gi, const raw_gait *g, const exp
 #define GPATH(key) (snprintf(p, sizeof p, "gaits[%d].%s", gi, key), p)
     for (int k = 0; k < dsg_cfg_n_sweep_keys; k++) {
         double v = value_of(&e->v, k);
-        if (!isnan(v) && key_in_range(c, GPATH(dsg_cfg_sweep_keys[k].key), k, v))
+        if (!isnan(v) && dsg_cfg_check_key(c, value_path(e, k, p, sizeof p), k, v))
             return -1;
     }
     double F_w = e->v.F_w, delta = e->v.delta, gamma = e->v.gamma;
@@ -92,6 +119,10 @@ static int check_gait(const dsg_cfg_ctx *c, int gi, const raw_gait *g, const exp
             return dsg_cfg_fail(c, GPATH("match_area"), "only a jogging gait matches an area");
         break;
     case DYN_GAIT_JOGGING:
+        if (!isnan(e->v.walking_gamma))
+            return dsg_cfg_fail(c,
+                                value_path(e, dsg_cfg_sweep_key_find("walking_gamma"), p, sizeof p),
+                                "a jogging gait's contact stiffness is gamma");
         if (isnan(delta))
             return dsg_cfg_fail(c, GPATH("delta"), "a jogging gait needs delta in (0, 1)");
         if (!isnan(F_w))
@@ -103,6 +134,10 @@ static int check_gait(const dsg_cfg_ctx *c, int gi, const raw_gait *g, const exp
                                 "a jogging gait needs gamma (N/m) or match_area");
         break;
     case DYN_GAIT_FREE:
+        if (!isnan(e->v.walking_gamma))
+            return dsg_cfg_fail(c,
+                                value_path(e, dsg_cfg_sweep_key_find("walking_gamma"), p, sizeof p),
+                                "a free gait has no ground contact");
         if (!isnan(F_w) || !isnan(gamma) || g->match_area)
             return dsg_cfg_fail(c,
                                 isnan(F_w) ? (isnan(gamma) ? GPATH("match_area") : GPATH("gamma"))
@@ -129,11 +164,12 @@ static int same_sweep(const raw_sweep *a, const raw_sweep *b)
 /* The sweep of entry gi: its own, or that of the swept gait its area matches (SPEC 7).
  * *inherit is set when the sweep is the partner's. */
 static int entry_sweep(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi,
-                       const raw_sweep **sw, int *inherit)
+                       const raw_sweep **sw, int *inherit, int *from)
 {
     const raw_gait *g = &rc->gaits[gi];
     *sw = g->sweep;
     *inherit = 0;
+    *from = (int)gi;
     if (!g->match_area)
         return 0;
     for (unsigned t = 0; t < rc->gaits_count; t++) {
@@ -150,6 +186,7 @@ static int entry_sweep(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi,
         }
         *sw = w->sweep;
         *inherit = 1;
+        *from = (int)t;
     }
     return 0;
 }
@@ -188,8 +225,10 @@ static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi,
     }
     const raw_sweep *sw;
     int inherit;
-    if (entry_sweep(c, rc, gi, &sw, &inherit))
+    if (entry_sweep(c, rc, gi, &sw, &inherit, &base.sweep_entry))
         return -1;
+    for (int k = 0; k < DSG_CFG_SWEEP_MAX; k++)
+        base.at[k] = -1;
     int keys[DSG_CFG_SWEEP_MAX], nk = 0;
     long total = 1;
     for (int k = 0; sw && k < dsg_cfg_n_sweep_keys; k++)
@@ -214,8 +253,10 @@ static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi,
             r /= sw->n[k];
             val_of[k] = sw->v[k][idx];
             /* An inherited walking-only key names the pair, not the jog. */
-            if (!(inherit && (dsg_cfg_sweep_keys[k].flags & DSG_CFG_PAIRED)))
+            if (!(inherit && (dsg_cfg_sweep_keys[k].flags & DSG_CFG_PAIRED))) {
                 set_value(&e.v, k, val_of[k]);
+                e.at[k] = (int)idx;
+            }
         }
         if (nk)
             e.sweep_value = val_of[keys[nk - 1]];
@@ -259,8 +300,37 @@ static int matched_contact(const dsg_cfg_ctx *c, const raw_gait *g, const expand
         return dsg_cfg_fail(c, p, "'%s' is a free gait: it has no contact area", g->match_area);
     snprintf(out->match, sizeof out->match, "%s", cfg->gaits[t].name);
     if (dyn_contact_jogging_matched(e->v.alpha, e->v.delta,
-                                    dyn_contact_area(&cfg->gaits[t].contact), cfg->model.leg_length,
+                                    dyn_contact_area(&cfg->gaits[t].contact), out->model.leg_length,
                                     &out->contact, why, whylen))
+        return dsg_cfg_fail(c, p, "%s", why);
+    return 0;
+}
+
+/* The gait's robot: the library's, or its physical parameters with the gait's own values. */
+static int gait_model(const dsg_cfg_ctx *c, const expanded *e, const dsg_config *cfg, dsg_gait *out)
+{
+    out->model = cfg->model;
+    out->walking_gamma = isnan(e->v.walking_gamma) ? cfg->walking_gamma : e->v.walking_gamma;
+    int first = -1;
+    for (int k = 0; k < dsg_cfg_n_sweep_keys && first < 0; k++)
+        if ((dsg_cfg_sweep_keys[k].flags & DSG_CFG_ROBOT) && !isnan(value_of(&e->v, k)))
+            first = k;
+    if (first < 0)
+        return 0;
+    char p[128], why[200];
+    value_path(e, first, p, sizeof p);
+    if (cfg->model_matrices)
+        return dsg_cfg_fail(c, p,
+                            "a gait's own robot needs the library's model as physical "
+                            "parameters (model: gives J, K and G)");
+    dyn_physical ph = cfg->physical;
+    const dsg_cfg_values *v = &e->v;
+    ph.leg_mass = isnan(v->leg_mass) ? ph.leg_mass : v->leg_mass;
+    ph.leg_length = isnan(v->leg_length) ? ph.leg_length : v->leg_length;
+    ph.leg_stiffness = isnan(v->leg_stiffness) ? ph.leg_stiffness : v->leg_stiffness;
+    ph.hip_stiffness = isnan(v->hip_stiffness) ? ph.hip_stiffness : v->hip_stiffness;
+    ph.damping = isnan(v->damping) ? ph.damping : v->damping;
+    if (dyn_model_from_physical(&ph, &out->model, why, sizeof why))
         return dsg_cfg_fail(c, p, "%s", why);
     return 0;
 }
@@ -280,14 +350,16 @@ static int resolve_gait(const dsg_cfg_ctx *c, const raw_gait *g, const expanded 
         snprintf(out->sweep_key, sizeof out->sweep_key, "%s", dsg_cfg_sweep_keys[e->last_key].key);
         out->sweep_value = e->sweep_value;
     }
+    if (gait_model(c, e, cfg, out))
+        return -1;
     char p[128], why[200];
-    double l = cfg->model.leg_length;
+    double l = out->model.leg_length;
     int st = 0;
     snprintf(p, sizeof p, "gaits[%d]", e->entry);
     switch ((dyn_gait_type)*g->type) {
     case DYN_GAIT_WALKING:
         st = dyn_contact_walking(e->v.alpha, e->v.F_w,
-                                 isnan(e->v.gamma) ? cfg->walking_gamma : e->v.gamma, l,
+                                 isnan(e->v.gamma) ? out->walking_gamma : e->v.gamma, l,
                                  &out->contact, why, sizeof why);
         break;
     case DYN_GAIT_FREE:

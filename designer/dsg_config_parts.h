@@ -30,12 +30,20 @@ typedef struct {
     double delta; /* contact-duty fraction */
     double gamma; /* N/m */
     double u_max; /* N m */
+    /* The robot (SPEC 9.6); given on a gait, it has its own model. */
+    double leg_mass;      /* kg */
+    double leg_length;    /* m */
+    double leg_stiffness; /* N m/rad */
+    double hip_stiffness; /* N m/rad */
+    double damping;       /* 1/s */
+    double walking_gamma; /* N/m */
 } dsg_cfg_values;
 
 enum {
     DSG_CFG_REQUIRED = 1, /* every gait gives it */
-    DSG_CFG_PAIRED = 2    /* a walking-gait key: inherited by a jogging partner, it names the
+    DSG_CFG_PAIRED = 2,   /* a walking-gait key: inherited by a jogging partner, it names the
                              pair and leaves the jog's own value alone */
+    DSG_CFG_ROBOT = 4     /* a model key: the gait gets its own model */
 };
 
 typedef struct {
@@ -49,6 +57,9 @@ typedef struct {
 
 extern const dsg_cfg_sweep_key dsg_cfg_sweep_keys[];
 extern const int dsg_cfg_n_sweep_keys;
+
+/* Index of key in dsg_cfg_sweep_keys, -1 when it is not sweepable. */
+int dsg_cfg_sweep_key_find(const char *key);
 
 /* ---- Raw schema: what the YAML holds, every optional value a pointer (NULL: absent) ---- */
 
@@ -181,6 +192,9 @@ int dsg_cfg_need_finite(const dsg_cfg_ctx *c, const char *path, const double *v,
 /* v within [lo, hi] (lo excluded when lo_open): huge numbers are errors too. */
 int dsg_cfg_need_range(const dsg_cfg_ctx *c, const char *path, double v, double lo, int lo_open,
                        double hi);
+
+/* v within the range of sweepable key k (the table's), else an error at path. */
+int dsg_cfg_check_key(const dsg_cfg_ctx *c, const char *path, int k, double v);
 
 /* An integer key written as a whole number (cyaml would read "1e308" as 1). */
 int dsg_cfg_need_whole(const dsg_cfg_ctx *c, const char *path);

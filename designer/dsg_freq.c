@@ -14,13 +14,13 @@ int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row)
     row->N_df = dyn_describing_function(c);
     dyn_modes lin, ql;
     char why[80];
-    if (dyn_modes_solve(&cfg->model, 0.0, &lin, why, sizeof why)) {
+    if (dyn_modes_solve(&cfg->gaits[gi].model, 0.0, &lin, why, sizeof why)) {
         snprintf(row->status, sizeof row->status, "analysis:%s", why);
         return -1;
     }
     row->omega_lin = lin.omega[lin.gait];
     row->omega_inphase = lin.omega[1 - lin.gait];
-    if (dyn_modes_solve(&cfg->model, row->N_df, &ql, why, sizeof why)) {
+    if (dyn_modes_solve(&cfg->gaits[gi].model, row->N_df, &ql, why, sizeof why)) {
         snprintf(row->status, sizeof row->status, "analysis:%s", why);
         return -1;
     }
@@ -38,8 +38,8 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
 {
     const dsg_gait *g = &cfg->gaits[gi];
     dyn_sim_stats st;
-    dyn_sim_status s = dyn_measure_omega_nl(&cfg->model, &g->contact, row->mode_ql, row->omega_ql,
-                                            10, &row->omega_nl, &row->amp_nl, &row->nl_spread, &st);
+    dyn_sim_status s = dyn_measure_omega_nl(&g->model, &g->contact, row->mode_ql, row->omega_ql, 10,
+                                            &row->omega_nl, &row->amp_nl, &row->nl_spread, &st);
     row->sim_events = st.events;
     row->sim_steps = st.steps;
     row->sim_rhs = st.rhs_evals;

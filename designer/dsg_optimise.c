@@ -5,7 +5,7 @@
 
 ocp_problem dsg_ocp_problem(const dsg_config *cfg, int gi, const dsg_row *row)
 {
-    return (ocp_problem){.model = &cfg->model,
+    return (ocp_problem){.model = &cfg->gaits[gi].model,
                          .contact = &cfg->gaits[gi].contact,
                          .omega_guess = row->omega_ql,
                          .mode = {row->mode_ql[0], row->mode_ql[1]}};

@@ -43,7 +43,7 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
     const dyn_contact *c = &g->contact;
     double alpha = c->alpha, T = res->T_opt;
     dyn_tracker tr;
-    dyn_tracker_defaults(&tr, &cfg->model, row->mode_ql, res->omega_opt, alpha);
+    dyn_tracker_defaults(&tr, &g->model, row->mode_ql, res->omega_opt, alpha);
     const dsg_control *k = &cfg->control;
     tr.kp = isnan(k->kp) ? tr.kp : k->kp;
     tr.kd = isnan(k->kd) ? tr.kd : k->kd;
@@ -55,7 +55,7 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
 
     /* Start: from q = (0.1, -0.1) at rest, oscillator at omega_ql and at the phase of
      * that state (a forward extreme of leg 1, where the gait starts). */
-    dyn_track_scenario sc = {.plant = &cfg->model,
+    dyn_track_scenario sc = {.plant = &g->model,
                              .contact = c,
                              .x0 = {0.1, -0.1, 0.0, 0.0},
                              .psi0 = 0.0,
@@ -114,7 +114,7 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
 
     /* Mismatch: the plant's contact force +20 % and its damping doubled; the controller
      * (reference, feed-forward, gains) unchanged. */
-    dyn_model plant = cfg->model;
+    dyn_model plant = g->model;
     plant.mu *= 2.0;
     dyn_contact pc = *c;
     int ok = 0;

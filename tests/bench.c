@@ -88,7 +88,7 @@ static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
     dyn_sim_stats st = {0};
     for (int r = 0; r < RUNS; r++) {
         double t0 = now_ms();
-        dyn_measure_omega_nl(&cfg->model, &g->contact, row->mode_ql, row->omega_ql, 10, &w, &a,
+        dyn_measure_omega_nl(&g->model, &g->contact, row->mode_ql, row->omega_ql, 10, &w, &a,
                              &spread, &st);
         ms[r] = now_ms() - t0;
     }

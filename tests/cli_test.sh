@@ -24,6 +24,7 @@ bad mass leg_mass 'library: x\nmodel: { leg_mass: 0 }\ngaits:\n  - { name: w, ty
 bad length leg_length 'library: x\nmodel: { leg_length: -2 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n'
 bad alpha alpha 'library: x\ngaits:\n  - { name: w, type: walking, alpha: 1.7, F_w: 100 }\n'
 bad delta delta 'library: x\ngaits:\n  - { name: j, type: jogging, alpha: 0.4, delta: 1.2, gamma: 5e4 }\n'
+bad sweptmass 'sweep.leg_mass\[1\]' 'library: x\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100, sweep: { leg_mass: [5, -5] } }\n'
 bad match match_area 'library: x\ngaits:\n  - { name: j, type: jogging, alpha: 0.4, delta: 0.3, match_area: ghost }\n'
 
 (cd "$tmp" && "$gd" analyze nothere.yaml --quiet) >"$tmp/nf.log" 2>&1

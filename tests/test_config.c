@@ -120,6 +120,111 @@ static void test_sweep_expansion(void **state)
     dsg_config_free(&cfg);
 }
 
+/* A gait sweeping the robot (SPEC 9.6) has its own model, built from the library's physical
+ * parameters with the swept values: K = [[k_l + k_h, -k_h], [-k_h, k_l + k_h]] and
+ * J11 = m l^2 / 3 (SPEC 2); the other gaits keep the library's model. */
+static void test_robot_sweep_models(void **state)
+{
+    (void)state;
+    const char *y =
+        "library: robot\n"
+        "model: { leg_mass: 10, leg_length: 1, leg_stiffness: 100, hip_stiffness: 100 }\n"
+        "gaits:\n"
+        "  - { name: walk, type: walking, alpha: 0.4, F_w: 100, leg_mass: 8,\n"
+        "      sweep: { leg_stiffness: [80, 120], hip_stiffness: [50, 150] } }\n"
+        "  - { name: free, type: free, alpha: 0.4 }\n";
+    dsg_config cfg;
+    char err[512];
+    assert_int_equal(dsg_config_load_data(y, strlen(y), "robot.yaml", &cfg, err, sizeof err), 0);
+    assert_int_equal(cfg.n_gaits, 5);
+    const double kl[4] = {80, 80, 120, 120}, kh[4] = {50, 150, 50, 150};
+    for (int i = 0; i < 4; i++) {
+        const dsg_gait *g = &cfg.gaits[i];
+        char want[80];
+        snprintf(want, sizeof want, "walk_leg_stiffness%g_hip_stiffness%g", kl[i], kh[i]);
+        assert_string_equal(g->name, want);
+        assert_true(g->model.K[0][0] == kl[i] + kh[i] && g->model.K[1][1] == kl[i] + kh[i]);
+        assert_true(g->model.K[0][1] == -kh[i] && g->model.K[1][0] == -kh[i]);
+        assert_true(fabs(g->model.J[0][0] - 8.0 / 3.0) < 1e-14);
+        assert_string_equal(g->sweep_key, "hip_stiffness");
+        assert_true(g->sweep_value == kh[i]);
+    }
+    assert_true(memcmp(&cfg.gaits[4].model, &cfg.model, sizeof cfg.model) == 0);
+    dsg_config_free(&cfg);
+}
+
+/* A jogging partner of a robot sweep runs on the same robot as its walking gait, value by
+ * value, and matches its area; walking_gamma is the walking contact's and names the pair. */
+static void test_robot_sweep_pairing(void **state)
+{
+    (void)state;
+    const char *y = "library: robot\n"
+                    "gaits:\n"
+                    "  - { name: walk, type: walking, alpha: 0.4, F_w: 100,\n"
+                    "      sweep: { leg_length: [0.8, 1.2], walking_gamma: [1e4, 3e4] } }\n"
+                    "  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, match_area: walk }\n";
+    dsg_config cfg;
+    char err[512];
+    assert_int_equal(dsg_config_load_data(y, strlen(y), "pair.yaml", &cfg, err, sizeof err), 0);
+    assert_int_equal(cfg.n_gaits, 8);
+    const double len[4] = {0.8, 0.8, 1.2, 1.2}, wg[4] = {1e4, 3e4, 1e4, 3e4};
+    for (int i = 0; i < 4; i++) {
+        const dsg_gait *w = &cfg.gaits[i], *j = &cfg.gaits[4 + i];
+        char want[80];
+        snprintf(want, sizeof want, "jog%s", w->name + 4);
+        assert_string_equal(j->name, want);
+        assert_string_equal(j->match, w->name);
+        assert_true(w->model.leg_length == len[i] && j->model.leg_length == len[i]);
+        assert_true(w->contact.leg_length == len[i] && j->contact.leg_length == len[i]);
+        assert_true(memcmp(&w->model, &j->model, sizeof w->model) == 0);
+        assert_true(w->contact.gamma == wg[i]);
+        double Iw = dyn_contact_area(&w->contact);
+        assert_true(fabs(dyn_contact_area(&j->contact) - Iw) <= 1e-10 * Iw);
+    }
+    /* The area grows with the walking stiffness, so the partners differ pair by pair. */
+    assert_true(dyn_contact_area(&cfg.gaits[5].contact) > dyn_contact_area(&cfg.gaits[4].contact));
+    dsg_config_free(&cfg);
+}
+
+/* Every swept robot value is checked like the library's own, named by its sweep entry. */
+static void test_robot_sweep_invalid(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *key;
+        const char *bad; /* out of the library's range */
+    } keys[] = {{"leg_mass", "0"},        {"leg_length", "-1"}, {"leg_stiffness", "-1"},
+                {"hip_stiffness", "2e9"}, {"damping", "-0.1"},  {"walking_gamma", "0"}};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+        char y[512], want[160], err[512] = "";
+        dsg_config cfg;
+        snprintf(y, sizeof y,
+                 "library: x\ngaits:\n  - name: w\n    type: walking\n    alpha: 0.4\n"
+                 "    F_w: 100\n    sweep:\n      %s: [1, %s]\n",
+                 keys[k].key, keys[k].bad);
+        assert_int_equal(dsg_config_load_data(y, strlen(y), "bad.yaml", &cfg, err, sizeof err), -1);
+        snprintf(want, sizeof want, "bad.yaml:8: key 'gaits[0].sweep.%s[1]'", keys[k].key);
+        if (!strstr(err, want))
+            fail_msg("swept %s: \"%s\" lacks \"%s\"", keys[k].key, err, want);
+        /* The same value given on the gait itself. */
+        snprintf(y, sizeof y,
+                 "library: x\ngaits:\n  - name: w\n    type: walking\n    alpha: 0.4\n"
+                 "    F_w: 100\n    %s: %s\n",
+                 keys[k].key, keys[k].bad);
+        assert_int_equal(dsg_config_load_data(y, strlen(y), "bad.yaml", &cfg, err, sizeof err), -1);
+        snprintf(want, sizeof want, "bad.yaml:7: key 'gaits[0].%s'", keys[k].key);
+        if (!strstr(err, want))
+            fail_msg("given %s: \"%s\" lacks \"%s\"", keys[k].key, err, want);
+    }
+    /* A gait's own robot needs physical parameters to start from. */
+    const char *m = "library: x\nmodel: { J: [1, 0, 0, 1], K: [100, 0, 0, 100], G: [0, 0, 0, 0] }\n"
+                    "gaits:\n  - { name: w, type: free, alpha: 0.4, leg_mass: 3 }\n";
+    dsg_config cfg;
+    char err[512] = "";
+    assert_int_equal(dsg_config_load_data(m, strlen(m), "bad.yaml", &cfg, err, sizeof err), -1);
+    assert_non_null(strstr(err, "bad.yaml:4: key 'gaits[0].leg_mass'"));
+}
+
 typedef struct {
     const char *yaml;
     const char *key; /* the key the message must name */
@@ -211,9 +316,9 @@ static void test_invalid_configs(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_builtin_library),
-        cmocka_unit_test(test_sweep_expansion),
-        cmocka_unit_test(test_invalid_configs),
+        cmocka_unit_test(test_builtin_library),     cmocka_unit_test(test_sweep_expansion),
+        cmocka_unit_test(test_robot_sweep_models),  cmocka_unit_test(test_robot_sweep_pairing),
+        cmocka_unit_test(test_robot_sweep_invalid), cmocka_unit_test(test_invalid_configs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
