@@ -12,6 +12,7 @@
 
 #include "dyn_contact.h"
 #include "dyn_model.h"
+#include "dyn_sim.h"
 #include "ocp_solve.h"
 
 enum { DSG_NAME_MAX = 128, DSG_MAX_SMOOTHING = 8 };
@@ -57,6 +58,7 @@ typedef struct {
     ocp_options ocp;       /* defaults of the optimiser (per-gait u_max, max_iter aside) */
     dsg_control control;
     dsg_resonance_band resonance;
+    const dyn_sim_integrator *sim_integrator; /* sim.integrator; NULL: the default */
     dsg_gait *gaits;
     int n_gaits;
 } dsg_config;

@@ -37,13 +37,21 @@ int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row)
 int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
 {
     const dsg_gait *g = &cfg->gaits[gi];
-    dyn_sim_stats st;
-    dyn_sim_status s = dyn_measure_omega_nl(&g->model, &g->contact, row->mode_ql, row->omega_ql, 10,
-                                            &row->omega_nl, &row->amp_nl, &row->nl_spread, &st);
-    row->sim_events = st.events;
-    row->sim_steps = st.steps;
-    row->sim_rhs = st.rhs_evals;
-    row->sim_jac = st.jac_evals;
+    dyn_nl_setup nl = {.model = &g->model,
+                       .contact = &g->contact,
+                       .mode = {row->mode_ql[0], row->mode_ql[1]},
+                       .omega0 = row->omega_ql,
+                       .cycles = 10,
+                       .integrator = cfg->sim_integrator};
+    dyn_nl_result r;
+    dyn_sim_status s = dyn_measure_omega_nl(&nl, &r);
+    row->omega_nl = r.omega_nl;
+    row->amp_nl = r.amp_nl;
+    row->nl_spread = r.spread;
+    row->sim_events = r.stats.events;
+    row->sim_steps = r.stats.steps;
+    row->sim_rhs = r.stats.rhs_evals;
+    row->sim_jac = r.stats.jac_evals;
     /* A natural oscillation that has not settled on one periodic orbit (1 %) is not the
      * gait: its frequency is reported, but as a failure. */
     if (s == DYN_SIM_OK && !isnan(row->omega_nl) && row->nl_spread < 0.01)

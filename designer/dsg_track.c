@@ -61,7 +61,8 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
                              .psi0 = 0.0,
                              .omega0 = row->omega_ql,
                              .t_end = TRACK_CYCLES * T,
-                             .sample_dt = T / SAMPLES_PER_CYCLE};
+                             .sample_dt = T / SAMPLES_PER_CYCLE,
+                             .integrator = cfg->sim_integrator};
     dyn_track_run run;
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);
@@ -91,9 +92,15 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
         snprintf(row->track_status, sizeof row->track_status, "unsettled");
     double t_push = start->n_cycles > PUSH_AT_CYCLE ? start->cycle_start[PUSH_AT_CYCLE] : NAN;
 
-    /* Push: the same start, a torque impulse on leg 1 at the start of a settled cycle. */
+    /* Push: a torque impulse on leg 1 at the start of a settled cycle, resumed from the start
+     * scenario's state there (the integrator restarts at the push in either case). */
     if (isfinite(t_push)) {
         dyn_track_scenario ps = sc;
+        const double *xs = start->cycle_state[PUSH_AT_CYCLE];
+        memcpy(ps.x0, xs, sizeof ps.x0);
+        ps.psi0 = xs[4];
+        ps.omega0 = xs[5];
+        ps.t0 = t_push;
         ps.push_t0 = t_push;
         ps.push_t1 = t_push + PUSH_DURATION;
         ps.push_u[0] = PUSH_TORQUE;

@@ -46,82 +46,92 @@ void dyn_natural_turn(void *ctx, double t, const double x[4], const double *xc, 
     dyn_sim_append(&fb->turn_eta, &fb->n_turn_eta, &fb->cap_turn_eta, fabs(eta));
 }
 
-dyn_sim_status dyn_measure_omega_nl(const dyn_model *m, const dyn_contact *c, const double mode[2],
-                                    double omega0, int cycles, double *omega_nl, double *amp_nl,
-                                    double *spread, dyn_sim_stats *stats)
+/* omega_nl and amp_nl of the last `cycles` periods of a log; returns the spread. */
+static double measure_tail(const dyn_sim_log *log, const dyn_natural_fb *fb, int cycles,
+                           dyn_nl_result *r)
 {
-    *omega_nl = *amp_nl = *spread = NAN;
-    dyn_natural_fb fb = {.model = m,
-                         .z = {1.0, mode[1] / mode[0]},
+    int last = log->n_crossings - 1;
+    double T = (log->crossings[last] - log->crossings[last - cycles]) / cycles;
+    r->omega_nl = 2.0 * M_PI / T;
+    /* Mean gait-mode amplitude over the turning points of the measured cycles. */
+    double amp = 0.0;
+    int k0 = fb->n_turn_eta > 2 * cycles ? fb->n_turn_eta - 2 * cycles : 0;
+    for (int j = k0; j < fb->n_turn_eta; j++)
+        amp += fb->turn_eta[j];
+    r->amp_nl = fb->n_turn_eta > k0 ? amp / (fb->n_turn_eta - k0) : NAN;
+    /* How far the measured cycles are from one periodic orbit. */
+    double d = 0.0;
+    for (int j = last - cycles; j < last; j++)
+        d = fmax(d, fabs(log->crossings[j + 1] - log->crossings[j] - T) / T);
+    for (int j = k0; j < fb->n_turn_eta; j++)
+        d = fmax(d, fabs(fb->turn_eta[j] - r->amp_nl) / fb->alpha);
+    return d;
+}
+
+static void add_stats(dyn_sim_stats *sum, const dyn_sim_stats *st)
+{
+    sum->status = st->status;
+    sum->steps += st->steps;
+    sum->rhs_evals += st->rhs_evals;
+    sum->jac_evals += st->jac_evals;
+    sum->events += st->events;
+    sum->t_end += st->t_end;
+    sum->max_straddle = fmax(sum->max_straddle, st->max_straddle);
+    memcpy(sum->x_end, st->x_end, sizeof sum->x_end);
+}
+
+dyn_sim_status dyn_measure_omega_nl(const dyn_nl_setup *p, dyn_nl_result *r)
+{
+    const dyn_contact *c = p->contact;
+    int cycles = p->cycles;
+    memset(r, 0, sizeof *r);
+    r->omega_nl = r->amp_nl = r->spread = NAN;
+    dyn_natural_fb fb = {.model = p->model,
+                         .z = {1.0, p->mode[1] / p->mode[0]},
                          .alpha = c->alpha,
                          .gain_p = 2.0,
-                         .gain_i = 0.3,
-                         .kappa = 1.0};
-    dyn_sim_setup s = {.model = m,
+                         .gain_i = 0.3};
+    dyn_sim_setup s = {.model = p->model,
                        .contact = c,
                        .feedback = dyn_natural_feedback,
                        .feedback_ctx = &fb,
                        .ctrl_root = dyn_natural_root,
                        .on_ctrl_root = dyn_natural_turn,
-                       .rtol = 1e-10,
-                       .atol = 1e-12,
+                       .integrator = p->integrator,
+                       .rtol = p->rtol > 0.0 ? p->rtol : DYN_NL_RTOL,
+                       .atol = 1e-2 * (p->rtol > 0.0 ? p->rtol : DYN_NL_RTOL),
                        .max_events = 200000};
-    /* From half the amplitude, beyond a jogging contact patch (a leg at rest inside it can
-     * stick: a sliding mode); growth to alpha takes about ln(2) / (gain / 2) s. */
-    double x0[4] = {0.5 * c->alpha * fb.z[0], 0.5 * c->alpha * fb.z[1], 0.0, 0.0};
-    double T0 = 2.0 * M_PI / omega0;
-    /* Then on in chunks until the measured cycles are one periodic orbit: near the edge of
-     * stability (a walking gait with a large F_w) the in-phase mode, damped only by mu,
-     * can take minutes to die out. */
-    double chunk = fmax(20.0, (cycles + 2) * T0), t_first = 40.0 + (cycles + 2) * T0;
-    long steps = 0, rhs = 0, jac = 0, events = 0;
-    double t_total = 0.0, straddle = 0.0;
-    for (int k = 0; k < 12; k++) {
+    /* At rest at a turning point of the gait mode at full amplitude: the quasi-linear
+     * oscillation (and the optimal gait) start there, and the orbit passes close by, so
+     * only the amplitude regulation and the other mode's residue have to settle. */
+    double x0[4] = {c->alpha * fb.z[0], c->alpha * fb.z[1], 0.0, 0.0};
+    double T0 = 2.0 * M_PI / p->omega0;
+    /* Chunks of a couple more cycles than are measured, each tested for one periodic orbit.
+     * Near the edge of stability (a walking gait with a large F_w) the in-phase mode,
+     * damped only by mu, can take minutes to die out: up to 260 s in all. */
+    double chunk = (cycles + 2) * T0, t_max = 260.0;
+    dyn_sim_stats st;
+    for (double t_total = 0.0; t_total < t_max; t_total += chunk) {
         dyn_sim_log log = {0};
         char err[200];
         fb.n_turn_eta = 0;
-        if (dyn_simulate(&s, x0, k ? chunk : t_first, &log, stats, err, sizeof err)) {
+        if (dyn_simulate(&s, x0, chunk, &log, &st, err, sizeof err)) {
             free(fb.turn_eta);
             dyn_sim_log_free(&log);
+            r->stats.status = DYN_SIM_SOLVER_ERROR;
             return DYN_SIM_SOLVER_ERROR;
         }
-        steps += stats->steps;
-        rhs += stats->rhs_evals;
-        jac += stats->jac_evals;
-        events += stats->events;
-        t_total += stats->t_end;
-        straddle = fmax(straddle, stats->max_straddle);
-        memcpy(x0, stats->x_end, sizeof x0);
-        if (stats->status != DYN_SIM_OK || log.n_crossings <= cycles) {
+        add_stats(&r->stats, &st);
+        memcpy(x0, st.x_end, sizeof x0);
+        if (st.status != DYN_SIM_OK || log.n_crossings <= cycles) {
             dyn_sim_log_free(&log);
             break;
         }
-        int last = log.n_crossings - 1;
-        double T = (log.crossings[last] - log.crossings[last - cycles]) / cycles;
-        *omega_nl = 2.0 * M_PI / T;
-        /* Mean gait-mode amplitude over the turning points of the measured cycles. */
-        double amp = 0.0;
-        int k0 = fb.n_turn_eta > 2 * cycles ? fb.n_turn_eta - 2 * cycles : 0;
-        for (int j = k0; j < fb.n_turn_eta; j++)
-            amp += fb.turn_eta[j];
-        *amp_nl = fb.n_turn_eta > k0 ? amp / (fb.n_turn_eta - k0) : NAN;
-        /* How far the measured cycles are from one periodic orbit. */
-        double d = 0.0;
-        for (int j = last - cycles; j < last; j++)
-            d = fmax(d, fabs(log.crossings[j + 1] - log.crossings[j] - T) / T);
-        for (int j = k0; j < fb.n_turn_eta; j++)
-            d = fmax(d, fabs(fb.turn_eta[j] - *amp_nl) / c->alpha);
-        *spread = d;
+        r->spread = measure_tail(&log, &fb, cycles, r);
         dyn_sim_log_free(&log);
-        if (d < 1e-3)
+        if (r->spread < 1e-3)
             break;
     }
-    stats->steps = steps;
-    stats->rhs_evals = rhs;
-    stats->jac_evals = jac;
-    stats->events = events;
-    stats->t_end = t_total;
-    stats->max_straddle = straddle;
     free(fb.turn_eta);
-    return stats->status;
+    return r->stats.status;
 }

@@ -31,12 +31,32 @@ void dyn_natural_feedback(void *ctx, double t, const double x[4], const double *
 double dyn_natural_root(void *ctx, const double x[4], const double *xc);
 void dyn_natural_turn(void *ctx, double t, const double x[4], const double *xc, int dir);
 
-/* omega_nl and amp_nl: simulates the natural-oscillation feedback from a small swing until
- * steady and measures the last `cycles` periods; spread is the largest relative deviation
- * of one of those periods from their mean, or of one turning amplitude from amp_nl (of
- * alpha): near 0 on a periodic orbit. Returns the simulation status. */
-dyn_sim_status dyn_measure_omega_nl(const dyn_model *m, const dyn_contact *c, const double mode[2],
-                                    double omega0, int cycles, double *omega_nl, double *amp_nl,
-                                    double *spread, dyn_sim_stats *stats);
+/* Default relative tolerance of the omega_nl simulation: omega_nl moves by under 1e-9
+ * relative from 1e-10 (README), a thousand times less than the periodicity test allows. */
+#define DYN_NL_RTOL 1e-8
+
+/* The omega_nl simulation of one gait. */
+typedef struct {
+    const dyn_model *model;
+    const dyn_contact *contact;
+    double mode[2];                       /* gait mode shape (quasi-linear) */
+    double omega0;                        /* rad/s, expected frequency (omega_ql) */
+    int cycles;                           /* periods measured (at least 10 by SPEC 3) */
+    const dyn_sim_integrator *integrator; /* NULL: the default */
+    double rtol; /* relative tolerance, absolute rtol / 100 (0: DYN_NL_RTOL) */
+} dyn_nl_setup;
+
+typedef struct {
+    double omega_nl;     /* rad/s */
+    double amp_nl;       /* rad, mean gait-mode amplitude at the turning points */
+    double spread;       /* largest relative deviation of a measured period from their mean, or of
+                          * a turning amplitude from amp_nl (of alpha): 0 on a periodic orbit */
+    dyn_sim_stats stats; /* summed over the whole simulation */
+} dyn_nl_result;
+
+/* omega_nl and amp_nl: simulates the natural-oscillation feedback from the gait mode at
+ * full amplitude (where the orbit is expected) until the last `cycles` periods are one
+ * periodic orbit (spread under 1e-3), and measures them. Returns the simulation status. */
+dyn_sim_status dyn_measure_omega_nl(const dyn_nl_setup *setup, dyn_nl_result *r);
 
 #endif

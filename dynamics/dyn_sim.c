@@ -10,7 +10,7 @@
 #include "dyn_sim_integrator.h"
 #include "dyn_sim_modes.h"
 
-static const dyn_sim_integrator *const integrators[] = {&dyn_sim_bdf};
+static const dyn_sim_integrator *const integrators[] = {&dyn_sim_bdf, &dyn_sim_erk};
 
 const dyn_sim_integrator *dyn_sim_default_integrator(void)
 {
@@ -37,7 +37,7 @@ static void cb_field(void *ctx, double t, const double *x, double *f)
 
 static void cb_jac(void *ctx, double t, const double *x, double *J)
 {
-    double f[DYN_SIM_NX_MAX];
+    double f[DYN_SIM_NX];
     dyn_sim_modes_field(ctx, t, x, f, J);
 }
 
@@ -65,6 +65,7 @@ void dyn_sim_log_free(dyn_sim_log *log)
 {
     free(log->crossings);
     free(log->turn_q1);
+    free(log->crossing_x);
     memset(log, 0, sizeof *log);
 }
 
@@ -76,22 +77,38 @@ const char *dyn_sim_status_text(dyn_sim_status s)
                                   : "sim:solver_error";
 }
 
-/* Dense output at the sample times in (t0, t1] of the step just taken. */
+/* Sample index of time t on the grid of multiples of sample_dt (the first at or after t). */
+static long sample_index(double t, double dt)
+{
+    return (long)ceil(t / dt * (1.0 - 1e-14));
+}
+
+/* Dense output at the sample times k sample_dt, from sample k up to the end t1 of the step
+ * just taken, before sample k_end. */
 static void emit_samples(const dyn_sim_modes *c, const dyn_sim_integrator *ig, void *mem, double t1,
-                         double *next)
+                         long *k, long k_end)
 {
     const dyn_sim_setup *s = c->s;
     if (!s->on_sample || !(s->sample_dt > 0.0))
         return;
-    double v[DYN_SIM_NX_MAX];
-    while (*next <= t1 * (1.0 + 1e-14)) {
-        if (ig->dense(mem, fmin(*next, t1), v) < 0)
+    double v[DYN_SIM_NX];
+    for (double ts = (double)*k * s->sample_dt; *k < k_end && ts <= t1 * (1.0 + 1e-14);
+         ts = (double)++*k * s->sample_dt) {
+        if (ig->dense(mem, fmin(ts, t1), v) < 0)
             return;
         double u[2];
-        dyn_sim_modes_torque(c, *next, v, u);
-        s->on_sample(s->feedback_ctx, *next, v, v + 4, u);
-        *next += s->sample_dt;
+        dyn_sim_modes_torque(c, ts, v, u);
+        s->on_sample(s->feedback_ctx, ts, v, v + 4, u);
     }
+}
+
+/* The state at a crossing, padded to DYN_SIM_NX. */
+static void log_crossing(dyn_sim_log *log, int n, double t, const double *x)
+{
+    dyn_sim_append(&log->crossings, &log->n_crossings, &log->cap_crossings, t);
+    for (int i = 0; i < DYN_SIM_NX; i++)
+        dyn_sim_append(&log->crossing_x, &log->n_crossing_x, &log->cap_crossing_x,
+                       i < n ? x[i] : 0.0);
 }
 
 int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_sim_log *log,
@@ -103,21 +120,23 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
         return -1;
     }
     const dyn_sim_integrator *ig = s->integrator ? s->integrator : dyn_sim_default_integrator();
-    double x[DYN_SIM_NX_MAX];
+    double x[DYN_SIM_NX];
     memcpy(x, x0, 4 * sizeof *x);
     memcpy(x + 4, s->ctrl_x0, (size_t)s->n_ctrl * sizeof *x);
     dyn_sim_modes c;
-    dyn_sim_modes_init(&c, s, x);
+    dyn_sim_modes_init(&c, s);
     /* Breakpoints of the disturbance, in order. */
     double bp[2];
     int n_bp = 0, next_bp = 0;
-    if (s->dist_t1 > s->dist_t0 && s->dist_t0 >= 0.0) {
-        if (s->dist_t0 > 0.0)
+    double t = s->t0;
+    if (s->dist_t1 > s->dist_t0 && s->dist_t0 >= t) {
+        if (s->dist_t0 > t)
             bp[n_bp++] = s->dist_t0;
         else
             c.dist_on = 1;
         bp[n_bp++] = s->dist_t1;
     }
+    dyn_sim_modes_start(&c, t, x);
     dyn_sim_system sys = {.n = c.n,
                           .n_roots = DYN_N_ROOTS,
                           .ctx = &c,
@@ -125,19 +144,24 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
                           .jac = cb_jac,
                           .roots = cb_roots};
     double t_stop = n_bp ? fmin(bp[0], t_end) : t_end;
-    void *mem = ig->alloc(&sys, x, t_stop, s->rtol, s->atol, err, errlen);
+    void *mem = ig->alloc(&sys, t, x, t_stop, s->rtol, s->atol, err, errlen);
     if (!mem)
         return -1;
-    double t = 0.0, g_prev[DYN_N_ROOTS], g_now[DYN_N_ROOTS], next_sample = 0.0;
+    double g_prev[DYN_N_ROOTS], g_now[DYN_N_ROOTS];
     st->status = DYN_SIM_OK;
     long quick_events = 0;
     double t_last_event = -1.0;
     dyn_sim_modes_roots(&c, x, g_prev);
-    if (s->on_sample && s->sample_dt > 0.0) {
+    /* Samples on the grid of multiples of sample_dt in [t0, t_end), also when resuming at
+     * t0 > 0. */
+    int sampled = s->on_sample && s->sample_dt > 0.0;
+    long next_sample = sampled ? sample_index(t, s->sample_dt) : 0;
+    long end_sample = sampled ? sample_index(t_end, s->sample_dt) : 0;
+    if (sampled && next_sample < end_sample && (double)next_sample * s->sample_dt <= t) {
         double u[2];
-        dyn_sim_modes_torque(&c, 0.0, x, u);
-        s->on_sample(s->feedback_ctx, 0.0, x, x + 4, u);
-        next_sample = s->sample_dt;
+        dyn_sim_modes_torque(&c, t, x, u);
+        s->on_sample(s->feedback_ctx, t, x, x + 4, u);
+        next_sample++;
     }
     long n_steps = 0, max_steps = s->max_steps > 0 ? s->max_steps : 5000000;
     while (t < t_end) {
@@ -153,7 +177,7 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
             snprintf(err, errlen, "%s step failed with flag %d at t = %g", ig->name, flag, t);
             break;
         }
-        emit_samples(&c, ig, mem, t, &next_sample);
+        emit_samples(&c, ig, mem, t, &next_sample, end_sample);
         dyn_sim_modes_roots(&c, x, g_now);
         if (flag == DYN_STEP_STOP && next_bp < n_bp && t >= bp[next_bp]) {
             /* A breakpoint of the disturbance: switch it and start afresh. */
@@ -177,7 +201,7 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
         }
         st->events++;
         if (log && found[DYN_ROOT_GAIT] > 0)
-            dyn_sim_append(&log->crossings, &log->n_crossings, &log->cap_crossings, t);
+            log_crossing(log, c.n, t, x);
         if (log && found[DYN_ROOT_V])
             dyn_sim_append(&log->turn_q1, &log->n_turns, &log->cap_turns, x[0]);
         int restart = 0;

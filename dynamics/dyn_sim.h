@@ -13,6 +13,7 @@
 
 /* Controller states (an oscillator's phase and frequency, say) integrated with the plant. */
 #define DYN_SIM_MAX_CTRL 4
+#define DYN_SIM_NX (4 + DYN_SIM_MAX_CTRL)
 
 /* State feedback u(t, x, xc), smooth between events, with its Jacobians du/dx (2 x 4) and
  * du/dxc (2 x n_ctrl, row-major; NULL when n_ctrl = 0). */
@@ -30,6 +31,9 @@ typedef struct dyn_sim_integrator dyn_sim_integrator;
 /* SUNDIALS CVODE BDF, dense Newton with the analytic Jacobian. */
 extern const dyn_sim_integrator dyn_sim_bdf;
 
+/* SUNDIALS ARKODE ERKStep, explicit Runge-Kutta (dyn_sim_erk.c). */
+extern const dyn_sim_integrator dyn_sim_erk;
+
 /* The default integrator, and the one named `name` (NULL if none). */
 const dyn_sim_integrator *dyn_sim_default_integrator(void);
 const dyn_sim_integrator *dyn_sim_integrator_named(const char *name);
@@ -43,11 +47,13 @@ typedef enum { DYN_SIM_OK, DYN_SIM_SLIDING, DYN_SIM_SOLVER_ERROR, DYN_SIM_LIMIT 
  * "sim:limit". */
 const char *dyn_sim_status_text(dyn_sim_status s);
 
-/* What a simulation records: the times of the increasing zero crossings of q1 - q2, and
- * q1 at every velocity reversal of leg 1. */
+/* What a simulation records: the times of the increasing zero crossings of q1 - q2 with
+ * the state there, and q1 at every velocity reversal of leg 1. */
 typedef struct {
     double *crossings; /* s */
     int n_crossings, cap_crossings;
+    double *crossing_x; /* DYN_SIM_NX per crossing: plant state, then controller states */
+    int n_crossing_x, cap_crossing_x;
     double *turn_q1; /* rad */
     int n_turns, cap_turns;
 } dyn_sim_log;
@@ -67,11 +73,12 @@ typedef struct {
     /* A disturbance torque dist_u (N m) applied for t in [dist_t0, dist_t1) (a push);
      * both ends are breakpoints where the integrator is re-initialised. */
     double dist_t0, dist_t1, dist_u[2];
-    /* Dense output: on_sample at t = 0, sample_dt, 2 sample_dt, ... (0: none). The torque
+    /* Dense output: on_sample at the multiples of sample_dt from t0 on (0: none). The torque
      * passed is the total applied one (feedback plus disturbance). */
     double sample_dt;
     void (*on_sample)(void *ctx, double t, const double x[4], const double *xc, const double u[2]);
     const dyn_sim_integrator *integrator; /* NULL: the default */
+    double t0;                            /* s, time of the initial state */
     double rtol, atol;
     long max_events; /* stop with DYN_SIM_LIMIT beyond this */
     long max_steps;  /* the same for integrator steps (0: 5 000 000): a motion that chatters
@@ -88,7 +95,7 @@ typedef struct {
                           * two ends of one step: 0 when every switch lands on its event */
 } dyn_sim_stats;
 
-/* Simulates from x0 at t = 0 to t_end (s). Fills log (may be NULL) and stats. Returns 0,
+/* Simulates from x0 (and ctrl_x0) at t0 to t_end (s). Fills log (may be NULL) and stats. Returns 0,
  * or -1 with a message when the integrator cannot be set up. */
 int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_sim_log *log,
                  dyn_sim_stats *stats, char *err, size_t errlen);

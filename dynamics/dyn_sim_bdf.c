@@ -79,8 +79,8 @@ static void bdf_free(void *mem)
     free(b);
 }
 
-static void *bdf_alloc(const dyn_sim_system *sys, const double *x0, double t_stop, double rtol,
-                       double atol, char *err, size_t errlen)
+static void *bdf_alloc(const dyn_sim_system *sys, double t0, const double *x0, double t_stop,
+                       double rtol, double atol, char *err, size_t errlen)
 {
     bdf_mem *b = calloc(1, sizeof *b);
     if (!b) {
@@ -108,7 +108,7 @@ static void *bdf_alloc(const dyn_sim_system *sys, const double *x0, double t_sto
     for (int i = 0; i < n; i++)
         yv[i] = x0[i];
     void *cv = b->cv;
-    if (check(CVodeInit(cv, cb_rhs, 0.0, b->y), "CVodeInit", err, errlen) ||
+    if (check(CVodeInit(cv, cb_rhs, t0, b->y), "CVodeInit", err, errlen) ||
         check(CVodeSStolerances(cv, rtol, atol), "CVodeSStolerances", err, errlen) ||
         check(CVodeSetUserData(cv, b), "CVodeSetUserData", err, errlen) ||
         check(CVodeSetLinearSolver(cv, b->LS, b->A), "CVodeSetLinearSolver", err, errlen) ||

@@ -21,10 +21,10 @@ enum { DYN_STEP_TAKEN, DYN_STEP_ROOT, DYN_STEP_STOP };
 
 struct dyn_sim_integrator {
     const char *name; /* as in the config (`sim.integrator`) */
-    /* Sets up the integrator on sys from x0 at t = 0, stopping at t_stop. Returns its
-     * memory, or NULL with a message. Everything it needs is allocated here. */
-    void *(*alloc)(const dyn_sim_system *sys, const double *x0, double t_stop, double rtol,
-                   double atol, char *err, size_t errlen);
+    /* Sets up the integrator on sys from x0 at t0, stopping at t_stop. Returns its memory,
+     * or NULL with a message. Everything it needs is allocated here. */
+    void *(*alloc)(const dyn_sim_system *sys, double t0, const double *x0, double t_stop,
+                   double rtol, double atol, char *err, size_t errlen);
     /* Restarts from (t, x) after an event: the field may have jumped. Returns 0 or -1. */
     int (*reinit)(void *mem, double t, const double *x, char *err, size_t errlen);
     /* Moves the stop time (a breakpoint no step may pass). Returns 0 or -1. */

@@ -32,7 +32,7 @@ static void applied(const dyn_sim_modes *c, double t, const double *x, double u[
     if (du_c)
         memset(du_c, 0, 2 * (size_t)s->n_ctrl * sizeof(double));
     if (s->feedback)
-        s->feedback(s->feedback_ctx, t, x, x + 4, u, du, s->n_ctrl ? du_c : NULL);
+        s->feedback(s->feedback_ctx, t, x, x + 4, u, du, s->n_ctrl && du_c ? du_c : NULL);
     if (c->dist_on)
         for (int i = 0; i < 2; i++)
             u[i] += s->dist_u[i];
@@ -40,8 +40,8 @@ static void applied(const dyn_sim_modes *c, double t, const double *x, double u[
 
 void dyn_sim_modes_torque(const dyn_sim_modes *c, double t, const double *x, double u[2])
 {
-    double du[2][4], du_c[2 * DYN_SIM_MAX_CTRL];
-    applied(c, t, x, u, du, du_c);
+    double du[2][4];
+    applied(c, t, x, u, du, NULL);
 }
 
 void dyn_sim_modes_field(const dyn_sim_modes *c, double t, const double *x, double *f, double *J)
@@ -50,12 +50,12 @@ void dyn_sim_modes_field(const dyn_sim_modes *c, double t, const double *x, doub
     const dyn_model *m = s->model;
     int n = c->n, nc = s->n_ctrl;
     double u[2], du[2][4], du_c[2 * DYN_SIM_MAX_CTRL];
-    applied(c, t, x, u, du, du_c);
+    applied(c, t, x, u, du, J ? du_c : NULL);
     double tau[2], dtau[2];
     for (int i = 0; i < 2; i++)
         held_torque(c, i, x[i], &tau[i], &dtau[i]);
     dyn_model_field(m, x, tau, u, f);
-    double cjac[DYN_SIM_MAX_CTRL * DYN_SIM_NX_MAX];
+    double cjac[DYN_SIM_MAX_CTRL * DYN_SIM_NX];
     if (nc)
         s->ctrl(s->feedback_ctx, t, x, x + 4, f + 4, J ? cjac : NULL);
     if (!J)
@@ -80,13 +80,16 @@ void dyn_sim_modes_field(const dyn_sim_modes *c, double t, const double *x, doub
 void dyn_sim_modes_roots(const dyn_sim_modes *c, const double *x, double *g)
 {
     const dyn_contact *k = c->k;
-    int contact = k->type != DYN_GAIT_FREE;
     for (int i = 0; i < 2; i++) {
+        /* The boundaries of the force law matter only while the contact is on: a leg
+         * swinging forward crosses them without a kink (its region is set again from the
+         * state when its contact comes on). */
+        int contact = k->type != DYN_GAIT_FREE && c->contact[i], sat = c->has_sat && c->contact[i];
         g[DYN_ROOT_V + i] = x[2 + i];
         g[DYN_ROOT_XC + 2 * i] = contact ? x[i] - k->x_contact : 1.0;
         g[DYN_ROOT_XC + 2 * i + 1] = contact ? x[i] + k->x_contact : 1.0;
-        g[DYN_ROOT_XS + 2 * i] = c->has_sat ? x[i] - k->x_sat : 1.0;
-        g[DYN_ROOT_XS + 2 * i + 1] = c->has_sat ? x[i] + k->x_sat : 1.0;
+        g[DYN_ROOT_XS + 2 * i] = sat ? x[i] - k->x_sat : 1.0;
+        g[DYN_ROOT_XS + 2 * i + 1] = sat ? x[i] + k->x_sat : 1.0;
     }
     g[DYN_ROOT_GAIT] = x[0] - x[1];
     g[DYN_ROOT_CTRL] = c->s->ctrl_root ? c->s->ctrl_root(c->s->feedback_ctx, x, x + 4) : 1.0;
@@ -113,14 +116,44 @@ static int region_of(const dyn_sim_modes *c, double q)
     return DYN_REGION_SPRING;
 }
 
-void dyn_sim_modes_init(dyn_sim_modes *c, const dyn_sim_setup *s, const double *x)
+void dyn_sim_modes_init(dyn_sim_modes *c, const dyn_sim_setup *s)
 {
     memset(c, 0, sizeof *c);
     c->s = s;
     c->k = s->contact;
     c->n = 4 + s->n_ctrl;
     c->has_sat = c->k->type != DYN_GAIT_FREE && c->k->x_sat > 0.0 && c->k->x_sat < c->k->x_contact;
+}
+
+/* Acceleration of leg i with its contact forced on or off, the other modes as they are. */
+static double accel_with(dyn_sim_modes *c, double t, const double *x, int i, int on)
+{
+    int save = c->contact[i];
+    double f[DYN_SIM_NX];
+    c->contact[i] = on;
+    dyn_sim_modes_field(c, t, x, f, NULL);
+    c->contact[i] = save;
+    return f[2 + i];
+}
+
+void dyn_sim_modes_start(dyn_sim_modes *c, double t, const double *x)
+{
     dyn_sim_modes_update(c, x, NULL);
+    /* A root function that is zero at the start is never reported as crossing, so a leg on
+     * a switching surface takes the mode of the side it is moving to: at rest, contact
+     * on if it then swings backward; on a boundary of the force law, the region ahead. */
+    double dir[2];
+    for (int i = 0; i < 2; i++) {
+        if (x[2 + i] == 0.0) {
+            c->region[i] = region_of(c, x[i]);
+            c->contact[i] = accel_with(c, t, x, i, 1) < 0.0;
+        }
+    }
+    for (int i = 0; i < 2; i++) {
+        dir[i] = x[2 + i] != 0.0 ? x[2 + i] : accel_with(c, t, x, i, c->contact[i]);
+        double ahead = x[i] + (dir[i] > 0.0 ? 1.0 : -1.0) * 1e-12 * (1.0 + fabs(x[i]));
+        c->region[i] = region_of(c, ahead);
+    }
 }
 
 void dyn_sim_modes_update(dyn_sim_modes *c, const double *x, const int *found)
@@ -149,7 +182,7 @@ void dyn_sim_modes_update(dyn_sim_modes *c, const double *x, const int *found)
 int dyn_sim_modes_sticks(dyn_sim_modes *c, double t, const double *x, int i)
 {
     int save = c->contact[i];
-    double f[DYN_SIM_NX_MAX];
+    double f[DYN_SIM_NX];
     c->contact[i] = 1;
     dyn_sim_modes_field(c, t, x, f, NULL);
     double a_on = f[2 + i];

@@ -17,7 +17,6 @@ enum {
     DYN_ROOT_CTRL = 11,
     DYN_N_ROOTS = 12
 };
-enum { DYN_SIM_NX_MAX = 4 + DYN_SIM_MAX_CTRL };
 enum { DYN_REGION_FLIGHT, DYN_REGION_SPRING, DYN_REGION_SATURATED };
 
 typedef struct {
@@ -30,8 +29,12 @@ typedef struct {
     int dist_on; /* disturbance torque applied, held between breakpoints */
 } dyn_sim_modes;
 
-/* The modes of state x (plant then controller states) under setup s. */
-void dyn_sim_modes_init(dyn_sim_modes *c, const dyn_sim_setup *s, const double *x);
+/* The mode logic of setup s, before any state. */
+void dyn_sim_modes_init(dyn_sim_modes *c, const dyn_sim_setup *s);
+
+/* The modes at the start, state x (plant then controller states) at time t, with the
+ * disturbance already on or off. */
+void dyn_sim_modes_start(dyn_sim_modes *c, double t, const double *x);
 
 /* Total applied torque (N m): feedback plus disturbance. */
 void dyn_sim_modes_torque(const dyn_sim_modes *c, double t, const double *x, double u[2]);

@@ -153,6 +153,7 @@ void dyn_track_run_free(dyn_track_run *run)
     free(run->period);
     free(run->err_rms);
     free(run->effort_rms);
+    free(run->cycle_state);
     memset(run, 0, sizeof *run);
 }
 
@@ -160,12 +161,12 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                        char *err, size_t errlen)
 {
     memset(run, 0, sizeof *run);
-    if (!(sc->sample_dt > 0.0) || !(sc->t_end > 0.0)) {
+    if (!(sc->sample_dt > 0.0) || !(sc->t_end > sc->t0)) {
         snprintf(err, errlen, "tracking needs a positive duration and sample spacing");
         return -1;
     }
     /* Sized up front: the sampler never allocates. */
-    run->cap_samples = (int)(sc->t_end / sc->sample_dt) + 3;
+    run->cap_samples = (int)((sc->t_end - sc->t0) / sc->sample_dt) + 3;
     run->samples = malloc((size_t)run->cap_samples * DYN_TRACK_COLS * sizeof *run->samples);
     run->sq_err = malloc((size_t)run->cap_samples * sizeof *run->sq_err);
     run->sq_u = malloc((size_t)run->cap_samples * sizeof *run->sq_u);
@@ -187,12 +188,15 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                        .dist_u = {sc->push_u[0], sc->push_u[1]},
                        .sample_dt = sc->sample_dt,
                        .on_sample = track_sample,
-                       .rtol = 1e-8,
-                       .atol = 1e-10,
+                       .integrator = sc->integrator,
+                       .t0 = sc->t0,
+                       .rtol = sc->rtol > 0.0 ? sc->rtol : DYN_TRACK_RTOL,
+                       .atol = 1e-2 * (sc->rtol > 0.0 ? sc->rtol : DYN_TRACK_RTOL),
                        .max_events = 1000000,
                        /* About 1 100 steps a cycle on the built-in gaits (bench): twenty
                         * times that is a motion that chatters, not a gait. */
-                       .max_steps = 20000L * (long)(sc->t_end / (100.0 * sc->sample_dt) + 1.0)};
+                       .max_steps =
+                           20000L * (long)((sc->t_end - sc->t0) / (100.0 * sc->sample_dt) + 1.0)};
     dyn_sim_log log = {0};
     if (dyn_simulate(&s, sc->x0, sc->t_end, &log, &run->stats, err, errlen)) {
         dyn_sim_log_free(&log);
@@ -204,7 +208,9 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
     run->period = malloc((size_t)(nc + 1) * sizeof(double));
     run->err_rms = malloc((size_t)(nc + 1) * sizeof(double));
     run->effort_rms = malloc((size_t)(nc + 1) * sizeof(double));
-    if (!run->cycle_start || !run->period || !run->err_rms || !run->effort_rms) {
+    run->cycle_state = malloc((size_t)(nc + 1) * sizeof *run->cycle_state);
+    if (!run->cycle_start || !run->period || !run->err_rms || !run->effort_rms ||
+        !run->cycle_state) {
         dyn_sim_log_free(&log);
         dyn_track_run_free(run);
         snprintf(err, errlen, "out of memory for %d cycles", nc);
@@ -223,6 +229,8 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
             su += run->sq_u[j];
         }
         run->cycle_start[k] = a;
+        memcpy(run->cycle_state[k], log.crossing_x + (size_t)k * DYN_SIM_NX,
+               sizeof run->cycle_state[k]);
         run->period[k] = b - a;
         run->err_rms[k] = n ? sqrt(se / n) : NAN;
         run->effort_rms[k] = n ? sqrt(su / n) : NAN;

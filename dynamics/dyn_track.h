@@ -37,15 +37,22 @@ void dyn_tracker_defaults(dyn_tracker *tr, const dyn_model *design, const double
 typedef struct {
     const dyn_model *plant;
     const dyn_contact *contact;
+    double t0;               /* s, time of the initial state (resuming a run: its time there) */
     double x0[4];            /* initial state */
     double psi0, omega0;     /* initial phase (rad) and frequency (rad/s) of the oscillator */
     double t_end;            /* s */
     double push_t0, push_t1; /* s, torque impulse window (push_t1 <= push_t0: none) */
     double push_u[2];        /* N m */
     double sample_dt;        /* s, spacing of the recorded samples */
+    const dyn_sim_integrator *integrator; /* NULL: the default */
+    double rtol; /* relative tolerance, absolute rtol / 100 (0: DYN_TRACK_RTOL) */
 } dyn_track_scenario;
 
+/* Default relative tolerance of the closed-loop simulations. */
+#define DYN_TRACK_RTOL 1e-8
+
 enum { DYN_TRACK_COLS = 11 }; /* t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c */
+enum { DYN_TRACK_STATE = 6 }; /* q1,q2,dq1,dq2,psi,omega_c */
 
 /* What a run produced: the samples (rows of DYN_TRACK_COLS) and the cycles between
  * increasing zero crossings of q1 - q2 with their period (s), RMS tracking error
@@ -57,6 +64,7 @@ typedef struct {
     double *sq_err, *sq_u; /* per sample, |q - q_ref|^2 and |u|^2 */
     int n_cycles;
     double *cycle_start, *period, *err_rms, *effort_rms;
+    double (*cycle_state)[DYN_TRACK_STATE]; /* at each cycle start: x, psi, omega_c (to resume) */
 } dyn_track_run;
 
 /* Simulates a scenario; run is allocated here and released by dyn_track_run_free.

@@ -3,9 +3,11 @@
  * the median wall time of 5 runs, ms per iteration, the objective and T_opt at each N;
  * then, at N = 100, the first stage on the full mesh instead of the coarse one, and the exact
  * Hessian against limited-memory.
- * Simulation: for the same gaits, the omega_nl simulation (natural-oscillation feedback)
- * and the controller's start scenario: simulated cycles per second of wall time, RHS
- * evaluations, steps and events per cycle.
+ * Simulation: for the same gaits, the omega_nl simulation (natural-oscillation feedback) as
+ * before (bdf at rtol 1e-10) and with each integrator (bdf, erk), and the controller's
+ * start scenario with each: simulated cycles per second of CPU time (the machine may be
+ * shared) and its ratio to the first row of the kind, RHS evaluations, steps and events per
+ * cycle, and CPU time per RHS evaluation (integrator and root finding included).
  * Sweep: a 20-value F_w walking sweep solved cold, and warm-started from each solved
  * neighbour (chains of 5, the default, and one chain of 20): iterations and ms per gait.
  * Resonance: the nominal walking gait's curve (61 points), by continuation in T from the
@@ -26,6 +28,7 @@
 #include "dsg_resonance.h"
 #include "dsg_run.h"
 #include "dyn_natural.h"
+#include "dyn_track.h"
 
 enum { RUNS = 5 };
 
@@ -65,48 +68,107 @@ static int bench_one(const dsg_config *cfg, int gi, const dsg_row *row, ocp_opti
     return 0;
 }
 
-static double now_ms(void)
+static double cpu_ms(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
 }
 
-static void sim_line(const char *gait, const char *what, double cycles, double ms, long rhs,
-                     long steps, long events)
+/* One row of the simulation table; base_rate is the first row's cycles/s of this kind. */
+static double sim_line(const char *gait, const char *what, const char *how, double cycles,
+                       double ms, const dyn_sim_stats *st, double base_rate)
 {
-    printf("| %-10s | %-23s | %7.1f | %9.2f | %9.0f | %10.1f | %9.1f | %10.2f |\n", gait, what,
-           cycles, ms, 1e3 * cycles / ms, rhs / cycles, steps / cycles, events / cycles);
+    double rate = 1e3 * cycles / ms;
+    printf("| %-10s | %-16s | %-14s | %6.1f | %8.2f | %8.0f | %6.2f | %9.1f | %9.1f | %7.2f | "
+           "%6.0f |\n",
+           gait, what, how, cycles, ms, rate, base_rate > 0.0 ? rate / base_rate : 1.0,
+           (double)st->rhs_evals / cycles, (double)st->steps / cycles, (double)st->events / cycles,
+           1e6 * ms / (double)st->rhs_evals);
+    return rate;
 }
 
-/* The simulations of one gait: median of RUNS for the omega_nl one, the controller's
- * start scenario from the pipeline. */
+/* The optimal gait at phase psi (the pipeline's reference, dsg_track.c). */
+static void bench_reference(void *ctx, double psi, double x[4], double u[2])
+{
+    const ocp_result *res = ctx;
+    double s = fmod(psi / (2.0 * M_PI), 1.0);
+    ocp_sample(res, (s < 0.0 ? s + 1.0 : s) * res->T_opt, x, u);
+}
+
+/* The simulations of one gait, median CPU time of RUNS: the omega_nl one as before this
+ * issue (bdf at rtol 1e-10) and with each integrator at the defaults, then the controller's
+ * start scenario (40 T) with each integrator. */
 static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
 {
     const dsg_gait *g = &cfg->gaits[gi];
-    double ms[RUNS], w = NAN, a = NAN, spread = NAN;
-    dyn_sim_stats st = {0};
-    for (int r = 0; r < RUNS; r++) {
-        double t0 = now_ms();
-        dyn_measure_omega_nl(&g->model, &g->contact, row->mode_ql, row->omega_ql, 10, &w, &a,
-                             &spread, &st);
-        ms[r] = now_ms() - t0;
+    const dyn_sim_integrator *bdf = dyn_sim_integrator_named("bdf"),
+                             *erk = dyn_sim_integrator_named("erk");
+    struct {
+        const dyn_sim_integrator *ig;
+        double rtol;
+        const char *how;
+    } nl_v[] = {{bdf, 1e-10, "bdf, rtol 1e-10"},
+                {bdf, DYN_NL_RTOL, "bdf"},
+                {erk, DYN_NL_RTOL, "erk"}},
+      tr_v[] = {{bdf, DYN_TRACK_RTOL, "bdf"}, {erk, DYN_TRACK_RTOL, "erk"}};
+    double base = 0.0, ms[RUNS];
+    for (size_t v = 0; v < sizeof nl_v / sizeof nl_v[0]; v++) {
+        dyn_nl_setup nl = {.model = &g->model,
+                           .contact = &g->contact,
+                           .mode = {row->mode_ql[0], row->mode_ql[1]},
+                           .omega0 = row->omega_ql,
+                           .cycles = 10,
+                           .integrator = nl_v[v].ig,
+                           .rtol = nl_v[v].rtol};
+        dyn_nl_result r;
+        for (int k = 0; k < RUNS; k++) {
+            double t0 = cpu_ms();
+            dyn_measure_omega_nl(&nl, &r);
+            ms[k] = cpu_ms() - t0;
+        }
+        qsort(ms, RUNS, sizeof ms[0], cmp);
+        double rate =
+            sim_line(g->name, "omega_nl", nl_v[v].how, r.stats.t_end * r.omega_nl / (2.0 * M_PI),
+                     ms[RUNS / 2], &r.stats, base);
+        base = v ? base : rate;
     }
-    qsort(ms, RUNS, sizeof ms[0], cmp);
-    sim_line(g->name, "omega_nl (feedback)", st.t_end * w / (2.0 * M_PI), ms[RUNS / 2],
-             st.rhs_evals, st.steps, st.events);
-    char dir[] = "/tmp/gd-bench-XXXXXX";
-    if (!mkdtemp(dir))
+    ocp_result res;
+    if (dsg_optimise_gait(cfg, gi, NULL, row, &res)) {
+        ocp_result_free(&res);
         return -1;
-    int failed = dsg_run_gait(cfg, gi, dir, NULL, row, NULL);
-    dsg_remove_gait_outputs(dir, g->name);
-    rmdir(dir);
-    if (failed)
-        return -1;
-    double cycles = row->track_sim_cycles + 1.0;
-    sim_line(g->name, "controller start (40 T)", cycles, row->track_sim_ms, row->track_rhs_evals,
-             row->track_steps, row->track_events);
-    return 0;
+    }
+    dyn_tracker tr;
+    dyn_tracker_defaults(&tr, &g->model, row->mode_ql, res.omega_opt, g->contact.alpha);
+    tr.ref = bench_reference;
+    tr.ref_ctx = &res;
+    int failed = 0;
+    for (size_t v = 0; v < sizeof tr_v / sizeof tr_v[0] && !failed; v++) {
+        dyn_track_scenario sc = {.plant = &g->model,
+                                 .contact = &g->contact,
+                                 .x0 = {0.1, -0.1, 0.0, 0.0},
+                                 .omega0 = row->omega_ql,
+                                 .t_end = 40.0 * res.T_opt,
+                                 .sample_dt = res.T_opt / 100.0,
+                                 .integrator = tr_v[v].ig};
+        dyn_track_run run = {0};
+        char err[256];
+        for (int k = 0; k < RUNS && !failed; k++) {
+            dyn_track_run_free(&run);
+            double t0 = cpu_ms();
+            failed = dyn_track_simulate(&tr, &sc, &run, err, sizeof err) != 0;
+            ms[k] = cpu_ms() - t0;
+        }
+        if (failed)
+            break;
+        qsort(ms, RUNS, sizeof ms[0], cmp);
+        double rate = sim_line(g->name, "controller start", tr_v[v].how, 40.0, ms[RUNS / 2],
+                               &run.stats, base);
+        base = v ? base : rate;
+        dyn_track_run_free(&run);
+    }
+    ocp_result_free(&res);
+    return failed ? -1 : 0;
 }
 
 static int bench_sweeps(void)
@@ -243,10 +305,11 @@ int main(void)
         st |= bench_one(&cfg, gaits[k], &rows[k], o, "limited-memory");
     }
     printf(
-        "\n| gait       | simulation              |  cycles |   wall ms | cycles/s  | RHS/cycle  | "
-        "steps/cyc | events/cyc |\n");
-    printf("|------------|-------------------------|---------|-----------|-----------|------------|"
-           "-----------|------------|\n");
+        "\n| gait       | simulation       | integrator     | cycles |   CPU ms | cycles/s | ratio "
+        "| RHS/cycle | steps/cyc | ev/cyc  | ns/RHS |\n");
+    printf(
+        "|------------|------------------|----------------|--------|----------|----------|-------"
+        "-|-----------|-----------|---------|--------|\n");
     for (int k = 0; k < 2; k++)
         st |= bench_sim(&cfg, gaits[k], &rows[k]);
     st |= bench_sweeps();

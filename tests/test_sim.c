@@ -75,15 +75,18 @@ static void test_free_omega_nl(void **state)
     dyn_modes md;
     assert_int_equal(dyn_contact_free(0.4, 1.0, &c, err, sizeof err), 0);
     assert_int_equal(dyn_modes_solve(&m, 0.0, &md, err, sizeof err), 0);
-    double w, a, spread;
-    dyn_sim_stats st;
-    assert_int_equal(
-        dyn_measure_omega_nl(&m, &c, md.z[md.gait], md.omega[md.gait], 10, &w, &a, &spread, &st),
-        DYN_SIM_OK);
-    printf("free gait: omega_nl %.9f omega_lin %.9f amp_nl %.6f\n", w, md.omega[md.gait], a);
-    assert_true(fabs(w - md.omega[md.gait]) / md.omega[md.gait] < 1e-6);
-    assert_true(fabs(a - 0.4) < 0.02 * 0.4);
-    assert_true(spread < 1e-3);
+    dyn_nl_setup nl = {.model = &m,
+                       .contact = &c,
+                       .mode = {md.z[md.gait][0], md.z[md.gait][1]},
+                       .omega0 = md.omega[md.gait],
+                       .cycles = 10};
+    dyn_nl_result r;
+    assert_int_equal(dyn_measure_omega_nl(&nl, &r), DYN_SIM_OK);
+    printf("free gait: omega_nl %.9f omega_lin %.9f amp_nl %.6f\n", r.omega_nl, md.omega[md.gait],
+           r.amp_nl);
+    assert_true(fabs(r.omega_nl - md.omega[md.gait]) / md.omega[md.gait] < 1e-6);
+    assert_true(fabs(r.amp_nl - 0.4) < 0.02 * 0.4);
+    assert_true(r.spread < 1e-3);
 }
 
 /* Every contact switch on a walking gait is an event: no step straddles a kink. Both

@@ -1,0 +1,196 @@
+/* ARKODE ERKStep, an explicit Runge-Kutta pair with ARKODE's root finding and dense
+ * output: the `erk` entry of the integrator table. Between events the field is smooth and
+ * not stiff (the stiffest contact gives about 30 rad/s), so a one-step method restarts at
+ * full order after every event, where BDF falls back to order 1. */
+#include <arkode/arkode_erkstep.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "dyn_sim.h"
+#include "dyn_sim_integrator.h"
+
+/* Chosen by measurement (README): Dormand-Prince 7(4)5; Verner 8(5)6 takes more steps,
+ * Fehlberg 13(7)8 fewer but its error estimate lets omega_nl and amp_nl drift by 1e-6. */
+static const ARKODE_ERKTableID ERK_TABLE = ARKODE_DORMAND_PRINCE_7_4_5;
+/* Cubic Hermite dense output: it locates the roots and the samples to the tolerance and
+ * costs no extra RHS evaluation (ARKODE's default degree costs one per step with roots). */
+static const int ERK_DENSE_DEGREE = 3;
+
+typedef struct {
+    dyn_sim_system sys;
+    SUNContext sunctx;
+    N_Vector y, tmp;
+    void *ark;
+    double t_stop;
+    long steps, rhs; /* counted before each re-initialisation (which resets ARKODE's) */
+} erk_mem;
+
+/* One checking helper for every SUNDIALS return code, as in the SUNDIALS examples. */
+static int check(int flag, const char *what, char *err, size_t errlen)
+{
+    if (flag >= 0)
+        return 0;
+    snprintf(err, errlen, "%s failed with flag %d", what, flag);
+    return -1;
+}
+
+static int cb_rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
+{
+    const erk_mem *e = ud;
+    e->sys.rhs(e->sys.ctx, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    return 0;
+}
+
+static int cb_roots(realtype t, N_Vector y, realtype *g, void *ud)
+{
+    const erk_mem *e = ud;
+    e->sys.roots(e->sys.ctx, t, N_VGetArrayPointer(y), g);
+    return 0;
+}
+
+static void erk_free(void *mem)
+{
+    erk_mem *e = mem;
+    if (!e)
+        return;
+    ERKStepFree(&e->ark);
+    if (e->tmp)
+        N_VDestroy(e->tmp);
+    if (e->y)
+        N_VDestroy(e->y);
+    SUNContext_Free(&e->sunctx);
+    free(e);
+}
+
+static void *erk_alloc(const dyn_sim_system *sys, double t0, const double *x0, double t_stop,
+                       double rtol, double atol, char *err, size_t errlen)
+{
+    erk_mem *e = calloc(1, sizeof *e);
+    if (!e) {
+        snprintf(err, errlen, "cannot allocate the ERKStep solver");
+        return NULL;
+    }
+    e->sys = *sys;
+    e->t_stop = t_stop;
+    if (check(SUNContext_Create(NULL, &e->sunctx), "SUNContext_Create", err, errlen)) {
+        free(e);
+        return NULL;
+    }
+    e->y = N_VNew_Serial(sys->n, e->sunctx);
+    /* Fused vector operations: one pass over the stages instead of one per stage; the
+     * vectors ERKStep clones from y inherit it. */
+    if (e->y &&
+        check(N_VEnableFusedOps_Serial(e->y, SUNTRUE), "N_VEnableFusedOps_Serial", err, errlen)) {
+        erk_free(e);
+        return NULL;
+    }
+    e->tmp = e->y ? N_VClone(e->y) : NULL;
+    if (!e->y || !e->tmp) {
+        snprintf(err, errlen, "cannot allocate the ERKStep solver");
+        erk_free(e);
+        return NULL;
+    }
+    double *yv = N_VGetArrayPointer(e->y);
+    for (int i = 0; i < sys->n; i++)
+        yv[i] = x0[i];
+    e->ark = ERKStepCreate(cb_rhs, t0, e->y, e->sunctx);
+    if (!e->ark) {
+        snprintf(err, errlen, "ERKStepCreate failed");
+        erk_free(e);
+        return NULL;
+    }
+    void *a = e->ark;
+    if (check(ERKStepSStolerances(a, rtol, atol), "ERKStepSStolerances", err, errlen) ||
+        check(ERKStepSetUserData(a, e), "ERKStepSetUserData", err, errlen) ||
+        check(ERKStepSetTableNum(a, ERK_TABLE), "ERKStepSetTableNum", err, errlen) ||
+        check(ERKStepSetInterpolantDegree(a, ERK_DENSE_DEGREE), "ERKStepSetInterpolantDegree", err,
+              errlen) ||
+        check(ERKStepRootInit(a, sys->n_roots, cb_roots), "ERKStepRootInit", err, errlen) ||
+        check(ERKStepSetNoInactiveRootWarn(a), "ERKStepSetNoInactiveRootWarn", err, errlen) ||
+        check(ERKStepSetStopTime(a, t_stop), "ERKStepSetStopTime", err, errlen) ||
+        check(ERKStepSetMaxNumSteps(a, 100000), "ERKStepSetMaxNumSteps", err, errlen)) {
+        erk_free(e);
+        return NULL;
+    }
+    return e;
+}
+
+static void erk_accumulate(erk_mem *e)
+{
+    long steps = 0, rhs = 0;
+    ERKStepGetNumSteps(e->ark, &steps);
+    ERKStepGetNumRhsEvals(e->ark, &rhs);
+    e->steps += steps;
+    e->rhs += rhs;
+}
+
+static int erk_reinit(void *mem, double t, const double *x, char *err, size_t errlen)
+{
+    erk_mem *e = mem;
+    erk_accumulate(e);
+    /* The step size just before an event suits the motion just after it: starting there
+     * saves ARKODE's estimate of a first step and the growth back from it. */
+    double h = 0.0;
+    ERKStepGetLastStep(e->ark, &h);
+    double *yv = N_VGetArrayPointer(e->y);
+    for (int i = 0; i < e->sys.n; i++)
+        yv[i] = x[i];
+    return check(ERKStepReInit(e->ark, cb_rhs, t, e->y), "ERKStepReInit", err, errlen) ||
+           check(ERKStepSetInitStep(e->ark, h), "ERKStepSetInitStep", err, errlen) ||
+           check(ERKStepSetStopTime(e->ark, e->t_stop), "ERKStepSetStopTime", err, errlen);
+}
+
+static int erk_set_stop(void *mem, double t_stop, char *err, size_t errlen)
+{
+    erk_mem *e = mem;
+    e->t_stop = t_stop;
+    return check(ERKStepSetStopTime(e->ark, t_stop), "ERKStepSetStopTime", err, errlen);
+}
+
+static int erk_step(void *mem, double t_end, double *t, double *x, int *found)
+{
+    erk_mem *e = mem;
+    int flag = ERKStepEvolve(e->ark, t_end, e->y, t, ARK_ONE_STEP);
+    const double *yv = N_VGetArrayPointer(e->y);
+    for (int i = 0; i < e->sys.n; i++)
+        x[i] = yv[i];
+    if (flag < 0)
+        return flag;
+    if (flag == ARK_ROOT_RETURN) {
+        ERKStepGetRootInfo(e->ark, found);
+        return DYN_STEP_ROOT;
+    }
+    return flag == ARK_TSTOP_RETURN ? DYN_STEP_STOP : DYN_STEP_TAKEN;
+}
+
+static int erk_dense(void *mem, double t, double *x)
+{
+    erk_mem *e = mem;
+    if (ERKStepGetDky(e->ark, t, 0, e->tmp) < 0)
+        return -1;
+    const double *v = N_VGetArrayPointer(e->tmp);
+    for (int i = 0; i < e->sys.n; i++)
+        x[i] = v[i];
+    return 0;
+}
+
+static void erk_counters(void *mem, long *steps, long *rhs_evals, long *jac_evals)
+{
+    erk_mem *e = mem;
+    long s = 0, r = 0;
+    ERKStepGetNumSteps(e->ark, &s);
+    ERKStepGetNumRhsEvals(e->ark, &r);
+    *steps = e->steps + s;
+    *rhs_evals = e->rhs + r;
+    *jac_evals = 0;
+}
+
+const dyn_sim_integrator dyn_sim_erk = {.name = "erk",
+                                        .alloc = erk_alloc,
+                                        .reinit = erk_reinit,
+                                        .set_stop = erk_set_stop,
+                                        .step = erk_step,
+                                        .dense = erk_dense,
+                                        .counters = erk_counters,
+                                        .free = erk_free};
