@@ -2,6 +2,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 const char *dyn_gait_type_name(dyn_gait_type t)
 {
@@ -226,4 +227,95 @@ void dyn_contact_smooth(const dyn_contact *c, const dyn_smoothing *s, double q, 
     d->tau_qq = ddG * cv;
     d->tau_qv = dG * dcv;
     d->tau_vv = G * ddcv;
+}
+
+void dyn_contact_reparam(const dyn_contact *c, double F_max, double gamma, double delta,
+                         dyn_contact *out)
+{
+    *out = *c;
+    if (c->type == DYN_GAIT_FREE)
+        return;
+    out->gamma = gamma;
+    if (c->type == DYN_GAIT_WALKING)
+        out->F_max = F_max;
+    else
+        out->delta = delta;
+    fill_geometry(out);
+}
+
+/* Gradient and Hessian of softplus(b) given those of b (n variables). */
+static void softplus_chain(double b, const double *bg, const double bH[DYN_TP_N][DYN_TP_N],
+                           double w, double *f, double *fg, double fH[DYN_TP_N][DYN_TP_N])
+{
+    double s1, s2;
+    softplus(b, w, f, &s1, &s2);
+    for (int i = 0; i < DYN_TP_N; i++) {
+        fg[i] = s1 * bg[i];
+        for (int k = 0; k < DYN_TP_N; k++)
+            fH[i][k] = s2 * bg[i] * bg[k] + s1 * bH[i][k];
+    }
+}
+
+void dyn_contact_smooth_param(const dyn_contact *c, const dyn_smoothing *s, double q, double v,
+                              dyn_tau_dp *d)
+{
+    memset(d, 0, sizeof *d);
+    if (c->type == DYN_GAIT_FREE)
+        return;
+    enum { Q = DYN_TP_Q, V = DYN_TP_V, GA = DYN_TP_GAMMA, F = DYN_TP_F, DE = DYN_TP_DELTA };
+    double l = c->leg_length, g = c->gamma, al = c->alpha;
+    /* a = gamma l (eps(delta) - h(q)/l), eps = 1 - cos(delta alpha). */
+    double e1 = al * sin(c->delta * al), e2 = al * al * cos(c->delta * al);
+    double hq = one_minus_cos(q), sq = sin(q), cq = cos(q);
+    double a = g * l * (c->eps - hq), ag[DYN_TP_N] = {0}, aH[DYN_TP_N][DYN_TP_N] = {{0}};
+    ag[Q] = -g * l * sq;
+    ag[GA] = l * (c->eps - hq);
+    ag[DE] = g * l * e1;
+    aH[Q][Q] = -g * l * cq;
+    aH[Q][GA] = aH[GA][Q] = -l * sq;
+    aH[GA][DE] = aH[DE][GA] = l * e1;
+    aH[DE][DE] = g * l * e2;
+    double p, pg[DYN_TP_N], pH[DYN_TP_N][DYN_TP_N];
+    softplus_chain(a, ag, aH, s->sigma_f, &p, pg, pH);
+    double phi = p, fg[DYN_TP_N], fH[DYN_TP_N][DYN_TP_N];
+    memcpy(fg, pg, sizeof fg);
+    memcpy(fH, pH, sizeof fH);
+    if (!isinf(c->F_max)) {
+        /* min(p, F) = p - softplus(p - F). */
+        double bg[DYN_TP_N], r, rg[DYN_TP_N], rH[DYN_TP_N][DYN_TP_N];
+        memcpy(bg, pg, sizeof bg);
+        bg[F] -= 1.0;
+        softplus_chain(p - c->F_max, bg, pH, s->sigma_f, &r, rg, rH);
+        phi = p - r;
+        for (int i = 0; i < DYN_TP_N; i++) {
+            fg[i] = pg[i] - rg[i];
+            for (int k = 0; k < DYN_TP_N; k++)
+                fH[i][k] = pH[i][k] - rH[i][k];
+        }
+    }
+    /* G = l sin(q) phi, tau = G c(v), c(v) = (1 - tanh(v / sigma_v)) / 2. */
+    double G = l * sq * phi, Gg[DYN_TP_N], GH[DYN_TP_N][DYN_TP_N];
+    for (int i = 0; i < DYN_TP_N; i++) {
+        Gg[i] = l * (sq * fg[i] + (i == Q ? cq * phi : 0.0));
+        for (int k = 0; k < DYN_TP_N; k++)
+            GH[i][k] = l * (sq * fH[i][k] + (i == Q ? cq * fg[k] : 0.0) +
+                            (k == Q ? cq * fg[i] : 0.0) - (i == Q && k == Q ? sq * phi : 0.0));
+    }
+    double th = tanh(v / s->sigma_v), sech2 = 1.0 - th * th;
+    double cv = 0.5 * (1.0 - th), dcv = -0.5 * sech2 / s->sigma_v;
+    double ddcv = th * sech2 / (s->sigma_v * s->sigma_v);
+    d->tau = G * cv;
+    for (int i = 0; i < DYN_TP_N; i++) {
+        d->g[i] = i == V ? G * dcv : Gg[i] * cv;
+        for (int k = 0; k < DYN_TP_N; k++) {
+            if (i == V && k == V)
+                d->H[i][k] = G * ddcv;
+            else if (i == V)
+                d->H[i][k] = Gg[k] * dcv;
+            else if (k == V)
+                d->H[i][k] = Gg[i] * dcv;
+            else
+                d->H[i][k] = GH[i][k] * cv;
+        }
+    }
 }

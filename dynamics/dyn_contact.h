@@ -61,6 +61,26 @@ double dyn_contact_torque(const dyn_contact *c, double q, double v);
 void dyn_contact_smooth(const dyn_contact *c, const dyn_smoothing *s, double q, double v,
                         dyn_tau_d *d);
 
+/* The contact's parameters as variables of the smoothed torque, in this order. */
+enum { DYN_TP_Q, DYN_TP_V, DYN_TP_GAMMA, DYN_TP_F, DYN_TP_DELTA, DYN_TP_N };
+
+/* Smoothed torque on one leg with its gradient and Hessian in (q, v, gamma, F_max, delta). */
+typedef struct {
+    double tau, g[DYN_TP_N], H[DYN_TP_N][DYN_TP_N];
+} dyn_tau_dp;
+
+/* The contact with its saturation F_max (N, walking), spring gamma (N/m) and duration delta
+ * (jogging) replaced and its geometry recomputed; the values are taken as they are (the
+ * optimiser may step a rounding error past a bound). */
+void dyn_contact_reparam(const dyn_contact *c, double F_max, double gamma, double delta,
+                         dyn_contact *out);
+
+/* dyn_contact_smooth with the derivatives also in the contact parameters gamma, F_max and
+ * delta (through eps = 1 - cos(delta alpha)): what co-design of the contact needs. The F_max
+ * derivatives are zero without saturation (jogging). */
+void dyn_contact_smooth_param(const dyn_contact *c, const dyn_smoothing *s, double q, double v,
+                              dyn_tau_dp *d);
+
 /* Name of a gait type as in the config and CSV files. */
 const char *dyn_gait_type_name(dyn_gait_type t);
 

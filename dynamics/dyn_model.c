@@ -127,6 +127,33 @@ void dyn_model_field_jac(const dyn_model *m, const double tau_q[2], const double
         }
 }
 
+void dyn_model_stiffen(const dyn_model *m, double d_ks, double d_kc, dyn_model *out)
+{
+    *out = *m;
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 2; k++)
+            out->K[i][k] += (i == k ? d_ks : 0.0) + (i == k ? d_kc : -d_kc);
+}
+
+void dyn_model_field_stiffness(const dyn_model *m, const double x[4], double f_ks[4],
+                               double f_kc[4], double fq_ks[2][2], double fq_kc[2][2])
+{
+    /* dK/dk_s = I, dK/dk_c = D: df/dk = (0; -J^-1 (dK/dk) q). */
+    const double D[2][2] = {{1.0, -1.0}, {-1.0, 1.0}};
+    double Dq[2] = {x[0] - x[1], x[1] - x[0]};
+    f_ks[0] = f_ks[1] = f_kc[0] = f_kc[1] = 0.0;
+    for (int i = 0; i < 2; i++) {
+        f_ks[2 + i] = -(m->Jinv[i][0] * x[0] + m->Jinv[i][1] * x[1]);
+        f_kc[2 + i] = -(m->Jinv[i][0] * Dq[0] + m->Jinv[i][1] * Dq[1]);
+        for (int k = 0; k < 2; k++) {
+            if (fq_ks)
+                fq_ks[i][k] = -m->Jinv[i][k];
+            if (fq_kc)
+                fq_kc[i][k] = -(m->Jinv[i][0] * D[0][k] + m->Jinv[i][1] * D[1][k]);
+        }
+    }
+}
+
 void dyn_model_inverse(const dyn_model *m, const double q[2], const double dq[2],
                        const double ddq[2], const double tau[2], double u[2])
 {

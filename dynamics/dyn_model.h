@@ -50,6 +50,17 @@ void dyn_model_field(const dyn_model *m, const double x[4], const double tau[2],
 void dyn_model_field_jac(const dyn_model *m, const double tau_q[2], const double tau_v[2],
                          double f_x[4][4], double f_u[4][2]);
 
+/* The model with its stiffnesses changed by d_ks (each leg to the trunk) and d_kc (between
+ * the legs), N m/rad: K + d_ks I + d_kc D with D = [[1, -1], [-1, 1]] (SPEC 2). */
+void dyn_model_stiffen(const dyn_model *m, double d_ks, double d_kc, dyn_model *out);
+
+/* Derivatives of dyn_model_field in the stiffnesses at x: f_ks = df/dk_s and f_kc = df/dk_c
+ * (4 each). The field is linear in both, so its only second derivatives are the constant
+ * d2 f_{2+i}/(dq_k dk_s) = -(J^-1)_ik and d2 f_{2+i}/(dq_k dk_c) = -(J^-1 D)_ik, returned in
+ * fq_ks and fq_kc (2 x 2, may be NULL). */
+void dyn_model_field_stiffness(const dyn_model *m, const double x[4], double f_ks[4],
+                               double f_kc[4], double fq_ks[2][2], double fq_kc[2][2]);
+
 /* Torque u that produces q'' along (q, q') with contact torque tau: inverse dynamics. */
 void dyn_model_inverse(const dyn_model *m, const double q[2], const double dq[2],
                        const double ddq[2], const double tau[2], double u[2]);

@@ -234,6 +234,113 @@ static void test_smooth_derivatives(void **state)
     }
 }
 
+/* The smoothed torque at (q, v) of contact c with variable i of dyn_tau_dp moved by d. */
+static void smooth_moved(const dyn_contact *c, const dyn_smoothing *s, double q, double v, int i,
+                         double d, dyn_tau_dp *out)
+{
+    double F = c->F_max, g = c->gamma, de = c->delta;
+    if (i == DYN_TP_Q)
+        q += d;
+    if (i == DYN_TP_V)
+        v += d;
+    if (i == DYN_TP_GAMMA)
+        g += d;
+    if (i == DYN_TP_F)
+        F += d;
+    if (i == DYN_TP_DELTA)
+        de += d;
+    dyn_contact moved;
+    dyn_contact_reparam(c, F, g, de, &moved);
+    dyn_contact_smooth_param(&moved, s, q, v, out);
+}
+
+/* The parameter derivatives of the smoothed torque (gamma, F_max, delta: co-design) against
+ * fourth-order central differences, first and second, and its (q, v) part against
+ * dyn_contact_smooth. */
+static void test_smooth_parameter_derivatives(void **state)
+{
+    (void)state;
+    char err[128];
+    dyn_contact cs[2];
+    assert_int_equal(dyn_contact_walking(0.4, 100.0, 20000.0, 1.0, &cs[0], err, sizeof err), 0);
+    assert_int_equal(dyn_contact_jogging(0.4, 0.3, 70000.0, 1.0, &cs[1], err, sizeof err), 0);
+    dyn_smoothing s = {.sigma_v = 0.05, .sigma_f = 2.0};
+    const double qs[] = {-0.39, -0.118, -0.05, 0.02, 0.121, 0.3, 0.3985};
+    const double vs[] = {-1.0, -0.04, 0.03};
+    /* Steps per variable: q, v (rad, rad/s), gamma (N/m), F (N), delta. */
+    const double hs[DYN_TP_N] = {1e-5, 1e-5, 1e-1, 1e-4, 1e-6};
+    for (int ci = 0; ci < 2; ci++) {
+        for (size_t a = 0; a < sizeof qs / sizeof qs[0]; a++) {
+            for (size_t b = 0; b < sizeof vs / sizeof vs[0]; b++) {
+                double q = qs[a], v = vs[b];
+                dyn_tau_dp d;
+                dyn_tau_d ref;
+                dyn_contact_smooth_param(&cs[ci], &s, q, v, &d);
+                dyn_contact_smooth(&cs[ci], &s, q, v, &ref);
+                assert_true(fabs(d.tau - ref.tau) <= 1e-12 * fmax(fabs(ref.tau), 1.0));
+                assert_true(fabs(d.g[DYN_TP_Q] - ref.tau_q) <= 1e-12 * fmax(fabs(ref.tau_q), 1.0));
+                assert_true(fabs(d.H[DYN_TP_Q][DYN_TP_V] - ref.tau_qv) <=
+                            1e-12 * fmax(fabs(ref.tau_qv), 1.0));
+                for (int i = 0; i < DYN_TP_N; i++) {
+                    if (ci == 0 && i == DYN_TP_DELTA)
+                        continue; /* walking: delta = 1 is not a parameter */
+                    dyn_tau_dp t[4];
+                    const double st[4] = {-2.0, -1.0, 1.0, 2.0};
+                    for (int k = 0; k < 4; k++)
+                        smooth_moved(&cs[ci], &s, q, v, i, st[k] * hs[i], &t[k]);
+                    double fd =
+                        (t[0].tau - 8.0 * t[1].tau + 8.0 * t[2].tau - t[3].tau) / (12.0 * hs[i]);
+                    double tol = 1e-6 * fmax(fabs(d.g[i]), 1e-3) + 1e-14 * fabs(d.tau) / hs[i];
+                    if (!(fabs(d.g[i] - fd) <= tol))
+                        fail_msg("contact %d q %g v %g d tau/d%d: analytic %.12g fd %.12g", ci, q,
+                                 v, i, d.g[i], fd);
+                    for (int k = 0; k < DYN_TP_N; k++) {
+                        double fdk = (t[0].g[k] - 8.0 * t[1].g[k] + 8.0 * t[2].g[k] - t[3].g[k]) /
+                                     (12.0 * hs[i]);
+                        double tk =
+                            1e-6 * fmax(fabs(d.H[i][k]), 1e-3) + 1e-14 * fabs(d.g[k]) / hs[i];
+                        if (!(fabs(d.H[i][k] - fdk) <= tk))
+                            fail_msg("contact %d q %g v %g d2 tau/d%d d%d: analytic %.12g fd %.12g",
+                                     ci, q, v, i, k, d.H[i][k], fdk);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/* The field's derivatives in the stiffnesses against central differences of the stiffened
+ * model (the field is linear in them: the difference is exact up to rounding). */
+static void test_field_stiffness_derivatives(void **state)
+{
+    (void)state;
+    dyn_model m = nominal();
+    const double x[4] = {0.31, -0.22, 1.3, -0.7}, tau[2] = {3.0, -1.0}, u[2] = {2.0, 5.0};
+    double f_ks[4], f_kc[4], fq_ks[2][2], fq_kc[2][2];
+    dyn_model_field_stiffness(&m, x, f_ks, f_kc, fq_ks, fq_kc);
+    for (int which = 0; which < 2; which++) {
+        dyn_model mp, mm;
+        double h = 0.5;
+        dyn_model_stiffen(&m, which ? 0.0 : h, which ? h : 0.0, &mp);
+        dyn_model_stiffen(&m, which ? 0.0 : -h, which ? -h : 0.0, &mm);
+        double fp[4], fm[4], jp[4][4], jm[4][4];
+        dyn_model_field(&mp, x, tau, u, fp);
+        dyn_model_field(&mm, x, tau, u, fm);
+        const double zero[2] = {0.0, 0.0};
+        dyn_model_field_jac(&mp, zero, zero, jp, NULL);
+        dyn_model_field_jac(&mm, zero, zero, jm, NULL);
+        const double *fk = which ? f_kc : f_ks;
+        for (int r = 0; r < 4; r++)
+            assert_true(fabs(fk[r] - (fp[r] - fm[r]) / (2.0 * h)) < 1e-12);
+        for (int i = 0; i < 2; i++)
+            for (int k = 0; k < 2; k++) {
+                double want = (jp[2 + i][k] - jm[2 + i][k]) / (2.0 * h);
+                double got = which ? fq_kc[i][k] : fq_ks[i][k];
+                assert_true(fabs(got - want) < 1e-12);
+            }
+    }
+}
+
 /* Gauss-Legendre integrates polynomials of degree 2n-1 exactly. */
 static void test_gauss_legendre(void **state)
 {
@@ -296,6 +403,8 @@ int main(void)
         cmocka_unit_test(test_equal_area),
         cmocka_unit_test(test_smooth_converges),
         cmocka_unit_test(test_smooth_derivatives),
+        cmocka_unit_test(test_smooth_parameter_derivatives),
+        cmocka_unit_test(test_field_stiffness_derivatives),
         cmocka_unit_test(test_gauss_legendre),
         cmocka_unit_test(test_walking_shift_exceeds_jogging),
         cmocka_unit_test(test_bad_parameters),
