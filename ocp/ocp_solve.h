@@ -11,6 +11,22 @@
 
 enum { OCP_MAX_STAGES = 8 };
 
+/* Robot parameters the optimiser can choose (co-design, SPEC 9.1). */
+typedef enum {
+    OCP_KEY_LEG_STIFFNESS, /* k_s, N m/rad */
+    OCP_KEY_HIP_STIFFNESS, /* k_c, N m/rad */
+    OCP_KEY_F_W,           /* walking saturation, N */
+    OCP_KEY_GAMMA,         /* contact spring, N/m */
+    OCP_KEY_DELTA,         /* jogging contact duration */
+    OCP_N_KEYS
+} ocp_key;
+
+/* A free parameter and its bounds (in its unit above). */
+typedef struct {
+    ocp_key key;
+    double lo, hi;
+} ocp_free;
+
 typedef enum { OCP_HERMITE_SIMPSON, OCP_TRAPEZOIDAL } ocp_method;
 typedef enum { OCP_HESSIAN_EXACT, OCP_HESSIAN_LIMITED_MEMORY } ocp_hessian;
 
@@ -39,6 +55,11 @@ typedef struct {
     const dyn_contact *contact; /* its alpha sets the boundary values */
     double omega_guess;         /* rad/s, omega_ql */
     double mode[2];             /* gait mode shape (z1 > 0 > z2) */
+    double period;              /* s; > 0: the demanded period, T fixed (else opt's) */
+    /* The model's k_s and k_c (N m/rad): a free stiffness changes K by its difference. */
+    double leg_stiffness, hip_stiffness;
+    int n_free; /* the gait's own free parameters (co-design), none by default */
+    ocp_free free[OCP_N_KEYS];
 } ocp_problem;
 
 /* Primal and dual point of a solve, to warm-start another of the same size. */
@@ -59,6 +80,12 @@ typedef struct {
     double T_opt;        /* s, period */
     double omega_opt;    /* rad/s */
     double defect_exact; /* largest defect re-evaluated with the exact contact */
+    /* Free parameters (the gait's own, or a shared design's): designed values and whether
+     * each ended on a bound. */
+    int n_free;
+    ocp_free free[OCP_N_KEYS];
+    double free_value[OCP_N_KEYS];
+    int free_at_bound[OCP_N_KEYS];
     /* Solution on the mesh of one step: points 0..n_points-1 at times t (s). */
     ocp_method method;
     int intervals;
@@ -77,6 +104,18 @@ ocp_options ocp_options_default(void);
  * kernel: MUMPS frees and reallocates its workspace at every factorisation. */
 int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *warm,
               ocp_result *res, char *err, size_t errlen);
+
+/* One NLP for n gaits whose shared free parameters couple them (SPEC 9.1, a library-level
+ * design), minimising sum_g weight_g (mean squared torque of gait g); each problem's period
+ * must be fixed (probs[g].period > 0) and its own n_free 0. res[g] receives gait g's solution
+ * (objective: its own mean squared torque) and the shared values; res[0].warm warm-starts a
+ * solve of the same shape. Returns 0 when the solve ran, -1 on a setup failure. */
+int ocp_solve_shared(const ocp_problem *probs, const double *weights, int n, const ocp_free *shared,
+                     int n_shared, const ocp_options *opt, const ocp_warm *warm, ocp_result *res,
+                     char *err, size_t errlen);
+
+/* Name of a free key as in the config ("leg_stiffness", ...). */
+const char *ocp_key_name(ocp_key k);
 
 /* Releases a result. */
 void ocp_result_free(ocp_result *res);

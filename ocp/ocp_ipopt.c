@@ -1,0 +1,418 @@
+/* The Ipopt binding: bounds, the callbacks (structure from the layout, numbers from the
+ * problem's evaluation) and the options of a stage. */
+#include <IpStdCInterface.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ocp_nlp.h"
+
+/* Ipopt evaluates g, its Jacobian and the Hessian at the same x: evaluate the points once
+ * per new x. */
+static void points_at(ocp_eval *E, const double *x, Bool new_x)
+{
+    if (new_x || !E->points_valid)
+        ocp_eval_points(E, x);
+    E->points_valid = 1;
+}
+
+static Bool cb_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
+{
+    (void)n;
+    ocp_eval *E = ud;
+    if (new_x)
+        E->points_valid = 0;
+    double total = 0.0;
+    for (int g = 0; g < E->nlp->n_seg; g++) {
+        const ocp_seg *S = &E->nlp->seg[g];
+        double s = 0.0;
+        for (int p = 0; p < S->P; p++) {
+            const double *u = x + S->x0 + OCP_NZ * p + OCP_VU1;
+            s += S->w_obj[p] * (u[0] * u[0] + u[1] * u[1]);
+        }
+        total += S->weight * s;
+    }
+    *obj = total;
+    return TRUE;
+}
+
+static Bool cb_grad_f(Index n, Number *x, Bool new_x, Number *g, UserDataPtr ud)
+{
+    ocp_eval *E = ud;
+    if (new_x)
+        E->points_valid = 0;
+    memset(g, 0, (size_t)n * sizeof *g);
+    for (int s = 0; s < E->nlp->n_seg; s++) {
+        const ocp_seg *S = &E->nlp->seg[s];
+        for (int p = 0; p < S->P; p++)
+            for (int i = 0; i < 2; i++) {
+                int k = S->x0 + OCP_NZ * p + OCP_VU1 + i;
+                g[k] = 2.0 * S->weight * S->w_obj[p] * x[k];
+            }
+    }
+    return TRUE;
+}
+
+static Bool cb_g(Index n, Number *x, Bool new_x, Index m, Number *g, UserDataPtr ud)
+{
+    (void)n;
+    (void)m;
+    ocp_defects(ud, x, new_x, g);
+    return TRUE;
+}
+
+static Bool cb_jac_g(Index n, Number *x, Bool new_x, Index m, Index nele, Index *iRow, Index *jCol,
+                     Number *values, UserDataPtr ud)
+{
+    (void)n;
+    (void)m;
+    (void)nele;
+    ocp_eval *E = ud;
+    const ocp_nlp *L = E->nlp;
+    if (!values) {
+        for (int e = 0; e < L->nnz_jac; e++) {
+            const ocp_jac_entry *j = &L->jac[e];
+            const ocp_seg *S = &L->seg[j->seg];
+            iRow[e] = S->g0 + 4 * j->blk + j->r;
+            jCol[e] = j->col >= OCP_NZ
+                          ? L->ip0 + S->par[j->col - OCP_NZ]
+                          : S->x0 + OCP_NZ * S->blocks[j->blk].s[j->slot_i].point + j->col;
+        }
+        return TRUE;
+    }
+    points_at(E, x, new_x);
+    for (int sg = 0, e = 0; sg < L->n_seg; sg++) {
+        const ocp_seg *S = &L->seg[sg];
+        double h = S->h, dh = L->par[S->par[0]].scale / (2.0 * L->N);
+        for (; e < S->jac_end; e++) {
+            const ocp_jac_entry *j = &L->jac[e];
+            const ocp_block *b = &S->blocks[j->blk];
+            if (j->col >= OCP_NZ) {
+                int lp = j->col - OCP_NZ;
+                double v = 0.0;
+                /* d/dT of h sum b f, or h sum b df/dp. */
+                if (lp == 0) {
+                    for (int si = 0; si < b->n; si++)
+                        v += b->s[si].b * S->f[4 * b->s[si].point + j->r];
+                    values[e] = dh * v;
+                } else {
+                    for (int si = 0; si < b->n; si++)
+                        v += b->s[si].b * S->fp[4 * S->np * b->s[si].point + S->np * j->r + lp];
+                    values[e] = h * L->par[S->par[lp]].scale * v;
+                }
+                continue;
+            }
+            const ocp_slot *s = &b->s[j->slot_i];
+            double v = h * s->b * S->fz[24 * s->point + 6 * j->r + j->col];
+            if (j->col == j->r)
+                v += s->a;
+            values[e] = v;
+        }
+    }
+    return TRUE;
+}
+
+/* nu_k = sum_i mu_{2+i} (J^-1)_ik: the multipliers seen by leg k's contact torque. */
+static double leg_weight(const ocp_seg *S, const double *mu, int k)
+{
+    return mu[2] * S->model.Jinv[0][k] + mu[3] * S->model.Jinv[1][k];
+}
+
+/* mu . d2 f/(dp dz_lc) at point p for the free parameter lp of gait S. */
+static double param_point_curvature(const ocp_nlp *L, const ocp_seg *S, int p, int lp, int lc)
+{
+    const double *mu = S->mu_acc + 4 * p;
+    int key = L->par[S->par[lp]].key, k = lc & 1, is_v = lc >= OCP_VV1;
+    if (key == OCP_KEY_LEG_STIFFNESS)
+        return is_v ? 0.0 : -leg_weight(S, mu, k);
+    if (key == OCP_KEY_HIP_STIFFNESS)
+        return is_v ? 0.0 : -(leg_weight(S, mu, k) - leg_weight(S, mu, 1 - k));
+    int c = key == OCP_KEY_F_W ? DYN_TP_F : key == OCP_KEY_GAMMA ? DYN_TP_GAMMA : DYN_TP_DELTA;
+    return leg_weight(S, mu, k) * S->tp[2 * p + k].H[is_v ? DYN_TP_V : DYN_TP_Q][c];
+}
+
+/* sum over gaits and points of h mu . d2 f/(dp_a dp_b), scaled (contact parameters only). */
+static double param_param_curvature(const ocp_nlp *L, int ga, int gb)
+{
+    double total = 0.0;
+    for (int s = 0; s < L->n_seg; s++) {
+        const ocp_seg *S = &L->seg[s];
+        int la = -1, lb = -1;
+        for (int lp = 1; lp < S->np; lp++) {
+            if (S->par[lp] == ga)
+                la = lp;
+            if (S->par[lp] == gb)
+                lb = lp;
+        }
+        if (la < 0 || lb < 0)
+            continue;
+        int ka = L->par[ga].key, kb = L->par[gb].key;
+        int ca = ka == OCP_KEY_F_W ? DYN_TP_F : ka == OCP_KEY_GAMMA ? DYN_TP_GAMMA : DYN_TP_DELTA;
+        int cb = kb == OCP_KEY_F_W ? DYN_TP_F : kb == OCP_KEY_GAMMA ? DYN_TP_GAMMA : DYN_TP_DELTA;
+        double v = 0.0;
+        for (int p = 0; p < S->P; p++) {
+            const double *mu = S->mu_acc + 4 * p;
+            for (int k = 0; k < 2; k++)
+                v += leg_weight(S, mu, k) * S->tp[2 * p + k].H[ca][cb];
+        }
+        total += S->h * v;
+    }
+    return total * L->par[ga].scale * L->par[gb].scale;
+}
+
+static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Number *lambda,
+                 Bool new_lambda, Index nele, Index *iRow, Index *jCol, Number *values,
+                 UserDataPtr ud)
+{
+    (void)n;
+    (void)m;
+    (void)nele;
+    (void)new_lambda;
+    ocp_eval *E = ud;
+    const ocp_nlp *L = E->nlp;
+    if (!values) {
+        for (int e = 0; e < L->nnz_hess; e++) {
+            const ocp_hess_entry *h = &L->hess[e];
+            const ocp_seg *S = &L->seg[h->seg];
+            switch (h->kind) {
+            case OCP_H_ZZ:
+                iRow[e] = S->x0 + OCP_NZ * h->point + h->lr;
+                jCol[e] = S->x0 + OCP_NZ * h->point + h->lc;
+                break;
+            case OCP_H_PZ:
+                iRow[e] = L->ip0 + S->par[h->lp];
+                jCol[e] = S->x0 + OCP_NZ * h->point + h->lc;
+                break;
+            case OCP_H_PT:
+                iRow[e] = L->ip0 + S->par[h->lp];
+                jCol[e] = L->ip0 + S->par[0];
+                break;
+            case OCP_H_PP:
+                iRow[e] = L->ip0 + h->gp;
+                jCol[e] = L->ip0 + h->gq;
+                break;
+            }
+        }
+        return TRUE;
+    }
+    points_at(E, x, new_x);
+    /* mu_acc[p][r] = sum over the blocks that use f(z_p) of lambda_{b,r} b. */
+    for (int s = 0; s < L->n_seg; s++) {
+        ocp_seg *S = &L->seg[s];
+        memset(S->mu_acc, 0, (size_t)S->P * 4 * sizeof *S->mu_acc);
+        for (int bi = 0; bi < S->n_blocks; bi++) {
+            const ocp_block *b = &S->blocks[bi];
+            for (int si = 0; si < b->n; si++)
+                for (int r = 0; r < 4; r++)
+                    S->mu_acc[4 * b->s[si].point + r] += lambda[S->g0 + 4 * bi + r] * b->s[si].b;
+        }
+    }
+    int e = 0;
+    for (int sg = 0; sg < L->n_seg; sg++) {
+        const ocp_seg *S = &L->seg[sg];
+        double h = S->h, dh = L->par[S->par[0]].scale / (2.0 * L->N);
+        for (; e < S->hess_end; e++) {
+            const ocp_hess_entry *he = &L->hess[e];
+            const double *mu = S->mu_acc + 4 * he->point;
+            if (he->kind == OCP_H_ZZ && he->lr < OCP_VU1) {
+                /* Only tau_k(q_k, v_k) is nonlinear: d2 f_{2+i} = Jinv_ik d2 tau_k. */
+                int k = he->lc >= OCP_VV1 ? he->lc - OCP_VV1 : he->lc - OCP_VQ1;
+                int which = he->lr < OCP_VV1 ? 0 : (he->lc < OCP_VV1 ? 1 : 2);
+                double t2 = S->tq[6 * he->point + 3 * k + which];
+                values[e] = h * t2 * (mu[2] * S->model.Jinv[0][k] + mu[3] * S->model.Jinv[1][k]);
+            } else if (he->kind == OCP_H_ZZ) {
+                values[e] = obj_factor * 2.0 * S->weight * S->w_obj[he->point];
+            } else if (he->kind == OCP_H_PZ && he->lp == 0) {
+                const double *fz = S->fz + 24 * he->point;
+                double v = 0.0;
+                for (int r = 0; r < 4; r++)
+                    v += mu[r] * fz[6 * r + he->lc];
+                values[e] = dh * v;
+            } else if (he->kind == OCP_H_PZ) {
+                values[e] = h * L->par[S->par[he->lp]].scale *
+                            param_point_curvature(L, S, he->point, he->lp, he->lc);
+            } else {
+                double v = 0.0;
+                for (int p = 0; p < S->P; p++)
+                    for (int r = 2; r < 4; r++)
+                        v += S->mu_acc[4 * p + r] * S->fp[4 * S->np * p + S->np * r + he->lp];
+                values[e] = dh * L->par[S->par[he->lp]].scale * v;
+            }
+        }
+    }
+    for (; e < L->nnz_hess; e++)
+        values[e] = param_param_curvature(L, L->hess[e].gp, L->hess[e].gq);
+    return TRUE;
+}
+
+static Bool cb_iter(Index alg_mod, Index iter_count, Number obj_value, Number inf_pr, Number inf_du,
+                    Number mu, Number d_norm, Number regularization_size, Number alpha_du,
+                    Number alpha_pr, Index ls_trials, UserDataPtr ud)
+{
+    (void)alg_mod;
+    (void)obj_value;
+    (void)inf_pr;
+    (void)inf_du;
+    (void)mu;
+    (void)d_norm;
+    (void)regularization_size;
+    (void)alpha_du;
+    (void)alpha_pr;
+    (void)ls_trials;
+    ((ocp_eval *)ud)->last_iter = iter_count;
+    return TRUE;
+}
+
+void *ocp_ipopt_create(const ocp_nlp *L, double u_max)
+{
+    double *xl = malloc((size_t)L->n * sizeof *xl), *xu = malloc((size_t)L->n * sizeof *xu);
+    double *gl = calloc((size_t)L->m, sizeof *gl), *gu = calloc((size_t)L->m, sizeof *gu);
+    IpoptProblem ip = NULL;
+    if (xl && xu && gl && gu) {
+        for (int s = 0; s < L->n_seg; s++) {
+            const ocp_seg *S = &L->seg[s];
+            double *sl = xl + S->x0, *su = xu + S->x0;
+            for (int p = 0; p < S->P; p++) {
+                for (int i = 0; i < 2; i++) {
+                    sl[OCP_NZ * p + OCP_VQ1 + i] = -M_PI / 2;
+                    su[OCP_NZ * p + OCP_VQ1 + i] = M_PI / 2;
+                    sl[OCP_NZ * p + OCP_VV1 + i] = -1e20;
+                    su[OCP_NZ * p + OCP_VV1 + i] = 1e20;
+                    sl[OCP_NZ * p + OCP_VU1 + i] = -u_max;
+                    su[OCP_NZ * p + OCP_VU1 + i] = u_max;
+                }
+            }
+            double x0[4], xN[4];
+            ocp_problem_boundary(S->prob, x0, xN);
+            for (int r = 0; r < 4; r++) {
+                sl[r] = su[r] = x0[r];
+                sl[OCP_NZ * (S->P - 1) + r] = su[OCP_NZ * (S->P - 1) + r] = xN[r];
+            }
+        }
+        for (int j = 0; j < L->n_par; j++) {
+            xl[L->ip0 + j] = L->par[j].lo / L->par[j].scale;
+            xu[L->ip0 + j] = L->par[j].hi / L->par[j].scale;
+        }
+        ip = CreateIpoptProblem(L->n, xl, xu, L->m, gl, gu, L->nnz_jac, L->nnz_hess, 0, cb_f, cb_g,
+                                cb_grad_f, cb_jac_g, cb_h);
+    }
+    free(xl);
+    free(xu);
+    free(gl);
+    free(gu);
+    if (ip)
+        SetIntermediateCallback(ip, cb_iter);
+    return ip;
+}
+
+void ocp_ipopt_options(void *ipv, const ocp_options *o, int stage, int max_iter)
+{
+    IpoptProblem ip = ipv;
+    AddIpoptNumOption(ip, "tol", o->tol);
+    AddIpoptIntOption(ip, "max_iter", max_iter);
+    AddIpoptIntOption(ip, "print_level", o->print_level);
+    AddIpoptStrOption(ip, "sb", "yes");
+    AddIpoptStrOption(ip, "mu_strategy", "adaptive");
+    /* The least-squares multiplier estimate costs a factorization as large as an
+     * iteration's and did not reduce the iteration count on any gait measured. */
+    AddIpoptNumOption(ip, "constr_mult_init_max", 0.0);
+    /* MUMPS does most of the work (7 factorisations, 2 analyses and 12 solves of the KKT
+     * matrix per gait at N = 100). Measured on the nominal walking gait by
+     * instruction counts (callgrind; wall times on this machine vary by 30 %), from
+     * Ipopt's defaults: a workspace of 10 % over MUMPS' estimate instead of 1000 % (mostly
+     * page faults at this size) and QAMD ordering, -11 %; no iterative refinement unless
+     * the residual asks for it, -12 %; no MC64 permutation or scaling (the KKT matrix is
+     * well scaled: the optimum and iterations are unchanged), -5 %; Mehrotra's probing
+     * for the barrier parameter, -3 %. Ipopt grows the workspace if MUMPS needs more. */
+    AddIpoptIntOption(ip, "mumps_mem_percent", 10);
+    AddIpoptIntOption(ip, "mumps_pivot_order", 6);
+    AddIpoptIntOption(ip, "mumps_permuting_scaling", 0);
+    AddIpoptIntOption(ip, "mumps_scaling", 0);
+    AddIpoptIntOption(ip, "min_refinement_steps", 0);
+    AddIpoptStrOption(ip, "mu_oracle", "probing");
+    AddIpoptStrOption(ip, "hessian_approximation",
+                      o->hessian == OCP_HESSIAN_EXACT ? "exact" : "limited-memory");
+    if (o->ipopt_output_file) {
+        AddIpoptStrOption(ip, "output_file", (char *)o->ipopt_output_file);
+        AddIpoptIntOption(ip, "file_print_level", 5);
+    }
+    if (o->derivative_test && stage == 0) {
+        AddIpoptStrOption(ip, "derivative_test", "second-order");
+        AddIpoptNumOption(ip, "derivative_test_tol", 1e-4);
+        AddIpoptNumOption(ip, "point_perturbation_radius", 0.0);
+    }
+    if (stage > 0) {
+        AddIpoptStrOption(ip, "warm_start_init_point", "yes");
+        AddIpoptNumOption(ip, "warm_start_bound_push", 1e-9);
+        AddIpoptNumOption(ip, "warm_start_bound_frac", 1e-9);
+        AddIpoptNumOption(ip, "warm_start_slack_bound_push", 1e-9);
+        AddIpoptNumOption(ip, "warm_start_slack_bound_frac", 1e-9);
+        AddIpoptNumOption(ip, "warm_start_mult_bound_push", 1e-9);
+        AddIpoptStrOption(ip, "mu_strategy", "monotone");
+        /* The start is a solved problem next to this one: its barrier is already spent,
+         * and restarting at 1e-6 only costs the iterations that bring it back down
+         * (one per stage at the default schedule, one in seven along a sweep). */
+        AddIpoptNumOption(ip, "mu_init", 1e-9);
+    }
+}
+
+void ocp_ipopt_set_tol(void *ip, double tol)
+{
+    AddIpoptNumOption(ip, "tol", tol);
+}
+
+int ocp_ipopt_solve(void *ip, ocp_eval *E, double *x, double *g, double *obj, double *lambda,
+                    double *z_L, double *z_U)
+{
+    E->last_iter = 0;
+    E->points_valid = 0;
+    return IpoptSolve(ip, x, g, obj, lambda, z_L, z_U, E);
+}
+
+void ocp_ipopt_free(void *ip)
+{
+    FreeIpoptProblem(ip);
+}
+
+int ocp_ipopt_solved(int s)
+{
+    return s == Solve_Succeeded || s == Solved_To_Acceptable_Level;
+}
+
+const char *ocp_ipopt_status_name(int s)
+{
+    switch (s) {
+    case Solve_Succeeded:
+        return "Solve_Succeeded";
+    case Solved_To_Acceptable_Level:
+        return "Solved_To_Acceptable_Level";
+    case Infeasible_Problem_Detected:
+        return "Infeasible_Problem_Detected";
+    case Search_Direction_Becomes_Too_Small:
+        return "Search_Direction_Becomes_Too_Small";
+    case Diverging_Iterates:
+        return "Diverging_Iterates";
+    case User_Requested_Stop:
+        return "User_Requested_Stop";
+    case Feasible_Point_Found:
+        return "Feasible_Point_Found";
+    case Maximum_Iterations_Exceeded:
+        return "Maximum_Iterations_Exceeded";
+    case Restoration_Failed:
+        return "Restoration_Failed";
+    case Error_In_Step_Computation:
+        return "Error_In_Step_Computation";
+    case Maximum_CpuTime_Exceeded:
+        return "Maximum_CpuTime_Exceeded";
+    case Not_Enough_Degrees_Of_Freedom:
+        return "Not_Enough_Degrees_Of_Freedom";
+    case Invalid_Problem_Definition:
+        return "Invalid_Problem_Definition";
+    case Invalid_Option:
+        return "Invalid_Option";
+    case Invalid_Number_Detected:
+        return "Invalid_Number_Detected";
+    default:
+        return "Internal_Error";
+    }
+}
