@@ -58,6 +58,8 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
     if (!status)
         status = dsg_cfg_build_resonance(&c, rc->analysis, &cfg->resonance);
     if (!status)
+        status = dsg_cfg_build_sim(&c, rc->sim, cfg);
+    if (!status)
         status = dsg_cfg_expand_gaits(&c, rc, cfg);
     if (rc)
         cyaml_free(&ycfg, &schema.top, rc, 0);

@@ -58,7 +58,8 @@ typedef struct {
     ocp_options ocp;       /* defaults of the optimiser (per-gait u_max, max_iter aside) */
     dsg_control control;
     dsg_resonance_band resonance;
-    const dyn_sim_integrator *sim_integrator; /* sim.integrator; NULL: the default */
+    const dyn_sim_integrator *sim_integrator; /* sim.integrator (NULL: the default) */
+    double sim_rtol; /* sim.rtol, relative tolerance of every simulation (0: their defaults) */
     dsg_gait *gaits;
     int n_gaits;
 } dsg_config;

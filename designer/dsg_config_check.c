@@ -276,3 +276,24 @@ int dsg_cfg_build_resonance(const dsg_cfg_ctx *c, const raw_analysis *ra, dsg_re
                             "the band needs from < to (got %g to %g)", b->from, b->to);
     return 0;
 }
+
+/* The integrator by its name in the table (dyn_sim_integrator_named); a relative
+ * tolerance for every simulation, absolute rtol / 100 (0: each simulation's default). */
+int dsg_cfg_build_sim(const dsg_cfg_ctx *c, const raw_sim *rs, dsg_config *cfg)
+{
+    cfg->sim_integrator = dyn_sim_default_integrator();
+    cfg->sim_rtol = 0.0;
+    if (!rs)
+        return 0;
+    if (rs->integrator) {
+        cfg->sim_integrator = dyn_sim_integrator_named(rs->integrator);
+        if (!cfg->sim_integrator)
+            return dsg_cfg_fail(c, "sim.integrator", "'%s': use erk or bdf", rs->integrator);
+    }
+    if (rs->rtol) {
+        if (dsg_cfg_need_range(c, "sim.rtol", *rs->rtol, 1e-13, 0, 1e-4))
+            return -1;
+        cfg->sim_rtol = *rs->rtol;
+    }
+    return 0;
+}

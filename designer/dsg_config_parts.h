@@ -100,6 +100,11 @@ typedef struct {
     raw_resonance *resonance;
 } raw_analysis;
 
+typedef struct {
+    char *integrator;
+    double *rtol;
+} raw_sim;
+
 /* Lists of values per sweepable key, in the order of dsg_cfg_sweep_keys. */
 typedef struct {
     double *v[DSG_CFG_SWEEP_MAX];
@@ -122,6 +127,7 @@ typedef struct {
     raw_ocp *ocp;
     raw_control *control;
     raw_analysis *analysis;
+    raw_sim *sim;
     raw_gait *gaits;
     unsigned gaits_count;
 } raw_config;
@@ -212,6 +218,8 @@ int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o);
 int dsg_cfg_build_control(const dsg_cfg_ctx *c, const raw_control *rc, dsg_control *o);
 /* The resonance band of analysis: (SPEC 9.2), its defaults when absent. */
 int dsg_cfg_build_resonance(const dsg_cfg_ctx *c, const raw_analysis *ra, dsg_resonance_band *b);
+/* The simulations' integrator and tolerance (sim:, SPEC 9.4) into cfg. */
+int dsg_cfg_build_sim(const dsg_cfg_ctx *c, const raw_sim *rs, dsg_config *cfg);
 
 /* ---- Expansion ---- */
 

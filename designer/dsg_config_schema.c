@@ -31,6 +31,10 @@ static const cyaml_schema_field_t control_fields[] = {
     CYAML_FIELD_FLOAT_PTR("k_phase", OPT, raw_control, k_phase),
     CYAML_FIELD_FLOAT_PTR("k_freq", OPT, raw_control, k_freq), CYAML_FIELD_END};
 
+static const cyaml_schema_field_t sim_fields[] = {
+    CYAML_FIELD_STRING_PTR("integrator", OPT, raw_sim, integrator, 1, 15),
+    CYAML_FIELD_FLOAT_PTR("rtol", OPT, raw_sim, rtol), CYAML_FIELD_END};
+
 static const cyaml_schema_field_t resonance_fields[] = {
     CYAML_FIELD_FLOAT_PTR("from", OPT, raw_resonance, from),
     CYAML_FIELD_FLOAT_PTR("to", OPT, raw_resonance, to),
@@ -106,6 +110,7 @@ void dsg_cfg_schema_init(dsg_cfg_schema *s)
         CYAML_FIELD_MAPPING_PTR("ocp", OPT, raw_config, ocp, ocp_fields),
         CYAML_FIELD_MAPPING_PTR("control", OPT, raw_config, control, control_fields),
         CYAML_FIELD_MAPPING_PTR("analysis", OPT, raw_config, analysis, analysis_fields),
+        CYAML_FIELD_MAPPING_PTR("sim", OPT, raw_config, sim, sim_fields),
         CYAML_FIELD_SEQUENCE("gaits", CYAML_FLAG_POINTER, raw_config, gaits, &s->gait_entry, 1,
                              CYAML_UNLIMITED),
         CYAML_FIELD_END};

@@ -42,7 +42,8 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
                        .mode = {row->mode_ql[0], row->mode_ql[1]},
                        .omega0 = row->omega_ql,
                        .cycles = 10,
-                       .integrator = cfg->sim_integrator};
+                       .integrator = cfg->sim_integrator,
+                       .rtol = cfg->sim_rtol};
     dyn_nl_result r;
     dyn_sim_status s = dyn_measure_omega_nl(&nl, &r);
     row->omega_nl = r.omega_nl;

@@ -62,7 +62,8 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
                              .omega0 = row->omega_ql,
                              .t_end = TRACK_CYCLES * T,
                              .sample_dt = T / SAMPLES_PER_CYCLE,
-                             .integrator = cfg->sim_integrator};
+                             .integrator = cfg->sim_integrator,
+                             .rtol = cfg->sim_rtol};
     dyn_track_run run;
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);

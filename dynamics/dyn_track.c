@@ -13,6 +13,28 @@ typedef struct {
     dyn_track_run *run;
 } track_ctx;
 
+/* The reference at the last phase asked for: one field evaluation asks for it twice (the
+ * torque and the oscillator's phase error), and an interpolant lookup costs as much as the
+ * rest of the field. */
+typedef struct {
+    dyn_ref_fn ref;
+    void *ctx;
+    int valid;
+    double psi, x[4], u[2];
+} ref_cache;
+
+static void cached_ref(void *ctx, double psi, double x_ref[4], double u_ff[2])
+{
+    ref_cache *rc = ctx;
+    if (!rc->valid || psi != rc->psi) {
+        rc->ref(rc->ctx, psi, rc->x, rc->u);
+        rc->psi = psi;
+        rc->valid = 1;
+    }
+    memcpy(x_ref, rc->x, sizeof rc->x);
+    memcpy(u_ff, rc->u, sizeof rc->u);
+}
+
 void dyn_tracker_defaults(dyn_tracker *tr, const dyn_model *design, const double z[2],
                           double omega_ref, double alpha)
 {
@@ -175,7 +197,11 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
         snprintf(err, errlen, "out of memory for %d tracking samples", run->cap_samples);
         return -1;
     }
-    track_ctx c = {.tr = tr, .contact = sc->contact, .run = run};
+    ref_cache cache = {.ref = tr->ref, .ctx = tr->ref_ctx};
+    dyn_tracker trc = *tr;
+    trc.ref = cached_ref;
+    trc.ref_ctx = &cache;
+    track_ctx c = {.tr = &trc, .contact = sc->contact, .run = run};
     dyn_sim_setup s = {.model = sc->plant,
                        .contact = sc->contact,
                        .feedback = track_feedback,

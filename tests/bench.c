@@ -133,6 +133,7 @@ static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
                      ms[RUNS / 2], &r.stats, base);
         base = v ? base : rate;
     }
+    base = 0.0;
     ocp_result res;
     if (dsg_optimise_gait(cfg, gi, NULL, row, &res)) {
         ocp_result_free(&res);

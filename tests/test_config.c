@@ -298,6 +298,14 @@ static void test_invalid_configs(void **state)
         {"library: x\nanalysis:\n  resonance: { from: 0 }\n"
          "gaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
          "analysis.resonance.from", 3},
+        /* the simulations */
+        {"library: x\nsim:\n  integrator: rk4\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "sim.integrator", 3},
+        {"library: x\nsim: { rtol: 0.1 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "sim.rtol", 2},
+        {"library: x\nsim: { integrator: erk, order: 5 }\ngaits:\n  - { name: w, type: free, "
+         "alpha: 0.4 }\n",
+         "sim.order", 2},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         dsg_config cfg;
