@@ -15,6 +15,14 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
 {
     memset(cfg, 0, sizeof *cfg);
     snprintf(cfg->source, sizeof cfg->source, "%s", source);
+    cfg->text = malloc(len + 1);
+    if (!cfg->text) {
+        snprintf(err, errlen, "%s: out of memory", source);
+        return -1;
+    }
+    memcpy(cfg->text, yaml, len);
+    cfg->text[len] = '\0';
+    cfg->text_len = len;
     dsg_cfg_index ix = {0};
     dsg_cfg_index_build(yaml, len, &ix);
     dsg_cfg_ctx c = {.source = source, .ix = &ix, .err = err, .errlen = errlen};
@@ -37,6 +45,7 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
         /* An empty document (or only comments) loads as nothing at all. */
         dsg_cfg_fail(&c, "library", "the config is empty: it needs library: and gaits:");
         dsg_cfg_index_free(&ix);
+        dsg_config_free(cfg);
         return -1;
     }
     if (!status)
@@ -136,4 +145,7 @@ void dsg_config_free(dsg_config *cfg)
     free(cfg->gaits);
     cfg->gaits = NULL;
     cfg->n_gaits = 0;
+    free(cfg->text);
+    cfg->text = NULL;
+    cfg->text_len = 0;
 }

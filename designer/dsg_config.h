@@ -62,6 +62,8 @@ typedef struct {
     double sim_rtol; /* sim.rtol, relative tolerance of every simulation (0: their defaults) */
     dsg_gait *gaits;
     int n_gaits;
+    char *text; /* the config exactly as read (NUL-terminated), for DIR/config.yaml */
+    size_t text_len;
 } dsg_config;
 
 /* Loads and validates a config file. Returns 0, or -1 with "FILE:LINE: key: reason" in err. */

@@ -70,12 +70,12 @@ static double now_ms(void)
 }
 
 static void progress_line(const dsg_run_options *o, const dsg_config *cfg, int i, int n_done,
-                          const dsg_row *r)
+                          int total, const dsg_row *r)
 {
     if (!o->progress)
         return;
     fprintf(o->progress, "[%d/%d] %-24s %-36s omega_opt %9.5f rad/s %5d it %9.1f ms\n", n_done,
-            cfg->n_gaits, cfg->gaits[i].name, r->status, r->omega_opt, r->iterations, r->wall_ms);
+            total, cfg->gaits[i].name, r->status, r->omega_opt, r->iterations, r->wall_ms);
     fflush(o->progress);
 }
 
@@ -113,18 +113,56 @@ static int chains_build(const dsg_config *cfg, const int *from, int *start, int 
     return n;
 }
 
+int dsg_shard_of_gaits(const dsg_config *cfg, const dsg_run_options *o, int n_shards, int *shard)
+{
+    int n = cfg->n_gaits;
+    int *from = malloc((size_t)(n ? n : 1) * sizeof *from);
+    int *load = calloc((size_t)(n_shards > 1 ? n_shards : 1), sizeof *load);
+    if (!from || !load) {
+        free(from);
+        free(load);
+        return -1;
+    }
+    dsg_warm_chains(cfg, o->chain_length, o->warm_sweeps, from);
+    /* Each chain, in order, to the part with the fewest gaits so far (the first of equals):
+     * balanced, and fixed by the config alone. */
+    for (int i = 0; i < n;) {
+        int len = 1;
+        while (i + len < n && from[i + len] == i + len - 1)
+            len++;
+        int best = 0;
+        for (int k = 1; k < n_shards; k++)
+            if (load[k] < load[best])
+                best = k;
+        load[best] += len;
+        for (int j = i; j < i + len; j++)
+            shard[j] = best;
+        i += len;
+    }
+    free(from);
+    free(load);
+    return 0;
+}
+
 typedef struct {
     const dsg_run_options *o;
     const dsg_config *cfg;
-    int *done, n_done, failed;
+    int *done, n_done, failed, total;
 } local_ctx;
+
+static void note_failed(const dsg_run_options *o, int gait, int failed)
+{
+    if (o->gait_failed && failed)
+        o->gait_failed[gait] = 1;
+}
 
 static void local_report(void *ctx, int gait, const dsg_row *row, int failed)
 {
     local_ctx *c = ctx;
     c->done[gait] = 1;
     c->failed += failed;
-    progress_line(c->o, c->cfg, gait, ++c->n_done, row);
+    note_failed(c->o, gait, failed);
+    progress_line(c->o, c->cfg, gait, ++c->n_done, c->total, row);
 }
 
 /* ---- Worker processes: the parent hands out chains, a worker sends back each row. ---- */
@@ -199,7 +237,7 @@ typedef struct {
 } worker;
 
 static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_options *o,
-                       const int *from, const int *start, const int *end, int n_chains,
+                       const int *from, const int *start, const int *end, int n_chains, int total,
                        dsg_row *rows, int *done, char *err, size_t errlen)
 {
     int nw = o->jobs < n_chains ? o->jobs : n_chains;
@@ -275,7 +313,8 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
                 rows[m.gait] = m.row;
                 done[m.gait] = 1;
                 failed += m.failed;
-                progress_line(o, cfg, m.gait, ++n_done, &m.row);
+                note_failed(o, m.gait, m.failed);
+                progress_line(o, cfg, m.gait, ++n_done, total, &m.row);
                 if (--w[k].remaining > 0)
                     continue;
                 int cmd = -1;
@@ -296,7 +335,8 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
                     snprintf(rows[i].status, sizeof rows[i].status, "worker:crashed");
                     done[i] = 1;
                     failed++;
-                    progress_line(o, cfg, i, ++n_done, &rows[i]);
+                    note_failed(o, i, 1);
+                    progress_line(o, cfg, i, ++n_done, total, &rows[i]);
                 }
             }
             close(w[k].res);
@@ -336,10 +376,32 @@ int dsg_run_library(const dsg_config *cfg, const char *dir, const dsg_run_option
     memset(done, 0, (size_t)n * sizeof *done);
     dsg_warm_chains(cfg, o->chain_length, o->warm_sweeps, from);
     int n_chains = chains_build(cfg, from, start, end);
+    /* A shard keeps its chains (dsg_shard_of_gaits). */
+    int *part = o->n_shards > 1 ? malloc((size_t)(n ? n : 1) * sizeof *part) : NULL;
+    if (o->n_shards > 1 && (!part || dsg_shard_of_gaits(cfg, o, o->n_shards, part))) {
+        free(part);
+        free(from);
+        free(start);
+        free(end);
+        snprintf(err, errlen, "out of memory for %d gaits", n);
+        return -1;
+    }
+    int kept = 0, total = 0;
+    for (int k = 0; k < n_chains; k++) {
+        if (part && part[start[k]] != o->shard)
+            continue;
+        start[kept] = start[k];
+        end[kept] = end[k];
+        total += end[k] - start[k] + 1;
+        kept++;
+    }
+    free(part);
+    n_chains = kept;
     if (o->jobs > 1 && n_chains > 1) {
-        failed = run_workers(cfg, dir, o, from, start, end, n_chains, rows, done, err, errlen);
+        failed =
+            run_workers(cfg, dir, o, from, start, end, n_chains, total, rows, done, err, errlen);
     } else {
-        local_ctx c = {.o = o, .cfg = cfg, .done = done};
+        local_ctx c = {.o = o, .cfg = cfg, .done = done, .total = total};
         for (int k = 0; k < n_chains && !(o->interrupted && *o->interrupted); k++)
             run_chain(cfg, dir, from, start[k], end[k], rows, o->interrupted, local_report, &c);
         failed = c.failed;

@@ -11,11 +11,13 @@
 #include "dsg_summary.h"
 
 typedef struct {
-    int jobs;         /* worker processes; 1 runs in this process */
-    int warm_sweeps;  /* 1: each swept gait starts from its solved neighbour */
-    int chain_length; /* gaits per warm-start chain (a fixed number, so that the results
-                       * do not depend on jobs) */
-    FILE *progress;   /* one line per finished gait, or NULL */
+    int jobs;            /* worker processes; 1 runs in this process */
+    int warm_sweeps;     /* 1: each swept gait starts from its solved neighbour */
+    int chain_length;    /* gaits per warm-start chain (a fixed number, so that the results
+                          * do not depend on jobs) */
+    int shard, n_shards; /* run only part `shard` of `n_shards` (dsg_shard_of_gaits); 0, 1: all */
+    int *gait_failed;    /* NULL, or per gait: set to 1 for every gait that failed */
+    FILE *progress;      /* one line per finished gait, or NULL */
     volatile sig_atomic_t *interrupted; /* set by a signal handler: stop between gaits */
 } dsg_run_options;
 
@@ -35,6 +37,11 @@ int dsg_run_library(const dsg_config *cfg, const char *dir, const dsg_run_option
  * a gait does not solve. */
 int dsg_optimise_chains(const dsg_config *cfg, int chain_length, int warm, double *T,
                         double *effort, double *ms);
+
+/* The part of N each gait belongs to: whole warm-start chains, each in turn to the part
+ * with the fewest gaits so far, so that a gait's results do not depend on N. Fills shard[i] (0 <=
+ * shard[i] < n_shards); returns 0, or -1 when out of memory. */
+int dsg_shard_of_gaits(const dsg_config *cfg, const dsg_run_options *o, int n_shards, int *shard);
 
 /* Warm-start chains: from[i] is the index of the gait gait i starts from, or -1. */
 void dsg_warm_chains(const dsg_config *cfg, int chain_length, int warm, int *from);

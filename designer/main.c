@@ -4,12 +4,16 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "dsg_config.h"
 #include "dsg_finish.h"
 #include "dsg_freq.h"
 #include "dsg_io.h"
+#include "dsg_merge.h"
+#include "dsg_provenance.h"
 #include "dsg_run.h"
+#include "dsg_shard.h"
 #include "dsg_summary.h"
 
 /* Set by SIGINT/SIGTERM: the run stops between gaits and keeps the previous results. */
@@ -28,11 +32,14 @@ static void on_signal(int sig)
 
 static void usage(FILE *f)
 {
-    fputs("usage: gaitdesign run [CONFIG] [--out DIR] [--jobs N] [--quiet]\n"
-          "       gaitdesign analyze [CONFIG] [--out DIR] [--quiet]\n"
-          "CONFIG defaults to the built-in copy of configs/paper.yaml; DIR to\n"
-          "outputs/<library>.\n",
-          f);
+    fputs(
+        "usage: gaitdesign run [CONFIG] [--out DIR] [--jobs N] [--shard K/N | --merge] [--quiet]\n"
+        "       gaitdesign analyze [CONFIG] [--out DIR] [--quiet]\n"
+        "       gaitdesign merge DIR [--quiet]\n"
+        "CONFIG defaults to the built-in copy of configs/paper.yaml; DIR to\n"
+        "outputs/<library>. --shard K/N runs part K (0 <= K < N) of the library; merge\n"
+        "(or run --merge) joins the parts in DIR into its summary, plots and report.\n",
+        f);
 }
 
 typedef struct {
@@ -41,6 +48,8 @@ typedef struct {
     const char *out;
     int jobs;
     int quiet;
+    int shard, n_shards; /* n_shards 0: the whole library */
+    int merge;           /* run --merge, or the merge command */
 } cli_args;
 
 static int parse_args(int argc, char **argv, cli_args *a)
@@ -49,7 +58,9 @@ static int parse_args(int argc, char **argv, cli_args *a)
     if (argc < 2)
         return -1;
     a->command = argv[1];
-    if (strcmp(a->command, "run") != 0 && strcmp(a->command, "analyze") != 0) {
+    int is_run = strcmp(a->command, "run") == 0;
+    a->merge = strcmp(a->command, "merge") == 0;
+    if (!is_run && !a->merge && strcmp(a->command, "analyze") != 0) {
         fprintf(stderr, "gaitdesign: unknown command '%s'\n", a->command);
         return -1;
     }
@@ -65,6 +76,13 @@ static int parse_args(int argc, char **argv, cli_args *a)
                 return -1;
             }
             a->jobs = (int)j;
+        } else if (strcmp(argv[i], "--shard") == 0 && i + 1 < argc && is_run) {
+            if (dsg_shard_parse(argv[++i], &a->shard, &a->n_shards)) {
+                fprintf(stderr, "gaitdesign: --shard takes K/N with 0 <= K < N\n");
+                return -1;
+            }
+        } else if (strcmp(argv[i], "--merge") == 0 && is_run) {
+            a->merge = 1;
         } else if (strcmp(argv[i], "--quiet") == 0) {
             a->quiet = 1;
         } else if (argv[i][0] == '-') {
@@ -76,6 +94,55 @@ static int parse_args(int argc, char **argv, cli_args *a)
             fprintf(stderr, "gaitdesign: more than one CONFIG ('%s')\n", argv[i]);
             return -1;
         }
+    }
+    if (a->merge && a->n_shards) {
+        fprintf(stderr, "gaitdesign: --shard runs a part, --merge joins them: give one\n");
+        return -1;
+    }
+    if (strcmp(a->command, "merge") == 0 && !a->config) {
+        fprintf(stderr, "gaitdesign: merge needs the output directory of the shards\n");
+        return -1;
+    }
+    return 0;
+}
+
+/* The shard's gaits that did not finish, after an interrupt (all gaits: n_shards 0). */
+static void name_unfinished(const dsg_config *cfg, const int *done, const int *shard_of, int k)
+{
+    int n_done = 0, n_mine = 0;
+    for (int i = 0; i < cfg->n_gaits; i++) {
+        n_mine += !shard_of || shard_of[i] == k;
+        n_done += done[i];
+    }
+    fprintf(stderr, "gaitdesign: interrupted after %d of %d gaits; not finished:", n_done, n_mine);
+    for (int i = 0; i < cfg->n_gaits; i++)
+        if (!done[i] && (!shard_of || shard_of[i] == k))
+            fprintf(stderr, " %s", cfg->gaits[i].name);
+    fputc('\n', stderr);
+}
+
+/* The rows of a shard's gaits, in order, for its table on stdout. */
+static void print_shard_summary(const dsg_config *cfg, const dsg_row *rows, const int *done)
+{
+    dsg_row *mine = malloc((size_t)(cfg->n_gaits ? cfg->n_gaits : 1) * sizeof *mine);
+    if (!mine)
+        return;
+    int n = 0;
+    for (int i = 0; i < cfg->n_gaits; i++)
+        if (done[i])
+            mine[n++] = rows[i];
+    dsg_print_summary(stdout, mine, n);
+    free(mine);
+}
+
+/* DIR/config.yaml and DIR/run.yaml; a failure is reported and makes the exit status 2. */
+static int record_run(const char *dir, const dsg_config *cfg, const dsg_run_record *rec)
+{
+    char err[1024];
+    if (dsg_write_config_copy(dir, cfg, err, sizeof err) ||
+        dsg_write_run_record(dir, cfg, rec, err, sizeof err)) {
+        fprintf(stderr, "gaitdesign: %s\n", err);
+        return -1;
     }
     return 0;
 }
@@ -91,6 +158,14 @@ int main(int argc, char **argv)
         usage(stderr);
         return 2;
     }
+    if (strcmp(a.command, "merge") == 0)
+        return dsg_merge_library(a.config, NULL, a.quiet ? NULL : stderr, argc, argv);
+    dsg_run_record rec = {.argc = argc,
+                          .argv = argv,
+                          .shard = a.shard,
+                          .n_shards = a.n_shards,
+                          .start = time(NULL),
+                          .status = "running"};
     dsg_config cfg;
     char err[1024];
     int st = a.config
@@ -101,6 +176,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "gaitdesign: %s\n", err);
         return 2;
     }
+    rec.n_gaits = cfg.n_gaits;
     char dir[1024];
     if (a.out)
         snprintf(dir, sizeof dir, "%s", a.out);
@@ -111,14 +187,45 @@ int main(int argc, char **argv)
         dsg_config_free(&cfg);
         return 2;
     }
+    if (a.merge) {
+        int rc = dsg_merge_library(dir, &cfg, a.quiet ? NULL : stderr, argc, argv);
+        dsg_config_free(&cfg);
+        return rc;
+    }
+    /* A shard records itself in its part (DIR/shards/K-of-N), the library's files being
+     * the merge's. */
+    char rec_dir[1100];
+    snprintf(rec_dir, sizeof rec_dir, "%s", dir);
+    if (a.n_shards) {
+        dsg_shard_dir(rec_dir, sizeof rec_dir, dir, a.shard, a.n_shards);
+        if (dsg_shard_begin(dir, a.shard, a.n_shards, err, sizeof err)) {
+            fprintf(stderr, "gaitdesign: %s\n", err);
+            dsg_config_free(&cfg);
+            return 2;
+        }
+    }
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
 
-    dsg_row *rows = calloc((size_t)cfg.n_gaits, sizeof *rows);
-    if (!rows) {
+    size_t n = (size_t)(cfg.n_gaits ? cfg.n_gaits : 1);
+    dsg_row *rows = calloc(n, sizeof *rows);
+    int *done = calloc(n, sizeof *done), *gait_failed = calloc(n, sizeof *gait_failed);
+    int *shard_of = a.n_shards ? calloc(n, sizeof *shard_of) : NULL;
+    dsg_run_options ro = dsg_run_options_default();
+    if (!rows || !done || !gait_failed || (a.n_shards && !shard_of) ||
+        (shard_of && dsg_shard_of_gaits(&cfg, &ro, a.n_shards, shard_of))) {
         fprintf(stderr, "gaitdesign: out of memory\n");
+        free(rows);
+        free(done);
+        free(gait_failed);
+        free(shard_of);
         dsg_config_free(&cfg);
         return 2;
+    }
+    if (shard_of) {
+        rec.n_gaits = 0;
+        for (int i = 0; i < cfg.n_gaits; i++)
+            rec.n_gaits += shard_of[i] == a.shard;
     }
     int failed = 0;
     for (int i = 0; i < cfg.n_gaits; i++)
@@ -134,34 +241,53 @@ int main(int argc, char **argv)
             fprintf(stderr, "wrote %s/analysis.csv\n", dir);
         }
         rc = rc ? rc : failed;
+        rec.status = "finished";
     } else {
-        int *done = calloc((size_t)(cfg.n_gaits ? cfg.n_gaits : 1), sizeof *done);
-        dsg_run_options ro = dsg_run_options_default();
         ro.jobs = a.jobs;
+        ro.shard = a.shard;
+        ro.n_shards = a.n_shards;
+        ro.gait_failed = gait_failed;
         ro.progress = a.quiet ? NULL : stderr;
         ro.interrupted = &interrupted;
-        int nf = done ? dsg_run_library(&cfg, dir, &ro, rows, done, err, sizeof err) : -1;
+        /* A shard says at once that it started (the merge names a part that never ends); a
+         * whole run records itself with its results. */
+        int nf = a.n_shards && record_run(rec_dir, &cfg, &rec)
+                     ? -2
+                     : dsg_run_library(&cfg, dir, &ro, rows, done, err, sizeof err);
         if (nf < 0) {
-            fprintf(stderr, "gaitdesign: %s\n", done ? err : "out of memory");
-            free(done);
+            if (nf == -1)
+                fprintf(stderr, "gaitdesign: %s\n", err);
             free(rows);
+            free(done);
+            free(gait_failed);
+            free(shard_of);
             dsg_config_free(&cfg);
             return 2;
         }
         failed |= nf > 0;
+        for (int i = 0; i < cfg.n_gaits; i++)
+            rec.n_failed += gait_failed[i];
         if (interrupted) {
             dsg_remove_temporaries(dir);
-            int n_done = 0;
-            for (int i = 0; i < cfg.n_gaits; i++)
-                n_done += done[i];
-            fprintf(stderr, "gaitdesign: interrupted after %d of %d gaits; not finished:", n_done,
-                    cfg.n_gaits);
-            for (int i = 0; i < cfg.n_gaits; i++)
-                if (!done[i])
-                    fprintf(stderr, " %s", cfg.gaits[i].name);
-            fprintf(stderr, "\ngaitdesign: summary.csv and analysis.csv were left as they "
-                            "were\n");
+            name_unfinished(&cfg, done, shard_of, a.shard);
+            if (!a.n_shards)
+                fprintf(stderr, "gaitdesign: summary.csv and analysis.csv were left as they "
+                                "were\n");
+            rec.status = "interrupted";
             rc = 130;
+        } else if (a.n_shards) {
+            print_shard_summary(&cfg, rows, done);
+            if (dsg_shard_save(dir, a.shard, a.n_shards, &cfg, rows, done, gait_failed, err,
+                               sizeof err)) {
+                fprintf(stderr, "gaitdesign: %s\n", err);
+                rc = 2;
+            } else {
+                if (!a.quiet)
+                    fprintf(stderr, "wrote the rows of shard %d/%d to %s\n", a.shard, a.n_shards,
+                            rec_dir);
+                rc = failed;
+            }
+            rec.status = rc == 2 ? "incomplete" : "finished";
         } else {
             dsg_print_summary(stdout, rows, cfg.n_gaits);
             if (dsg_finish_library(dir, &cfg, rows, done, a.quiet ? NULL : stderr, err,
@@ -171,10 +297,17 @@ int main(int argc, char **argv)
             } else {
                 rc = failed;
             }
+            rec.status = rc == 2 ? "incomplete" : "finished";
         }
-        free(done);
     }
+    rec.end = time(NULL);
+    if (rc != 130 || a.n_shards)
+        if (record_run(rec_dir, &cfg, &rec) && rc != 130)
+            rc = 2;
     free(rows);
+    free(done);
+    free(gait_failed);
+    free(shard_of);
     dsg_config_free(&cfg);
     return rc;
 }

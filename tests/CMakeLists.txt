@@ -39,3 +39,8 @@ if(VALGRIND_PROGRAM AND NOT GD_SANITIZE AND NOT GD_FUZZ)
   set_tests_properties(valgrind_run PROPERTIES LABELS valgrind TIMEOUT 600)
 endif()
 add_test(NAME failure_paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failure_test.sh $<TARGET_FILE:gaitdesign>)
+
+# Shards and their merge (SPEC 9.6) against one run of the same library.
+add_test(NAME shards_merge COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shard_test.sh $<TARGET_FILE:gaitdesign>
+                                   ${CMAKE_CURRENT_SOURCE_DIR}/scale/shards.yaml)
+set_tests_properties(shards_merge PROPERTIES TIMEOUT 300)

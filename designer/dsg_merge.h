@@ -1,0 +1,19 @@
+/* The merge of a sharded library (SPEC 9.6): the parts in DIR/shards joined into the
+ * summary, analysis, plots and report of the whole library, as one run would write them. */
+#ifndef DSG_MERGE_H
+#define DSG_MERGE_H
+
+#include <stdio.h>
+
+#include "dsg_config.h"
+
+/* Merges the parts in dir. cfg: the config the parts must have run, or NULL to take theirs
+ * (DIR/shards/K-of-N/config.yaml). The gaits of a missing or unfinished part keep their
+ * analysis and the status "shard:missing"; each such part is named on stderr. Progress
+ * notes go to msg (may be NULL), the summary table to stdout. Returns the exit status of
+ * SPEC 6: 0 every gait done, 1 a gait failed or a part is missing, 2 parts that cannot be
+ * merged (message on stderr). argv: the command line for DIR/run.yaml. */
+int dsg_merge_library(const char *dir, const dsg_config *cfg, FILE *msg, int argc,
+                      char *const *argv);
+
+#endif

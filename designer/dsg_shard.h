@@ -1,0 +1,39 @@
+/* Shards of a library (SPEC 9.6). `run --shard K/N` runs part K of N (whole warm-start
+ * chains, dsg_shard_of_gaits) and leaves its rows in DIR/shards/K-of-N/rows.bin next to its
+ * config.yaml and run.yaml; the per-gait files go to DIR as in any run. The merge reads
+ * the parts back into the rows of the whole library. */
+#ifndef DSG_SHARD_H
+#define DSG_SHARD_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "dsg_config.h"
+#include "dsg_summary.h"
+
+/* Parses "K/N" (0 <= K < N <= 100000). Returns 0, or -1. */
+int dsg_shard_parse(const char *text, int *k, int *n);
+
+/* DIR/shards/K-of-N into buf. */
+void dsg_shard_dir(char *buf, size_t len, const char *dir, int k, int n);
+
+/* Creates the part's directory and drops its old rows, so that a part that does not
+ * finish is seen as such. Returns 0, or -1 with a message. */
+int dsg_shard_begin(const char *dir, int k, int n, char *err, size_t errlen);
+
+/* Writes the part's rows: those with done[i] set, with failed[i]. Returns 0, or -1. */
+int dsg_shard_save(const char *dir, int k, int n, const dsg_config *cfg, const dsg_row *rows,
+                   const int *done, const int *failed, char *err, size_t errlen);
+
+/* The parts found in DIR/shards: their count N (all parts must agree on it), and the text
+ * of their config (all identical), malloc'ed into *text. Returns 0, or -1 with a message. */
+int dsg_shard_find(const char *dir, int *n, char **text, size_t *len, char *path, size_t pathlen,
+                   char *err, size_t errlen);
+
+/* Reads part k of n into rows, done and failed (entries of its gaits only). Returns 0; 1
+ * when the part has no rows (reason in err: never started, or did not finish); -1 when
+ * its rows do not belong to cfg or to this build (reason in err). */
+int dsg_shard_load(const char *dir, int k, int n, const dsg_config *cfg, dsg_row *rows, int *done,
+                   int *failed, char *err, size_t errlen);
+
+#endif
