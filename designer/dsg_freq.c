@@ -49,6 +49,7 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
     row->omega_nl = r.omega_nl;
     row->amp_nl = r.amp_nl;
     row->nl_spread = r.spread;
+    row->stick_fraction = r.stick_fraction;
     row->sim_events = r.stats.events;
     row->sim_steps = r.stats.steps;
     row->sim_rhs = r.stats.rhs_evals;

@@ -66,6 +66,7 @@ const dsg_summary_column dsg_summary_columns[] = {
     NUM("effort_at_lin", "N m", effort_at_lin, NULL, 0),
     NUM("effort_at_ql", "N m", effort_at_ql, NULL, 0),
     NUM("effort_at_nl", "N m", effort_at_nl, NULL, 0),
+    NUM("stick_fraction", "", stick_fraction, NULL, 0),
 };
 const int dsg_n_summary_columns = (int)(sizeof dsg_summary_columns / sizeof dsg_summary_columns[0]);
 

@@ -50,8 +50,9 @@ typedef struct {
     long sim_events, sim_steps, sim_rhs, sim_jac; /* CVODE, the omega_nl simulation */
     /* N m, the optimum with T fixed at 2 pi / omega_lin, omega_ql, omega_nl (SPEC 9.2) */
     double effort_at_lin, effort_at_ql, effort_at_nl;
-    double wall_ms;  /* wall time of the whole gait (optimiser and simulations) */
-    char status[96]; /* "ok" or a short reason */
+    double stick_fraction; /* largest fraction of a natural cycle a leg spends stuck (SPEC 9.4) */
+    double wall_ms;        /* wall time of the whole gait (optimiser and simulations) */
+    char status[96];       /* "ok" or a short reason */
 } dsg_row;
 
 typedef enum { DSG_COL_NUM, DSG_COL_INT, DSG_COL_LONG, DSG_COL_TEXT } dsg_col_type;

@@ -63,7 +63,8 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
                              .t_end = TRACK_CYCLES * T,
                              .sample_dt = T / SAMPLES_PER_CYCLE,
                              .integrator = cfg->sim_integrator,
-                             .rtol = cfg->sim_rtol};
+                             .rtol = cfg->sim_rtol,
+                             .max_stuck = 2.0 * T};
     dyn_track_run run;
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);

@@ -46,6 +46,19 @@ void dyn_natural_turn(void *ctx, double t, const double x[4], const double *xc, 
     dyn_sim_append(&fb->turn_eta, &fb->n_turn_eta, &fb->cap_turn_eta, fabs(eta));
 }
 
+/* Largest fraction of [a, b] one leg spends stuck, from a log's stuck intervals. */
+static double stuck_fraction(const dyn_sim_log *log, double a, double b)
+{
+    double in[2] = {0.0, 0.0};
+    for (int k = 0; k + 2 < log->n_stuck; k += 3) {
+        int leg = (int)log->stuck[k];
+        double t0 = fmax(log->stuck[k + 1], a), t1 = fmin(log->stuck[k + 2], b);
+        if (t1 > t0)
+            in[leg] += t1 - t0;
+    }
+    return fmax(in[0], in[1]) / (b - a);
+}
+
 /* omega_nl and amp_nl of the last `cycles` periods of a log; returns the spread. */
 static double measure_tail(const dyn_sim_log *log, const dyn_natural_fb *fb, int cycles,
                            dyn_nl_result *r)
@@ -53,6 +66,7 @@ static double measure_tail(const dyn_sim_log *log, const dyn_natural_fb *fb, int
     int last = log->n_crossings - 1;
     double T = (log->crossings[last] - log->crossings[last - cycles]) / cycles;
     r->omega_nl = 2.0 * M_PI / T;
+    r->stick_fraction = stuck_fraction(log, log->crossings[last - cycles], log->crossings[last]);
     /* Mean gait-mode amplitude over the turning points of the measured cycles. */
     double amp = 0.0;
     int k0 = fb->n_turn_eta > 2 * cycles ? fb->n_turn_eta - 2 * cycles : 0;
@@ -70,6 +84,8 @@ static double measure_tail(const dyn_sim_log *log, const dyn_natural_fb *fb, int
 
 static void add_stats(dyn_sim_stats *sum, const dyn_sim_stats *st)
 {
+    sum->stuck_time[0] += st->stuck_time[0];
+    sum->stuck_time[1] += st->stuck_time[1];
     sum->status = st->status;
     sum->steps += st->steps;
     sum->rhs_evals += st->rhs_evals;
@@ -85,7 +101,7 @@ dyn_sim_status dyn_measure_omega_nl(const dyn_nl_setup *p, dyn_nl_result *r)
     const dyn_contact *c = p->contact;
     int cycles = p->cycles;
     memset(r, 0, sizeof *r);
-    r->omega_nl = r->amp_nl = r->spread = NAN;
+    r->omega_nl = r->amp_nl = r->spread = r->stick_fraction = NAN;
     dyn_natural_fb fb = {.model = p->model,
                          .z = {1.0, p->mode[1] / p->mode[0]},
                          .alpha = c->alpha,
@@ -106,6 +122,7 @@ dyn_sim_status dyn_measure_omega_nl(const dyn_nl_setup *p, dyn_nl_result *r)
      * only the amplitude regulation and the other mode's residue have to settle. */
     double x0[4] = {c->alpha * fb.z[0], c->alpha * fb.z[1], 0.0, 0.0};
     double T0 = 2.0 * M_PI / p->omega0;
+    s.max_stuck = 2.0 * T0; /* a leg stuck through two whole cycles: no gait */
     /* Chunks of a couple more cycles than are measured, each tested for one periodic orbit.
      * Near the edge of stability (a walking gait with a large F_w) the in-phase mode,
      * damped only by mu, can take minutes to die out: up to 260 s in all. */
@@ -133,5 +150,7 @@ dyn_sim_status dyn_measure_omega_nl(const dyn_nl_setup *p, dyn_nl_result *r)
             break;
     }
     free(fb.turn_eta);
+    if (r->stats.status == DYN_SIM_SLIDING)
+        r->stick_fraction = fmax(r->stats.stuck_time[0], r->stats.stuck_time[1]) / r->stats.t_end;
     return r->stats.status;
 }

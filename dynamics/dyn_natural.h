@@ -47,11 +47,13 @@ typedef struct {
 } dyn_nl_setup;
 
 typedef struct {
-    double omega_nl;     /* rad/s */
-    double amp_nl;       /* rad, mean gait-mode amplitude at the turning points */
-    double spread;       /* largest relative deviation of a measured period from their mean, or of
-                          * a turning amplitude from amp_nl (of alpha): 0 on a periodic orbit */
-    dyn_sim_stats stats; /* summed over the whole simulation */
+    double omega_nl;       /* rad/s */
+    double amp_nl;         /* rad, mean gait-mode amplitude at the turning points */
+    double spread;         /* largest relative deviation of a measured period from their mean, or of
+                            * a turning amplitude from amp_nl (of alpha): 0 on a periodic orbit */
+    double stick_fraction; /* largest fraction of the measured cycles one leg spends stuck (of
+                            * the simulated time when a leg stuck for good: DYN_SIM_SLIDING) */
+    dyn_sim_stats stats;   /* summed over the whole simulation */
 } dyn_nl_result;
 
 /* omega_nl and amp_nl: simulates the natural-oscillation feedback from the gait mode at

@@ -43,8 +43,25 @@ static void cb_jac(void *ctx, double t, const double *x, double *J)
 
 static void cb_roots(void *ctx, double t, const double *x, double *g)
 {
-    (void)t;
-    dyn_sim_modes_roots(ctx, x, g);
+    dyn_sim_modes_roots(ctx, t, x, g);
+}
+
+/* Stuck intervals: opened when a leg sticks, closed (logged, timed) when it leaves. */
+static void track_stuck(const dyn_sim_modes *c, const int was[2], double t, double since[2],
+                        dyn_sim_log *log, dyn_sim_stats *st)
+{
+    for (int i = 0; i < 2; i++) {
+        if (!was[i] && c->stuck[i])
+            since[i] = t;
+        if (was[i] && !c->stuck[i]) {
+            st->stuck_time[i] += t - since[i];
+            if (log) {
+                dyn_sim_append(&log->stuck, &log->n_stuck, &log->cap_stuck, i);
+                dyn_sim_append(&log->stuck, &log->n_stuck, &log->cap_stuck, since[i]);
+                dyn_sim_append(&log->stuck, &log->n_stuck, &log->cap_stuck, t);
+            }
+        }
+    }
 }
 
 int dyn_sim_append(double **v, int *n, int *cap, double x)
@@ -66,6 +83,7 @@ void dyn_sim_log_free(dyn_sim_log *log)
     free(log->crossings);
     free(log->turn_q1);
     free(log->crossing_x);
+    free(log->stuck);
     memset(log, 0, sizeof *log);
 }
 
@@ -147,11 +165,13 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
     void *mem = ig->alloc(&sys, t, x, t_stop, s->rtol, s->atol, err, errlen);
     if (!mem)
         return -1;
-    double g_prev[DYN_N_ROOTS], g_now[DYN_N_ROOTS];
+    double g_prev[DYN_N_ROOTS], g_now[DYN_N_ROOTS], since[2] = {t, t};
+    const int none[2] = {0, 0};
+    track_stuck(&c, none, t, since, log, st);
     st->status = DYN_SIM_OK;
     long quick_events = 0;
     double t_last_event = -1.0;
-    dyn_sim_modes_roots(&c, x, g_prev);
+    dyn_sim_modes_roots(&c, t, x, g_prev);
     /* Samples on the grid of multiples of sample_dt in [t0, t_end), also when resuming at
      * t0 > 0. */
     int sampled = s->on_sample && s->sample_dt > 0.0;
@@ -178,7 +198,15 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
             break;
         }
         emit_samples(&c, ig, mem, t, &next_sample, end_sample);
-        dyn_sim_modes_roots(&c, x, g_now);
+        dyn_sim_modes_roots(&c, t, x, g_now);
+        for (int i = 0; i < 2; i++) {
+            if (c.stuck[i] && s->max_stuck > 0.0 && t - since[i] > s->max_stuck) {
+                st->status = DYN_SIM_SLIDING;
+                snprintf(err, errlen, "leg %d stuck since t = %g s", i + 1, since[i]);
+            }
+        }
+        if (st->status != DYN_SIM_OK)
+            break;
         if (flag == DYN_STEP_STOP && next_bp < n_bp && t >= bp[next_bp]) {
             /* A breakpoint of the disturbance: switch it and start afresh. */
             c.dist_on = !c.dist_on;
@@ -188,7 +216,7 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
                 st->status = DYN_SIM_SOLVER_ERROR;
                 break;
             }
-            dyn_sim_modes_roots(&c, x, g_prev);
+            dyn_sim_modes_roots(&c, t, x, g_prev);
             continue;
         }
         if (flag != DYN_STEP_ROOT) {
@@ -210,11 +238,10 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
             restart = 1; /* the feedback may have jumped */
         }
         if (dyn_sim_modes_contact_event(&c, found)) {
-            dyn_sim_modes_update(&c, x, found);
-            for (int i = 0; i < 2; i++)
-                if (found[DYN_ROOT_V + i] && dyn_sim_modes_sticks(&c, t, x, i))
-                    st->status = DYN_SIM_SLIDING;
-            /* Events piling up at one instant are a sliding mode the test above missed. */
+            const int was[2] = {c.stuck[0], c.stuck[1]};
+            dyn_sim_modes_update(&c, t, x, found);
+            track_stuck(&c, was, t, since, log, st);
+            /* Events piling up at one instant: a mode that chatters. */
             quick_events = (t - t_last_event < 1e-9) ? quick_events + 1 : 0;
             t_last_event = t;
             if (quick_events > 50)
@@ -235,8 +262,11 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
             st->status = DYN_SIM_SOLVER_ERROR;
             break;
         }
-        dyn_sim_modes_roots(&c, x, g_prev);
+        dyn_sim_modes_roots(&c, t, x, g_prev);
     }
+    const int at_end[2] = {c.stuck[0], c.stuck[1]};
+    c.stuck[0] = c.stuck[1] = 0;
+    track_stuck(&c, at_end, t, since, log, st);
     st->t_end = t;
     memcpy(st->x_end, x, 4 * sizeof *x);
     memcpy(st->xc_end, x + 4, (size_t)s->n_ctrl * sizeof *x);

@@ -48,12 +48,15 @@ typedef enum { DYN_SIM_OK, DYN_SIM_SLIDING, DYN_SIM_SOLVER_ERROR, DYN_SIM_LIMIT 
 const char *dyn_sim_status_text(dyn_sim_status s);
 
 /* What a simulation records: the times of the increasing zero crossings of q1 - q2 with
- * the state there, and q1 at every velocity reversal of leg 1. */
+ * the state there, q1 at every velocity reversal of leg 1, and the stuck intervals. */
 typedef struct {
     double *crossings; /* s */
     int n_crossings, cap_crossings;
     double *crossing_x; /* DYN_SIM_NX per crossing: plant state, then controller states */
     int n_crossing_x, cap_crossing_x;
+    double *stuck; /* (leg 0 or 1, t_in, t_out) per stuck interval (one still open at the end
+                    * closes there) */
+    int n_stuck, cap_stuck;
     double *turn_q1; /* rad */
     int n_turns, cap_turns;
 } dyn_sim_log;
@@ -78,7 +81,11 @@ typedef struct {
     double sample_dt;
     void (*on_sample)(void *ctx, double t, const double x[4], const double *xc, const double u[2]);
     const dyn_sim_integrator *integrator; /* NULL: the default */
-    double t0;                            /* s, time of the initial state */
+    double sigma_v;   /* rad/s; > 0: the smoothed switch c = (1 - tanh(v / sigma_v)) / 2 instead
+                       * of the exact one (no velocity events, no stuck mode; for comparison) */
+    double max_stuck; /* s, a leg stuck longer than this is no gait: DYN_SIM_SLIDING (0: no
+                       * limit) */
+    double t0;        /* s, time of the initial state */
     double rtol, atol;
     long max_events; /* stop with DYN_SIM_LIMIT beyond this */
     long max_steps;  /* the same for integrator steps (0: 5 000 000): a motion that chatters
@@ -91,8 +98,9 @@ typedef struct {
     double x_end[4];
     double xc_end[DYN_SIM_MAX_CTRL];
     long steps, rhs_evals, jac_evals, events;
-    double max_straddle; /* largest |g| of a contact root function of opposite sign at the
-                          * two ends of one step: 0 when every switch lands on its event */
+    double stuck_time[2]; /* s, each leg's time in the stuck mode */
+    double max_straddle;  /* largest |g| of a contact root function of opposite sign at the
+                           * two ends of one step: 0 when every switch lands on its event */
 } dyn_sim_stats;
 
 /* Simulates from x0 (and ctrl_x0) at t0 to t_end (s). Fills log (may be NULL) and stats. Returns 0,

@@ -3,12 +3,12 @@
 #include <math.h>
 #include <string.h>
 
-/* Exact contact torque (2) and d tau / dq with the mode held. */
-static void held_torque(const dyn_sim_modes *c, int i, double q, double *tau, double *dtau)
+/* Torque (2) of leg i with its contact on and its region held, and d tau / dq. */
+static void contact_torque(const dyn_sim_modes *c, int i, double q, double *tau, double *dtau)
 {
     const dyn_contact *k = c->k;
     *tau = *dtau = 0.0;
-    if (k->type == DYN_GAIT_FREE || !c->contact[i] || c->region[i] == DYN_REGION_FLIGHT)
+    if (k->type == DYN_GAIT_FREE || c->region[i] == DYN_REGION_FLIGHT)
         return;
     double l = k->leg_length, sq = sin(q), cq = cos(q);
     if (c->region[i] == DYN_REGION_SATURATED) {
@@ -20,6 +20,29 @@ static void held_torque(const dyn_sim_modes *c, int i, double q, double *tau, do
     double phi = k->gamma * l * (k->eps - h), dphi = -k->gamma * l * sq;
     *tau = l * sq * phi;
     *dtau = l * (cq * phi + sq * dphi);
+}
+
+/* Torque of leg i with the mode held and its slopes in q_i and q_i': the contact on or off,
+ * or the smoothed switch c(v) = (1 - tanh(v / sigma_v)) / 2; a stuck leg's share comes
+ * from the Filippov combination (stuck_field), not from here. */
+static void held_torque(const dyn_sim_modes *c, int i, double q, double v, double *tau,
+                        double *dtau_q, double *dtau_v)
+{
+    *tau = *dtau_q = *dtau_v = 0.0;
+    double sigma = c->s->sigma_v;
+    if (!(sigma > 0.0) && (c->stuck[i] || !c->contact[i]))
+        return;
+    double t_on, d_on;
+    contact_torque(c, i, q, &t_on, &d_on);
+    if (!(sigma > 0.0)) {
+        *tau = t_on;
+        *dtau_q = d_on;
+        return;
+    }
+    double th = tanh(v / sigma), sw = 0.5 * (1.0 - th);
+    *tau = sw * t_on;
+    *dtau_q = sw * d_on;
+    *dtau_v = -0.5 * (1.0 - th * th) / sigma * t_on;
 }
 
 /* Total applied torque: feedback plus the disturbance, with the feedback's Jacobians. */
@@ -44,26 +67,106 @@ void dyn_sim_modes_torque(const dyn_sim_modes *c, double t, const double *x, dou
     applied(c, t, x, u, du, NULL);
 }
 
+/* The Filippov combination of the stuck legs (SPEC 9.4): each stuck leg j carries the share
+ * c_j of its contact torque that holds q_j'' = 0; f comes in with their contact off and
+ * leaves with the shares added. cs (may be NULL) receives c (0 for a leg not stuck). */
+static void stuck_field(const dyn_sim_modes *c, const double *x, double *f, double cs[2])
+{
+    const dyn_model *m = c->s->model;
+    double d[2][2] = {{0.0, 0.0}, {0.0, 0.0}}, share[2] = {0.0, 0.0}; /* d[j]: q'' per unit c_j */
+    for (int j = 0; j < 2; j++) {
+        if (!c->stuck[j])
+            continue;
+        double tau, dtau;
+        contact_torque(c, j, x[j], &tau, &dtau);
+        for (int k = 0; k < 2; k++)
+            d[j][k] = m->Jinv[k][j] * tau;
+    }
+    if (c->stuck[0] && c->stuck[1]) {
+        double det = d[0][0] * d[1][1] - d[1][0] * d[0][1];
+        share[0] = (-f[2] * d[1][1] + f[3] * d[1][0]) / det;
+        share[1] = (-f[3] * d[0][0] + f[2] * d[0][1]) / det;
+    } else {
+        for (int j = 0; j < 2; j++)
+            if (c->stuck[j])
+                share[j] = -f[2 + j] / d[j][j];
+    }
+    for (int j = 0; j < 2; j++)
+        for (int k = 0; k < 2; k++)
+            f[2 + k] += share[j] * d[j][k];
+    for (int j = 0; j < 2; j++) {
+        if (c->stuck[j])
+            f[j] = f[2 + j] = 0.0; /* held at q_j' = 0 exactly */
+        if (cs)
+            cs[j] = share[j];
+    }
+}
+
+static void field_values(const dyn_sim_modes *c, double t, const double *x, double *f)
+{
+    const dyn_sim_setup *s = c->s;
+    double u[2], du[2][4];
+    applied(c, t, x, u, du, NULL);
+    double tau[2], dq[2], dv[2];
+    for (int i = 0; i < 2; i++)
+        held_torque(c, i, x[i], x[2 + i], &tau[i], &dq[i], &dv[i]);
+    dyn_model_field(s->model, x, tau, u, f);
+    if (c->stuck[0] || c->stuck[1])
+        stuck_field(c, x, f, NULL);
+    if (s->n_ctrl)
+        s->ctrl(s->feedback_ctx, t, x, x + 4, f + 4, NULL);
+}
+
+void dyn_sim_modes_stick_share(const dyn_sim_modes *c, double t, const double *x, double cs[2])
+{
+    double f[DYN_SIM_NX], u[2], du[2][4], tau[2], dq[2], dv[2];
+    applied(c, t, x, u, du, NULL);
+    for (int i = 0; i < 2; i++)
+        held_torque(c, i, x[i], x[2 + i], &tau[i], &dq[i], &dv[i]);
+    dyn_model_field(c->s->model, x, tau, u, f);
+    cs[0] = cs[1] = 0.0;
+    if (c->stuck[0] || c->stuck[1])
+        stuck_field(c, x, f, cs);
+}
+
 void dyn_sim_modes_field(const dyn_sim_modes *c, double t, const double *x, double *f, double *J)
 {
     const dyn_sim_setup *s = c->s;
     const dyn_model *m = s->model;
     int n = c->n, nc = s->n_ctrl;
+    if (!J) {
+        field_values(c, t, x, f);
+        return;
+    }
+    if (c->stuck[0] || c->stuck[1]) {
+        /* The shares depend on the whole state: central differences (for BDF's Newton
+         * matrix only). */
+        field_values(c, t, x, f);
+        double xp[DYN_SIM_NX], fp[DYN_SIM_NX], fm[DYN_SIM_NX];
+        for (int k = 0; k < n; k++) {
+            memcpy(xp, x, (size_t)n * sizeof *xp);
+            double h = 1e-7 * (1.0 + fabs(x[k]));
+            xp[k] = x[k] + h;
+            field_values(c, t, xp, fp);
+            xp[k] = x[k] - h;
+            field_values(c, t, xp, fm);
+            for (int r = 0; r < n; r++)
+                J[r * n + k] = (fp[r] - fm[r]) / (2.0 * h);
+        }
+        return;
+    }
     double u[2], du[2][4], du_c[2 * DYN_SIM_MAX_CTRL];
-    applied(c, t, x, u, du, J ? du_c : NULL);
-    double tau[2], dtau[2];
+    applied(c, t, x, u, du, du_c);
+    double tau[2], dtau[2], dtau_v[2];
     for (int i = 0; i < 2; i++)
-        held_torque(c, i, x[i], &tau[i], &dtau[i]);
+        held_torque(c, i, x[i], x[2 + i], &tau[i], &dtau[i], &dtau_v[i]);
     dyn_model_field(m, x, tau, u, f);
     double cjac[DYN_SIM_MAX_CTRL * DYN_SIM_NX];
     if (nc)
-        s->ctrl(s->feedback_ctx, t, x, x + 4, f + 4, J ? cjac : NULL);
-    if (!J)
-        return;
+        s->ctrl(s->feedback_ctx, t, x, x + 4, f + 4, cjac);
     /* The plant's own Jacobian, then the chain rule through the feedback u(x, xc). */
-    const double zero[2] = {0.0, 0.0};
     double f_x[4][4], f_u[4][2];
-    dyn_model_field_jac(m, dtau, zero, f_x, f_u);
+    dyn_model_field_jac(m, dtau, dtau_v, f_x, f_u);
     memset(J, 0, (size_t)(n * n) * sizeof(double));
     for (int r = 0; r < 4; r++) {
         for (int k = 0; k < n; k++) {
@@ -77,19 +180,27 @@ void dyn_sim_modes_field(const dyn_sim_modes *c, double t, const double *x, doub
         memcpy(J + (4 + r) * n, cjac + r * n, (size_t)n * sizeof(double));
 }
 
-void dyn_sim_modes_roots(const dyn_sim_modes *c, const double *x, double *g)
+void dyn_sim_modes_roots(const dyn_sim_modes *c, double t, const double *x, double *g)
 {
     const dyn_contact *k = c->k;
+    int smooth = c->s->sigma_v > 0.0;
+    double cs[2] = {0.0, 0.0};
+    if (c->stuck[0] || c->stuck[1])
+        dyn_sim_modes_stick_share(c, t, x, cs);
     for (int i = 0; i < 2; i++) {
         /* The boundaries of the force law matter only while the contact is on: a leg
          * swinging forward crosses them without a kink (its region is set again from the
-         * state when its contact comes on). */
-        int contact = k->type != DYN_GAIT_FREE && c->contact[i], sat = c->has_sat && c->contact[i];
-        g[DYN_ROOT_V + i] = x[2 + i];
-        g[DYN_ROOT_XC + 2 * i] = contact ? x[i] - k->x_contact : 1.0;
-        g[DYN_ROOT_XC + 2 * i + 1] = contact ? x[i] + k->x_contact : 1.0;
+         * state when its contact comes on). A stuck leg does not move: its roots are its
+         * share c_i reaching 0 or 1. */
+        int on = k->type != DYN_GAIT_FREE && !c->stuck[i] && (c->contact[i] || smooth);
+        int sat = c->has_sat && on;
+        g[DYN_ROOT_V + i] = c->stuck[i] ? 1.0 : x[2 + i];
+        g[DYN_ROOT_XC + 2 * i] = on ? x[i] - k->x_contact : 1.0;
+        g[DYN_ROOT_XC + 2 * i + 1] = on ? x[i] + k->x_contact : 1.0;
         g[DYN_ROOT_XS + 2 * i] = sat ? x[i] - k->x_sat : 1.0;
         g[DYN_ROOT_XS + 2 * i + 1] = sat ? x[i] + k->x_sat : 1.0;
+        g[DYN_ROOT_STICK + 2 * i] = c->stuck[i] ? cs[i] : 1.0;
+        g[DYN_ROOT_STICK + 2 * i + 1] = c->stuck[i] ? 1.0 - cs[i] : 1.0;
     }
     g[DYN_ROOT_GAIT] = x[0] - x[1];
     g[DYN_ROOT_CTRL] = c->s->ctrl_root ? c->s->ctrl_root(c->s->feedback_ctx, x, x + 4) : 1.0;
@@ -99,8 +210,8 @@ int dyn_sim_modes_contact_event(const dyn_sim_modes *c, const int *found)
 {
     if (c->k->type == DYN_GAIT_FREE)
         return 0;
-    for (int r = 0; r < DYN_ROOT_GAIT; r++)
-        if (found[r])
+    for (int r = 0; r < DYN_N_ROOTS; r++)
+        if (found[r] && r != DYN_ROOT_GAIT && r != DYN_ROOT_CTRL)
             return 1;
     return 0;
 }
@@ -128,39 +239,82 @@ void dyn_sim_modes_init(dyn_sim_modes *c, const dyn_sim_setup *s)
 /* Acceleration of leg i with its contact forced on or off, the other modes as they are. */
 static double accel_with(dyn_sim_modes *c, double t, const double *x, int i, int on)
 {
-    int save = c->contact[i];
+    int save = c->contact[i], save_stuck = c->stuck[i];
     double f[DYN_SIM_NX];
     c->contact[i] = on;
-    dyn_sim_modes_field(c, t, x, f, NULL);
+    c->stuck[i] = 0;
+    field_values(c, t, x, f);
     c->contact[i] = save;
+    c->stuck[i] = save_stuck;
     return f[2 + i];
 }
 
-void dyn_sim_modes_start(dyn_sim_modes *c, double t, const double *x)
+/* The same, or where the state is about to be when it is 0 now (a leg at rest under a
+ * torque that is itself just passing zero): the sign is that of the velocity to come. */
+static double accel_ahead(dyn_sim_modes *c, double t, const double *x, int i, int on)
 {
-    dyn_sim_modes_update(c, x, NULL);
+    double a = accel_with(c, t, x, i, on);
+    if (a != 0.0)
+        return a;
+    int save = c->contact[i], save_stuck = c->stuck[i];
+    double f[DYN_SIM_NX], xh[DYN_SIM_NX], h = 1e-6 * (1.0 + fabs(t));
+    c->contact[i] = on;
+    c->stuck[i] = 0;
+    field_values(c, t, x, f);
+    c->contact[i] = save;
+    c->stuck[i] = save_stuck;
+    for (int k = 0; k < c->n; k++)
+        xh[k] = x[k] + h * f[k];
+    return accel_with(c, t + h, xh, i, on);
+}
+
+/* Leg i at q_i' = 0 sticks when the two fields point against each other: contact on
+ * pushes it forward, contact off pulls it back. */
+static int sticks(dyn_sim_modes *c, double t, const double *x, int i)
+{
+    if (c->k->type == DYN_GAIT_FREE || c->s->sigma_v > 0.0 || c->region[i] == DYN_REGION_FLIGHT)
+        return 0;
+    return accel_with(c, t, x, i, 1) > 0.0 && accel_with(c, t, x, i, 0) < 0.0;
+}
+
+void dyn_sim_modes_start(dyn_sim_modes *c, double t, double *x)
+{
+    dyn_sim_modes_update(c, t, x, NULL);
     /* A root function that is zero at the start is never reported as crossing, so a leg on
-     * a switching surface takes the mode of the side it is moving to: at rest, contact
-     * on if it then swings backward; on a boundary of the force law, the region ahead. */
-    double dir[2];
+     * a switching surface takes the mode of the side it is moving to: at rest, stuck, or
+     * contact on if it then swings backward; on a boundary of the force law, the region
+     * ahead. */
     for (int i = 0; i < 2; i++) {
         if (x[2 + i] == 0.0) {
             c->region[i] = region_of(c, x[i]);
-            c->contact[i] = accel_with(c, t, x, i, 1) < 0.0;
+            c->contact[i] = accel_ahead(c, t, x, i, 1) < 0.0;
         }
     }
     for (int i = 0; i < 2; i++) {
-        dir[i] = x[2 + i] != 0.0 ? x[2 + i] : accel_with(c, t, x, i, c->contact[i]);
-        double ahead = x[i] + (dir[i] > 0.0 ? 1.0 : -1.0) * 1e-12 * (1.0 + fabs(x[i]));
+        double dir = x[2 + i] != 0.0 ? x[2 + i] : accel_ahead(c, t, x, i, c->contact[i]);
+        double ahead = x[i] + (dir > 0.0 ? 1.0 : -1.0) * 1e-12 * (1.0 + fabs(x[i]));
         c->region[i] = region_of(c, ahead);
     }
+    for (int i = 0; i < 2; i++)
+        if (x[2 + i] == 0.0 && sticks(c, t, x, i))
+            c->stuck[i] = 1;
 }
 
-void dyn_sim_modes_update(dyn_sim_modes *c, const double *x, const int *found)
+int dyn_sim_modes_update(dyn_sim_modes *c, double t, double *x, const int *found)
 {
     const dyn_contact *k = c->k;
     int inside = k->x_sat >= k->x_contact ? DYN_REGION_SATURATED : DYN_REGION_SPRING;
     for (int i = 0; i < 2; i++) {
+        if (c->stuck[i]) {
+            /* Leaving the stuck mode: c_i at 1 swings back with the contact on, at 0
+             * forward with it off. */
+            const int *fk = found ? found + DYN_ROOT_STICK + 2 * i : NULL;
+            if (fk && (fk[0] || fk[1])) {
+                c->stuck[i] = 0;
+                c->contact[i] = fk[1] != 0;
+            }
+            continue;
+        }
         c->contact[i] = x[2 + i] < 0.0;
         c->region[i] = region_of(c, x[i]);
         if (!found)
@@ -177,18 +331,14 @@ void dyn_sim_modes_update(dyn_sim_modes *c, const double *x, const int *found)
         if (fs[1])
             c->region[i] = fs[1] > 0 ? DYN_REGION_SATURATED : DYN_REGION_SPRING;
     }
-}
-
-int dyn_sim_modes_sticks(dyn_sim_modes *c, double t, const double *x, int i)
-{
-    int save = c->contact[i];
-    double f[DYN_SIM_NX];
-    c->contact[i] = 1;
-    dyn_sim_modes_field(c, t, x, f, NULL);
-    double a_on = f[2 + i];
-    c->contact[i] = 0;
-    dyn_sim_modes_field(c, t, x, f, NULL);
-    double a_off = f[2 + i];
-    c->contact[i] = save;
-    return a_on > 0.0 && a_off < 0.0;
+    /* A leg whose velocity has just reversed into a sliding mode sticks: held at rest. */
+    int stuck = 0;
+    for (int i = 0; found && i < 2; i++) {
+        if (found[DYN_ROOT_V + i] && sticks(c, t, x, i)) {
+            c->stuck[i] = 1;
+            x[2 + i] = 0.0;
+            stuck++;
+        }
+    }
+    return stuck;
 }

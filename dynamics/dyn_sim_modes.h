@@ -8,14 +8,16 @@
 #include "dyn_sim.h"
 
 /* Root functions: each leg's velocity, its two contact boundaries and two saturation
- * boundaries, the gait crossing q1 - q2 and the controller's own event. */
+ * boundaries, the gait crossing q1 - q2, the controller's own event, and a stuck leg's
+ * Filippov share c and 1 - c. */
 enum {
     DYN_ROOT_V = 0,
     DYN_ROOT_XC = 2,
     DYN_ROOT_XS = 6,
     DYN_ROOT_GAIT = 10,
     DYN_ROOT_CTRL = 11,
-    DYN_N_ROOTS = 12
+    DYN_ROOT_STICK = 12,
+    DYN_N_ROOTS = 16
 };
 enum { DYN_REGION_FLIGHT, DYN_REGION_SPRING, DYN_REGION_SATURATED };
 
@@ -24,6 +26,7 @@ typedef struct {
     const dyn_contact *k;
     int n;          /* 4 + n_ctrl */
     int contact[2]; /* c(q_i') held between events */
+    int stuck[2];   /* held at q_i' = 0 by the Filippov combination (SPEC 9.4) */
     int region[2];
     int has_sat; /* saturation boundary distinct from the contact boundary */
     int dist_on; /* disturbance torque applied, held between breakpoints */
@@ -34,7 +37,7 @@ void dyn_sim_modes_init(dyn_sim_modes *c, const dyn_sim_setup *s);
 
 /* The modes at the start, state x (plant then controller states) at time t, with the
  * disturbance already on or off. */
-void dyn_sim_modes_start(dyn_sim_modes *c, double t, const double *x);
+void dyn_sim_modes_start(dyn_sim_modes *c, double t, double *x);
 
 /* Total applied torque (N m): feedback plus disturbance. */
 void dyn_sim_modes_torque(const dyn_sim_modes *c, double t, const double *x, double u[2]);
@@ -44,17 +47,19 @@ void dyn_sim_modes_torque(const dyn_sim_modes *c, double t, const double *x, dou
 void dyn_sim_modes_field(const dyn_sim_modes *c, double t, const double *x, double *f, double *J);
 
 /* The DYN_N_ROOTS root functions at x. */
-void dyn_sim_modes_roots(const dyn_sim_modes *c, const double *x, double *g);
+void dyn_sim_modes_roots(const dyn_sim_modes *c, double t, const double *x, double *g);
+
+/* Share c_i of its contact torque that holds each stuck leg at rest (0 for a leg that is
+ * not stuck). */
+void dyn_sim_modes_stick_share(const dyn_sim_modes *c, double t, const double *x, double cs[2]);
 
 /* Whether any contact root function is among those found. */
 int dyn_sim_modes_contact_event(const dyn_sim_modes *c, const int *found);
 
 /* Modes after an event: from the state, except that a leg on a boundary takes the side its
- * root function (found, may be NULL) is crossing to. */
-void dyn_sim_modes_update(dyn_sim_modes *c, const double *x, const int *found);
-
-/* Whether leg i, at q_i' = 0, is in a sliding mode: contact on pushes it forward, contact
- * off pulls it back. */
-int dyn_sim_modes_sticks(dyn_sim_modes *c, double t, const double *x, int i);
+ * root function (found, may be NULL) is crossing to; a leg whose velocity reverses into a
+ * sliding mode (contact on pushes it forward, contact off pulls it back) sticks, and its
+ * velocity in x is set to 0. Returns how many legs stuck. */
+int dyn_sim_modes_update(dyn_sim_modes *c, double t, double *x, const int *found);
 
 #endif

@@ -216,6 +216,7 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                        .on_sample = track_sample,
                        .integrator = sc->integrator,
                        .t0 = sc->t0,
+                       .max_stuck = sc->max_stuck,
                        .rtol = sc->rtol > 0.0 ? sc->rtol : DYN_TRACK_RTOL,
                        .atol = 1e-2 * (sc->rtol > 0.0 ? sc->rtol : DYN_TRACK_RTOL),
                        .max_events = 1000000,

@@ -45,7 +45,8 @@ typedef struct {
     double push_u[2];        /* N m */
     double sample_dt;        /* s, spacing of the recorded samples */
     const dyn_sim_integrator *integrator; /* NULL: the default */
-    double rtol; /* relative tolerance, absolute rtol / 100 (0: DYN_TRACK_RTOL) */
+    double rtol;      /* relative tolerance, absolute rtol / 100 (0: DYN_TRACK_RTOL) */
+    double max_stuck; /* s, a leg stuck longer is no gait: DYN_SIM_SLIDING (0: no limit) */
 } dyn_track_scenario;
 
 /* Default relative tolerance of the closed-loop simulations. */

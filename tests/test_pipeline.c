@@ -16,7 +16,9 @@
 #include "dsg_config.h"
 #include "dsg_freq.h"
 #include "dsg_gait.h"
+#include "dsg_optimise.h"
 #include "dsg_outputs.h"
+#include "dsg_track.h"
 
 static void test_builtin_targets(void **state)
 {
@@ -68,8 +70,110 @@ static void test_builtin_targets(void **state)
     assert_int_equal(rmdir(dir), 0);
 }
 
+/* The simulated figures of one solved gait with the config's integrator. */
+static void simulate_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *r)
+{
+    dyn_track_run start;
+    dsg_natural_gait(cfg, gi, r);
+    assert_int_equal(dsg_track_gait(cfg, gi, res, r, &start), 0);
+    dyn_track_run_free(&start);
+}
+
+/* |a - b| relative to the larger of them, or to scale if that is larger: a tracking error
+ * (1e-5 to 1e-2 rad) is a difference of states of size alpha, accurate to rtol alpha. */
+static void assert_close(const char *gait, const char *what, double a, double b, double scale,
+                         double rtol)
+{
+    double d = fabs(a - b) / fmax(fmax(fabs(a), fabs(b)), scale);
+    printf("  %-10s %-22s bdf %.12g erk %.12g rel %.1e\n", gait, what, a, b, d);
+    if (!(d <= rtol))
+        fail_msg("%s %s: bdf %.12g and erk %.12g differ by %.2e relative", gait, what, a, b, d);
+}
+
+/* Two integrators, one answer: at rtol 1e-11 every simulated figure of the built-in library
+ * (omega_nl, amp_nl and the controller's) agrees between CVODE BDF and ARKODE ERK to 1e-6
+ * relative (tracking errors relative to alpha). */
+static void test_integrators_agree(void **state)
+{
+    (void)state;
+    dsg_config cfg;
+    char err[512];
+    assert_int_equal(dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
+                                          "<built-in>", &cfg, err, sizeof err),
+                     0);
+    cfg.sim_rtol = 1e-11;
+    for (int i = 0; i < cfg.n_gaits; i++) {
+        dsg_row r[2];
+        ocp_result res;
+        assert_int_equal(dsg_analyze_gait(&cfg, i, &r[0]), 0);
+        assert_int_equal(dsg_optimise_gait(&cfg, i, NULL, &r[0], &res), 0);
+        r[1] = r[0];
+        const char *names[2] = {"bdf", "erk"};
+        for (int k = 0; k < 2; k++) {
+            cfg.sim_integrator = dyn_sim_integrator_named(names[k]);
+            simulate_gait(&cfg, i, &res, &r[k]);
+            assert_string_equal(r[k].status, "ok");
+            assert_string_equal(r[k].track_status, "ok");
+        }
+        const char *g = cfg.gaits[i].name;
+        double al = cfg.gaits[i].contact.alpha;
+        const struct {
+            const char *name;
+            double a, b, scale;
+        } v[] = {
+            {"omega_nl", r[0].omega_nl, r[1].omega_nl, 0.0},
+            {"amp_nl", r[0].amp_nl, r[1].amp_nl, 0.0},
+            {"track_period", r[0].track_period, r[1].track_period, 0.0},
+            {"track_err_rms", r[0].track_err_rms, r[1].track_err_rms, al},
+            {"track_effort_rms", r[0].track_effort_rms, r[1].track_effort_rms, 0.0},
+            {"track_settle_cycles", r[0].track_settle_cycles, r[1].track_settle_cycles, 0.0},
+            {"track_push_cycles", r[0].track_push_cycles, r[1].track_push_cycles, 0.0},
+            {"track_push_err_peak", r[0].track_push_err_peak, r[1].track_push_err_peak, al},
+            {"track_mis_period", r[0].track_mis_period, r[1].track_mis_period, 0.0},
+            {"track_mis_err_rms", r[0].track_mis_err_rms, r[1].track_mis_err_rms, al},
+            {"track_mis_effort_rms", r[0].track_mis_effort_rms, r[1].track_mis_effort_rms, 0.0}};
+        for (size_t k = 0; k < sizeof v / sizeof v[0]; k++)
+            assert_close(g, v[k].name, v[k].a, v[k].b, v[k].scale, 1e-6);
+        ocp_result_free(&res);
+    }
+    dsg_config_free(&cfg);
+}
+
+/* The weak-spring robot of the sticking issue (leg_stiffness 60, hip_stiffness 150, F_w 200,
+ * alpha 0.5), refused as `sliding` before: now simulated, with omega_nl, the stick fraction
+ * and the controller's figures. */
+static void test_weak_spring_gait(void **state)
+{
+    (void)state;
+    static const char yaml[] = "library: weak\n"
+                               "model: { leg_stiffness: 60, hip_stiffness: 150 }\n"
+                               "gaits:\n"
+                               "  - { name: weak, type: walking, alpha: 0.5, F_w: 200 }\n";
+    dsg_config cfg;
+    char err[512];
+    assert_int_equal(dsg_config_load_data(yaml, sizeof yaml - 1, "weak", &cfg, err, sizeof err), 0);
+    dsg_row r;
+    ocp_result res;
+    assert_int_equal(dsg_analyze_gait(&cfg, 0, &r), 0);
+    assert_int_equal(dsg_optimise_gait(&cfg, 0, NULL, &r, &res), 0);
+    simulate_gait(&cfg, 0, &res, &r);
+    printf("weak springs: status %s, omega_nl %.6f (omega_opt %.6f), amp_nl %.4f, spread %.2e, "
+           "stick_fraction %.3f; controller %s, period %.6f (T_opt %.6f), error %.2e rad\n",
+           r.status, r.omega_nl, r.omega_opt, r.amp_nl, r.nl_spread, r.stick_fraction,
+           r.track_status, r.track_period, r.T_opt, r.track_err_rms);
+    assert_string_not_equal(r.status, "sliding");
+    assert_true(isfinite(r.omega_nl) && isfinite(r.amp_nl) && isfinite(r.stick_fraction));
+    assert_true(fabs(r.omega_nl - r.omega_opt) / r.omega_opt < 0.05);
+    assert_string_equal(r.track_status, "ok");
+    assert_true(fabs(r.track_period - r.T_opt) / r.T_opt < 0.01);
+    ocp_result_free(&res);
+    dsg_config_free(&cfg);
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_builtin_targets)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_builtin_targets),
+                                       cmocka_unit_test(test_integrators_agree),
+                                       cmocka_unit_test(test_weak_spring_gait)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
