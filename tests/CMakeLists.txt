@@ -44,3 +44,20 @@ add_test(NAME failure_paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failure_tes
 add_test(NAME shards_merge COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shard_test.sh $<TARGET_FILE:gaitdesign>
                                    ${CMAKE_CURRENT_SOURCE_DIR}/scale/shards.yaml)
 set_tests_properties(shards_merge PROPERTIES TIMEOUT 300)
+
+# The 40-gait library once with --jobs 2: the reference of the scheduler tests (not in the
+# sanitizer build: the shard test covers the same code there).
+if(NOT GD_SANITIZE AND NOT GD_FUZZ)
+add_test(NAME scale_reference
+         COMMAND gaitdesign run ${CMAKE_CURRENT_SOURCE_DIR}/scale/sweep40.yaml
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/scale_reference --jobs 2 --quiet)
+set_tests_properties(scale_reference PROPERTIES FIXTURES_SETUP scale_ref TIMEOUT 300)
+foreach(sched slurm parallel)
+  add_test(NAME scheduler_${sched}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${sched}_test.sh $<TARGET_FILE:gaitdesign>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/scale/sweep40.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/scale_reference ${PROJECT_SOURCE_DIR}/cluster)
+  set_tests_properties(scheduler_${sched} PROPERTIES FIXTURES_REQUIRED scale_ref
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
+endif()
