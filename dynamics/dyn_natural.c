@@ -128,7 +128,7 @@ dyn_sim_status dyn_measure_omega_nl(const dyn_nl_setup *p, dyn_nl_result *r)
      * damped only by mu, can take minutes to die out: up to 260 s in all. */
     double chunk = (cycles + 2) * T0, t_max = 260.0;
     dyn_sim_stats st;
-    for (double t_total = 0.0; t_total < t_max; t_total += chunk) {
+    for (int k = 0, n_chunks = (int)ceil(t_max / chunk); k < n_chunks; k++) {
         dyn_sim_log log = {0};
         char err[200];
         fb.n_turn_eta = 0;

@@ -257,7 +257,7 @@ static double accel_ahead(dyn_sim_modes *c, double t, const double *x, int i, in
     if (a != 0.0)
         return a;
     int save = c->contact[i], save_stuck = c->stuck[i];
-    double f[DYN_SIM_NX], xh[DYN_SIM_NX], h = 1e-6 * (1.0 + fabs(t));
+    double f[DYN_SIM_NX] = {0.0}, xh[DYN_SIM_NX] = {0.0}, h = 1e-6 * (1.0 + fabs(t));
     c->contact[i] = on;
     c->stuck[i] = 0;
     field_values(c, t, x, f);
