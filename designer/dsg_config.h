@@ -64,6 +64,7 @@ typedef struct {
     int n_gaits;
     char *text; /* the config exactly as read (NUL-terminated), for DIR/config.yaml */
     size_t text_len;
+    const volatile sig_atomic_t *stop; /* the run's stop flag (set by main, not the file) */
 } dsg_config;
 
 /* Loads and validates a config file. Returns 0, or -1 with "FILE:LINE: key: reason" in err. */

@@ -51,7 +51,7 @@ static const char *const numeric_keys[] = {
     "leg_mass", "leg_length", "gravity", "leg_stiffness", "hip_stiffness", "damping",
     "J",        "K",          "G",       "walking_gamma", "intervals",     "coarse_intervals",
     "u_max",    "max_iter",   "tol",     "period_min",    "period_max",    "sigma_v",
-    "sigma_f",  "kp",         "kd",      "k_phase",       "k_freq"};
+    "sigma_f",  "kp",         "kd",      "k_phase",       "k_freq",        "time_budget"};
 
 static int is_numeric_key(const char *name)
 {
@@ -233,6 +233,9 @@ int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o)
             return dsg_cfg_fail(c, "ocp.max_iter", "must be non-negative (got %d)", *ro->max_iter);
         o->max_iter = *ro->max_iter;
     }
+    if (dsg_cfg_need_finite(c, "ocp.time_budget", ro->time_budget, &o->time_budget) ||
+        dsg_cfg_need_range(c, "ocp.time_budget", o->time_budget, 0.0, 1, 1e7))
+        return -1;
     if (ro->smoothing) {
         o->n_stages = (int)ro->smoothing_count;
         for (unsigned k = 0; k < ro->smoothing_count; k++) {

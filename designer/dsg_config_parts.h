@@ -83,6 +83,7 @@ typedef struct {
     int *hessian;
     double *u_max, *tol, *period_min, *period_max;
     int *max_iter;
+    double *time_budget;
     raw_stage *smoothing;
     unsigned smoothing_count;
 } raw_ocp;

@@ -64,6 +64,7 @@ static const cyaml_schema_field_t ocp_fields[] = {
     CYAML_FIELD_FLOAT_PTR("tol", OPT, raw_ocp, tol),
     CYAML_FIELD_FLOAT_PTR("period_min", OPT, raw_ocp, period_min),
     CYAML_FIELD_FLOAT_PTR("period_max", OPT, raw_ocp, period_max),
+    CYAML_FIELD_FLOAT_PTR("time_budget", OPT, raw_ocp, time_budget),
     CYAML_FIELD_SEQUENCE("smoothing", OPT, raw_ocp, smoothing, &stage_entry, 1, OCP_MAX_STAGES),
     CYAML_FIELD_END};
 

@@ -43,7 +43,8 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
                        .omega0 = row->omega_ql,
                        .cycles = 10,
                        .integrator = cfg->sim_integrator,
-                       .rtol = cfg->sim_rtol};
+                       .rtol = cfg->sim_rtol,
+                       .stop = cfg->stop};
     dyn_nl_result r;
     dyn_sim_status s = dyn_measure_omega_nl(&nl, &r);
     row->omega_nl = r.omega_nl;
@@ -58,7 +59,22 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
      * gait: its frequency is reported, but as a failure. */
     if (s == DYN_SIM_OK && !isnan(row->omega_nl) && row->nl_spread < 0.01)
         return 0;
-    snprintf(row->status, sizeof row->status, "%s",
-             s == DYN_SIM_OK ? "sim:no_steady_oscillation" : dyn_sim_status_text(s));
+    if (s == DYN_SIM_OK)
+        snprintf(row->status, sizeof row->status, "sim:no_steady_oscillation");
+    else
+        dsg_sim_status(row->status, sizeof row->status, "", s, r.stats.message);
     return 1;
+}
+
+void dsg_sim_status(char *buf, size_t len, const char *prefix, dyn_sim_status s,
+                    const char *message)
+{
+    if (s == DYN_SIM_SOLVER_ERROR && message && *message)
+        snprintf(buf, len, "%s%s: %s", prefix, dyn_sim_status_text(s), message);
+    else
+        snprintf(buf, len, "%s%s", prefix, dyn_sim_status_text(s));
+    /* A status is one CSV field on one line. */
+    for (char *p = buf; *p; p++)
+        if (*p == ',' || *p == '\n' || *p == '\r' || *p == '"')
+            *p = *p == ',' ? ';' : ' ';
 }

@@ -14,4 +14,9 @@ int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row);
  * with the exact contact. Returns 0, or 1 with the reason in row->status. */
 int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row);
 
+/* A simulation's status as a row says it: prefix, then "sim:solver_error: <the integrator's
+ * own text>" or dyn_sim_status_text, made one CSV field (',' to ';'). */
+void dsg_sim_status(char *buf, size_t len, const char *prefix, dyn_sim_status s,
+                    const char *message);
+
 #endif

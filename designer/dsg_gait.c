@@ -10,9 +10,15 @@
 #include "dsg_resonance.h"
 #include "dsg_track.h"
 
-int dsg_run_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm, dsg_row *row,
-                 ocp_warm *warm_out)
+int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_warm *warm,
+                 dsg_row *row, ocp_warm *warm_out)
 {
+    /* The gait's solves share one time budget and stop with the run. */
+    dsg_config gait_cfg = *cfg_in;
+    const dsg_config *cfg = &gait_cfg;
+    gait_cfg.ocp.stop = cfg_in->stop;
+    gait_cfg.ocp.deadline_ms =
+        cfg_in->ocp.time_budget > 0.0 ? ocp_clock_ms() + 1e3 * cfg_in->ocp.time_budget : 0.0;
     if (strcmp(row->status, "ok") != 0) {
         dsg_remove_gait_outputs(dir, row->gait);
         return 1;

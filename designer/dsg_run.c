@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -74,8 +75,10 @@ static void progress_line(const dsg_run_options *o, const dsg_config *cfg, int i
 {
     if (!o->progress)
         return;
+    char text[sizeof r->track_status + 8];
     fprintf(o->progress, "[%d/%d] %-24s %-36s omega_opt %9.5f rad/s %5d it %9.1f ms\n", n_done,
-            total, cfg->gaits[i].name, r->status, r->omega_opt, r->iterations, r->wall_ms);
+            total, cfg->gaits[i].name, dsg_row_outcome(r, text, sizeof text), r->omega_opt,
+            r->iterations, r->wall_ms);
     fflush(o->progress);
 }
 
@@ -250,6 +253,7 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
         return -1;
     }
     fflush(NULL);
+    pid_t parent = getpid();
     int started = 0;
     for (; started < nw; started++) {
         int c[2], r[2];
@@ -269,6 +273,9 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
             break;
         }
         if (pid == 0) {
+            /* A worker ends with its parent, however the parent ends. */
+            if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent)
+                _exit(3);
             close(c[1]);
             close(r[0]);
             for (int k = 0; k < started; k++) {
@@ -288,7 +295,7 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
         return -1;
     }
     nw = started;
-    int next = 0, n_done = 0, failed = 0, alive = nw;
+    int next = 0, n_done = 0, failed = 0, alive = nw, told = 0;
     for (int k = 0; k < nw; k++) {
         if (next < n_chains && write_all(w[k].cmd, &next, sizeof next) == 0) {
             w[k].chain = next;
@@ -297,9 +304,15 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
         }
     }
     while (alive > 0) {
+        /* A signal to this process alone (kill, timeout) stops the workers too. */
+        if (!told && o->interrupted && *o->interrupted) {
+            for (int k = 0; k < nw; k++)
+                kill(w[k].pid, SIGTERM);
+            told = 1;
+        }
         for (int k = 0; k < nw; k++)
             pf[k] = (struct pollfd){.fd = w[k].res, .events = POLLIN};
-        if (poll(pf, (nfds_t)nw, -1) < 0) {
+        if (poll(pf, (nfds_t)nw, 250) < 0) {
             if (errno == EINTR)
                 continue;
             break;

@@ -47,7 +47,7 @@ const dsg_summary_column dsg_summary_columns[] = {
     NUM("omega_lin_inphase", "rad/s", omega_inphase, NULL, 0),
     NUM("defect_exact", "", defect_exact, NULL, 0),
     TEXT("match_area", match, NULL, 0, NULL),
-    TEXT("track_status", track_status, NULL, 0, "ok"),
+    TEXT("track_status", track_status, NULL, 0, "not_run"),
     INT("track_settle_cycles", "cycles", track_settle_cycles, NULL, -1),
     NUM("track_push_cycles", "cycles", track_push_cycles, NULL, 0),
     NUM("track_push_err_peak", "rad", track_push_err_peak, NULL, 0),
@@ -178,9 +178,21 @@ void dsg_print_analysis(FILE *out, const dsg_config *cfg, const dsg_row *rows)
     }
 }
 
-/* The printed columns: each value in its column's format, the header as wide. */
+const char *dsg_row_outcome(const dsg_row *row, char *buf, size_t len)
+{
+    if (strcmp(row->status, "ok") != 0)
+        return row->status;
+    if (strcmp(row->track_status, "ok") == 0 || strcmp(row->track_status, "not_run") == 0)
+        return "ok";
+    snprintf(buf, len, "track:%s", row->track_status);
+    return buf;
+}
+
+/* The printed columns: each value in its column's format, the header as wide; the status
+ * column shows the first failing stage (dsg_row_outcome). */
 void dsg_print_summary(FILE *out, const dsg_row *rows, int n_rows)
 {
+    char text[sizeof rows->track_status + 8];
     for (int i = -1; i < n_rows; i++) {
         const char *sep = "";
         for (int k = 0; k < dsg_n_summary_columns; k++) {
@@ -202,6 +214,8 @@ void dsg_print_summary(FILE *out, const dsg_row *rows, int n_rows)
                 fprintf(out, c->print, *(const int *)p);
             else if (c->type == DSG_COL_LONG)
                 fprintf(out, c->print, *(const long *)p);
+            else if (c->field == offsetof(dsg_row, status))
+                fprintf(out, c->print, dsg_row_outcome(&rows[i], text, sizeof text));
             else
                 fprintf(out, c->print, (const char *)p);
         }

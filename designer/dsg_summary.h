@@ -45,14 +45,14 @@ typedef struct {
     double track_mis_period, track_mis_err_rms, track_mis_effort_rms; /* mismatched plant */
     long track_rhs_evals, track_jac_evals, track_events, track_steps; /* CVODE, start scenario */
     int track_sim_cycles;
-    double track_sim_ms;                          /* wall time of the start scenario */
-    char track_status[48];                        /* "ok" or what went wrong in a scenario */
+    double track_sim_ms;    /* wall time of the start scenario */
+    char track_status[192]; /* "ok", "not_run", or what went wrong in a scenario */
     long sim_events, sim_steps, sim_rhs, sim_jac; /* CVODE, the omega_nl simulation */
     /* N m, the optimum with T fixed at 2 pi / omega_lin, omega_ql, omega_nl (SPEC 9.2) */
     double effort_at_lin, effort_at_ql, effort_at_nl;
     double stick_fraction; /* largest fraction of a natural cycle a leg spends stuck (SPEC 9.4) */
     double wall_ms;        /* wall time of the whole gait (optimiser and simulations) */
-    char status[96];       /* "ok" or a short reason */
+    char status[192];      /* "ok" or a short reason */
 } dsg_row;
 
 typedef enum { DSG_COL_NUM, DSG_COL_INT, DSG_COL_LONG, DSG_COL_TEXT } dsg_col_type;
@@ -84,6 +84,10 @@ int dsg_write_analysis(const char *dir, const dsg_row *rows, int n_rows, char *e
 
 /* Writes DIR/summary.csv atomically. Returns 0, or -1 with a message. */
 int dsg_write_summary(const char *dir, const dsg_row *rows, int n_rows, char *err, size_t errlen);
+
+/* The first stage that failed, as the progress line and the printed table say it: the
+ * status, else "track:<track_status>" when tracking failed, else "ok". */
+const char *dsg_row_outcome(const dsg_row *row, char *buf, size_t len);
 
 /* Readable tables on a stream. */
 void dsg_print_analysis(FILE *out, const dsg_config *cfg, const dsg_row *rows);

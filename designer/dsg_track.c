@@ -5,6 +5,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "dsg_freq.h"
+
 enum {
     TRACK_CYCLES = 40,  /* simulated cycles of the start and mismatch scenarios */
     TRACK_TAIL = 10,    /* cycles the steady figures average over */
@@ -52,6 +54,7 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
     tr.ref = ocp_reference;
     tr.ref_ctx = (void *)res;
     char err[256];
+    snprintf(row->track_status, sizeof row->track_status, "ok");
 
     /* Start: from q = (0.1, -0.1) at rest, oscillator at omega_ql and at the phase of
      * that state (a forward extreme of leg 1, where the gait starts). */
@@ -64,7 +67,8 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
                              .sample_dt = T / SAMPLES_PER_CYCLE,
                              .integrator = cfg->sim_integrator,
                              .rtol = cfg->sim_rtol,
-                             .max_stuck = 2.0 * T};
+                             .max_stuck = 2.0 * T,
+                             .stop = cfg->stop};
     dyn_track_run run;
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);
@@ -83,8 +87,8 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
     row->track_steps = start->stats.steps;
     row->track_sim_cycles = start->n_cycles;
     if (start->stats.status != DYN_SIM_OK) {
-        snprintf(row->track_status, sizeof row->track_status, "%s",
-                 dyn_sim_status_text(start->stats.status));
+        dsg_sim_status(row->track_status, sizeof row->track_status, "", start->stats.status,
+                       start->stats.message);
         return 1;
     }
     dyn_track_tail(start, TRACK_TAIL, &row->track_period, &row->track_err_rms,
@@ -114,8 +118,8 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
                                    &row->track_push_err_peak);
                 row->track_push_cycles = t_rec / T;
             } else {
-                snprintf(row->track_status, sizeof row->track_status, "push:%s",
-                         dyn_sim_status_text(run.stats.status));
+                dsg_sim_status(row->track_status, sizeof row->track_status,
+                               "push:", run.stats.status, run.stats.message);
             }
             dyn_track_run_free(&run);
         }
@@ -143,8 +147,8 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
             if (!(period_spread(&run, TRACK_TAIL, row->track_mis_period) < STEADY_SPREAD))
                 snprintf(row->track_status, sizeof row->track_status, "mismatch:unsteady");
         } else {
-            snprintf(row->track_status, sizeof row->track_status, "mismatch:%s",
-                     dyn_sim_status_text(run.stats.status));
+            dsg_sim_status(row->track_status, sizeof row->track_status,
+                           "mismatch:", run.stats.status, run.stats.message);
         }
         dyn_track_run_free(&run);
     }

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "dsg_config.h"
 #include "dsg_finish.h"
@@ -16,18 +17,36 @@
 #include "dsg_shard.h"
 #include "dsg_summary.h"
 
-/* Set by SIGINT/SIGTERM: the run stops between gaits and keeps the previous results. */
+/* Set by SIGINT/SIGTERM: the work in progress stops (Ipopt at its next iteration, a
+ * simulation at its next step) and the run keeps the previous results. */
 static volatile sig_atomic_t interrupted = 0;
+/* Armed by the first signal: a factorisation cannot be interrupted, so what has not
+ * stopped by then is ended (SIGALRM, on_hard_stop). */
+static timer_t hard_stop;
+static volatile sig_atomic_t have_hard_stop = 0;
 
 static void on_signal(int sig)
 {
-    /* The first signal stops the run between gaits; a second one stops it at once. */
+    /* The first signal stops the run; a second one stops it at once. */
     if (interrupted) {
         signal(sig, SIG_DFL);
         raise(sig);
         return;
     }
     interrupted = 1;
+    if (have_hard_stop) {
+        struct itimerspec t = {.it_value = {.tv_sec = 0, .tv_nsec = 800000000L}};
+        timer_settime(hard_stop, 0, &t, NULL);
+    }
+}
+
+static void on_hard_stop(int sig)
+{
+    (void)sig;
+    static const char msg[] = "gaitdesign: stopped; the previous results were left as they were\n";
+    ssize_t w = write(STDERR_FILENO, msg, sizeof msg - 1);
+    (void)w;
+    _exit(130);
 }
 
 static void usage(FILE *f)
@@ -204,8 +223,12 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+    struct sigevent ev = {.sigev_notify = SIGEV_SIGNAL, .sigev_signo = SIGALRM};
+    signal(SIGALRM, on_hard_stop);
+    have_hard_stop = timer_create(CLOCK_MONOTONIC, &ev, &hard_stop) == 0;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
+    cfg.stop = &interrupted;
 
     size_t n = (size_t)(cfg.n_gaits ? cfg.n_gaits : 1);
     dsg_row *rows = calloc(n, sizeof *rows);

@@ -87,6 +87,7 @@ static void add_stats(dyn_sim_stats *sum, const dyn_sim_stats *st)
     sum->stuck_time[0] += st->stuck_time[0];
     sum->stuck_time[1] += st->stuck_time[1];
     sum->status = st->status;
+    memcpy(sum->message, st->message, sizeof sum->message);
     sum->steps += st->steps;
     sum->rhs_evals += st->rhs_evals;
     sum->jac_evals += st->jac_evals;
@@ -116,7 +117,8 @@ dyn_sim_status dyn_measure_omega_nl(const dyn_nl_setup *p, dyn_nl_result *r)
                        .integrator = p->integrator,
                        .rtol = p->rtol > 0.0 ? p->rtol : DYN_NL_RTOL,
                        .atol = 1e-2 * (p->rtol > 0.0 ? p->rtol : DYN_NL_RTOL),
-                       .max_events = 200000};
+                       .max_events = 200000,
+                       .stop = p->stop};
     /* At rest at a turning point of the gait mode at full amplitude: the quasi-linear
      * oscillation (and the optimal gait) start there, and the orbit passes close by, so
      * only the amplitude regulation and the other mode's residue have to settle. */

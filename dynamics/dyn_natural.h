@@ -44,6 +44,7 @@ typedef struct {
     int cycles;                           /* periods measured (at least 10 by SPEC 3) */
     const dyn_sim_integrator *integrator; /* NULL: the default */
     double rtol; /* relative tolerance, absolute rtol / 100 (0: DYN_NL_RTOL) */
+    const volatile sig_atomic_t *stop; /* NULL, or set: end the simulation (DYN_SIM_STOPPED) */
 } dyn_nl_setup;
 
 typedef struct {

@@ -92,6 +92,7 @@ const char *dyn_sim_status_text(dyn_sim_status s)
     return s == DYN_SIM_OK        ? "ok"
            : s == DYN_SIM_SLIDING ? "sliding"
            : s == DYN_SIM_LIMIT   ? "sim:limit"
+           : s == DYN_SIM_STOPPED ? "sim:stopped"
                                   : "sim:solver_error";
 }
 
@@ -185,6 +186,10 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
     }
     long n_steps = 0, max_steps = s->max_steps > 0 ? s->max_steps : 5000000;
     while (t < t_end) {
+        if (s->stop && *s->stop) {
+            st->status = DYN_SIM_STOPPED;
+            break;
+        }
         if (++n_steps > max_steps) {
             st->status = DYN_SIM_LIMIT;
             snprintf(err, errlen, "more than %ld steps by t = %g s", max_steps, t);
@@ -194,6 +199,7 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
         int flag = ig->step(mem, t_end, &t, x, found);
         if (flag < 0) {
             st->status = DYN_SIM_SOLVER_ERROR;
+            snprintf(st->message, sizeof st->message, "%s", ig->message(mem));
             snprintf(err, errlen, "%s step failed with flag %d at t = %g", ig->name, flag, t);
             break;
         }

@@ -6,6 +6,7 @@
 #ifndef DYN_SIM_H
 #define DYN_SIM_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "dyn_contact.h"
@@ -41,10 +42,16 @@ const dyn_sim_integrator *dyn_sim_integrator_named(const char *name);
 /* Name of an integrator as in the config. */
 const char *dyn_sim_integrator_name(const dyn_sim_integrator *ig);
 
-typedef enum { DYN_SIM_OK, DYN_SIM_SLIDING, DYN_SIM_SOLVER_ERROR, DYN_SIM_LIMIT } dyn_sim_status;
+typedef enum {
+    DYN_SIM_OK,
+    DYN_SIM_SLIDING,
+    DYN_SIM_SOLVER_ERROR,
+    DYN_SIM_LIMIT,
+    DYN_SIM_STOPPED
+} dyn_sim_status;
 
 /* The status as it appears in the results: "ok", "sliding", "sim:solver_error",
- * "sim:limit". */
+ * "sim:limit", "sim:stopped". */
 const char *dyn_sim_status_text(dyn_sim_status s);
 
 /* What a simulation records: the times of the increasing zero crossings of q1 - q2 with
@@ -90,6 +97,8 @@ typedef struct {
     long max_events; /* stop with DYN_SIM_LIMIT beyond this */
     long max_steps;  /* the same for integrator steps (0: 5 000 000): a motion that chatters
                       * without an event still ends */
+    const volatile sig_atomic_t *stop; /* NULL, or set (by a signal): end with DYN_SIM_STOPPED
+                                        * at the next step */
 } dyn_sim_setup;
 
 typedef struct {
@@ -101,6 +110,7 @@ typedef struct {
     double stuck_time[2]; /* s, each leg's time in the stuck mode */
     double max_straddle;  /* largest |g| of a contact root function of opposite sign at the
                            * two ends of one step: 0 when every switch lands on its event */
+    char message[160];    /* DYN_SIM_SOLVER_ERROR: the integrator's own text, or "" */
 } dyn_sim_stats;
 
 /* Simulates from x0 (and ctrl_x0) at t0 to t_end (s). Fills log (may be NULL) and stats. Returns 0,

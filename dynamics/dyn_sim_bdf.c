@@ -19,6 +19,7 @@ typedef struct {
     void *cv;
     double *jbuf;         /* n x n, the system's Jacobian before it goes into A */
     long steps, rhs, jac; /* counted before each re-initialisation (which resets CVODE's) */
+    char message[160];    /* SUNDIALS' text of the last error */
 } bdf_mem;
 
 /* One checking helper for every SUNDIALS return code, as in the SUNDIALS examples. */
@@ -28,6 +29,16 @@ static int check(int flag, const char *what, char *err, size_t errlen)
         return 0;
     snprintf(err, errlen, "%s failed with flag %d", what, flag);
     return -1;
+}
+
+/* SUNDIALS' error text goes into the memory, not to stderr: the caller puts it in the
+ * gait's row. */
+static void cb_error(int code, const char *module, const char *function, char *msg, void *ud)
+{
+    (void)code;
+    (void)module;
+    bdf_mem *m = ud;
+    snprintf(m->message, sizeof m->message, "%s: %s", function, msg);
 }
 
 static int cb_rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
@@ -111,6 +122,7 @@ static void *bdf_alloc(const dyn_sim_system *sys, double t0, const double *x0, d
     if (check(CVodeInit(cv, cb_rhs, t0, b->y), "CVodeInit", err, errlen) ||
         check(CVodeSStolerances(cv, rtol, atol), "CVodeSStolerances", err, errlen) ||
         check(CVodeSetUserData(cv, b), "CVodeSetUserData", err, errlen) ||
+        check(CVodeSetErrHandlerFn(cv, cb_error, b), "CVodeSetErrHandlerFn", err, errlen) ||
         check(CVodeSetLinearSolver(cv, b->LS, b->A), "CVodeSetLinearSolver", err, errlen) ||
         check(CVodeSetJacFn(cv, cb_jac), "CVodeSetJacFn", err, errlen) ||
         check(CVodeRootInit(cv, sys->n_roots, cb_roots), "CVodeRootInit", err, errlen) ||
@@ -177,6 +189,11 @@ static int bdf_dense(void *mem, double t, double *x)
     return 0;
 }
 
+static const char *bdf_message(void *mem)
+{
+    return ((const bdf_mem *)mem)->message;
+}
+
 static void bdf_counters(void *mem, long *steps, long *rhs_evals, long *jac_evals)
 {
     bdf_mem *b = mem;
@@ -195,5 +212,6 @@ const dyn_sim_integrator dyn_sim_bdf = {.name = "bdf",
                                         .set_stop = bdf_set_stop,
                                         .step = bdf_step,
                                         .dense = bdf_dense,
+                                        .message = bdf_message,
                                         .counters = bdf_counters,
                                         .free = bdf_free};

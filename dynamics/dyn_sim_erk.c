@@ -23,7 +23,8 @@ typedef struct {
     N_Vector y, tmp;
     void *ark;
     double t_stop;
-    long steps, rhs; /* counted before each re-initialisation (which resets ARKODE's) */
+    long steps, rhs;   /* counted before each re-initialisation (which resets ARKODE's) */
+    char message[160]; /* SUNDIALS' text of the last error */
 } erk_mem;
 
 /* One checking helper for every SUNDIALS return code, as in the SUNDIALS examples. */
@@ -33,6 +34,16 @@ static int check(int flag, const char *what, char *err, size_t errlen)
         return 0;
     snprintf(err, errlen, "%s failed with flag %d", what, flag);
     return -1;
+}
+
+/* SUNDIALS' error text goes into the memory, not to stderr: the caller puts it in the
+ * gait's row. */
+static void cb_error(int code, const char *module, const char *function, char *msg, void *ud)
+{
+    (void)code;
+    (void)module;
+    erk_mem *m = ud;
+    snprintf(m->message, sizeof m->message, "%s: %s", function, msg);
 }
 
 static int cb_rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
@@ -103,6 +114,7 @@ static void *erk_alloc(const dyn_sim_system *sys, double t0, const double *x0, d
     void *a = e->ark;
     if (check(ERKStepSStolerances(a, rtol, atol), "ERKStepSStolerances", err, errlen) ||
         check(ERKStepSetUserData(a, e), "ERKStepSetUserData", err, errlen) ||
+        check(ERKStepSetErrHandlerFn(a, cb_error, e), "ERKStepSetErrHandlerFn", err, errlen) ||
         check(ERKStepSetTableNum(a, ERK_TABLE), "ERKStepSetTableNum", err, errlen) ||
         check(ERKStepSetInterpolantDegree(a, ERK_DENSE_DEGREE), "ERKStepSetInterpolantDegree", err,
               errlen) ||
@@ -175,6 +187,11 @@ static int erk_dense(void *mem, double t, double *x)
     return 0;
 }
 
+static const char *erk_message(void *mem)
+{
+    return ((const erk_mem *)mem)->message;
+}
+
 static void erk_counters(void *mem, long *steps, long *rhs_evals, long *jac_evals)
 {
     erk_mem *e = mem;
@@ -192,5 +209,6 @@ const dyn_sim_integrator dyn_sim_erk = {.name = "erk",
                                         .set_stop = erk_set_stop,
                                         .step = erk_step,
                                         .dense = erk_dense,
+                                        .message = erk_message,
                                         .counters = erk_counters,
                                         .free = erk_free};

@@ -35,6 +35,9 @@ struct dyn_sim_integrator {
     int (*step)(void *mem, double t_end, double *t, double *x, int *found);
     /* Dense output within the last step. Returns 0 or -1. */
     int (*dense)(void *mem, double t, double *x);
+    /* The integrator's own text of its last error ("" if none): SUNDIALS' error handler
+     * writes it here instead of stderr. */
+    const char *(*message)(void *mem);
     /* Counters since alloc, over all re-initialisations. */
     void (*counters)(void *mem, long *steps, long *rhs_evals, long *jac_evals);
     void (*free)(void *mem);

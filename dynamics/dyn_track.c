@@ -215,6 +215,7 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                        .sample_dt = sc->sample_dt,
                        .on_sample = track_sample,
                        .integrator = sc->integrator,
+                       .stop = sc->stop,
                        .t0 = sc->t0,
                        .max_stuck = sc->max_stuck,
                        .rtol = sc->rtol > 0.0 ? sc->rtol : DYN_TRACK_RTOL,

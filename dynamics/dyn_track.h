@@ -47,6 +47,7 @@ typedef struct {
     const dyn_sim_integrator *integrator; /* NULL: the default */
     double rtol;      /* relative tolerance, absolute rtol / 100 (0: DYN_TRACK_RTOL) */
     double max_stuck; /* s, a leg stuck longer is no gait: DYN_SIM_SLIDING (0: no limit) */
+    const volatile sig_atomic_t *stop; /* NULL, or set: end the simulation (DYN_SIM_STOPPED) */
 } dyn_track_scenario;
 
 /* Default relative tolerance of the closed-loop simulations. */

@@ -259,8 +259,13 @@ static Bool cb_iter(Index alg_mod, Index iter_count, Number obj_value, Number in
     (void)alpha_du;
     (void)alpha_pr;
     (void)ls_trials;
-    ((ocp_eval *)ud)->last_iter = iter_count;
-    return TRUE;
+    ocp_eval *E = ud;
+    E->last_iter = iter_count;
+    if (E->stop && *E->stop)
+        E->halted = 1;
+    else if (E->deadline_ms > 0.0 && ocp_clock_ms() > E->deadline_ms)
+        E->halted = 2;
+    return E->halted ? FALSE : TRUE;
 }
 
 void *ocp_ipopt_create(const ocp_nlp *L, double u_max)

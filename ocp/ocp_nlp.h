@@ -100,6 +100,9 @@ typedef struct {
     int exact;        /* 1: exact contact (2), for the defect report */
     int points_valid; /* the gaits' point arrays hold the values at the current x */
     int last_iter;
+    const volatile sig_atomic_t *stop; /* from ocp_options */
+    double deadline_ms;                /* from ocp_options, 0: none */
+    int halted;                        /* the callback ended the solve: 1 stop flag, 2 deadline */
 } ocp_eval;
 
 /* The problem (ocp_problem.c). */

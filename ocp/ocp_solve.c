@@ -30,7 +30,8 @@ ocp_options ocp_options_default(void)
                      .n_stages = 2,
                      .print_level = 0,
                      .derivative_test = 0,
-                     .ipopt_output_file = NULL};
+                     .ipopt_output_file = NULL,
+                     .time_budget = 120.0};
     /* Measured (see the README): the natural-oscillation guess is close enough that one
      * wide stage suffices before the narrow one; narrower than 0.005 rad/s, 0.1 N buys a
      * smaller exact-model defect (2e-7 against 2e-6) for 60% more time. */
@@ -46,7 +47,7 @@ const char *ocp_key_name(ocp_key k)
     return (int)k >= 0 && k < OCP_N_KEYS ? names[k] : "?";
 }
 
-static double now_ms(void)
+double ocp_clock_ms(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -124,7 +125,7 @@ static int coarse_stage(const ocp_nlp_spec *spec, const ocp_options *opt, const 
                         ocp_warm *w, int *iters)
 {
     ocp_nlp C;
-    ocp_eval E = {.nlp = &C};
+    ocp_eval E = {.nlp = &C, .stop = opt->stop, .deadline_ms = opt->deadline_ms};
     ocp_warm cw = {0};
     double *g = NULL;
     int rs = -1;
@@ -253,6 +254,9 @@ static int store_results(ocp_eval *E, const ocp_options *opt, const double *x, d
         /* An optimum on the period bracket is the bracket's, not the gait's. */
         if (ok && pt->lo < pt->hi && (T <= pt->lo * (1.0 + 1e-6) || T >= pt->hi * (1.0 - 1e-6)))
             snprintf(r->status_text, sizeof r->status_text, "ocp:period_at_bound");
+        if (!ok && E->halted)
+            snprintf(r->status_text, sizeof r->status_text, "%s",
+                     E->halted == 1 ? "ocp:stopped" : "ocp:time_budget");
         if (nlp->n_seg == 1) {
             r->objective = obj;
         } else {
@@ -313,7 +317,7 @@ static int solve_spec(const ocp_nlp_spec *spec, const ocp_options *opt, const oc
         return -1;
     }
     ocp_nlp L;
-    ocp_eval E = {.nlp = &L};
+    ocp_eval E = {.nlp = &L, .stop = opt->stop, .deadline_ms = opt->deadline_ms};
     if (ocp_nlp_build(&L, spec, opt->intervals, ocp_method_get(opt->method)) ||
         warm_alloc(&res->warm, L.n, L.m)) {
         ocp_nlp_free(&L);
@@ -344,7 +348,7 @@ static int solve_spec(const ocp_nlp_spec *spec, const ocp_options *opt, const oc
             start_guess(&L, opt, w->x);
         }
     }
-    double t0 = now_ms();
+    double t0 = ocp_clock_ms();
     /* A warm start from a solved neighbour skips the wide stages. */
     int first = have_warm ? opt->n_stages - 1 : 0, from_coarse = 0;
     if (!st && !have_warm && opt->coarse_intervals >= 2 && L.method->refine_multipliers &&
@@ -386,7 +390,7 @@ static int solve_spec(const ocp_nlp_spec *spec, const ocp_options *opt, const oc
             if (!ocp_ipopt_solved(rs))
                 break;
         }
-        if (st || !from_coarse || ocp_ipopt_solved(res->status))
+        if (st || !from_coarse || ocp_ipopt_solved(res->status) || E.halted)
             break;
         /* The coarse optimum led the full mesh astray (a gait the coarse mesh does not
          * resolve): the whole continuation again on the full mesh, from the natural guess. */
@@ -394,7 +398,7 @@ static int solve_spec(const ocp_nlp_spec *spec, const ocp_options *opt, const oc
         first = 0;
         start_guess(&L, opt, w->x);
     }
-    res->solve_ms = now_ms() - t0;
+    res->solve_ms = ocp_clock_ms() - t0;
     if (!st && store_results(&E, opt, w->x, obj, res, g)) {
         snprintf(err, errlen, "out of memory storing the solution");
         st = -1;

@@ -4,6 +4,7 @@
 #ifndef OCP_SOLVE_H
 #define OCP_SOLVE_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "dyn_contact.h"
@@ -47,6 +48,11 @@ typedef struct {
     int print_level;               /* Ipopt print_level (0 silent) */
     int derivative_test;           /* 1: run Ipopt's second-order derivative checker */
     const char *ipopt_output_file; /* if set, Ipopt's log at print level 5 goes there */
+    /* Checked at every Ipopt iteration: a set stop flag ends the solve with the status
+     * "ocp:stopped", passing the deadline (CLOCK_MONOTONIC, ms; 0: none) "ocp:time_budget". */
+    const volatile sig_atomic_t *stop;
+    double deadline_ms;
+    double time_budget; /* s of solving per gait (ocp.time_budget): the caller's deadline */
 } ocp_options;
 
 /* Problem data: the plant, its contact and the natural oscillation used as initial guess. */
@@ -93,6 +99,9 @@ typedef struct {
     double *t, (*x)[4], (*u)[2], (*f)[4];
     ocp_warm warm;
 } ocp_result;
+
+/* Now on the clock of ocp_options.deadline_ms (CLOCK_MONOTONIC, ms). */
+double ocp_clock_ms(void);
 
 /* Default options: Hermite-Simpson, N = 100, exact Hessian, the measured schedule. */
 ocp_options ocp_options_default(void);

@@ -38,6 +38,7 @@ if(VALGRIND_PROGRAM AND NOT GD_SANITIZE AND NOT GD_FUZZ)
                                      $<TARGET_FILE:gaitdesign> ${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp)
   set_tests_properties(valgrind_run PROPERTIES LABELS valgrind TIMEOUT 600)
 endif()
+add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh $<TARGET_FILE:gaitdesign>)
 add_test(NAME failure_paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failure_test.sh $<TARGET_FILE:gaitdesign>)
 
 # Shards and their merge (SPEC 9.6) against one run of the same library.

@@ -9,7 +9,9 @@
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -357,6 +359,70 @@ static void test_stuck_matches_smoothed(void **state)
     dyn_sim_log_free(&flog);
 }
 
+/* The integrator's own error text lands in the stats, and nothing on stderr (CVODE and
+ * ERKStep print there by default): a tolerance below the machine precision fails the
+ * first step. */
+static void solver_error_in_stats(const char *integrator)
+{
+    dyn_model m = model_with(0.2, 100.0, 100.0);
+    dyn_contact c;
+    char err[128];
+    assert_int_equal(dyn_contact_free(0.4, 1.0, &c, err, sizeof err), 0);
+    dyn_sim_setup s = {.model = &m,
+                       .contact = &c,
+                       .integrator = dyn_sim_integrator_named(integrator),
+                       .rtol = 1e-30,
+                       .atol = 1e-300};
+    double x0[4] = {0.4, -0.4, 0.0, 0.0};
+    dyn_sim_stats st;
+    fflush(stderr);
+    int saved = dup(2);
+    FILE *cap = tmpfile();
+    assert_non_null(cap);
+    dup2(fileno(cap), 2);
+    int rc = dyn_simulate(&s, x0, 1.0, NULL, &st, err, sizeof err);
+    fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    long printed = ftell(cap) >= 0 ? (fseek(cap, 0, SEEK_END), ftell(cap)) : -1;
+    fclose(cap);
+    printf("%s: status %s, message \"%s\", %ld bytes on stderr\n", integrator,
+           dyn_sim_status_text(st.status), st.message, printed);
+    assert_int_equal(rc, 0);
+    assert_int_equal(st.status, DYN_SIM_SOLVER_ERROR);
+    assert_true(strlen(st.message) > 10);
+    assert_int_equal(printed, 0);
+}
+
+static void test_solver_error_text_bdf(void **state)
+{
+    (void)state;
+    solver_error_in_stats("bdf");
+}
+
+static void test_solver_error_text_erk(void **state)
+{
+    (void)state;
+    solver_error_in_stats("erk");
+}
+
+/* A set stop flag ends a simulation at its next step. */
+static void test_stop_flag(void **state)
+{
+    (void)state;
+    dyn_model m = model_with(0.2, 100.0, 100.0);
+    dyn_contact c;
+    char err[128];
+    assert_int_equal(dyn_contact_free(0.4, 1.0, &c, err, sizeof err), 0);
+    volatile sig_atomic_t stop = 1;
+    dyn_sim_setup s = {.model = &m, .contact = &c, .rtol = 1e-8, .atol = 1e-10, .stop = &stop};
+    double x0[4] = {0.4, -0.4, 0.0, 0.0};
+    dyn_sim_stats st;
+    assert_int_equal(dyn_simulate(&s, x0, 1e6, NULL, &st, err, sizeof err), 0);
+    assert_int_equal(st.status, DYN_SIM_STOPPED);
+    assert_true(st.steps <= 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -371,6 +437,9 @@ int main(void)
         cmocka_unit_test_prestate(test_stuck_share_in_range, "bdf"),
         cmocka_unit_test_prestate(test_stuck_share_in_range, "erk"),
         cmocka_unit_test(test_stuck_matches_smoothed),
+        cmocka_unit_test(test_solver_error_text_bdf),
+        cmocka_unit_test(test_solver_error_text_erk),
+        cmocka_unit_test(test_stop_flag),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
