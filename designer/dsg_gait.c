@@ -25,7 +25,7 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
     }
     ocp_result res;
     int failed = dsg_optimise_gait(cfg, gi, warm, row, &res);
-    if (failed && warm) {
+    if (failed && warm && !ocp_halted(&cfg->ocp)) {
         /* A neighbour's solution can be a poor start (far from this gait, or infeasible
          * for it): the gait gets a second chance from its natural oscillation. */
         ocp_result_free(&res);

@@ -26,13 +26,18 @@ static int solve_at(const ocp_problem *prob, const ocp_options *opt, double omeg
     if (warm && o.max_iter > 100)
         o.max_iter = 100;
     *pt = (dsg_resonance_point){.omega = omega, .T = o.fixed_period, .effort_rms = NAN};
+    const char *halt = ocp_halted(opt);
+    if (halt) {
+        snprintf(pt->status_text, sizeof pt->status_text, "%s", halt);
+        return 0;
+    }
     ocp_result res;
     if (ocp_solve(prob, &o, warm, &res, err, errlen))
         return -1;
     pt->iterations = res.iterations;
     pt->solve_ms = res.solve_ms;
     int ok = strcmp(res.status_text, "ok") == 0;
-    if (!ok && warm) {
+    if (!ok && warm && !ocp_halted(opt)) {
         ocp_result_free(&res);
         o.max_iter = opt->max_iter;
         if (ocp_solve(prob, &o, NULL, &res, err, errlen))

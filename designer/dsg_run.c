@@ -162,7 +162,8 @@ static void note_failed(const dsg_run_options *o, int gait, int failed)
 static void local_report(void *ctx, int gait, const dsg_row *row, int failed)
 {
     local_ctx *c = ctx;
-    c->done[gait] = 1;
+    /* A gait that ends after the stop signal was cut short. */
+    c->done[gait] = !(c->o->interrupted && *c->o->interrupted);
     c->failed += failed;
     note_failed(c->o, gait, failed);
     progress_line(c->o, c->cfg, gait, ++c->n_done, c->total, row);
@@ -324,7 +325,7 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
             int got = read_all(w[k].res, &m, sizeof m);
             if (got == 1 && m.gait >= 0 && m.gait < cfg->n_gaits) {
                 rows[m.gait] = m.row;
-                done[m.gait] = 1;
+                done[m.gait] = !(o->interrupted && *o->interrupted);
                 failed += m.failed;
                 note_failed(o, m.gait, m.failed);
                 progress_line(o, cfg, m.gait, ++n_done, total, &m.row);

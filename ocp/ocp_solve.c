@@ -47,6 +47,15 @@ const char *ocp_key_name(ocp_key k)
     return (int)k >= 0 && k < OCP_N_KEYS ? names[k] : "?";
 }
 
+const char *ocp_halted(const ocp_options *o)
+{
+    if (o->stop && *o->stop)
+        return "ocp:stopped";
+    if (o->deadline_ms > 0.0 && ocp_clock_ms() > o->deadline_ms)
+        return "ocp:time_budget";
+    return NULL;
+}
+
 double ocp_clock_ms(void)
 {
     struct timespec ts;

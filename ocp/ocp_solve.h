@@ -103,6 +103,10 @@ typedef struct {
 /* Now on the clock of ocp_options.deadline_ms (CLOCK_MONOTONIC, ms). */
 double ocp_clock_ms(void);
 
+/* "ocp:stopped" when o's stop flag is set, "ocp:time_budget" past its deadline, else NULL:
+ * a caller with many solves to do skips the rest. */
+const char *ocp_halted(const ocp_options *o);
+
 /* Default options: Hermite-Simpson, N = 100, exact Hessian, the measured schedule. */
 ocp_options ocp_options_default(void);
 
