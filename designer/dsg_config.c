@@ -70,6 +70,8 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
         status = dsg_cfg_build_sim(&c, rc->sim, cfg);
     if (!status)
         status = dsg_cfg_expand_gaits(&c, rc, cfg);
+    if (!status)
+        status = dsg_cfg_shared_design(&c, rc->design, cfg);
     if (rc)
         cyaml_free(&ycfg, &schema.top, rc, 0);
     dsg_cfg_index_free(&ix);

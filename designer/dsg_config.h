@@ -17,6 +17,20 @@
 
 enum { DSG_NAME_MAX = 128, DSG_MAX_SMOOTHING = 8 };
 
+/* Co-design of a gait (SPEC 9.1): the demanded period and the robot parameters the optimiser
+ * chooses; `shared` when they come from the library's design (solved before the gaits). */
+typedef struct {
+    int active;
+    int shared;
+    double period; /* s, demanded */
+    int n_free;
+    ocp_free free[OCP_N_KEYS];
+    double leg_stiffness, hip_stiffness; /* N m/rad, the gait's robot before the design */
+    double value[OCP_N_KEYS];            /* shared: the designed values (per free entry) */
+    int at_bound[OCP_N_KEYS];            /* shared: which ended on a bound */
+    double effort_config;                /* shared: N m, the gait on its config robot */
+} dsg_design;
+
 /* One gait after sweep expansion and contact resolution. */
 typedef struct {
     char name[DSG_NAME_MAX];
@@ -32,6 +46,7 @@ typedef struct {
     int sweep_total;          /* gaits the entry expands to (1 when not swept) */
     char sweep_key[16];       /* the fastest-varying swept key, "" when not swept */
     double sweep_value;       /* its value for this gait */
+    dsg_design design;        /* co-design; design.active 0 without */
 } dsg_gait;
 
 /* Gains of the entrainment controller (SPEC 5.2); NaN: the controller's default. */
@@ -47,6 +62,18 @@ typedef struct {
     double from, to;
     int points;
 } dsg_resonance_band;
+
+enum { DSG_SHARED_MAX = 32 };
+
+/* A library-level design (SPEC 9.1): free model keys shared by several gaits. */
+typedef struct {
+    int n_gaits; /* 0: none */
+    int gait[DSG_SHARED_MAX];
+    double period[DSG_SHARED_MAX]; /* s, demanded */
+    double weight[DSG_SHARED_MAX];
+    int n_free;
+    ocp_free free[OCP_N_KEYS];
+} dsg_shared_design;
 
 typedef struct {
     char source[512]; /* file name for messages, "<built-in paper.yaml>" */
@@ -65,6 +92,7 @@ typedef struct {
     char *text; /* the config exactly as read (NUL-terminated), for DIR/config.yaml */
     size_t text_len;
     const volatile sig_atomic_t *stop; /* the run's stop flag (set by main, not the file) */
+    dsg_shared_design shared_design;
 } dsg_config;
 
 /* Loads and validates a config file. Returns 0, or -1 with "FILE:LINE: key: reason" in err. */

@@ -51,7 +51,8 @@ static const char *const numeric_keys[] = {
     "leg_mass", "leg_length", "gravity", "leg_stiffness", "hip_stiffness", "damping",
     "J",        "K",          "G",       "walking_gamma", "intervals",     "coarse_intervals",
     "u_max",    "max_iter",   "tol",     "period_min",    "period_max",    "sigma_v",
-    "sigma_f",  "kp",         "kd",      "k_phase",       "k_freq",        "time_budget"};
+    "sigma_f",  "kp",         "kd",      "k_phase",       "k_freq",        "time_budget",
+    "period",   "omega",      "weight"};
 
 static int is_numeric_key(const char *name)
 {

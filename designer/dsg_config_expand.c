@@ -22,6 +22,8 @@ const dsg_cfg_sweep_key dsg_cfg_sweep_keys[] = {
     {"hip_stiffness", SLOT(hip_stiffness), 0.0, 1e9, 0, 0, NULL, DSG_CFG_ROBOT},
     {"damping", SLOT(damping), 0.0, 1e6, 0, 0, NULL, DSG_CFG_ROBOT},
     {"walking_gamma", SLOT(walking_gamma), 0.0, 1e12, 1, 0, NULL, DSG_CFG_PAIRED},
+    {"design_period", SLOT(design_period), 0.0, 1e6, 1, 0, NULL,
+     DSG_CFG_PAIRED | DSG_CFG_SWEEP_ONLY},
 };
 const int dsg_cfg_n_sweep_keys = sizeof dsg_cfg_sweep_keys / sizeof dsg_cfg_sweep_keys[0];
 _Static_assert(sizeof dsg_cfg_sweep_keys / sizeof dsg_cfg_sweep_keys[0] <= DSG_CFG_SWEEP_MAX,
@@ -335,6 +337,9 @@ static int gait_model(const dsg_cfg_ctx *c, const expanded *e, const dsg_config 
     return 0;
 }
 
+static int resolve_contact(const dsg_cfg_ctx *c, const raw_gait *g, const expanded *e,
+                           const dsg_config *cfg, dsg_gait *out);
+
 /* The gait of an expanded entry with its contact; matched gaits need their partner in cfg. */
 static int resolve_gait(const dsg_cfg_ctx *c, const raw_gait *g, const expanded *e,
                         const dsg_config *cfg, dsg_gait *out)
@@ -352,6 +357,27 @@ static int resolve_gait(const dsg_cfg_ctx *c, const raw_gait *g, const expanded 
     }
     if (gait_model(c, e, cfg, out))
         return -1;
+    char p[128];
+    /* The stiffnesses a design starts from (SPEC 9.1). */
+    double ks = isnan(e->v.leg_stiffness) ? cfg->physical.leg_stiffness : e->v.leg_stiffness;
+    double kc = isnan(e->v.hip_stiffness) ? cfg->physical.hip_stiffness : e->v.hip_stiffness;
+    out->design.leg_stiffness = ks;
+    out->design.hip_stiffness = kc;
+    if (g->design || !isnan(e->v.design_period)) {
+        int k = dsg_cfg_sweep_key_find("design_period");
+        if (resolve_contact(c, g, e, cfg, out) ||
+            dsg_cfg_gait_design(c, g->design, e->entry, e->v.design_period,
+                                value_path(e, k, p, sizeof p), cfg, ks, kc, out))
+            return -1;
+        return 0;
+    }
+    return resolve_contact(c, g, e, cfg, out);
+}
+
+/* The contact of an expanded gait. */
+static int resolve_contact(const dsg_cfg_ctx *c, const raw_gait *g, const expanded *e,
+                           const dsg_config *cfg, dsg_gait *out)
+{
     char p[128], why[200];
     double l = out->model.leg_length;
     int st = 0;

@@ -37,13 +37,15 @@ typedef struct {
     double hip_stiffness; /* N m/rad */
     double damping;       /* 1/s */
     double walking_gamma; /* N/m */
+    double design_period; /* s, the demanded period of the gait's design: */
 } dsg_cfg_values;
 
 enum {
-    DSG_CFG_REQUIRED = 1, /* every gait gives it */
-    DSG_CFG_PAIRED = 2,   /* a walking-gait key: inherited by a jogging partner, it names the
-                             pair and leaves the jog's own value alone */
-    DSG_CFG_ROBOT = 4     /* a model key: the gait gets its own model */
+    DSG_CFG_REQUIRED = 1,  /* every gait gives it */
+    DSG_CFG_PAIRED = 2,    /* a walking-gait key: inherited by a jogging partner, it names the
+                              pair and leaves the jog's own value alone */
+    DSG_CFG_ROBOT = 4,     /* a model key: the gait gets its own model */
+    DSG_CFG_SWEEP_ONLY = 8 /* only under sweep: (a gait writes it in its own block) */
 };
 
 typedef struct {
@@ -112,6 +114,31 @@ typedef struct {
     unsigned n[DSG_CFG_SWEEP_MAX];
 } raw_sweep;
 
+/* design: of a gait and of the library (SPEC 9.1), read by dsg_config_design.c. */
+typedef struct {
+    double *v[OCP_N_KEYS]; /* bounds [min, max] per free key, in ocp_key order */
+    unsigned n[OCP_N_KEYS];
+} raw_design_free;
+
+typedef struct {
+    double *period, *omega;
+    raw_design_free *free;
+} raw_design;
+
+typedef struct {
+    char *gait;
+    double *period, *omega, *weight;
+} raw_design_gait;
+
+typedef struct {
+    raw_design_free *free;
+    raw_design_gait *gaits;
+    unsigned gaits_count;
+} raw_shared_design;
+
+extern const cyaml_schema_field_t dsg_cfg_design_fields[];
+extern const cyaml_schema_field_t dsg_cfg_shared_design_fields[];
+
 typedef struct {
     char *name;
     int *type;
@@ -119,6 +146,7 @@ typedef struct {
     int *max_iter;
     char *match_area;
     raw_sweep *sweep;
+    raw_design *design;
 } raw_gait;
 
 typedef struct {
@@ -131,6 +159,7 @@ typedef struct {
     raw_sim *sim;
     raw_gait *gaits;
     unsigned gaits_count;
+    raw_shared_design *design;
 } raw_config;
 
 /* The schema, built at load time from the fixed fields and the sweepable-key table. */
@@ -223,6 +252,18 @@ int dsg_cfg_build_resonance(const dsg_cfg_ctx *c, const raw_analysis *ra, dsg_re
 int dsg_cfg_build_sim(const dsg_cfg_ctx *c, const raw_sim *rs, dsg_config *cfg);
 
 /* ---- Expansion ---- */
+
+/* ---- Design (dsg_config_design.c) ---- */
+
+/* The design: block of gait entry `entry` into out->design (after its model and contact);
+ * swept_period (NaN: not swept) replaces design.period, and base_ks, base_kc are the gait's
+ * stiffnesses. */
+int dsg_cfg_gait_design(const dsg_cfg_ctx *c, const raw_design *rd, int entry, double swept_period,
+                        const char *swept_path, const dsg_config *cfg, double base_ks,
+                        double base_kc, dsg_gait *out);
+
+/* The library's design: block into cfg->shared_design (after the gaits). */
+int dsg_cfg_shared_design(const dsg_cfg_ctx *c, const raw_shared_design *rd, dsg_config *cfg);
 
 /* The gaits of rc, swept and with their contacts, appended to cfg in the config's order. */
 int dsg_cfg_expand_gaits(const dsg_cfg_ctx *c, const raw_config *rc, dsg_config *cfg);

@@ -87,6 +87,8 @@ void dsg_cfg_schema_init(dsg_cfg_schema *s)
         "type", CYAML_FLAG_POINTER | CYAML_FLAG_STRICT, raw_gait, type, gait_type_strings,
         CYAML_ARRAY_LEN(gait_type_strings));
     for (int i = 0; i < n; i++) {
+        if (dsg_cfg_sweep_keys[i].flags & DSG_CFG_SWEEP_ONLY)
+            continue;
         unsigned flags =
             (dsg_cfg_sweep_keys[i].flags & DSG_CFG_REQUIRED) ? CYAML_FLAG_POINTER : OPT;
         *f++ = (cyaml_schema_field_t){.key = dsg_cfg_sweep_keys[i].key,
@@ -99,6 +101,8 @@ void dsg_cfg_schema_init(dsg_cfg_schema *s)
                                                         60);
     *f++ = (cyaml_schema_field_t)CYAML_FIELD_MAPPING_PTR("sweep", OPT, raw_gait, sweep,
                                                          s->sweep_fields);
+    *f++ = (cyaml_schema_field_t)CYAML_FIELD_MAPPING_PTR("design", OPT, raw_gait, design,
+                                                         dsg_cfg_design_fields);
     *f = (cyaml_schema_field_t)CYAML_FIELD_END;
     s->gait_entry =
         (cyaml_schema_value_t){CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_gait, s->gait_fields)};
@@ -114,6 +118,7 @@ void dsg_cfg_schema_init(dsg_cfg_schema *s)
         CYAML_FIELD_MAPPING_PTR("sim", OPT, raw_config, sim, sim_fields),
         CYAML_FIELD_SEQUENCE("gaits", CYAML_FLAG_POINTER, raw_config, gaits, &s->gait_entry, 1,
                              CYAML_UNLIMITED),
+        CYAML_FIELD_MAPPING_PTR("design", OPT, raw_config, design, dsg_cfg_shared_design_fields),
         CYAML_FIELD_END};
     for (size_t i = 0; i < sizeof top / sizeof top[0]; i++)
         s->top_fields[i] = top[i];

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "dsg_design.h"
 #include "dsg_freq.h"
 #include "dsg_optimise.h"
 #include "dsg_outputs.h"
@@ -24,8 +25,17 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
         return 1;
     }
     ocp_result res;
-    int failed = dsg_optimise_gait(cfg, gi, warm, row, &res);
-    if (failed && warm && !ocp_halted(&cfg->ocp)) {
+    int failed;
+    dsg_designed designed;
+    if (cfg->gaits[gi].design.active) {
+        /* Co-design: the rest of the pipeline runs on the designed robot (gait 0 of its view). */
+        failed = dsg_design_gait(cfg, gi, warm, row, &res, &designed);
+        cfg = &designed.cfg;
+        gi = 0;
+    } else {
+        failed = dsg_optimise_gait(cfg, gi, warm, row, &res);
+    }
+    if (failed && warm && !cfg->gaits[gi].design.active && !ocp_halted(&cfg->ocp)) {
         /* A neighbour's solution can be a poor start (far from this gait, or infeasible
          * for it): the gait gets a second chance from its natural oscillation. */
         ocp_result_free(&res);

@@ -67,6 +67,15 @@ const dsg_summary_column dsg_summary_columns[] = {
     NUM("effort_at_ql", "N m", effort_at_ql, NULL, 0),
     NUM("effort_at_nl", "N m", effort_at_nl, NULL, 0),
     NUM("stick_fraction", "", stick_fraction, NULL, 0),
+    NUM("design_period", "s", design_period, NULL, 0),
+    NUM("design_leg_stiffness", "N m/rad", design_value[OCP_KEY_LEG_STIFFNESS], NULL, 0),
+    NUM("design_hip_stiffness", "N m/rad", design_value[OCP_KEY_HIP_STIFFNESS], NULL, 0),
+    NUM("design_F_w", "N", design_value[OCP_KEY_F_W], NULL, 0),
+    NUM("design_gamma", "N/m", design_value[OCP_KEY_GAMMA], NULL, 0),
+    NUM("design_delta", "", design_value[OCP_KEY_DELTA], NULL, 0),
+    TEXT("design_at_bound", design_at_bound, NULL, 0, NULL),
+    NUM("effort_config", "N m", effort_config, NULL, 0),
+    NUM("design_saving", "%", design_saving, NULL, 0),
 };
 const int dsg_n_summary_columns = (int)(sizeof dsg_summary_columns / sizeof dsg_summary_columns[0]);
 

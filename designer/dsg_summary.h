@@ -51,8 +51,15 @@ typedef struct {
     /* N m, the optimum with T fixed at 2 pi / omega_lin, omega_ql, omega_nl (SPEC 9.2) */
     double effort_at_lin, effort_at_ql, effort_at_nl;
     double stick_fraction; /* largest fraction of a natural cycle a leg spends stuck (SPEC 9.4) */
-    double wall_ms;        /* wall time of the whole gait (optimiser and simulations) */
-    char status[192];      /* "ok" or a short reason */
+    /* Co-design (SPEC 9.1): the demanded period (s), the designed values per key (ocp_key
+     * order; NaN where not free), the keys that ended on a bound, the minimum effort at the
+     * demanded period on the config's robot (N m) and the % of it the design saves. */
+    double design_period;
+    double design_value[OCP_N_KEYS];
+    char design_at_bound[80];
+    double effort_config, design_saving;
+    double wall_ms;   /* wall time of the whole gait (optimiser and simulations) */
+    char status[192]; /* "ok" or a short reason */
 } dsg_row;
 
 typedef enum { DSG_COL_NUM, DSG_COL_INT, DSG_COL_LONG, DSG_COL_TEXT } dsg_col_type;

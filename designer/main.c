@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "dsg_config.h"
+#include "dsg_design.h"
 #include "dsg_finish.h"
 #include "dsg_freq.h"
 #include "dsg_io.h"
@@ -266,6 +267,18 @@ int main(int argc, char **argv)
         rc = rc ? rc : failed;
         rec.status = "finished";
     } else {
+        /* A shared design couples its gaits: solved before they run (SPEC 9.1). */
+        int ds = dsg_design_shared(&cfg, rows, dir, err, sizeof err);
+        if (ds < 0) {
+            fprintf(stderr, "gaitdesign: %s\n", err);
+            free(rows);
+            free(done);
+            free(gait_failed);
+            free(shard_of);
+            dsg_config_free(&cfg);
+            return 2;
+        }
+        failed |= ds;
         ro.jobs = a.jobs;
         ro.shard = a.shard;
         ro.n_shards = a.n_shards;

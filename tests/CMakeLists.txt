@@ -19,6 +19,9 @@ gd_test(test_track)
 gd_test(test_pipeline)
 gd_test(test_sweep)
 gd_test(test_resonance)
+gd_test(test_design)
+add_test(NAME design_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/design_config_test.sh
+                               $<TARGET_FILE:gaitdesign>)
 
 # Every seed and every input the fuzzer ever crashed on loads or fails cleanly.
 gd_test(test_corpus)

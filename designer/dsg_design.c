@@ -1,0 +1,316 @@
+#include "dsg_design.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dsg_freq.h"
+#include "dsg_io.h"
+#include "dsg_optimise.h"
+
+int dsg_design_robot(const dsg_gait *g, const double *value, dsg_gait *out, char *err,
+                     size_t errlen)
+{
+    *out = *g;
+    const dsg_design *d = &g->design;
+    double v[OCP_N_KEYS] = {d->leg_stiffness, d->hip_stiffness, g->contact.F_max, g->contact.gamma,
+                            g->contact.delta};
+    for (int k = 0; k < d->n_free; k++)
+        v[d->free[k].key] = value[k];
+    dyn_model_stiffen(&g->model, v[OCP_KEY_LEG_STIFFNESS] - d->leg_stiffness,
+                      v[OCP_KEY_HIP_STIFFNESS] - d->hip_stiffness, &out->model);
+    const dyn_contact *c = &g->contact;
+    double l = c->leg_length;
+    switch (c->type) {
+    case DYN_GAIT_WALKING:
+        return dyn_contact_walking(c->alpha, v[OCP_KEY_F_W], v[OCP_KEY_GAMMA], l, &out->contact,
+                                   err, errlen);
+    case DYN_GAIT_JOGGING:
+        return dyn_contact_jogging(c->alpha, v[OCP_KEY_DELTA], v[OCP_KEY_GAMMA], l, &out->contact,
+                                   err, errlen);
+    case DYN_GAIT_FREE:
+        return 0;
+    }
+    return 0;
+}
+
+/* The optimiser's options for gait g (its own torque bound and iterations). */
+static ocp_options gait_options(const dsg_config *cfg, const dsg_gait *g)
+{
+    ocp_options o = cfg->ocp;
+    o.u_max = g->u_max;
+    o.max_iter = g->max_iter;
+    return o;
+}
+
+/* Minimum effort of gait gi at period T on the robot of cfg (fixed parameters); NaN when it
+ * does not solve. */
+static double effort_at(const dsg_config *cfg, int gi, const dsg_row *row, double T)
+{
+    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
+    prob.period = T;
+    ocp_options o = gait_options(cfg, &cfg->gaits[gi]);
+    ocp_result r;
+    char err[256];
+    double e = NAN;
+    if (ocp_solve(&prob, &o, NULL, &r, err, sizeof err) == 0) {
+        if (strcmp(r.status_text, "ok") == 0)
+            e = r.effort_rms;
+        ocp_result_free(&r);
+    }
+    return e;
+}
+
+/* The analysis of the designed robot into row, keeping the row's other columns. */
+static int reanalyse(const dsg_designed *v, dsg_row *row)
+{
+    dsg_row a;
+    int st = dsg_analyze_gait(&v->cfg, 0, &a);
+    row->delta = a.delta;
+    row->gamma = a.gamma;
+    row->eps = a.eps;
+    row->F_max = a.F_max;
+    row->area = a.area;
+    row->N_df = a.N_df;
+    row->omega_lin = a.omega_lin;
+    row->omega_inphase = a.omega_inphase;
+    row->omega_ql = a.omega_ql;
+    row->mode_ql[0] = a.mode_ql[0];
+    row->mode_ql[1] = a.mode_ql[1];
+    if (st)
+        snprintf(row->status, sizeof row->status, "%s", a.status);
+    return st ? 1 : 0;
+}
+
+/* The row's design columns from the designed values. */
+static void design_columns(const dsg_design *d, const double *value, const int *at_bound,
+                           double effort_design, dsg_row *row)
+{
+    row->design_period = d->period;
+    row->effort_config = d->effort_config;
+    row->design_saving = 100.0 * (1.0 - effort_design / d->effort_config);
+    size_t off = 0;
+    row->design_at_bound[0] = '\0';
+    for (int k = 0; k < d->n_free; k++) {
+        row->design_value[d->free[k].key] = value[k];
+        if (at_bound[k] && off < sizeof row->design_at_bound)
+            off += (size_t)snprintf(row->design_at_bound + off, sizeof row->design_at_bound - off,
+                                    "%s%s", off ? ";" : "", ocp_key_name(d->free[k].key));
+    }
+}
+
+static void view_of(const dsg_config *cfg, const dsg_gait *designed, dsg_designed *view)
+{
+    view->gait = *designed;
+    view->cfg = *cfg;
+    view->cfg.gaits = &view->gait;
+    view->cfg.n_gaits = 1;
+    memset(&view->cfg.shared_design, 0, sizeof view->cfg.shared_design);
+}
+
+/* The design solve of a gait's own design, from warm (may be NULL), cold again if a warm
+ * start fails. Returns the ocp_solve status. */
+static int own_design_solve(const dsg_config *cfg, int gi, const ocp_warm *warm, const dsg_row *row,
+                            ocp_result *res, char *err, size_t errlen)
+{
+    const dsg_gait *g = &cfg->gaits[gi];
+    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
+    prob.period = g->design.period;
+    prob.leg_stiffness = g->design.leg_stiffness;
+    prob.hip_stiffness = g->design.hip_stiffness;
+    prob.n_free = g->design.n_free;
+    memcpy(prob.free, g->design.free, sizeof prob.free);
+    ocp_options o = gait_options(cfg, g);
+    if (warm && o.max_iter > 100)
+        o.max_iter = 100;
+    int st = ocp_solve(&prob, &o, warm, res, err, errlen);
+    if (warm && (st || strcmp(res->status_text, "ok") != 0)) {
+        int it = st ? 0 : res->iterations;
+        double ms = st ? 0.0 : res->solve_ms;
+        ocp_result_free(res);
+        o = gait_options(cfg, g);
+        st = ocp_solve(&prob, &o, NULL, res, err, errlen);
+        if (!st) {
+            res->iterations += it;
+            res->solve_ms += ms;
+        }
+    }
+    return st;
+}
+
+int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row *row,
+                    ocp_result *res, dsg_designed *view)
+{
+    const dsg_gait *g = &cfg->gaits[gi];
+    dsg_design d = g->design;
+    memset(res, 0, sizeof *res);
+    view_of(cfg, g, view);
+    row->design_period = d.period;
+    char err[256];
+    double value[OCP_N_KEYS];
+    int at_bound[OCP_N_KEYS] = {0};
+    double ms = 0.0;
+    int iters = 0;
+    if (!d.shared) {
+        d.effort_config = effort_at(cfg, gi, row, d.period);
+        if (own_design_solve(cfg, gi, warm, row, res, err, sizeof err)) {
+            snprintf(row->status, sizeof row->status, "ocp:setup_failed");
+            return 1;
+        }
+        if (strcmp(res->status_text, "ok") != 0) {
+            row->effort_config = d.effort_config;
+            row->iterations = res->iterations;
+            row->solve_ms = res->solve_ms;
+            snprintf(row->status, sizeof row->status, "design:%s", res->status_text);
+            return 1;
+        }
+        for (int k = 0; k < d.n_free; k++) {
+            value[k] = res->free_value[k];
+            at_bound[k] = res->free_at_bound[k];
+        }
+    } else {
+        memcpy(value, d.value, sizeof value);
+        memcpy(at_bound, d.at_bound, sizeof at_bound);
+    }
+    dsg_gait designed;
+    if (dsg_design_robot(g, value, &designed, err, sizeof err)) {
+        snprintf(row->status, sizeof row->status, "design:invalid_robot");
+        return 1;
+    }
+    view_of(cfg, &designed, view);
+    if (reanalyse(view, row))
+        return 1;
+    if (d.shared) {
+        /* The shared optimum is, gait by gait, the optimum of its fixed robot. */
+        ocp_problem prob = dsg_ocp_problem(&view->cfg, 0, row);
+        prob.period = d.period;
+        ocp_options o = gait_options(cfg, g);
+        if (ocp_solve(&prob, &o, NULL, res, err, sizeof err)) {
+            snprintf(row->status, sizeof row->status, "ocp:setup_failed");
+            return 1;
+        }
+    }
+    iters += res->iterations;
+    ms += res->solve_ms;
+    row->omega_opt = res->omega_opt;
+    row->T_opt = res->T_opt;
+    row->effort_rms = res->effort_rms;
+    row->iterations = iters;
+    row->solve_ms = ms;
+    row->defect_exact = res->defect_exact;
+    design_columns(&d, value, at_bound, res->effort_rms, row);
+    snprintf(row->status, sizeof row->status, "%s", res->status_text);
+    return strcmp(res->status_text, "ok") != 0;
+}
+
+/* DIR/design.csv: key,value,lower,upper,at_bound per free key. */
+static int write_design_csv(const char *dir, const dsg_shared_design *s, const ocp_result *r,
+                            char *err, size_t errlen)
+{
+    dsg_afile af = {0};
+    if (dsg_afile_open(&af, dir, "design.csv", err, errlen))
+        return -1;
+    fputs("key,value,lower,upper,at_bound\n", af.f);
+    for (int k = 0; k < s->n_free; k++) {
+        fprintf(af.f, "%s,", ocp_key_name(s->free[k].key));
+        dsg_put_num(af.f, r->free_value[k]);
+        fputc(',', af.f);
+        dsg_put_num(af.f, s->free[k].lo);
+        fputc(',', af.f);
+        dsg_put_num(af.f, s->free[k].hi);
+        fprintf(af.f, ",%d\n", r->free_at_bound[k]);
+    }
+    return dsg_afile_commit(&af, err, errlen);
+}
+
+/* DIR/design_gaits.csv: gait,period,weight,effort_design,effort_config,omega_ql_design. */
+static int write_design_gaits_csv(const char *dir, const dsg_config *cfg, const ocp_result *res,
+                                  const double *effort_config, const double *omega_ql, char *err,
+                                  size_t errlen)
+{
+    const dsg_shared_design *s = &cfg->shared_design;
+    dsg_afile af = {0};
+    if (dsg_afile_open(&af, dir, "design_gaits.csv", err, errlen))
+        return -1;
+    fputs("gait,period,weight,effort_design,effort_config,omega_ql_design\n", af.f);
+    for (int k = 0; k < s->n_gaits; k++) {
+        const double v[5] = {s->period[k], s->weight[k], res[k].effort_rms, effort_config[k],
+                             omega_ql[k]};
+        fputs(cfg->gaits[s->gait[k]].name, af.f);
+        for (int j = 0; j < 5; j++) {
+            fputc(',', af.f);
+            dsg_put_num(af.f, v[j]);
+        }
+        fputc('\n', af.f);
+    }
+    return dsg_afile_commit(&af, err, errlen);
+}
+
+int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, char *err, size_t errlen)
+{
+    dsg_shared_design *s = &cfg->shared_design;
+    int n = s->n_gaits;
+    if (n == 0)
+        return 0;
+    ocp_problem probs[DSG_SHARED_MAX];
+    ocp_result res[DSG_SHARED_MAX];
+    double effort_config[DSG_SHARED_MAX], omega_ql[DSG_SHARED_MAX];
+    memset(probs, 0, sizeof probs);
+    memset(res, 0, sizeof res);
+    ocp_options o = cfg->ocp;
+    int ready = 1;
+    for (int k = 0; k < n; k++) {
+        int gi = s->gait[k];
+        const dsg_gait *g = &cfg->gaits[gi];
+        ready &= strcmp(rows[gi].status, "ok") == 0;
+        probs[k] = dsg_ocp_problem(cfg, gi, &rows[gi]);
+        probs[k].period = s->period[k];
+        probs[k].leg_stiffness = g->design.leg_stiffness;
+        probs[k].hip_stiffness = g->design.hip_stiffness;
+        effort_config[k] = ready ? effort_at(cfg, gi, &rows[gi], s->period[k]) : NAN;
+        /* One torque bound for the joint problem: the tightest of the gaits'. */
+        o.u_max = k ? fmin(o.u_max, g->u_max) : g->u_max;
+    }
+    char why[256];
+    const char *fail = NULL;
+    if (!ready)
+        fail = "design:gait_not_analysed";
+    else if (ocp_solve_shared(probs, s->weight, n, s->free, s->n_free, &o, NULL, res, why,
+                              sizeof why))
+        fail = "design:setup_failed";
+    else if (strcmp(res[0].status_text, "ok") != 0)
+        fail = res[0].status_text;
+    for (int k = 0; k < n; k++) {
+        dsg_gait *g = &cfg->gaits[s->gait[k]];
+        dsg_row *row = &rows[s->gait[k]];
+        g->design.effort_config = effort_config[k];
+        row->design_period = s->period[k];
+        row->effort_config = effort_config[k];
+        omega_ql[k] = NAN;
+        if (fail) {
+            snprintf(row->status, sizeof row->status, "%s%s",
+                     strncmp(fail, "design:", 7) ? "design:" : "", fail);
+            continue;
+        }
+        for (int j = 0; j < s->n_free; j++) {
+            g->design.value[j] = res[0].free_value[j];
+            g->design.at_bound[j] = res[0].free_at_bound[j];
+        }
+        dsg_gait designed;
+        dsg_designed view;
+        if (dsg_design_robot(g, g->design.value, &designed, why, sizeof why) == 0) {
+            dsg_row a;
+            view_of(cfg, &designed, &view);
+            if (dsg_analyze_gait(&view.cfg, 0, &a) == 0)
+                omega_ql[k] = a.omega_ql;
+        }
+    }
+    int st = 0;
+    if (!fail && (write_design_csv(dir, s, &res[0], err, errlen) ||
+                  write_design_gaits_csv(dir, cfg, res, effort_config, omega_ql, err, errlen)))
+        st = -1;
+    for (int k = 0; k < n; k++)
+        ocp_result_free(&res[k]);
+    return st ? -1 : fail ? 1 : 0;
+}

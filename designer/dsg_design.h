@@ -1,0 +1,38 @@
+/* Co-design (SPEC 9.1): a gait's robot parameters chosen with its gait at a demanded period,
+ * alone (the gait's design: block) or shared by several gaits (the library's design:). */
+#ifndef DSG_DESIGN_H
+#define DSG_DESIGN_H
+
+#include "dsg_config.h"
+#include "dsg_summary.h"
+#include "ocp_solve.h"
+
+/* The designed robot of one gait as a one-gait config (gait 0), for the rest of its
+ * pipeline: analysis, omega_nl, controller, resonance, files. */
+typedef struct {
+    dsg_config cfg;
+    dsg_gait gait;
+} dsg_designed;
+
+/* The robot of gait g with the free parameters at `value` (one per entry of g->design.free):
+ * its model and contact into out. Returns 0, or -1 with a message. */
+int dsg_design_robot(const dsg_gait *g, const double *value, dsg_gait *out, char *err,
+                     size_t errlen);
+
+/* The design of analysed gait gi (cfg->gaits[gi].design.active): the fixed-parameter solve
+ * at the demanded period on the config's robot (effort_config), the design solve (own
+ * design; warm may be NULL) or the fixed solve on the shared design's robot, and the
+ * re-analysis on the designed robot. Fills the row's design columns, res (the optimal gait
+ * on the designed robot, released by the caller either way) and view. Returns 0 when done,
+ * 1 when the design failed (row->status says why). */
+int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row *row,
+                    ocp_result *res, dsg_designed *view);
+
+/* The library's shared design (cfg->shared_design), solved before the gaits from their
+ * analysed rows: the shared values go into the gaits' design (for dsg_design_gait), and
+ * DIR/design.csv and DIR/design_gaits.csv are written. An infeasible design sets its gaits'
+ * row status. Returns 0, 1 when the design failed, -1 with a message when a file could not
+ * be written. */
+int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, char *err, size_t errlen);
+
+#endif
