@@ -48,12 +48,15 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
         dsg_config_free(cfg);
         return -1;
     }
+    if (!status && ix.nul_path[0])
+        status = dsg_cfg_fail(&c, ix.nul_path, "contains a NUL character (\\u0000)");
     if (!status)
         status = dsg_cfg_check_number_texts(&c);
     if (!status) {
         snprintf(cfg->library, sizeof cfg->library, "%s", rc->library);
         if (!dsg_cfg_name_ok(cfg->library))
-            status = dsg_cfg_fail(&c, "library", "'%s': use letters, digits, '_', '-' and '.' only",
+            status = dsg_cfg_fail(&c, "library",
+                                  "'%s': use letters, digits, '_', '-' and '.' (not first) only",
                                   rc->library);
     }
     if (!status)
@@ -72,6 +75,8 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
         status = dsg_cfg_expand_gaits(&c, rc, cfg);
     if (!status)
         status = dsg_cfg_shared_design(&c, rc->design, cfg);
+    if (!status)
+        status = dsg_cfg_check_file_names(&c, cfg);
     if (rc)
         cyaml_free(&ycfg, &schema.top, rc, 0);
     dsg_cfg_index_free(&ix);

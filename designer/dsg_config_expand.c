@@ -214,7 +214,8 @@ static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi,
     char p[128];
     if (!dsg_cfg_name_ok(g->name)) {
         snprintf(p, sizeof p, "gaits[%u].name", gi);
-        return dsg_cfg_fail(c, p, "'%s': use letters, digits, '_', '-' and '.' only", g->name);
+        return dsg_cfg_fail(c, p, "'%s': use letters, digits, '_', '-' and '.' (not first) only",
+                            g->name);
     }
     expanded base = {.max_iter = g->max_iter ? *g->max_iter : -1, .entry = (int)gi};
     for (int k = 0; k < dsg_cfg_n_sweep_keys; k++) {
@@ -296,8 +297,31 @@ static int matched_contact(const dsg_cfg_ctx *c, const raw_gait *g, const expand
     if (t < 0)
         t = find_gait(cfg, g->match_area);
     snprintf(p, sizeof p, "gaits[%d].match_area", e->entry);
-    if (t < 0 || cfg->gaits[t].match[0])
-        return dsg_cfg_fail(c, p, "no walking or jogging gait named '%s' to match", g->match_area);
+    if (strcmp(g->match_area, g->name) == 0)
+        return dsg_cfg_fail(c, p, "'%s' is this gait itself: match a walking gait", g->match_area);
+    if (t < 0) {
+        /* Not among the resolved gaits: absent, or itself a gait that matches (a chain or
+         * cycle of match_area), as the config's own entries tell. */
+        for (int k = 0;; k++) {
+            char np[64], mp[64];
+            snprintf(np, sizeof np, "gaits[%d].name", k);
+            snprintf(mp, sizeof mp, "gaits[%d].match_area", k);
+            const char *name = dsg_cfg_index_text(c->ix, np);
+            if (!name)
+                break;
+            if (strcmp(name, g->match_area) == 0 && dsg_cfg_index_text(c->ix, mp))
+                return dsg_cfg_fail(c, p,
+                                    "'%s' matches another gait's area itself: match a walking "
+                                    "gait (a gait whose contact is given)",
+                                    g->match_area);
+        }
+        return dsg_cfg_fail(c, p, "no gait named '%s' to match", g->match_area);
+    }
+    if (cfg->gaits[t].match[0] || cfg->gaits[t].contact.type == DYN_GAIT_JOGGING)
+        return dsg_cfg_fail(c, p,
+                            "'%s' is a jogging gait%s: match a walking gait (a gait whose "
+                            "contact is given)",
+                            g->match_area, cfg->gaits[t].match[0] ? " that matches another" : "");
     if (cfg->gaits[t].contact.type == DYN_GAIT_FREE)
         return dsg_cfg_fail(c, p, "'%s' is a free gait: it has no contact area", g->match_area);
     snprintf(out->match, sizeof out->match, "%s", cfg->gaits[t].name);
@@ -389,9 +413,26 @@ static int resolve_contact(const dsg_cfg_ctx *c, const raw_gait *g, const expand
                                  &out->contact, why, sizeof why);
         break;
     case DYN_GAIT_FREE:
+        /* A free gait has no contact: a contact key would be silently ignored. */
+        for (int k = 0; k < dsg_cfg_n_sweep_keys; k++) {
+            const char *key = dsg_cfg_sweep_keys[k].key;
+            if (!isnan(value_of(&e->v, k)) &&
+                (!strcmp(key, "delta") || !strcmp(key, "F_w") || !strcmp(key, "gamma")))
+                return dsg_cfg_fail(c, value_path(e, k, p, sizeof p),
+                                    "a free gait has no contact: %s does not apply", key);
+        }
+        if (g->match_area) {
+            snprintf(p, sizeof p, "gaits[%d].match_area", e->entry);
+            return dsg_cfg_fail(c, p, "a free gait has no contact area to match");
+        }
         st = dyn_contact_free(e->v.alpha, l, &out->contact, why, sizeof why);
         break;
     case DYN_GAIT_JOGGING:
+        /* delta = 1 is a contact over the whole swing: walking's (SPEC 2), not jogging. */
+        if (e->v.delta >= 1.0)
+            return dsg_cfg_fail(c, value_path(e, dsg_cfg_sweep_key_find("delta"), p, sizeof p),
+                                "jogging needs delta < 1 (got %g; delta = 1 is walking)",
+                                e->v.delta);
         if (g->match_area)
             return matched_contact(c, g, e, cfg, out, why, sizeof why);
         st = dyn_contact_jogging(e->v.alpha, e->v.delta, e->v.gamma, l, &out->contact, why,

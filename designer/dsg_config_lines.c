@@ -33,7 +33,12 @@ static void index_value(dsg_cfg_index *ix, const char *path, const char *text)
         }
 }
 
-enum { IX_DEPTH = 16 };
+enum { IX_DEPTH = 16, IX_ANCHORS = 64 };
+
+/* Anchored scalars (`&a 0.4`), so that an alias (`*a`) stands for its text. */
+typedef struct {
+    char name[64], text[40];
+} ix_anchor;
 
 void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix)
 {
@@ -47,18 +52,30 @@ void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix)
         int is_map, want_key, seq_i;
     } st[IX_DEPTH];
     memset(st, 0, sizeof st);
-    int depth = -1, too_deep = 0;
+    int depth = -1, too_deep = 0, n_anchors = 0;
     char key_path[160] = "";
+    ix_anchor anchors[IX_ANCHORS];
     for (;;) {
         yaml_event_t ev;
         if (!yaml_parser_parse(&parser, &ev))
             break;
         yaml_event_type_t t = ev.type;
         int line = (int)ev.start_mark.line + 1;
+        const char *alias_text = NULL;
+        if (t == YAML_ALIAS_EVENT)
+            for (int a = n_anchors - 1; a >= 0 && !alias_text; a--)
+                if (strcmp(anchors[a].name, (const char *)ev.data.alias.anchor) == 0)
+                    alias_text = anchors[a].text;
+        if (t == YAML_SCALAR_EVENT && ev.data.scalar.anchor && n_anchors < IX_ANCHORS) {
+            snprintf(anchors[n_anchors].name, sizeof anchors[0].name, "%s",
+                     (const char *)ev.data.scalar.anchor);
+            snprintf(anchors[n_anchors++].text, sizeof anchors[0].text, "%s",
+                     (const char *)ev.data.scalar.value);
+        }
         char here[160] = "";
         int is_value = 0;
         if (depth >= 0 && !too_deep &&
-            (t == YAML_SCALAR_EVENT || t == YAML_MAPPING_START_EVENT ||
+            (t == YAML_SCALAR_EVENT || t == YAML_ALIAS_EVENT || t == YAML_MAPPING_START_EVENT ||
              t == YAML_SEQUENCE_START_EVENT)) {
             if (st[depth].is_map && st[depth].want_key && t == YAML_SCALAR_EVENT) {
                 snprintf(key_path, sizeof key_path, "%s%s%s", st[depth].path,
@@ -76,6 +93,12 @@ void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix)
             }
             if (is_value && t == YAML_SCALAR_EVENT)
                 index_value(ix, here, (const char *)ev.data.scalar.value);
+            if (is_value && alias_text)
+                index_value(ix, here, alias_text);
+            /* A C string ends at a NUL: the name would be cut short without a word. */
+            if (is_value && t == YAML_SCALAR_EVENT && !ix->nul_path[0] &&
+                strlen((const char *)ev.data.scalar.value) != ev.data.scalar.length)
+                snprintf(ix->nul_path, sizeof ix->nul_path, "%s", here);
         }
         if ((t == YAML_MAPPING_START_EVENT || t == YAML_SEQUENCE_START_EVENT) &&
             (depth + 1 >= IX_DEPTH || too_deep)) {
@@ -102,6 +125,14 @@ void dsg_cfg_index_free(dsg_cfg_index *ix)
 {
     free(ix->v);
     *ix = (dsg_cfg_index){0};
+}
+
+int dsg_cfg_index_last_line(const dsg_cfg_index *ix, const char *path)
+{
+    for (int i = ix->n - 1; i >= 0; i--)
+        if (strcmp(ix->v[i].path, path) == 0)
+            return ix->v[i].line;
+    return 0;
 }
 
 int dsg_cfg_index_line(const dsg_cfg_index *ix, const char *path)
@@ -195,6 +226,14 @@ void dsg_cfg_cyaml_message(const dsg_cfg_ctx *c, const dsg_cfg_cyaml_log *b, cya
         int l2 = dsg_cfg_index_line(c->ix, full);
         if (l2)
             line = l2;
+    }
+    char dup[160];
+    if (strstr(reason, "already seen")) {
+        /* cyaml stops on the event before the repeated key: name the repeat's line. */
+        int first = dsg_cfg_index_line(c->ix, full), last = dsg_cfg_index_last_line(c->ix, full);
+        line = last ? last : line;
+        snprintf(dup, sizeof dup, "given twice (first on line %d)", first);
+        reason = dup;
     }
     if (line == 0)
         line = 1; /* the top-level mapping starts the document */

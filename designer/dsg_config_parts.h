@@ -185,6 +185,7 @@ typedef struct {
 typedef struct {
     dsg_cfg_key_line *v;
     int n, cap;
+    char nul_path[160]; /* the first scalar with a NUL character in it ("" if none) */
 } dsg_cfg_index;
 
 /* Indexes every mapping key and sequence entry of the document with its line. */
@@ -193,6 +194,8 @@ void dsg_cfg_index_free(dsg_cfg_index *ix);
 
 /* Line of path, 0 when absent; the scalar text written at path, NULL when absent. */
 int dsg_cfg_index_line(const dsg_cfg_index *ix, const char *path);
+/* Line of the last entry named path (a key given twice), 0 when absent. */
+int dsg_cfg_index_last_line(const dsg_cfg_index *ix, const char *path);
 const char *dsg_cfg_index_text(const dsg_cfg_index *ix, const char *path);
 
 typedef struct {
@@ -237,6 +240,9 @@ int dsg_cfg_need_whole(const dsg_cfg_ctx *c, const char *path);
 
 /* Letters, digits, '_', '-' and '.' only. */
 int dsg_cfg_name_ok(const char *s);
+
+/* No two files of the run share a name (dsg_file_names): else an error at the gait's name. */
+int dsg_cfg_check_file_names(const dsg_cfg_ctx *c, const dsg_config *cfg);
 
 /* Every number as written parses whole (cyaml reads "1e3x" as 1000). */
 int dsg_cfg_check_number_texts(const dsg_cfg_ctx *c);

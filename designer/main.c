@@ -9,6 +9,7 @@
 
 #include "dsg_config.h"
 #include "dsg_design.h"
+#include "dsg_file_names.h"
 #include "dsg_finish.h"
 #include "dsg_freq.h"
 #include "dsg_io.h"
@@ -202,6 +203,17 @@ int main(int argc, char **argv)
         snprintf(dir, sizeof dir, "%s", a.out);
     else
         snprintf(dir, sizeof dir, "outputs/%s", cfg.library);
+    /* The temporary path of every file (staging directory or shard part, pid, name) must
+     * fit, or a name would be cut short: refused before any work. */
+    size_t need = strlen(a.out ? a.out : dir) + 64 + dsg_file_names_longest(&cfg);
+    if (need >= sizeof((dsg_afile *)0)->tmp) {
+        fprintf(stderr,
+                "gaitdesign: the output directory is too long for the files of this run "
+                "(%zu characters with its longest file name; at most %zu): %.60s...\n",
+                need, sizeof((dsg_afile *)0)->tmp - 1, dir);
+        dsg_config_free(&cfg);
+        return 2;
+    }
     if (dsg_prepare_dir(dir, err, sizeof err)) {
         fprintf(stderr, "gaitdesign: %s\n", err);
         dsg_config_free(&cfg);

@@ -34,5 +34,13 @@ printf 'library: budget\nocp: { intervals: 20, time_budget: 1e-6 }\nanalysis: { 
 check "a gait over its time budget says ocp:time_budget" \
   $(grep -q '^w,.*,ocp:time_budget,' budget/summary.csv && echo 0 || echo 1)
 
+# ---- Names ----
+seg=$(head -c 240 /dev/zero | tr '\0' x)
+long=$seg/$seg/$seg/$seg
+"$gd" run say.yaml --out "$tmp/$long" --quiet >/dev/null 2>long.err
+rc=$?
+check "an --out too long for the file names: exit 2 ($rc) before any work" \
+  $([ $rc = 2 ] && grep -q "too long" long.err && [ ! -e "$tmp/$long" ] && echo 0 || echo 1)
+
 echo "reliability: $fails failed"
 exit $((fails > 0))

@@ -321,12 +321,103 @@ static void test_invalid_configs(void **state)
     }
 }
 
+typedef struct {
+    const char *yaml, *key;
+    int line;
+    const char *reason; /* a part of the message */
+} said_case;
+
+static void expect_said(const said_case *cases, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        dsg_config cfg;
+        char err[512] = "", want[200];
+        int st = dsg_config_load_data(cases[i].yaml, strlen(cases[i].yaml), "bad.yaml", &cfg, err,
+                                      sizeof err);
+        if (st != -1)
+            fail_msg("case %zu loaded, expected an error naming %s", i, cases[i].key);
+        snprintf(want, sizeof want, "bad.yaml:%d: key '%s'", cases[i].line, cases[i].key);
+        if (!strstr(err, want) || !strstr(err, cases[i].reason))
+            fail_msg("case %zu: message \"%s\" is not \"%s: ...%s...\"", i, err, want,
+                     cases[i].reason);
+    }
+}
+
+/* Gait names whose files would be another gait's, the library's, or outside DIR. */
+static void test_colliding_names_refused(void **state)
+{
+    (void)state;
+    static const said_case cases[] = {
+        {"library: x\ngaits:\n  - { name: a, type: free, alpha: 0.4 }\n"
+         "  - { name: summary, type: free, alpha: 0.4 }\n",
+         "gaits[1].name", 4, "summary.csv is one of the library's"},
+        {"library: x\ngaits:\n  - { name: contact_forces, type: free, alpha: 0.4 }\n",
+         "gaits[0].name", 3, "contact_forces.csv"},
+        {"library: x\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n"
+         "  - { name: w_track, type: free, alpha: 0.4 }\n",
+         "gaits[1].name", 4, "w_track.csv is also a file of gait 'w'"},
+        {"library: x\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100, sweep: { F_w: "
+         "[90, 110] } }\n  - { name: sweep_w, type: free, alpha: 0.4 }\n",
+         "gaits[1].name", 4, "sweep_w.csv is one of the library's"},
+        {"library: \"..\"\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n", "library", 1,
+         "not first"},
+        {"library: x\ngaits:\n  - { name: .hidden, type: free, alpha: 0.4 }\n", "gaits[0].name", 3,
+         "not first"},
+    };
+    expect_said(cases, sizeof cases / sizeof cases[0]);
+}
+
+/* Messages that name the key and line at fault, and say what is wrong with it. */
+static void test_messages_name_the_cause(void **state)
+{
+    (void)state;
+    static const said_case cases[] = {
+        {"library: x\ngaits:\n  - name: w\n    type: walking\n    alpha: 0.4\n    F_w: 100\n"
+         "    alpha: 0.3\n",
+         "gaits[0].alpha", 7, "given twice (first on line 5)"},
+        {"library: x\ngaits:\n  - { name: j, type: jogging, alpha: 0.4, delta: 0.3, match_area: j "
+         "}\n",
+         "gaits[0].match_area", 3, "this gait itself"},
+        {"library: x\ngaits:\n  - { name: j, type: jogging, alpha: 0.4, delta: 0.3, match_area: k "
+         "}\n  - { name: k, type: jogging, alpha: 0.4, delta: 0.3, match_area: j }\n",
+         "gaits[0].match_area", 3, "matches another gait's area itself"},
+        {"library: x\ngaits:\n  - { name: \"walk\\u0000x\", type: free, alpha: 0.4 }\n",
+         "gaits[0].name", 3, "NUL"},
+        {"library: x\ngaits:\n  - { name: f, type: free, alpha: 0.4, delta: 0.3 }\n",
+         "gaits[0].delta", 3, "a free gait has no contact"},
+        {"library: x\ngaits:\n  - { name: j, type: jogging, alpha: 0.4, delta: 1.0, gamma: 1e5 }\n",
+         "gaits[0].delta", 3, "delta < 1"},
+    };
+    expect_said(cases, sizeof cases / sizeof cases[0]);
+}
+
+/* A scalar alias stands for its anchor's value. */
+static void test_scalar_alias_loads(void **state)
+{
+    (void)state;
+    const char *yaml = "library: x\ngaits:\n  - { name: w, type: walking, alpha: &a 0.35, F_w: "
+                       "100 }\n  - { name: v, type: walking, alpha: *a, F_w: 120 }\n";
+    dsg_config cfg;
+    char err[512] = "";
+    if (dsg_config_load_data(yaml, strlen(yaml), "alias.yaml", &cfg, err, sizeof err))
+        fail_msg("%s", err);
+    assert_int_equal(cfg.n_gaits, 2);
+    assert_true(cfg.gaits[1].contact.alpha == 0.35);
+    dsg_config_free(&cfg);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_builtin_library),     cmocka_unit_test(test_sweep_expansion),
-        cmocka_unit_test(test_robot_sweep_models),  cmocka_unit_test(test_robot_sweep_pairing),
-        cmocka_unit_test(test_robot_sweep_invalid), cmocka_unit_test(test_invalid_configs),
+        cmocka_unit_test(test_builtin_library),
+        cmocka_unit_test(test_sweep_expansion),
+        cmocka_unit_test(test_robot_sweep_models),
+        cmocka_unit_test(test_robot_sweep_pairing),
+        cmocka_unit_test(test_robot_sweep_invalid),
+        cmocka_unit_test(test_invalid_configs),
+        cmocka_unit_test(test_colliding_names_refused),
+        cmocka_unit_test(test_messages_name_the_cause),
+        cmocka_unit_test(test_scalar_alias_loads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
