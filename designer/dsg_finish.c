@@ -3,7 +3,7 @@
 #include "dsg_plot.h"
 
 int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
-                       FILE *msg, char *err, size_t errlen)
+                       int jobs, FILE *msg, char *err, size_t errlen)
 {
     if (dsg_write_analysis(dir, rows, cfg->n_gaits, err, errlen) ||
         dsg_write_summary(dir, rows, cfg->n_gaits, err, errlen))
@@ -12,7 +12,7 @@ int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *ro
         fprintf(msg, "wrote %s/summary.csv and %d gait files\n", dir, cfg->n_gaits);
     /* Plots are a view of the results: a failure is reported, not fatal. */
     char perr[1024];
-    int ps = dsg_plot_library(dir, cfg, rows, done, msg, perr, sizeof perr);
+    int ps = dsg_plot_library(dir, cfg, rows, done, jobs, msg, perr, sizeof perr);
     if (ps < 0)
         fprintf(stderr, "gaitdesign: plots not drawn: %s\n", perr);
     else if (ps == 0 && msg)

@@ -10,10 +10,10 @@
 #include "dsg_summary.h"
 
 /* Writes DIR/analysis.csv and DIR/summary.csv from rows (one per gait of cfg; done[i]
- * set for every gait that ran), then the plots. Notes (gnuplot missing or failing) go to
- * msg (may be NULL). Returns 0, or -1 with a message when the summary could not be
- * written. */
+ * set for every gait that ran), then the plots (`jobs` gnuplot processes). Notes (gnuplot missing
+ * or failing) go to msg (may be NULL). Returns 0, or -1 with a message when the summary could not
+ * be written. */
 int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
-                       FILE *msg, char *err, size_t errlen);
+                       int jobs, FILE *msg, char *err, size_t errlen);
 
 #endif

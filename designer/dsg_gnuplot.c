@@ -52,26 +52,30 @@ int dsg_gp_available(void)
     return 0;
 }
 
-/* Runs gnuplot on the script in dir with the temporary prefix; its output goes to log. */
-static int run_gnuplot(const char *dir, const char *script, const char *prefix, const char *log)
+/* Starts gnuplot on the script in dir with the temporary prefix and part k of n; its
+ * output goes to log. Returns its pid, or -1. */
+static pid_t start_gnuplot(const char *dir, const char *script, const char *prefix, int k, int n,
+                           const char *log)
 {
     pid_t pid = fork();
-    if (pid < 0)
-        return -1;
-    if (pid == 0) {
-        if (chdir(dir) != 0)
-            _exit(126);
-        int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) {
-            dup2(fd, 1);
-            dup2(fd, 2);
-            close(fd);
-        }
-        char arg[256];
-        snprintf(arg, sizeof arg, "prefix='%s'", prefix);
-        execlp("gnuplot", "gnuplot", "-e", arg, script, (char *)NULL);
-        _exit(127);
+    if (pid != 0)
+        return pid;
+    if (chdir(dir) != 0)
+        _exit(126);
+    int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+        dup2(fd, 1);
+        dup2(fd, 2);
+        close(fd);
     }
+    char arg[256];
+    snprintf(arg, sizeof arg, "prefix='%s'; part=%d; parts=%d", prefix, k, n);
+    execlp("gnuplot", "gnuplot", "-e", arg, script, (char *)NULL);
+    _exit(127);
+}
+
+static int wait_ok(pid_t pid)
+{
     int status;
     while (waitpid(pid, &status, 0) < 0)
         if (errno != EINTR)
@@ -79,13 +83,36 @@ static int run_gnuplot(const char *dir, const char *script, const char *prefix, 
     return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
 }
 
-int dsg_gp_draw(const char *dir, const char *script, const dsg_gp_script *s, char *err,
+/* gnuplot's first complaint in a log. */
+static void first_complaint(const char *path, char *line, size_t len)
+{
+    FILE *lf = fopen(path, "r");
+    line[0] = '\0';
+    while (lf && fgets(line, (int)len, lf) && strspn(line, " \t\n^") == strlen(line))
+        ;
+    if (lf)
+        fclose(lf);
+    line[strcspn(line, "\n")] = '\0';
+}
+
+int dsg_gp_draw(const char *dir, const char *script, const dsg_gp_script *s, int parts, char *err,
                 size_t errlen)
 {
-    char prefix[64], log[128];
+    enum { MAX_PARTS = 64 };
+    parts = parts < 1 ? 1 : parts > MAX_PARTS ? MAX_PARTS : parts;
+    char prefix[64], log[MAX_PARTS][128];
+    pid_t pid[MAX_PARTS];
     snprintf(prefix, sizeof prefix, ".gd-tmp-%ld-", (long)getpid());
-    snprintf(log, sizeof log, "%s%s.log", prefix, script);
-    int st = run_gnuplot(dir, script, prefix, log);
+    for (int k = 0; k < parts; k++) {
+        snprintf(log[k], sizeof log[k], "%s%s.%d.log", prefix, script, k);
+        pid[k] = start_gnuplot(dir, script, prefix, k, parts, log[k]);
+    }
+    int st = 0, bad = -1;
+    for (int k = 0; k < parts; k++)
+        if (pid[k] < 0 || wait_ok(pid[k]) != 0) {
+            st = -1;
+            bad = bad < 0 ? k : bad;
+        }
     char path[2048], tmp[2048];
     for (int k = 0; k < s->n; k++) {
         snprintf(tmp, sizeof tmp, "%s/%s%s", dir, prefix, s->files[k]);
@@ -99,19 +126,16 @@ int dsg_gp_draw(const char *dir, const char *script, const dsg_gp_script *s, cha
             st = -1;
         }
     }
-    snprintf(tmp, sizeof tmp, "%s/%s", dir, log);
-    if (st) {
-        /* gnuplot's first complaint, for the message. */
-        FILE *lf = fopen(tmp, "r");
-        char line[200] = "";
-        while (lf && fgets(line, sizeof line, lf) && strspn(line, " \t\n^") == strlen(line))
-            ;
-        if (lf)
-            fclose(lf);
-        line[strcspn(line, "\n")] = '\0';
-        snprintf(err, errlen, "gnuplot failed on %s/%s%s%s", dir, script, line[0] ? ": " : "",
-                 line);
+    for (int k = 0; k < parts; k++) {
+        snprintf(tmp, sizeof tmp, "%s/%s", dir, log[k]);
+        if (st && (k == bad || bad < 0)) {
+            char line[200];
+            first_complaint(tmp, line, sizeof line);
+            snprintf(err, errlen, "gnuplot failed on %s/%s%s%s", dir, script, line[0] ? ": " : "",
+                     line);
+            bad = k;
+        }
+        unlink(tmp);
     }
-    unlink(tmp);
     return st;
 }

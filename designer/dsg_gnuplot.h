@@ -28,10 +28,10 @@ void dsg_gp_multiplot(dsg_gp_script *s, const char *png, int rows, const char *t
 /* 1 when gnuplot is on the PATH. */
 int dsg_gp_available(void);
 
-/* Runs gnuplot on DIR/script (prefix set to a temporary one) and renames every file of s
- * into place. Returns 0, or -1 with gnuplot's first complaint in err (nothing renamed is
- * left half-drawn). */
-int dsg_gp_draw(const char *dir, const char *script, const dsg_gp_script *s, char *err,
+/* Runs `parts` gnuplot processes at once on DIR/script (variables prefix: a temporary one,
+ * part: 0 .. parts-1, parts) and, when all succeed, renames every file of s into place.
+ * Returns 0, or -1 with gnuplot's first complaint in err (no file is left half-drawn). */
+int dsg_gp_draw(const char *dir, const char *script, const dsg_gp_script *s, int parts, char *err,
                 size_t errlen);
 
 #endif

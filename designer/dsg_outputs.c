@@ -6,8 +6,11 @@
 
 /* Data files before the images drawn from them; bit k of dsg_row.outputs is entry k. */
 const dsg_gait_output *const dsg_gait_outputs[] = {
-    &dsg_output_cycle_csv,     &dsg_output_track_csv, &dsg_output_track_cycles_csv,
-    &dsg_output_cycle_png,     &dsg_output_track_png, &dsg_output_resonance_csv,
+    &dsg_output_cycle_csv,        &dsg_output_track_csv,
+    &dsg_output_track_cycles_csv, &dsg_output_frames_csv,
+    &dsg_output_track_frames_csv, &dsg_output_cycle_png,
+    &dsg_output_track_png,        &dsg_output_gif,
+    &dsg_output_track_gif,        &dsg_output_resonance_csv,
     &dsg_output_resonance_png,
 };
 const int dsg_n_gait_outputs = (int)(sizeof dsg_gait_outputs / sizeof dsg_gait_outputs[0]);

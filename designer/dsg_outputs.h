@@ -49,6 +49,15 @@ extern const dsg_gait_output dsg_output_cycle_csv, dsg_output_cycle_png;
 extern const dsg_gait_output dsg_output_track_csv, dsg_output_track_cycles_csv,
     dsg_output_track_png;
 extern const dsg_gait_output dsg_output_resonance_csv, dsg_output_resonance_png;
+extern const dsg_gait_output dsg_output_frames_csv, dsg_output_track_frames_csv, dsg_output_gif,
+    dsg_output_track_gif;
+
+/* The animations (dsg_out_anim.c): DSG_ANIM_CYCLES cycles of the optimal gait in real time at
+ * DSG_ANIM_FPS frames per second, DSG_ANIM_WIDTH x DSG_ANIM_HEIGHT pixels. */
+enum { DSG_ANIM_FPS = 25, DSG_ANIM_CYCLES = 3, DSG_ANIM_WIDTH = 480, DSG_ANIM_HEIGHT = 360 };
+
+/* Frames of an animation of `cycles` cycles of period T (s): cycles x 25 x T, rounded. */
+int dsg_anim_frames(double cycles, double T);
 
 /* "<gait><suffix>" of output k. */
 void dsg_output_file(char *buf, size_t len, const char *gait, int k);

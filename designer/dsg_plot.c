@@ -274,7 +274,7 @@ static void script_resonance_library(dsg_gp_script *l, const dsg_row *rows, cons
 }
 
 int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
-                     FILE *msg, char *err, size_t errlen)
+                     int jobs, FILE *msg, char *err, size_t errlen)
 {
     if (write_forces(dir, cfg, err, errlen) || write_frequencies(dir, cfg, rows, err, errlen))
         return -1;
@@ -298,18 +298,27 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
     fprintf(l.f,
             "# Plots of the gait library '%s', written by gaitdesign: run `gnuplot plots.gp`\n"
             "# in this directory to redraw them (it reads the CSV files next to it).\n"
+            "# gaitdesign runs `parts` copies at once, copy `part` drawing every parts-th gait.\n"
             "if (!exists('prefix')) prefix = ''\n"
-            "set terminal pngcairo size 1000,650 noenhanced font 'sans,11'\n"
-            "set datafile separator ','\nset grid\nset style data lines\n",
+            "if (!exists('part')) part = 0\n"
+            "if (!exists('parts')) parts = 1\n"
+            "png_terminal = \"set terminal pngcairo size 1000,650 noenhanced font 'sans,11'\"\n"
+            "defaults = \"set datafile separator ','; set grid; set style data lines\"\n"
+            "@png_terminal\n@defaults\n",
             cfg->library);
+    fputs("if (part == 0) {\n", l.f);
     script_figure1(&l, cfg, rows, done);
-    for (int i = 0; i < cfg->n_gaits; i++)
-        if (solved(rows, done, i))
-            script_gait(&l, &rows[i]);
     for (int i = 0; i < cfg->n_gaits; i++)
         if (cfg->gaits[i].sweep_total > 1 && cfg->gaits[i].sweep_index == 0)
             script_sweep(&l, &cfg->gaits[i]);
     script_resonance_library(&l, rows, done, cfg->n_gaits);
+    fputs("}\n", l.f);
+    for (int i = 0, n = 0; i < cfg->n_gaits; i++)
+        if (solved(rows, done, i)) {
+            fprintf(l.f, "if (%d %% parts == part) {\n", n++);
+            script_gait(&l, &rows[i]);
+            fputs("}\n", l.f);
+        }
     fputs("set output\n", l.f);
     if (dsg_afile_commit(&af, err, errlen)) {
         free(l.files);
@@ -318,13 +327,13 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
     if (!dsg_gp_available()) {
         if (msg)
             fprintf(msg,
-                    "gaitdesign: gnuplot is not installed: wrote the plot data and %s/plots.gp "
-                    "(run `gnuplot plots.gp` there to draw them)\n",
+                    "gaitdesign: gnuplot is not installed: wrote the plot and animation data and "
+                    "%s/plots.gp (run `gnuplot plots.gp` there to draw them)\n",
                     dir);
         free(l.files);
         return 1;
     }
-    int st = dsg_gp_draw(dir, "plots.gp", &l, err, errlen);
+    int st = dsg_gp_draw(dir, "plots.gp", &l, jobs, err, errlen);
     free(l.files);
     return st;
 }

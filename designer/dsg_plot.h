@@ -10,10 +10,11 @@
 #include "dsg_config.h"
 #include "dsg_summary.h"
 
-/* The plots of a finished run in dir (rows[i] for every gait, done[i] set when it ran).
+/* The plots of a finished run in dir (rows[i] for every gait, done[i] set when it ran),
+ * drawn by `jobs` gnuplot processes.
  * Returns 0 when the PNG files were drawn, 1 when gnuplot is not installed (the data and
  * script are there; a note goes to msg), -1 with a message in err. */
 int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
-                     FILE *msg, char *err, size_t errlen);
+                     int jobs, FILE *msg, char *err, size_t errlen);
 
 #endif

@@ -112,6 +112,7 @@ void dsg_row_init(dsg_row *row, const dsg_config *cfg, int gi)
     row->delta = ct->delta;
     row->gamma = ct->gamma;
     row->eps = ct->eps;
+    row->leg_length = ct->leg_length;
     row->F_max = ct->type == DYN_GAIT_FREE ? 0.0 : ct->F_max;
 }
 

@@ -25,6 +25,7 @@ typedef struct {
     double eps;   /* 1 - cos(delta alpha) */
     double F_max; /* N, 0 for a free gait, inf for jogging */
     char match[DSG_NAME_MAX];
+    double leg_length; /* m */
 
     double area;          /* N rad */
     double N_df;          /* N m/rad */

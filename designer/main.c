@@ -338,7 +338,7 @@ int main(int argc, char **argv)
             rec.status = rc == 2 ? "incomplete" : "finished";
         } else {
             dsg_print_summary(stdout, rows, cfg.n_gaits);
-            if (dsg_finish_library(dir, &cfg, rows, done, a.quiet ? NULL : stderr, err,
+            if (dsg_finish_library(dir, &cfg, rows, done, a.jobs, a.quiet ? NULL : stderr, err,
                                    sizeof err)) {
                 fprintf(stderr, "gaitdesign: %s\n", err);
                 rc = 2;
