@@ -18,11 +18,13 @@ add_custom_target(
 add_library(gd_designer STATIC dsg_config.c dsg_config_schema.c dsg_config_lines.c
             dsg_config_check.c dsg_config_expand.c dsg_config_design.c dsg_design.c dsg_io.c dsg_summary.c dsg_freq.c dsg_optimise.c
             dsg_track.c dsg_outputs.c dsg_out_cycle.c dsg_out_track.c dsg_out_anim.c dsg_gait.c
-            dsg_run.c dsg_gnuplot.c dsg_plot.c dsg_finish.c dsg_resonance.c dsg_out_resonance.c
-            dsg_provenance.c dsg_shard.c dsg_merge.c dsg_file_names.c ${CMAKE_CURRENT_BINARY_DIR}/builtin_paper.c
-            ${CMAKE_CURRENT_BINARY_DIR}/gd_version.c)
+            dsg_run.c dsg_gnuplot.c dsg_plot.c dsg_report.c dsg_finish.c dsg_resonance.c
+            dsg_out_resonance.c dsg_provenance.c dsg_shard.c dsg_merge.c dsg_file_names.c
+            ${CMAKE_CURRENT_BINARY_DIR}/builtin_paper.c ${CMAKE_CURRENT_BINARY_DIR}/gd_version.c)
 add_dependencies(gd_designer gd_version_file)
 target_include_directories(gd_designer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The report page names the tool version.
+set_source_files_properties(dsg_report.c PROPERTIES COMPILE_DEFINITIONS GD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gd_designer PUBLIC gd_ocp PkgConfig::CYAML PkgConfig::LIBYAML)
 
 add_executable(gaitdesign main.c)

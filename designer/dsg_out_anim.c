@@ -196,8 +196,7 @@ static void plot_anim(dsg_gp_script *s, const char *gif, const char *csv, const 
             -x1, x1, y0, y1, -x1, y0, x1, yg, -x1, yg, x1, yg);
     char title[DSG_NAME_MAX + 128];
     if (track)
-        snprintf(title, sizeof title, "%s: controller start from q = (0.1, -0.1) rad at rest",
-                 r->gait);
+        snprintf(title, sizeof title, "%s: controller start from rest", r->gait);
     else
         snprintf(title, sizeof title, "%s (%s): optimal gait, T = %.4f s", r->gait, r->type,
                  r->T_opt);
@@ -235,12 +234,14 @@ static void plot_anim(dsg_gp_script *s, const char *gif, const char *csv, const 
         "filled size screen 0.02,25 lw 3 lc rgb '#2e8b57', \\\n"
         "    '' every ::i::i using 16:($17 - $19):(0):($19 > 0 ? $19 : NaN) with vectors head "
         "filled size screen 0.02,25 lw 3 lc rgb '#2e8b57', \\\n"
-        "    '' every ::i::i using ($12 + %.6g):($13 - 0.5 * $18):($8 > 0 ? sprintf('phi1 %%.0f "
-        "N', "
-        "$8) : '') with labels left tc rgb '#2e8b57', \\\n"
-        "    '' every ::i::i using ($16 + %.6g):($17 - 0.5 * $19):($9 > 0 ? sprintf('phi2 %%.0f "
-        "N', "
-        "$9) : '') with labels left tc rgb '#2e8b57', \\\n"
+        "    '' every ::i::i using ($12 + %.6g):($13 - 0.5 * $18):($8 > 0 && $12 >= 0 ? "
+        "sprintf('phi1 %%.0f N', $8) : '') with labels left tc rgb '#2e8b57', \\\n"
+        "    '' every ::i::i using ($12 - %.6g):($13 - 0.5 * $18):($8 > 0 && $12 < 0 ? "
+        "sprintf('phi1 %%.0f N', $8) : '') with labels right tc rgb '#2e8b57', \\\n"
+        "    '' every ::i::i using ($16 + %.6g):($17 - 0.5 * $19):($9 > 0 && $16 >= 0 ? "
+        "sprintf('phi2 %%.0f N', $9) : '') with labels left tc rgb '#2e8b57', \\\n"
+        "    '' every ::i::i using ($16 - %.6g):($17 - 0.5 * $19):($9 > 0 && $16 < 0 ? "
+        "sprintf('phi2 %%.0f N', $9) : '') with labels right tc rgb '#2e8b57', \\\n"
         "    '' every ::i::i using (0):(%.6g):20:(0) with vectors nohead lw 8 lc rgb '#1f5fa8', "
         "\\\n"
         "    '' every ::i::i using (0):(%.6g):21:(0) with vectors nohead lw 8 lc rgb '#c0392b', "
@@ -251,7 +252,8 @@ static void plot_anim(dsg_gp_script *s, const char *gif, const char *csv, const 
         "labels left tc rgb '#c0392b', \\\n"
         "    '' every ::i::i using (%.6g):(%.6g):(%s) with labels left\n"
         "}\n",
-        0.04 * l, 0.04 * l, 0.20 * l, 0.11 * l, tx, 0.20 * l, tx, 0.11 * l, tx, 0.30 * l, clock);
+        0.04 * l, 0.04 * l, 0.04 * l, 0.04 * l, 0.20 * l, 0.11 * l, tx, 0.20 * l, tx, 0.11 * l, tx,
+        0.30 * l, clock);
     fputs("set output\nreset\n@png_terminal\n@defaults\n", f);
 }
 

@@ -4,14 +4,21 @@
 #include <string.h>
 #include <unistd.h>
 
-/* Data files before the images drawn from them; bit k of dsg_row.outputs is entry k. */
+/* Bit k of dsg_row.outputs is entry k. The data files come first (the gait's pipeline
+ * writes them), then the images (the plot script draws them from the data); the report
+ * shows a gait's images in this order. */
 const dsg_gait_output *const dsg_gait_outputs[] = {
-    &dsg_output_cycle_csv,        &dsg_output_track_csv,
-    &dsg_output_track_cycles_csv, &dsg_output_frames_csv,
-    &dsg_output_track_frames_csv, &dsg_output_cycle_png,
-    &dsg_output_track_png,        &dsg_output_gif,
-    &dsg_output_track_gif,        &dsg_output_resonance_csv,
-    &dsg_output_resonance_png,
+    &dsg_output_cycle_csv,        /* <gait>.csv */
+    &dsg_output_track_csv,        /* <gait>_track.csv */
+    &dsg_output_track_cycles_csv, /* <gait>_track_cycles.csv */
+    &dsg_output_frames_csv,       /* <gait>_frames.csv */
+    &dsg_output_track_frames_csv, /* <gait>_track_frames.csv */
+    &dsg_output_resonance_csv,    /* <gait>_resonance.csv */
+    &dsg_output_gif,              /* <gait>.gif */
+    &dsg_output_cycle_png,        /* <gait>_cycle.png */
+    &dsg_output_track_gif,        /* <gait>_track.gif */
+    &dsg_output_track_png,        /* <gait>_track.png */
+    &dsg_output_resonance_png,    /* <gait>_resonance.png */
 };
 const int dsg_n_gait_outputs = (int)(sizeof dsg_gait_outputs / sizeof dsg_gait_outputs[0]);
 

@@ -93,14 +93,57 @@ static int write_sweep(const char *dir, const dsg_config *cfg, const dsg_row *ro
     return dsg_afile_commit(&af, err, errlen);
 }
 
+static int any_solved(const dsg_config *cfg, const dsg_row *rows, const int *done)
+{
+    int any = 0;
+    for (int i = 0; i < cfg->n_gaits; i++)
+        any |= solved(rows, done, i);
+    return any;
+}
+
+/* The range of the four frequencies over the library; lo is inf when none is finite. */
+static void frequency_range(const dsg_config *cfg, const dsg_row *rows, double *lo, double *hi)
+{
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (int i = 0; i < cfg->n_gaits; i++) {
+        const double v[] = {rows[i].omega_lin, rows[i].omega_ql, rows[i].omega_nl,
+                            rows[i].omega_opt};
+        for (int k = 0; k < 4; k++)
+            if (isfinite(v[k])) {
+                *lo = fmin(*lo, v[k]);
+                *hi = fmax(*hi, v[k]);
+            }
+    }
+}
+
+int dsg_plot_figures(const dsg_config *cfg, const dsg_row *rows, const int *done,
+                     dsg_plot_figure *out, int max)
+{
+    int n = 0;
+    double lo, hi;
+    frequency_range(cfg, rows, &lo, &hi);
+    if (any_solved(cfg, rows, done) && n < max)
+        out[n++] = (dsg_plot_figure){"fig1a_angle.png", "Figure 1(a): leg angle over one cycle "
+                                                        "of the optimal gait, walking (solid) "
+                                                        "against jogging (dashed)"};
+    if (n < max)
+        out[n++] = (dsg_plot_figure){"fig1b_force.png",
+                                     "Figure 1(b): normal contact force of the exact model "
+                                     "against leg angle; each walking gait (solid) with its "
+                                     "equal-area jogging partner (dashed)"};
+    if (isfinite(lo) && n < max)
+        out[n++] = (dsg_plot_figure){"fig1c_frequencies.png",
+                                     "Figure 1(c): natural frequency of each gait: linear, "
+                                     "quasi-linear, simulated (omega_nl) and optimal"};
+    return n;
+}
+
 static void script_figure1(dsg_gp_script *l, const dsg_config *cfg, const dsg_row *rows,
                            const int *done)
 {
     FILE *f = l->f;
-    int any = 0;
-    for (int i = 0; i < cfg->n_gaits; i++)
-        any |= solved(rows, done, i);
-    if (any) {
+    if (any_solved(cfg, rows, done)) {
         fputs("\n# Figure 1(a): leg angle over one cycle, walking (solid) against jogging "
               "(dashed): the walking cycles last longer\n",
               f);
@@ -164,16 +207,8 @@ static void script_figure1(dsg_gp_script *l, const dsg_config *cfg, const dsg_ro
     fputs("\nunset title\n", f);
 
     /* 1(c): grouped bars, on a range that shows the differences. */
-    double lo = INFINITY, hi = -INFINITY;
-    for (int i = 0; i < cfg->n_gaits; i++) {
-        const double v[] = {rows[i].omega_lin, rows[i].omega_ql, rows[i].omega_nl,
-                            rows[i].omega_opt};
-        for (int k = 0; k < 4; k++)
-            if (isfinite(v[k])) {
-                lo = fmin(lo, v[k]);
-                hi = fmax(hi, v[k]);
-            }
-    }
+    double lo, hi;
+    frequency_range(cfg, rows, &lo, &hi);
     if (!isfinite(lo))
         return;
     double pad = 0.15 * (hi - lo) + 1e-3 * hi;
@@ -320,6 +355,20 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
             fputs("}\n", l.f);
         }
     fputs("set output\n", l.f);
+    /* A figure this run does not draw would be an earlier run's. */
+    dsg_plot_figure fig[3];
+    int n_fig = dsg_plot_figures(cfg, rows, done, fig, 3);
+    static const char *const library_figures[] = {"fig1a_angle.png", "fig1b_force.png",
+                                                  "fig1c_frequencies.png"};
+    for (int k = 0; k < 3; k++) {
+        int drawn = 0;
+        for (int j = 0; j < n_fig; j++)
+            drawn |= strcmp(fig[j].file, library_figures[k]) == 0;
+        char p[2048];
+        snprintf(p, sizeof p, "%s/%s", dir, library_figures[k]);
+        if (!drawn)
+            unlink(p);
+    }
     if (dsg_afile_commit(&af, err, errlen)) {
         free(l.files);
         return -1;

@@ -65,3 +65,12 @@ foreach(sched slurm parallel)
                        SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
 endif()
+
+# The report page in a real headless chromium and the animations (needs gnuplot; the
+# browser parts skip, saying so, when chromium is not installed).
+add_executable(test_report test_report.c)
+target_include_directories(test_report PRIVATE ${CMOCKA_INCLUDE_DIR})
+target_link_libraries(test_report PRIVATE gd_designer ${CMOCKA_LIBRARY})
+target_compile_definitions(test_report PRIVATE GD_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/report_test")
+add_test(NAME test_report COMMAND test_report $<TARGET_FILE:gaitdesign>)
+set_tests_properties(test_report PROPERTIES TIMEOUT 600)

@@ -1,0 +1,358 @@
+#include "dsg_report.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "dsg_io.h"
+#include "dsg_outputs.h"
+#include "dsg_plot.h"
+
+#ifndef GD_VERSION
+#define GD_VERSION "unknown"
+#endif
+
+/* Text in HTML: the five special characters escaped. */
+static void esc_n(FILE *f, const char *s, size_t n)
+{
+    for (size_t i = 0; i < n && s[i]; i++) {
+        switch (s[i]) {
+        case '&':
+            fputs("&amp;", f);
+            break;
+        case '<':
+            fputs("&lt;", f);
+            break;
+        case '>':
+            fputs("&gt;", f);
+            break;
+        case '"':
+            fputs("&quot;", f);
+            break;
+        case '\'':
+            fputs("&#39;", f);
+            break;
+        default:
+            fputc(s[i], f);
+        }
+    }
+}
+
+static void esc(FILE *f, const char *s)
+{
+    esc_n(f, s, strlen(s));
+}
+
+/* A relative link to a file of the directory (gait names are [A-Za-z0-9_.-]). */
+static void link_to(FILE *f, const char *file, const char *text)
+{
+    fputs("<a href=\"", f);
+    esc(f, file);
+    fputs("\">", f);
+    esc(f, text ? text : file);
+    fputs("</a>", f);
+}
+
+static void image(FILE *f, const char *file, const char *caption)
+{
+    fputs("<figure><img src=\"", f);
+    esc(f, file);
+    fputs("\" alt=\"", f);
+    esc(f, caption);
+    fputs("\"><figcaption>", f);
+    esc(f, caption);
+    fputs("</figcaption></figure>\n", f);
+}
+
+static int failed_row(const dsg_row *r, const int *done, int i)
+{
+    return !done[i] || strcmp(r->status, "ok") != 0;
+}
+
+static const char style[] =
+    "body{font-family:sans-serif;margin:1.5em;color:#222;max-width:1400px}"
+    "h1{margin-bottom:.2em}h2{border-bottom:1px solid #ccc;margin-top:1.6em}"
+    ".meta{color:#555}.missing{background:#fff3cd;border:1px solid #e0c36a;padding:.6em}"
+    ".scroll{overflow-x:auto;border:1px solid #ddd}"
+    "table{border-collapse:collapse;font-size:12px}"
+    "th,td{border:1px solid #ddd;padding:2px 6px;white-space:nowrap;text-align:right}"
+    "th{background:#f2f2f2;position:sticky;top:0}th .unit{font-weight:normal;color:#666}"
+    "td.text{text-align:left}tr.failed td{background:#fde2e1}"
+    "tr.failed td.status{color:#a40000;font-weight:bold}"
+    ".figs{display:flex;flex-wrap:wrap;gap:1em}"
+    "figure{margin:0;max-width:520px}figure img{max-width:100%;height:auto;border:1px solid "
+    "#eee}figcaption{font-size:12px;color:#555}"
+    "img[data-loaded=no]{min-width:200px;min-height:60px;background:#fde2e1}"
+    ".reason{color:#a40000;font-weight:bold}"
+    "pre{background:#f7f7f7;border:1px solid #ddd;padding:.8em;overflow-x:auto}"
+    "ul.files{columns:3;font-size:13px}";
+
+/* Marks every image as loaded or not (a file missing from the directory), for the reader,
+ * and counts them on the body (data-images, data-images-loaded). */
+static const char script[] =
+    "window.addEventListener('load',function(){var im=document.images,ok=0;"
+    "for(var i=0;i<im.length;i++){var g=im[i].complete&&im[i].naturalWidth>0;"
+    "im[i].setAttribute('data-loaded',g?'yes':'no');if(g)ok++;else{var c=document."
+    "createElement('p');c.className='reason';c.textContent='missing: '+im[i].getAttribute('src');"
+    "im[i].parentNode.insertBefore(c,im[i]);}}"
+    "document.body.setAttribute('data-images',im.length);"
+    "document.body.setAttribute('data-images-loaded',ok);});";
+
+static void summary_table(FILE *f, const dsg_config *cfg, const dsg_row *rows, const int *done)
+{
+    fputs("<div class=\"scroll\"><table id=\"summary\">\n<thead><tr>", f);
+    for (int k = 0; k < dsg_n_summary_columns; k++) {
+        const dsg_summary_column *c = &dsg_summary_columns[k];
+        fputs("<th>", f);
+        esc(f, c->name);
+        if (c->unit[0]) {
+            fputs("<br><span class=\"unit\">", f);
+            esc(f, c->unit);
+            fputs("</span>", f);
+        }
+        fputs("</th>", f);
+    }
+    fputs("</tr></thead>\n<tbody>\n", f);
+    for (int i = 0; i < cfg->n_gaits; i++) {
+        const dsg_row *r = &rows[i];
+        int bad = failed_row(r, done, i);
+        fputs("<tr class=\"gait-row", f);
+        fputs(bad ? " failed\"" : "\"", f);
+        fputs(" id=\"row-", f);
+        esc(f, r->gait);
+        fputs("\"", f);
+        if (bad) {
+            fputs(" title=\"failed: ", f);
+            esc(f, done[i] ? r->status : "not run");
+            fputs("\"", f);
+        }
+        fputs(">", f);
+        for (int k = 0; k < dsg_n_summary_columns; k++) {
+            const dsg_summary_column *c = &dsg_summary_columns[k];
+            const void *p = (const char *)r + c->field;
+            int status = strcmp(c->name, "status") == 0;
+            fprintf(f, "<td class=\"%s%s\">", c->type == DSG_COL_TEXT ? "text" : "num",
+                    status ? " status" : "");
+            if (k == 0) {
+                fputs("<a href=\"#g-", f);
+                esc(f, r->gait);
+                fputs("\">", f);
+                esc(f, r->gait);
+                fputs("</a>", f);
+            } else if (status && !done[i]) {
+                fputs("not run", f);
+            } else if (c->type == DSG_COL_NUM) {
+                double v = *(const double *)p;
+                if (isnan(v))
+                    fputs("nan", f);
+                else if (isinf(v))
+                    fputs(v > 0 ? "inf" : "-inf", f);
+                else
+                    fprintf(f, "%.6g", v);
+            } else if (c->type == DSG_COL_INT) {
+                fprintf(f, "%d", *(const int *)p);
+            } else if (c->type == DSG_COL_LONG) {
+                fprintf(f, "%ld", *(const long *)p);
+            } else {
+                esc(f, p);
+            }
+            fputs("</td>", f);
+        }
+        fputs("</tr>\n", f);
+    }
+    fputs("</tbody></table></div>\n", f);
+}
+
+/* One gait: its images and files in the order of the outputs table. */
+static void gait_section(FILE *f, const dsg_row *r, int done, int drawn)
+{
+    int bad = !done || strcmp(r->status, "ok") != 0;
+    fputs("<section class=\"gait\" id=\"g-", f);
+    esc(f, r->gait);
+    fputs("\"><h3>", f);
+    esc(f, r->gait);
+    fputs(" <small>(", f);
+    esc(f, r->type);
+    fputs(")</small></h3>\n", f);
+    if (bad) {
+        fputs("<p class=\"reason\">failed: ", f);
+        esc(f, done ? r->status : "not run");
+        fputs("</p>\n", f);
+    }
+    if (isfinite(r->T_opt))
+        fprintf(f,
+                "<p>omega_opt %.6g rad/s (T_opt %.6g s), omega_ql %.6g rad/s, omega_nl %.6g "
+                "rad/s, effort %.6g N m RMS, %d iterations</p>\n",
+                r->omega_opt, r->T_opt, r->omega_ql, r->omega_nl, r->effort_rms, r->iterations);
+    fputs("<div class=\"figs\">\n", f);
+    for (int k = 0; k < dsg_n_gait_outputs; k++) {
+        const dsg_gait_output *o = dsg_gait_outputs[k];
+        if (o->write || !done || !dsg_output_present(r, k, drawn))
+            continue;
+        char file[DSG_NAME_MAX + 64];
+        dsg_output_file(file, sizeof file, r->gait, k);
+        image(f, file, o->caption);
+    }
+    fputs("</div>\n<ul>", f);
+    for (int k = 0; k < dsg_n_gait_outputs; k++) {
+        const dsg_gait_output *o = dsg_gait_outputs[k];
+        if (!o->write || !done || !dsg_output_present(r, k, drawn))
+            continue;
+        char file[DSG_NAME_MAX + 64];
+        dsg_output_file(file, sizeof file, r->gait, k);
+        fputs("<li>", f);
+        link_to(f, file, NULL);
+        fputs(": ", f);
+        esc(f, o->caption);
+        fputs("</li>", f);
+    }
+    fputs("</ul></section>\n", f);
+}
+
+static int is_sweep_head(const dsg_gait *g)
+{
+    return g->sweep_total > 1 && g->sweep_index == 0;
+}
+
+int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
+                     const dsg_report_input *in, char *err, size_t errlen)
+{
+    dsg_afile af = {0};
+    if (dsg_afile_open(&af, dir, "index.html", err, errlen))
+        return -1;
+    FILE *f = af.f;
+    int drawn = in->plots == DSG_PLOTS_DRAWN, n_bad = 0;
+    for (int i = 0; i < cfg->n_gaits; i++)
+        n_bad += failed_row(&rows[i], done, i);
+    char date[64];
+    time_t now = time(NULL);
+    struct tm tm;
+    gmtime_r(&now, &tm);
+    strftime(date, sizeof date, "%Y-%m-%d %H:%M:%S UTC", &tm);
+
+    fputs("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>", f);
+    esc(f, cfg->library);
+    fprintf(f,
+            ": gait library report</title>\n<style>%s</style>\n<script>%s</script>\n"
+            "</head>\n<body>\n<h1>Gait library ",
+            style, script);
+    esc(f, cfg->library);
+    fputs("</h1>\n<p class=\"meta\">From ", f);
+    esc(f, cfg->source);
+    fprintf(f, ", by gaitdesign %s, %s. %d gaits, %d done, %d failed.</p>\n", GD_VERSION, date,
+            cfg->n_gaits, cfg->n_gaits - n_bad, n_bad);
+    if (!drawn) {
+        fputs("<p class=\"missing\" id=\"plots-missing\">The plots and animations are missing: ",
+              f);
+        if (in->plots == DSG_PLOTS_NO_GNUPLOT)
+            fputs("gnuplot was not installed when this page was written.", f);
+        else {
+            fputs("gnuplot failed (", f);
+            esc(f, in->plots_error ? in->plots_error : "");
+            fputs(").", f);
+        }
+        fputs(" Their data and the script are listed under <a href=\"#files\">Files</a>; "
+              "<code>gnuplot plots.gp</code> in this directory draws them.</p>\n",
+              f);
+    }
+    fputs("<p><a href=\"#summary-h\">Summary</a> &middot; <a href=\"#figure1\">Figure 1</a> "
+          "&middot; <a href=\"#gaits\">Gaits</a> &middot; <a href=\"#sweeps\">Sweeps</a> "
+          "&middot; <a href=\"#files\">Files</a> &middot; <a href=\"#config\">Config</a></p>\n",
+          f);
+
+    fputs("<h2 id=\"summary-h\">Summary</h2>\n<p>One row per gait, as in ", f);
+    link_to(f, "summary.csv", NULL);
+    fputs(" (full precision there); failed rows are marked and say why in "
+          "<code>status</code>.</p>\n",
+          f);
+    summary_table(f, cfg, rows, done);
+    if (n_bad) {
+        fputs("<p class=\"reason\" id=\"failed\">Failed:", f);
+        for (int i = 0, first = 1; i < cfg->n_gaits; i++) {
+            if (!failed_row(&rows[i], done, i))
+                continue;
+            fputs(first ? " " : "; ", f);
+            esc(f, rows[i].gait);
+            fputs(" (", f);
+            esc(f, done[i] ? rows[i].status : "not run");
+            fputs(")", f);
+            first = 0;
+        }
+        fputs("</p>\n", f);
+    }
+
+    fputs("<h2 id=\"figure1\">Figure 1</h2>\n<div class=\"figs\">\n", f);
+    dsg_plot_figure fig[8];
+    int n_fig = drawn ? dsg_plot_figures(cfg, rows, done, fig, 8) : 0;
+    for (int k = 0; k < n_fig; k++)
+        image(f, fig[k].file, fig[k].caption);
+    fputs("</div>\n<h2 id=\"gaits\">Gaits</h2>\n", f);
+    for (int i = 0; i < cfg->n_gaits; i++)
+        gait_section(f, &rows[i], done[i], drawn);
+
+    fputs("<h2 id=\"sweeps\">Sweeps</h2>\n", f);
+    int n_sweeps = 0;
+    for (int i = 0; i < cfg->n_gaits; i++) {
+        const dsg_gait *g = &cfg->gaits[i];
+        if (!is_sweep_head(g))
+            continue;
+        char png[DSG_NAME_MAX + 32], csv[DSG_NAME_MAX + 32], cap[2 * DSG_NAME_MAX + 96];
+        snprintf(png, sizeof png, "sweep_%s.png", g->base);
+        snprintf(csv, sizeof csv, "sweep_%s.csv", g->base);
+        snprintf(cap, sizeof cap, "sweep %s: the four frequencies against %s (%d gaits)", g->base,
+                 g->sweep_key, g->sweep_total);
+        fputs("<h3>", f);
+        esc(f, g->base);
+        fputs("</h3>\n", f);
+        if (drawn) {
+            fputs("<div class=\"figs\">", f);
+            image(f, png, cap);
+            fputs("</div>", f);
+        }
+        fputs("<p>Data: ", f);
+        link_to(f, csv, NULL);
+        fputs("</p>\n", f);
+        n_sweeps++;
+    }
+    if (!n_sweeps)
+        fputs("<p>This library has no sweeps.</p>\n", f);
+
+    fputs("<h2 id=\"files\">Files</h2>\n<ul class=\"files\">\n", f);
+    static const char *const library_files[] = {"summary.csv", "analysis.csv", "contact_forces.csv",
+                                                "frequencies.csv", "plots.gp"};
+    for (size_t k = 0; k < sizeof library_files / sizeof library_files[0]; k++) {
+        fputs("<li>", f);
+        link_to(f, library_files[k], NULL);
+        fputs("</li>\n", f);
+    }
+    for (int i = 0; i < cfg->n_gaits; i++) {
+        const dsg_gait *g = &cfg->gaits[i];
+        if (is_sweep_head(g)) {
+            char csv[DSG_NAME_MAX + 32];
+            snprintf(csv, sizeof csv, "sweep_%s.csv", g->base);
+            fputs("<li>", f);
+            link_to(f, csv, NULL);
+            fputs("</li>\n", f);
+        }
+    }
+    for (int i = 0; i < cfg->n_gaits; i++)
+        for (int k = 0; k < dsg_n_gait_outputs; k++) {
+            if (!dsg_gait_outputs[k]->write || !done[i] || !dsg_output_present(&rows[i], k, 0))
+                continue;
+            char file[DSG_NAME_MAX + 64];
+            dsg_output_file(file, sizeof file, rows[i].gait, k);
+            fputs("<li>", f);
+            link_to(f, file, NULL);
+            fputs("</li>\n", f);
+        }
+    fputs("</ul>\n<h2 id=\"config\">Config</h2>\n<p>", f);
+    esc(f, cfg->source);
+    fputs(":</p>\n<pre>", f);
+    if (in->config_text)
+        esc_n(f, in->config_text, in->config_len);
+    else
+        fputs("(not available)", f);
+    fputs("</pre>\n</body></html>\n", f);
+    return dsg_afile_commit(&af, err, errlen);
+}

@@ -1,0 +1,479 @@
+/* The report page and the animations of a run, checked from outside: the page of the
+ * built-in library loaded by a real headless chromium from the file system (every image
+ * decoded, every link a file of the directory, one table row per gait, a screenshot in
+ * this test's directory), the GIF files parsed block by block (signature, logical screen,
+ * frames and their delay), a failing gait marked in the page with no stale animation left,
+ * and a run without gnuplot whose page says the plots are missing and lists the data.
+ * Usage: test_report GAITDESIGN (the binary); GD_TEST_DIR is where the runs go. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "dsg_io.h"
+#include "dsg_outputs.h"
+
+static const char *gaitdesign; /* the binary under test */
+static char chromium[1024];    /* "" when not installed */
+
+/* ---- helpers ---- */
+
+static int sh(const char *fmt, ...)
+{
+    char cmd[8192];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(cmd, sizeof cmd, fmt, ap);
+    va_end(ap);
+    int st = system(cmd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static int exists(const char *dir, const char *file)
+{
+    char p[4096];
+    struct stat sb;
+    snprintf(p, sizeof p, "%s/%s", dir, file);
+    return stat(p, &sb) == 0 && S_ISREG(sb.st_mode);
+}
+
+static char *slurp(const char *dir, const char *file, size_t *len)
+{
+    char p[4096];
+    snprintf(p, sizeof p, "%s/%s", dir, file);
+    size_t n = 0;
+    char *s = dsg_read_text(p, &n);
+    if (len)
+        *len = n;
+    return s;
+}
+
+static void find_chromium(void)
+{
+    FILE *p = popen("command -v chromium || command -v chromium-browser", "r");
+    chromium[0] = '\0';
+    if (p) {
+        if (fgets(chromium, sizeof chromium, p))
+            chromium[strcspn(chromium, "\n")] = '\0';
+        pclose(p);
+    }
+}
+
+static void need_chromium(void)
+{
+    if (!chromium[0]) {
+        printf("SKIPPED: chromium is not installed (CI installs it: .ci/setup)\n");
+        skip();
+    }
+}
+
+/* Runs gaitdesign on config (NULL: built-in) into dir, with PATH as given (NULL: as is).
+ * Returns its exit status. */
+static int run_gaitdesign(const char *config, const char *dir, const char *path)
+{
+    return sh("rm -rf '%s' && %s%s%s '%s' run %s%s%s --out '%s' --quiet >'%s.log' 2>&1", dir,
+              path ? "env PATH='" : "", path ? path : "", path ? "'" : "", gaitdesign,
+              config ? "'" : "", config ? config : "", config ? "'" : "", dir, dir);
+}
+
+/* The page as chromium has it after loading (its script has run), in a fresh profile. */
+static char *dump_dom(const char *dir, const char *screenshot)
+{
+    char prof[4096], out[4096];
+    snprintf(prof, sizeof prof, "%s.chromium-profile", dir);
+    snprintf(out, sizeof out, "%s.dom.html", dir);
+    const char *flags = "--headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+                        "--disable-background-networking --disable-component-update "
+                        "--disable-sync --virtual-time-budget=15000";
+    int st = sh("rm -rf '%s' && mkdir '%s' && '%s' %s --user-data-dir='%s' --dump-dom "
+                "'file://%s/index.html' >'%s' 2>'%s.log'",
+                prof, prof, chromium, flags, prof, dir, out, out);
+    if (st == 0 && screenshot)
+        st = sh("rm -rf '%s' && mkdir '%s' && '%s' %s --user-data-dir='%s' --window-size=1280,2400 "
+                "--hide-scrollbars --screenshot='%s' 'file://%s/index.html' >/dev/null 2>&1",
+                prof, prof, chromium, flags, prof, screenshot, dir);
+    sh("rm -rf '%s'", prof);
+    if (st != 0)
+        return NULL;
+    return dsg_read_text(out, &(size_t){0});
+}
+
+static int count(const char *s, const char *what)
+{
+    int n = 0;
+    for (const char *p = strstr(s, what); p; p = strstr(p + 1, what))
+        n++;
+    return n;
+}
+
+/* The number in attr="N" (-1 when absent). */
+static long attr_number(const char *s, const char *attr)
+{
+    char key[128];
+    snprintf(key, sizeof key, " %s=\"", attr);
+    const char *p = strstr(s, key);
+    return p ? strtol(p + strlen(key), NULL, 10) : -1;
+}
+
+/* Every src="..." and href="..." of the page: relative (no scheme, no leading slash) and,
+ * but for in-page anchors, a file of dir. Returns how many files it checked. */
+static int check_links(const char *html, const char *dir)
+{
+    int n = 0;
+    static const char *const attrs[] = {" src=\"", " href=\""};
+    for (int a = 0; a < 2; a++)
+        for (const char *p = strstr(html, attrs[a]); p; p = strstr(p + 1, attrs[a])) {
+            const char *v = p + strlen(attrs[a]);
+            size_t len = strcspn(v, "\"");
+            char file[1024];
+            snprintf(file, sizeof file, "%.*s", (int)len, v);
+            if (file[0] == '#')
+                continue;
+            if (strchr(file, ':') || file[0] == '/' || strstr(file, "..")) {
+                printf("not a relative link: %s\n", file);
+                fail();
+            }
+            if (!exists(dir, file)) {
+                printf("link to a missing file: %s\n", file);
+                fail();
+            }
+            n++;
+        }
+    return n;
+}
+
+/* The gaits of summary.csv with their T_opt (s) and status. */
+typedef struct {
+    char name[DSG_NAME_MAX];
+    double T_opt;
+    char status[96];
+} gait_line;
+
+/* Field k of a CSV line (no quoting in our files) into out. */
+static void field(const char *line, int k, char *out, size_t len)
+{
+    for (; k > 0 && *line && *line != '\n'; line++)
+        if (*line == ',')
+            k--;
+    size_t n = strcspn(line, ",\n");
+    snprintf(out, len, "%.*s", (int)n, line);
+}
+
+static int column(const char *header, const char *name)
+{
+    char f[128];
+    for (int k = 0;; k++) {
+        field(header, k, f, sizeof f);
+        if (!f[0])
+            return -1;
+        if (strcmp(f, name) == 0)
+            return k;
+    }
+}
+
+static int read_summary(const char *dir, gait_line *g, int max)
+{
+    char *s = slurp(dir, "summary.csv", NULL);
+    assert_non_null(s);
+    int cT = column(s, "T_opt"), cs = column(s, "status"), n = 0;
+    assert_true(cT > 0 && cs > 0);
+    for (char *line = strchr(s, '\n'); line && line[1] && n < max; line = strchr(line + 1, '\n')) {
+        char v[128];
+        field(line + 1, 0, g[n].name, sizeof g[n].name);
+        field(line + 1, cT, v, sizeof v);
+        g[n].T_opt = strtod(v, NULL);
+        field(line + 1, cs, g[n].status, sizeof g[n].status);
+        n++;
+    }
+    free(s);
+    return n;
+}
+
+/* ---- GIF (GIF89a: header, logical screen, colour table, then extension and image blocks
+ * up to the trailer) ---- */
+
+typedef struct {
+    int width, height;        /* logical screen, pixels */
+    int frames;               /* image descriptors */
+    int delay_min, delay_max; /* of the graphic control extensions, 1/100 s */
+} gif_facts;
+
+static int skip_sub_blocks(const unsigned char *d, size_t n, size_t *i)
+{
+    while (*i < n) {
+        unsigned len = d[(*i)++];
+        if (len == 0)
+            return 0;
+        *i += len;
+    }
+    return -1;
+}
+
+static int gif_read(const char *dir, const char *file, gif_facts *g)
+{
+    size_t n = 0;
+    unsigned char *d = (unsigned char *)slurp(dir, file, &n);
+    *g = (gif_facts){.delay_min = 1 << 30, .delay_max = -1};
+    if (!d || n < 13 || memcmp(d, "GIF89a", 6) != 0) {
+        free(d);
+        return -1;
+    }
+    g->width = d[6] | d[7] << 8;
+    g->height = d[8] | d[9] << 8;
+    size_t i = 13;
+    if (d[10] & 0x80)
+        i += 3u * (1u << ((d[10] & 7) + 1));
+    int st = -1;
+    while (i < n) {
+        unsigned char b = d[i++];
+        if (b == 0x3B) {
+            st = 0;
+            break;
+        }
+        if (b == 0x21 && i < n) {
+            unsigned char label = d[i++];
+            if (label == 0xF9 && i + 5 < n && d[i] == 4) {
+                int delay = d[i + 2] | d[i + 3] << 8;
+                g->delay_min = delay < g->delay_min ? delay : g->delay_min;
+                g->delay_max = delay > g->delay_max ? delay : g->delay_max;
+            }
+            if (skip_sub_blocks(d, n, &i))
+                break;
+        } else if (b == 0x2C && i + 9 <= n) {
+            unsigned char packed = d[i + 8];
+            i += 9;
+            if (packed & 0x80)
+                i += 3u * (1u << ((packed & 7) + 1));
+            i++; /* LZW minimum code size */
+            if (skip_sub_blocks(d, n, &i))
+                break;
+            g->frames++;
+        } else {
+            break;
+        }
+    }
+    free(d);
+    return st;
+}
+
+static int csv_rows(const char *dir, const char *file)
+{
+    char *s = slurp(dir, file, NULL);
+    assert_non_null(s);
+    int n = count(s, "\n") - 1;
+    free(s);
+    return n;
+}
+
+/* ---- the built-in library, run once for the tests that read it ---- */
+
+static char builtin[2048];
+
+static int run_builtin(void **state)
+{
+    (void)state;
+    snprintf(builtin, sizeof builtin, "%s/builtin", GD_TEST_DIR);
+    return run_gaitdesign(NULL, builtin, NULL) == 0 ? 0 : -1;
+}
+
+/* The page of the built-in library in chromium: every image decoded (naturalWidth > 0, as
+ * the page's own script records on the body), every link a file of the directory, one
+ * summary row per gait; a screenshot goes to GD_TEST_DIR/report.png. */
+static void test_builtin_page_loads_in_chromium(void **state)
+{
+    (void)state;
+    need_chromium();
+    char shot[2048];
+    snprintf(shot, sizeof shot, "%s/report.png", GD_TEST_DIR);
+    unlink(shot);
+    char *dom = dump_dom(builtin, shot);
+    assert_non_null(dom);
+    gait_line g[16];
+    int n_gaits = read_summary(builtin, g, 16);
+    long images = attr_number(dom, "data-images"), loaded = attr_number(dom, "data-images-loaded");
+    int links = check_links(dom, builtin);
+    int rows = count(dom, "<tr class=\"gait-row");
+    printf("chromium: %ld images, %ld decoded; %d links to files, all present; %d summary rows "
+           "for %d gaits; screenshot %s\n",
+           images, loaded, links, rows, n_gaits, shot);
+    /* Figure 1 (3) and four images per gait: animation, cycle, settling animation and plot. */
+    assert_int_equal(images, 3 + 4 * n_gaits);
+    assert_int_equal(loaded, images);
+    assert_int_equal(count(dom, "<img "), images);
+    assert_int_equal(rows, n_gaits);
+    assert_int_equal(count(dom, "<tr class=\"gait-row failed"), 0);
+    assert_true(links >= 5 * n_gaits);
+    free(dom);
+    char head[8] = {0};
+    FILE *f = fopen(shot, "rb");
+    assert_non_null(f);
+    assert_int_equal(fread(head, 1, 8, f), 8);
+    fclose(f);
+    assert_memory_equal(head, "\x89PNG\r\n\x1a\n", 8);
+}
+
+/* Each gait's animation: a GIF89a of the configured size with cycles x 25 x T_opt frames
+ * (rounded), each shown 4/100 s (real time at 25 frames/s); the start scenario's with one
+ * frame per row of its frame file, also at 25 frames/s. */
+static void test_gifs_valid(void **state)
+{
+    (void)state;
+    gait_line g[16];
+    int n = read_summary(builtin, g, 16);
+    assert_true(n > 0);
+    for (int i = 0; i < n; i++) {
+        char file[DSG_NAME_MAX + 32];
+        gif_facts a, t;
+        snprintf(file, sizeof file, "%s.gif", g[i].name);
+        assert_int_equal(gif_read(builtin, file, &a), 0);
+        snprintf(file, sizeof file, "%s_track.gif", g[i].name);
+        assert_int_equal(gif_read(builtin, file, &t), 0);
+        snprintf(file, sizeof file, "%s_track_frames.csv", g[i].name);
+        int track_rows = csv_rows(builtin, file);
+        int want = (int)lround(DSG_ANIM_CYCLES * 25.0 * g[i].T_opt);
+        printf("%-10s %dx%d %3d frames (want %3d = %d x 25 x %.6f s), delay %d-%d; track %3d "
+               "frames (%d rows)\n",
+               g[i].name, a.width, a.height, a.frames, want, DSG_ANIM_CYCLES, g[i].T_opt,
+               a.delay_min, a.delay_max, t.frames, track_rows);
+        assert_int_equal(a.width, DSG_ANIM_WIDTH);
+        assert_int_equal(a.height, DSG_ANIM_HEIGHT);
+        assert_int_equal(a.frames, want);
+        assert_int_equal(a.delay_min, 4);
+        assert_int_equal(a.delay_max, 4);
+        assert_int_equal(t.width, DSG_ANIM_WIDTH);
+        assert_int_equal(t.height, DSG_ANIM_HEIGHT);
+        assert_int_equal(t.frames, track_rows);
+        assert_true(t.frames >= (int)lround(4 * 25.0 * g[i].T_opt) - 1);
+        assert_int_equal(t.delay_min, 4);
+        assert_int_equal(t.delay_max, 4);
+    }
+}
+
+static const char two_gaits[] = "library: report-test\n"
+                                "gaits:\n"
+                                "  - { name: free, type: free, alpha: 0.4 }\n"
+                                "  - { name: short, type: walking, alpha: 0.4, F_w: 100, "
+                                "max_iter: 1 }\n";
+
+static void write_config(const char *path)
+{
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(two_gaits, f);
+    fclose(f);
+}
+
+/* A gait that fails: its row is marked with the reason, the page still loads with every
+ * image, and no animation (or other file) of an earlier run of that gait remains. */
+static void test_failed_gait_marked(void **state)
+{
+    (void)state;
+    char dir[2048], cfg[2200];
+    snprintf(dir, sizeof dir, "%s/failing", GD_TEST_DIR);
+    snprintf(cfg, sizeof cfg, "%s/failing.yaml", GD_TEST_DIR);
+    write_config(cfg);
+    /* A first run with max_iter big enough, so that the gait has files to go stale. */
+    char cfg_ok[2200];
+    snprintf(cfg_ok, sizeof cfg_ok, "%s/failing_ok.yaml", GD_TEST_DIR);
+    FILE *f = fopen(cfg_ok, "w");
+    assert_non_null(f);
+    fputs("library: report-test\ngaits:\n  - { name: free, type: free, alpha: 0.4 }\n"
+          "  - { name: short, type: walking, alpha: 0.4, F_w: 100 }\n",
+          f);
+    fclose(f);
+    assert_int_equal(run_gaitdesign(cfg_ok, dir, NULL), 0);
+    assert_true(exists(dir, "short.gif") && exists(dir, "short_frames.csv"));
+    assert_int_equal(sh("'%s' run '%s' --out '%s' --quiet >/dev/null 2>&1", gaitdesign, cfg, dir),
+                     1);
+    for (int k = 0; k < dsg_n_gait_outputs; k++) {
+        char file[DSG_NAME_MAX + 64];
+        dsg_output_file(file, sizeof file, "short", k);
+        if (exists(dir, file))
+            printf("stale: %s\n", file);
+        assert_false(exists(dir, file));
+    }
+    char *page = slurp(dir, "index.html", NULL);
+    assert_non_null(page);
+    assert_non_null(strstr(page, "<tr class=\"gait-row failed\" id=\"row-short\" title=\"failed: "
+                                 "ipopt:Maximum_Iterations_Exceeded\""));
+    assert_non_null(strstr(page, "<p class=\"reason\">failed: ipopt:Maximum_Iterations_Exceeded"));
+    assert_null(strstr(page, "src=\"short"));
+    free(page);
+    if (!chromium[0]) {
+        printf("SKIPPED (browser part): chromium is not installed\n");
+        return;
+    }
+    char *dom = dump_dom(dir, NULL);
+    assert_non_null(dom);
+    long images = attr_number(dom, "data-images"), loaded = attr_number(dom, "data-images-loaded");
+    printf("failing gait: %ld images, %ld decoded, %d failed rows\n", images, loaded,
+           count(dom, "<tr class=\"gait-row failed"));
+    assert_true(images > 0);
+    assert_int_equal(loaded, images);
+    assert_int_equal(count(dom, "<tr class=\"gait-row failed"), 1);
+    check_links(dom, dir);
+    free(dom);
+}
+
+/* Without gnuplot on the PATH: the run succeeds, draws nothing, and its page says the plots
+ * are missing while it still links every data file. */
+static void test_without_gnuplot(void **state)
+{
+    (void)state;
+    char dir[2048], cfg[2200], empty[2200];
+    snprintf(dir, sizeof dir, "%s/nognuplot", GD_TEST_DIR);
+    snprintf(cfg, sizeof cfg, "%s/nognuplot.yaml", GD_TEST_DIR);
+    snprintf(empty, sizeof empty, "%s/empty-bin", GD_TEST_DIR);
+    FILE *f = fopen(cfg, "w");
+    assert_non_null(f);
+    fputs("library: report-test\ngaits:\n  - { name: free, type: free, alpha: 0.4 }\n", f);
+    fclose(f);
+    assert_int_equal(sh("mkdir -p '%s'", empty), 0);
+    assert_int_equal(run_gaitdesign(cfg, dir, empty), 0);
+    assert_false(exists(dir, "free.gif") || exists(dir, "free_cycle.png") ||
+                 exists(dir, "fig1b_force.png"));
+    char *page = slurp(dir, "index.html", NULL);
+    assert_non_null(page);
+    assert_non_null(strstr(page, "id=\"plots-missing\""));
+    assert_non_null(strstr(page, "gnuplot was not installed"));
+    assert_int_equal(count(page, "<img "), 0);
+    int links = check_links(page, dir);
+    printf("without gnuplot: %d links to files, all present, no image\n", links);
+    static const char *const data[] = {
+        "summary.csv",     "analysis.csv",         "plots.gp", "free.csv", "free_track.csv",
+        "free_frames.csv", "free_track_frames.csv"};
+    for (size_t k = 0; k < sizeof data / sizeof data[0]; k++) {
+        char a[256];
+        snprintf(a, sizeof a, "href=\"%s\"", data[k]);
+        if (!strstr(page, a))
+            printf("not linked: %s\n", data[k]);
+        assert_non_null(strstr(page, a));
+    }
+    free(page);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc != 2) {
+        fprintf(stderr, "usage: test_report GAITDESIGN\n");
+        return 2;
+    }
+    gaitdesign = argv[1];
+    find_chromium();
+    mkdir(GD_TEST_DIR, 0777);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_builtin_page_loads_in_chromium),
+        cmocka_unit_test(test_gifs_valid),
+        cmocka_unit_test(test_failed_gait_marked),
+        cmocka_unit_test(test_without_gnuplot),
+    };
+    return cmocka_run_group_tests(tests, run_builtin, NULL);
+}
