@@ -136,6 +136,13 @@ int dsg_plot_figures(const dsg_config *cfg, const dsg_row *rows, const int *done
         out[n++] = (dsg_plot_figure){"fig1c_frequencies.png",
                                      "Figure 1(c): natural frequency of each gait: linear, "
                                      "quasi-linear, simulated (omega_nl) and optimal"};
+    int res = dsg_output_index("_resonance.csv"), any_res = 0;
+    for (int i = 0; i < cfg->n_gaits; i++)
+        any_res |= done[i] && dsg_output_present(&rows[i], res, 0);
+    if (any_res && n < max)
+        out[n++] = (dsg_plot_figure){"resonance.png",
+                                     "Resonance: each gait's minimum effort at a fixed period "
+                                     "against omega / omega_opt, both relative to its optimum"};
     return n;
 }
 
@@ -356,11 +363,11 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
         }
     fputs("set output\n", l.f);
     /* A figure this run does not draw would be an earlier run's. */
-    dsg_plot_figure fig[3];
-    int n_fig = dsg_plot_figures(cfg, rows, done, fig, 3);
+    dsg_plot_figure fig[4];
+    int n_fig = dsg_plot_figures(cfg, rows, done, fig, 4);
     static const char *const library_figures[] = {"fig1a_angle.png", "fig1b_force.png",
-                                                  "fig1c_frequencies.png"};
-    for (int k = 0; k < 3; k++) {
+                                                  "fig1c_frequencies.png", "resonance.png"};
+    for (int k = 0; k < 4; k++) {
         int drawn = 0;
         for (int j = 0; j < n_fig; j++)
             drawn |= strcmp(fig[j].file, library_figures[k]) == 0;

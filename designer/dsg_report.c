@@ -282,7 +282,7 @@ int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows
         fputs("</p>\n", f);
     }
 
-    fputs("<h2 id=\"figure1\">Figure 1</h2>\n<div class=\"figs\">\n", f);
+    fputs("<h2 id=\"figure1\">Figure 1 and the library's plots</h2>\n<div class=\"figs\">\n", f);
     dsg_plot_figure fig[8];
     int n_fig = drawn ? dsg_plot_figures(cfg, rows, done, fig, 8) : 0;
     for (int k = 0; k < n_fig; k++)

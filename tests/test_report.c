@@ -150,6 +150,21 @@ static int check_links(const char *html, const char *dir)
     return n;
 }
 
+/* PNG and GIF files in dir. */
+static int images_in(const char *dir)
+{
+    char cmd[4200];
+    snprintf(cmd, sizeof cmd, "ls '%s' | grep -c -E '[.](png|gif)$'", dir);
+    FILE *p = popen(cmd, "r");
+    int n = -1;
+    if (p) {
+        if (fscanf(p, "%d", &n) != 1)
+            n = -1;
+        pclose(p);
+    }
+    return n;
+}
+
 /* The gaits of summary.csv with their T_opt (s) and status. */
 typedef struct {
     char name[DSG_NAME_MAX];
@@ -304,8 +319,15 @@ static void test_builtin_page_loads_in_chromium(void **state)
     printf("chromium: %ld images, %ld decoded; %d links to files, all present; %d summary rows "
            "for %d gaits; screenshot %s\n",
            images, loaded, links, rows, n_gaits, shot);
-    /* Figure 1 (3) and four images per gait: animation, cycle, settling animation and plot. */
-    assert_int_equal(images, 3 + 4 * n_gaits);
+    /* Every image the run drew is on the page, each gait's two animations among them. */
+    assert_int_equal(images, images_in(builtin));
+    for (int i = 0; i < n_gaits; i++) {
+        char a[DSG_NAME_MAX + 32];
+        snprintf(a, sizeof a, "src=\"%s.gif\"", g[i].name);
+        assert_non_null(strstr(dom, a));
+        snprintf(a, sizeof a, "src=\"%s_track.gif\"", g[i].name);
+        assert_non_null(strstr(dom, a));
+    }
     assert_int_equal(loaded, images);
     assert_int_equal(count(dom, "<img "), images);
     assert_int_equal(rows, n_gaits);
