@@ -23,8 +23,6 @@ add_library(gd_designer STATIC dsg_config.c dsg_config_schema.c dsg_config_lines
             ${CMAKE_CURRENT_BINARY_DIR}/builtin_paper.c ${CMAKE_CURRENT_BINARY_DIR}/gd_version.c)
 add_dependencies(gd_designer gd_version_file)
 target_include_directories(gd_designer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The report page names the tool version.
-set_source_files_properties(dsg_report.c PROPERTIES COMPILE_DEFINITIONS GD_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gd_designer PUBLIC gd_ocp PkgConfig::CYAML PkgConfig::LIBYAML)
 
 add_executable(gaitdesign main.c)

@@ -9,18 +9,12 @@
 #include "dsg_config.h"
 #include "dsg_summary.h"
 
-typedef struct {
-    int jobs;                /* gnuplot processes drawing the plots */
-    FILE *msg;               /* notes (gnuplot missing, files written), or NULL */
-    const char *config_text; /* the config the library came from, for the report, or NULL */
-    size_t config_len;
-} dsg_finish_options;
-
 /* Writes DIR/analysis.csv and DIR/summary.csv from rows (one per gait of cfg; done[i]
- * set for every gait that ran), then the plots and the report page. A plot that cannot be
- * drawn is a note, not an error. Returns 0, or -1 with a message when the summary or the
+ * set for every gait that ran), then the plots (by `jobs` gnuplot processes) and the report
+ * page (with the config text cfg->text). A plot that cannot be drawn is a note on msg (may
+ * be NULL), not an error. Returns 0, or -1 with a message when the summary or the
  * report could not be written. */
 int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
-                       const dsg_finish_options *o, char *err, size_t errlen);
+                       int jobs, FILE *msg, char *err, size_t errlen);
 
 #endif

@@ -29,10 +29,6 @@ void dsg_put_num(FILE *f, double v);
 int dsg_write_table(const char *dir, const char *file, const char *header, const double *rows,
                     int n_rows, int n_cols, char *err, size_t errlen);
 
-/* The whole of a text file, NUL-terminated (free it), its length in *len; NULL when it
- * cannot be read. */
-char *dsg_read_text(const char *path, size_t *len);
-
 /* Creates DIR and its parents, and checks that a file can be written in it. */
 int dsg_prepare_dir(const char *dir, char *err, size_t errlen);
 

@@ -76,7 +76,7 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
     dsg_print_summary(stdout, s.rows, cfg->n_gaits);
     char err[1024];
     int rc = n_failed || n_missing ? 1 : 0;
-    if (dsg_finish_library(dir, cfg, s.rows, s.done, msg, err, sizeof err)) {
+    if (dsg_finish_library(dir, cfg, s.rows, s.done, 1, msg, err, sizeof err)) {
         fprintf(stderr, "gaitdesign: %s\n", err);
         rc = 2;
     }

@@ -8,10 +8,7 @@
 #include "dsg_io.h"
 #include "dsg_outputs.h"
 #include "dsg_plot.h"
-
-#ifndef GD_VERSION
-#define GD_VERSION "unknown"
-#endif
+#include "dsg_provenance.h"
 
 /* Text in HTML: the five special characters escaped. */
 static void esc_n(FILE *f, const char *s, size_t n)
@@ -240,8 +237,8 @@ int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows
     esc(f, cfg->library);
     fputs("</h1>\n<p class=\"meta\">From ", f);
     esc(f, cfg->source);
-    fprintf(f, ", by gaitdesign %s, %s. %d gaits, %d done, %d failed.</p>\n", GD_VERSION, date,
-            cfg->n_gaits, cfg->n_gaits - n_bad, n_bad);
+    fprintf(f, ", by gaitdesign %s (commit %s), %s. %d gaits, %d done, %d failed.</p>\n",
+            dsg_tool_version, dsg_tool_commit, date, cfg->n_gaits, cfg->n_gaits - n_bad, n_bad);
     if (!drawn) {
         fputs("<p class=\"missing\" id=\"plots-missing\">The plots and animations are missing: ",
               f);

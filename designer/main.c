@@ -338,15 +338,8 @@ int main(int argc, char **argv)
             rec.status = rc == 2 ? "incomplete" : "finished";
         } else {
             dsg_print_summary(stdout, rows, cfg.n_gaits);
-            size_t text_len = 0;
-            char *text = a.config ? dsg_read_text(a.config, &text_len) : NULL;
-            dsg_finish_options fo = {.jobs = a.jobs,
-                                     .msg = a.quiet ? NULL : stderr,
-                                     .config_text = a.config ? text : dsg_builtin_paper_yaml,
-                                     .config_len =
-                                         a.config ? text_len : dsg_builtin_paper_yaml_len};
-            int fs = dsg_finish_library(dir, &cfg, rows, done, &fo, err, sizeof err);
-            free(text);
+            int fs = dsg_finish_library(dir, &cfg, rows, done, a.jobs, a.quiet ? NULL : stderr, err,
+                                        sizeof err);
             if (fs) {
                 fprintf(stderr, "gaitdesign: %s\n", err);
                 rc = 2;

@@ -18,7 +18,6 @@
 
 #include <cmocka.h>
 
-#include "dsg_io.h"
 #include "dsg_outputs.h"
 
 static const char *gaitdesign; /* the binary under test */
@@ -45,15 +44,34 @@ static int exists(const char *dir, const char *file)
     return stat(p, &sb) == 0 && S_ISREG(sb.st_mode);
 }
 
+/* The whole of a file, NUL-terminated (free it); NULL when it cannot be read. */
+static char *read_file(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    if (s && fread(s, 1, (size_t)n, f) != (size_t)n) {
+        free(s);
+        s = NULL;
+    }
+    fclose(f);
+    if (s) {
+        s[n] = '\0';
+        if (len)
+            *len = (size_t)n;
+    }
+    return s;
+}
+
 static char *slurp(const char *dir, const char *file, size_t *len)
 {
     char p[4096];
     snprintf(p, sizeof p, "%s/%s", dir, file);
-    size_t n = 0;
-    char *s = dsg_read_text(p, &n);
-    if (len)
-        *len = n;
-    return s;
+    return read_file(p, len);
 }
 
 static void find_chromium(void)
@@ -103,7 +121,7 @@ static char *dump_dom(const char *dir, const char *screenshot)
     sh("rm -rf '%s'", prof);
     if (st != 0)
         return NULL;
-    return dsg_read_text(out, &(size_t){0});
+    return read_file(out, NULL);
 }
 
 static int count(const char *s, const char *what)
