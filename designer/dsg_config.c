@@ -72,6 +72,8 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
     if (!status)
         status = dsg_cfg_build_sim(&c, rc->sim, cfg);
     if (!status)
+        status = dsg_cfg_build_animation(&c, rc->animation, &cfg->animation_cycles);
+    if (!status)
         status = dsg_cfg_expand_gaits(&c, rc, cfg);
     if (!status)
         status = dsg_cfg_shared_design(&c, rc->design, cfg);

@@ -85,6 +85,7 @@ typedef struct {
     ocp_options ocp;       /* defaults of the optimiser (per-gait u_max, max_iter aside) */
     dsg_control control;
     dsg_resonance_band resonance;
+    int animation_cycles; /* animation.cycles: of the optimal gait per animation, 0: none */
     const dyn_sim_integrator *sim_integrator; /* sim.integrator (NULL: the default) */
     double sim_rtol; /* sim.rtol, relative tolerance of every simulation (0: their defaults) */
     dsg_gait *gaits;

@@ -276,6 +276,20 @@ int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o)
     return 0;
 }
 
+/* Animations of 3 cycles unless configured; 0 turns them off. */
+int dsg_cfg_build_animation(const dsg_cfg_ctx *c, const raw_animation *ra, int *cycles)
+{
+    *cycles = 3;
+    if (!ra || !ra->cycles)
+        return 0;
+    if (dsg_cfg_need_whole(c, "animation.cycles"))
+        return -1;
+    if (*ra->cycles < 0 || *ra->cycles > 20)
+        return dsg_cfg_fail(c, "animation.cycles", "must lie in [0, 20] (got %d)", *ra->cycles);
+    *cycles = *ra->cycles;
+    return 0;
+}
+
 /* The resonance band (SPEC 9.2): default 0.7 to 1.3 of omega_opt, 61 points. */
 int dsg_cfg_build_resonance(const dsg_cfg_ctx *c, const raw_analysis *ra, dsg_resonance_band *b)
 {

@@ -104,6 +104,10 @@ typedef struct {
 } raw_analysis;
 
 typedef struct {
+    int *cycles;
+} raw_animation;
+
+typedef struct {
     char *integrator;
     double *rtol;
 } raw_sim;
@@ -156,6 +160,7 @@ typedef struct {
     raw_ocp *ocp;
     raw_control *control;
     raw_analysis *analysis;
+    raw_animation *animation;
     raw_sim *sim;
     raw_gait *gaits;
     unsigned gaits_count;
@@ -252,6 +257,9 @@ int dsg_cfg_build_model(const dsg_cfg_ctx *c, const raw_model *rm, dsg_config *c
 int dsg_cfg_build_contact(const dsg_cfg_ctx *c, const raw_contact *rc, dsg_config *cfg);
 int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o);
 int dsg_cfg_build_control(const dsg_cfg_ctx *c, const raw_control *rc, dsg_control *o);
+/* animation.cycles (SPEC 9.5): cycles of the optimal gait per animation, 0: none. */
+int dsg_cfg_build_animation(const dsg_cfg_ctx *c, const raw_animation *ra, int *cycles);
+
 /* The resonance band of analysis: (SPEC 9.2), its defaults when absent. */
 int dsg_cfg_build_resonance(const dsg_cfg_ctx *c, const raw_analysis *ra, dsg_resonance_band *b);
 /* The simulations' integrator and tolerance (sim:, SPEC 9.4) into cfg. */

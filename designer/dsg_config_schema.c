@@ -39,6 +39,8 @@ static const cyaml_schema_field_t resonance_fields[] = {
     CYAML_FIELD_FLOAT_PTR("from", OPT, raw_resonance, from),
     CYAML_FIELD_FLOAT_PTR("to", OPT, raw_resonance, to),
     CYAML_FIELD_INT_PTR("points", OPT, raw_resonance, points), CYAML_FIELD_END};
+static const cyaml_schema_field_t animation_fields[] = {
+    CYAML_FIELD_INT_PTR("cycles", OPT, raw_animation, cycles), CYAML_FIELD_END};
 static const cyaml_schema_field_t analysis_fields[] = {
     CYAML_FIELD_MAPPING_PTR("resonance", OPT, raw_analysis, resonance, resonance_fields),
     CYAML_FIELD_END};
@@ -116,6 +118,7 @@ void dsg_cfg_schema_init(dsg_cfg_schema *s)
         CYAML_FIELD_MAPPING_PTR("control", OPT, raw_config, control, control_fields),
         CYAML_FIELD_MAPPING_PTR("analysis", OPT, raw_config, analysis, analysis_fields),
         CYAML_FIELD_MAPPING_PTR("sim", OPT, raw_config, sim, sim_fields),
+        CYAML_FIELD_MAPPING_PTR("animation", OPT, raw_config, animation, animation_fields),
         CYAML_FIELD_SEQUENCE("gaits", CYAML_FLAG_POINTER, raw_config, gaits, &s->gait_entry, 1,
                              CYAML_UNLIMITED),
         CYAML_FIELD_MAPPING_PTR("design", OPT, raw_config, design, dsg_cfg_shared_design_fields),

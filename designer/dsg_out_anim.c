@@ -97,7 +97,9 @@ static int write_gait_frames(const dsg_gait_result *r, const char *dir, const ch
     const dyn_contact *c = &r->cfg->gaits[r->gi].contact;
     const ocp_result *res = r->opt;
     double T = res->T_opt;
-    int n = dsg_anim_frames(DSG_ANIM_CYCLES, T);
+    if (r->cfg->animation_cycles == 0)
+        return 1;
+    int n = dsg_anim_frames(r->cfg->animation_cycles, T);
     double *rows = malloc((size_t)(n > 0 ? n : 1) * COLS * sizeof *rows);
     if (!rows) {
         snprintf(err, errlen, "out of memory for %s", file);
@@ -121,7 +123,7 @@ static int write_track_frames(const dsg_gait_result *r, const char *dir, const c
                               char *err, size_t errlen)
 {
     const dyn_track_run *run = r->track;
-    if (!run || run->n_samples < 2)
+    if (!run || run->n_samples < 2 || r->cfg->animation_cycles == 0)
         return 1;
     const dyn_contact *c = &r->cfg->gaits[r->gi].contact;
     double T = r->row->T_opt;

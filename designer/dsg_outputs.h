@@ -52,9 +52,9 @@ extern const dsg_gait_output dsg_output_resonance_csv, dsg_output_resonance_png;
 extern const dsg_gait_output dsg_output_frames_csv, dsg_output_track_frames_csv, dsg_output_gif,
     dsg_output_track_gif;
 
-/* The animations (dsg_out_anim.c): DSG_ANIM_CYCLES cycles of the optimal gait in real time at
- * DSG_ANIM_FPS frames per second, DSG_ANIM_WIDTH x DSG_ANIM_HEIGHT pixels. */
-enum { DSG_ANIM_FPS = 25, DSG_ANIM_CYCLES = 3, DSG_ANIM_WIDTH = 480, DSG_ANIM_HEIGHT = 360 };
+/* The animations (dsg_out_anim.c): animation.cycles (default 3) cycles of the optimal gait in
+ * real time at DSG_ANIM_FPS frames per second, DSG_ANIM_WIDTH x DSG_ANIM_HEIGHT pixels. */
+enum { DSG_ANIM_FPS = 25, DSG_ANIM_WIDTH = 480, DSG_ANIM_HEIGHT = 360 };
 
 /* Frames of an animation of `cycles` cycles of period T (s): cycles x 25 x T, rounded. */
 int dsg_anim_frames(double cycles, double T);

@@ -306,6 +306,12 @@ static void test_invalid_configs(void **state)
         {"library: x\nsim: { integrator: erk, order: 5 }\ngaits:\n  - { name: w, type: free, "
          "alpha: 0.4 }\n",
          "sim.order", 2},
+        /* the animations */
+        {"library: x\nanimation: { cycles: -1 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "animation.cycles", 2},
+        {"library: x\nanimation: { cycles: 1.5 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 "
+         "}\n",
+         "animation.cycles", 2},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         dsg_config cfg;

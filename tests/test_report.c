@@ -21,6 +21,7 @@
 #include "dsg_outputs.h"
 
 static const char *gaitdesign; /* the binary under test */
+enum { BUILTIN_CYCLES = 3 };   /* animation.cycles by default */
 static char chromium[1024];    /* "" when not installed */
 
 /* ---- helpers ---- */
@@ -378,10 +379,10 @@ static void test_gifs_valid(void **state)
         assert_int_equal(gif_read(builtin, file, &t), 0);
         snprintf(file, sizeof file, "%s_track_frames.csv", g[i].name);
         int track_rows = csv_rows(builtin, file);
-        int want = (int)lround(DSG_ANIM_CYCLES * 25.0 * g[i].T_opt);
+        int want = (int)lround(BUILTIN_CYCLES * 25.0 * g[i].T_opt);
         printf("%-10s %dx%d %3d frames (want %3d = %d x 25 x %.6f s), delay %d-%d; track %3d "
                "frames (%d rows)\n",
-               g[i].name, a.width, a.height, a.frames, want, DSG_ANIM_CYCLES, g[i].T_opt,
+               g[i].name, a.width, a.height, a.frames, want, BUILTIN_CYCLES, g[i].T_opt,
                a.delay_min, a.delay_max, t.frames, track_rows);
         assert_int_equal(a.width, DSG_ANIM_WIDTH);
         assert_int_equal(a.height, DSG_ANIM_HEIGHT);
@@ -398,6 +399,7 @@ static void test_gifs_valid(void **state)
 }
 
 static const char two_gaits[] = "library: report-test\n"
+                                "animation: { cycles: 2 }\n"
                                 "gaits:\n"
                                 "  - { name: free, type: free, alpha: 0.4 }\n"
                                 "  - { name: short, type: walking, alpha: 0.4, F_w: 100, "
@@ -447,6 +449,13 @@ static void test_failed_gait_marked(void **state)
     assert_non_null(strstr(page, "<p class=\"reason\">failed: ipopt:Maximum_Iterations_Exceeded"));
     assert_null(strstr(page, "src=\"short"));
     free(page);
+    /* The good gait's animation has the configured two cycles. */
+    gait_line g[2];
+    assert_int_equal(read_summary(dir, g, 2), 2);
+    gif_facts a;
+    assert_int_equal(gif_read(dir, "free.gif", &a), 0);
+    printf("free.gif: %d frames for animation.cycles 2, T_opt %.6f s\n", a.frames, g[0].T_opt);
+    assert_int_equal(a.frames, (int)lround(2 * 25.0 * g[0].T_opt));
     if (!chromium[0]) {
         printf("SKIPPED (browser part): chromium is not installed\n");
         return;

@@ -3,6 +3,7 @@
 library: shards
 ocp: { intervals: 30 }
 analysis: { resonance: { points: 0 } }
+animation: { cycles: 0 }
 gaits:
   - name: walk
     type: walking
