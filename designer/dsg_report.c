@@ -78,7 +78,7 @@ static const char style[] =
     "td.text{text-align:left}tr.failed td{background:#fde2e1}"
     "tr.failed td.status{color:#a40000;font-weight:bold}"
     ".figs{display:flex;flex-wrap:wrap;gap:1em}"
-    "figure{margin:0;max-width:520px}figure img{max-width:100%;height:auto;border:1px solid "
+    "figure{margin:0;max-width:500px}figure img{max-width:100%;height:auto;border:1px solid "
     "#eee}figcaption{font-size:12px;color:#555}"
     "img[data-loaded=no]{min-width:200px;min-height:60px;background:#fde2e1}"
     ".reason{color:#a40000;font-weight:bold}"
