@@ -15,7 +15,7 @@ static const cyaml_schema_value_t bound_entry = {CYAML_VALUE_FLOAT(CYAML_FLAG_DE
 /* One bounds list per free key, in ocp_key order (the names are ocp_key_name's). */
 #define FREE_KEY(name, k)                                                                          \
     {                                                                                              \
-        .key = name, .data_offset = offsetof(raw_design_free, v) + (k) * sizeof(double *),         \
+        .key = (name), .data_offset = offsetof(raw_design_free, v) + (k) * sizeof(double *),       \
         .count_offset = offsetof(raw_design_free, n) + (k) * sizeof(unsigned),                     \
         .count_size = sizeof(unsigned),                                                            \
         .value = {CYAML_VALUE_SEQUENCE(OPT, double, &bound_entry, 0, CYAML_UNLIMITED)},            \
@@ -131,7 +131,7 @@ static int read_free(const dsg_cfg_ctx *c, const char *at, const raw_design_free
             return dsg_cfg_fail(c, p,
                                 "freeing a stiffness needs the model as physical "
                                 "parameters (model: gives J, K and G)");
-        if (rf->n[k] != 2)
+        if (!rf->v[k] || rf->n[k] != 2)
             return dsg_cfg_fail(c, p, "bounds must be [min, max] (got %u numbers)", rf->n[k]);
         double lo = rf->v[k][0], hi = rf->v[k][1];
         if (!isfinite(lo) || !isfinite(hi))
@@ -205,7 +205,7 @@ int dsg_cfg_shared_design(const dsg_cfg_ctx *c, const raw_shared_design *rd, dsg
         if (g->design.active)
             return dsg_cfg_fail(c, p, "'%s' has its own design: block; a gait takes one design",
                                 rg->gait);
-        double T;
+        double T = NAN;
         if (demanded_period(c, at, NULL, rg->period, rg->omega, cfg, g, &T))
             return -1;
         double w = 1.0;

@@ -148,7 +148,7 @@ int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row
     view_of(cfg, g, view);
     row->design_period = d.period;
     char err[256];
-    double value[OCP_N_KEYS];
+    double value[OCP_N_KEYS] = {0};
     int at_bound[OCP_N_KEYS] = {0};
     double ms = 0.0;
     int iters = 0;

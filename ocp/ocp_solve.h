@@ -80,6 +80,7 @@ typedef struct {
     int iterations;       /* all stages */
     int stage_iterations[OCP_MAX_STAGES];
     int n_stages_run;
+    int n_free;          /* free parameters (below) */
     double solve_ms;     /* wall time of all stages */
     double objective;    /* mean squared torque over the cycle, N^2 m^2 */
     double effort_rms;   /* N m */
@@ -88,7 +89,6 @@ typedef struct {
     double defect_exact; /* largest defect re-evaluated with the exact contact */
     /* Free parameters (the gait's own, or a shared design's): designed values and whether
      * each ended on a bound. */
-    int n_free;
     ocp_free free[OCP_N_KEYS];
     double free_value[OCP_N_KEYS];
     int free_at_bound[OCP_N_KEYS];

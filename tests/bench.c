@@ -11,7 +11,9 @@
  * Sweep: a 20-value F_w walking sweep solved cold, and warm-started from each solved
  * neighbour (chains of 5, the default, and one chain of 20): iterations and ms per gait.
  * Resonance: the nominal walking gait's curve (61 points), by continuation in T from the
- * optimum against a cold fixed-period solve at every point: iterations and ms per point. */
+ * optimum against a cold fixed-period solve at every point: iterations and ms per point.
+ * Co-design: the walking gait with both stiffnesses free against its fixed-parameter solve,
+ * the two-gait shared design against its two fixed-parameter solves (SPEC 9.1). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -267,6 +269,80 @@ static int bench_resonance(const dsg_config *cfg, int gi, const dsg_row *row)
     return 0;
 }
 
+/* Median solve time (ms) of RUNS solves of n gaits (one: ocp_solve; several: the shared
+ * design over `shared`); iterations and effort of the last run into *it and effort[]. */
+static double median_solve(const ocp_problem *p, int n, const ocp_free *shared, int n_shared,
+                           const ocp_options *o, int *it, double *effort, char *status,
+                           size_t status_len)
+{
+    static const double w[2] = {1.0, 1.0};
+    double ms[RUNS];
+    char err[256];
+    for (int r = 0; r < RUNS; r++) {
+        ocp_result res[2];
+        int st = shared ? ocp_solve_shared(p, w, n, shared, n_shared, o, NULL, res, err, sizeof err)
+                        : ocp_solve(p, o, NULL, res, err, sizeof err);
+        if (st) {
+            fprintf(stderr, "bench: %s\n", err);
+            return NAN;
+        }
+        ms[r] = res[0].solve_ms;
+        *it = res[0].iterations;
+        snprintf(status, status_len, "%s", res[0].status_text);
+        for (int k = 0; k < (shared ? n : 1); k++) {
+            effort[k] = res[k].effort_rms;
+            ocp_result_free(&res[k]);
+        }
+    }
+    qsort(ms, RUNS, sizeof ms[0], cmp);
+    return ms[RUNS / 2];
+}
+
+/* Co-design at N = 100: the nominal walking gait with both stiffnesses free against its
+ * fixed-parameter solve at the same demanded period; the two-gait shared design against the
+ * sum of its two fixed-parameter solves. */
+static int bench_design(const dsg_config *cfg, const int *gaits, const dsg_row *rows)
+{
+    const double T[2] = {0.714, 0.625}; /* a walk at 1.4 Hz, a jog at 1.6 Hz */
+    const ocp_free ks_kc[2] = {{OCP_KEY_LEG_STIFFNESS, 0.0, 400.0},
+                               {OCP_KEY_HIP_STIFFNESS, 0.0, 400.0}};
+    ocp_problem p[2];
+    for (int k = 0; k < 2; k++) {
+        p[k] = dsg_ocp_problem(cfg, gaits[k], &rows[k]);
+        p[k].period = T[k];
+        p[k].leg_stiffness = cfg->physical.leg_stiffness;
+        p[k].hip_stiffness = cfg->physical.hip_stiffness;
+    }
+    ocp_options o = cfg->ocp;
+    o.intervals = 100;
+    printf("\n| co-design, N = 100                      |  it | median ms | ratio | effort N m "
+           "          | stat |\n");
+    printf("|-----------------------------------------|-----|-----------|-------|----------------"
+           "------|------|\n");
+    int it[4] = {0};
+    double e[4][2] = {{0}}, ms[4];
+    char stat[4][64] = {""};
+    ms[0] = median_solve(&p[0], 1, NULL, 0, &o, &it[0], e[0], stat[0], sizeof stat[0]);
+    ocp_problem d = p[0];
+    d.n_free = 2;
+    memcpy(d.free, ks_kc, sizeof ks_kc);
+    ms[1] = median_solve(&d, 1, NULL, 0, &o, &it[1], e[1], stat[1], sizeof stat[1]);
+    ms[2] = median_solve(&p[1], 1, NULL, 0, &o, &it[2], e[2], stat[2], sizeof stat[2]);
+    ms[3] = median_solve(p, 2, ks_kc, 2, &o, &it[3], e[3], stat[3], sizeof stat[3]);
+    if (isnan(ms[0]) || isnan(ms[1]) || isnan(ms[2]) || isnan(ms[3]))
+        return -1;
+    printf("| walk_F100 T 0.714 s, fixed parameters   | %3d | %9.2f | %5.2f | %20.6f | %-4s |\n",
+           it[0], ms[0], 1.0, e[0][0], stat[0]);
+    printf("| walk_F100 T 0.714 s, k_s and k_c free   | %3d | %9.2f | %5.2f | %20.6f | %-4s |\n",
+           it[1], ms[1], ms[1] / ms[0], e[1][0], stat[1]);
+    printf("| jog_F100 T 0.625 s, fixed parameters    | %3d | %9.2f |       | %20.6f | %-4s |\n",
+           it[2], ms[2], e[2][0], stat[2]);
+    printf("| both gaits, shared k_s and k_c          | %3d | %9.2f | %5.2f | %9.6f %10.6f | %-4s "
+           "|\n",
+           it[3], ms[3], ms[3] / (ms[0] + ms[2]), e[3][0], e[3][1], stat[3]);
+    return 0;
+}
+
 int main(void)
 {
     dsg_config cfg;
@@ -315,6 +391,7 @@ int main(void)
         st |= bench_sim(&cfg, gaits[k], &rows[k]);
     st |= bench_sweeps();
     st |= bench_resonance(&cfg, gaits[0], &rows[0]);
+    st |= bench_design(&cfg, gaits, rows);
     dsg_config_free(&cfg);
     return st ? 1 : 0;
 }

@@ -274,7 +274,7 @@ static void harmonic(double w)
     double J = ph.leg_mass * ph.leg_length * ph.leg_length / 3.0;
     double ks = J * w * w - 2.0 * ph.hip_stiffness - ph.leg_mass * ph.gravity * ph.leg_length / 2.0;
     double eff = J * 0.4 * ph.damping * w;
-    double v[1];
+    double v[1] = {NAN};
     double e = design_of(&fx, 0, v, NULL);
     printf("w = %g: k_s %.10g (harmonic %.10g, rel %.1e), effort %.10g (harmonic %.10g, rel "
            "%.1e)\n",
