@@ -3,8 +3,10 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 
+#include "dsg_file_names.h"
 #include "dsg_io.h"
 #include "dsg_outputs.h"
 #include "dsg_plot.h"
@@ -316,11 +318,21 @@ int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows
         fputs("<p>This library has no sweeps.</p>\n", f);
 
     fputs("<h2 id=\"files\">Files</h2>\n<ul class=\"files\">\n", f);
-    static const char *const library_files[] = {"summary.csv", "analysis.csv", "contact_forces.csv",
-                                                "frequencies.csv", "plots.gp"};
-    for (size_t k = 0; k < sizeof library_files / sizeof library_files[0]; k++) {
+    /* The library's own files but images and this page: its data as written by now, and
+     * config.yaml and run.yaml, which the run writes once it has finished. */
+    for (int k = 0; dsg_library_files[k]; k++) {
+        const char *name = dsg_library_files[k];
+        const char *ext = strrchr(name, '.');
+        int yaml = ext && strcmp(ext, ".yaml") == 0;
+        if (!ext || (strcmp(ext, ".csv") != 0 && strcmp(ext, ".gp") != 0 && !yaml))
+            continue;
+        char p[2048];
+        struct stat sb;
+        snprintf(p, sizeof p, "%s/%s", dir, name);
+        if (!yaml && stat(p, &sb) != 0)
+            continue;
         fputs("<li>", f);
-        link_to(f, library_files[k], NULL);
+        link_to(f, name, NULL);
         fputs("</li>\n", f);
     }
     for (int i = 0; i < cfg->n_gaits; i++) {
