@@ -330,7 +330,7 @@ static void test_builtin_page_loads_in_chromium(void **state)
     unlink(shot);
     char *dom = dump_dom(builtin, shot);
     assert_non_null(dom);
-    gait_line g[16];
+    gait_line g[16] = {0};
     int n_gaits = read_summary(builtin, g, 16);
     long images = attr_number(dom, "data-images"), loaded = attr_number(dom, "data-images-loaded");
     int links = check_links(dom, builtin);
@@ -367,7 +367,7 @@ static void test_builtin_page_loads_in_chromium(void **state)
 static void test_gifs_valid(void **state)
 {
     (void)state;
-    gait_line g[16];
+    gait_line g[16] = {0};
     int n = read_summary(builtin, g, 16);
     assert_true(n > 0);
     for (int i = 0; i < n; i++) {
@@ -450,7 +450,7 @@ static void test_failed_gait_marked(void **state)
     assert_null(strstr(page, "src=\"short"));
     free(page);
     /* The good gait's animation has the configured two cycles. */
-    gait_line g[2];
+    gait_line g[2] = {0};
     assert_int_equal(read_summary(dir, g, 2), 2);
     gif_facts a;
     assert_int_equal(gif_read(dir, "free.gif", &a), 0);
