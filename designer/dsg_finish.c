@@ -9,16 +9,18 @@ int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *ro
     if (dsg_write_analysis(dir, rows, cfg->n_gaits, err, errlen) ||
         dsg_write_summary(dir, rows, cfg->n_gaits, err, errlen))
         return -1;
+    int n_files = 0;
+    for (int i = 0; i < cfg->n_gaits; i++)
+        n_files += (rows[i].outputs & 1u) != 0;
     if (msg)
-        fprintf(msg, "wrote %s/summary.csv and %d gait files\n", dir, cfg->n_gaits);
+        fprintf(msg, "wrote summary.csv and the files of %d gaits\n", n_files);
     /* Plots are a view of the results: a failure is reported, not fatal. */
     char perr[1024] = "";
     int ps = dsg_plot_library(dir, cfg, rows, done, jobs, msg, perr, sizeof perr);
     if (ps < 0)
         fprintf(stderr, "gaitdesign: plots not drawn: %s\n", perr);
     else if (ps == 0 && msg)
-        fprintf(msg, "drew the plots and animations (%s/*.png, *.gif, script %s/plots.gp)\n", dir,
-                dir);
+        fprintf(msg, "drew the plots and animations (*.png, *.gif, script plots.gp)\n");
     dsg_report_input in = {.config_text = cfg->text,
                            .config_len = cfg->text_len,
                            .plots = ps == 0   ? DSG_PLOTS_DRAWN
@@ -28,6 +30,6 @@ int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *ro
     if (dsg_write_report(dir, cfg, rows, done, &in, err, errlen))
         return -1;
     if (msg)
-        fprintf(msg, "wrote the report %s/index.html\n", dir);
+        fprintf(msg, "wrote the report index.html\n");
     return 0;
 }

@@ -2,8 +2,10 @@
 
 #include <errno.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -57,10 +59,12 @@ int dsg_gp_available(void)
 static pid_t start_gnuplot(const char *dir, const char *script, const char *prefix, int k, int n,
                            const char *log)
 {
+    pid_t parent = getpid();
     pid_t pid = fork();
     if (pid != 0)
         return pid;
-    if (chdir(dir) != 0)
+    /* gnuplot ends with gaitdesign, however gaitdesign ends. */
+    if (prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || getppid() != parent || chdir(dir) != 0)
         _exit(126);
     int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
@@ -81,6 +85,26 @@ static int wait_ok(pid_t pid)
         if (errno != EINTR)
             return -1;
     return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
+}
+
+/* 1 when the image at path is whole: a PNG ends with its IEND chunk (gnuplot does not
+ * report a write that failed, on a full disk say), any other file is not empty. */
+static int image_whole(const char *path)
+{
+    static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+    struct stat sb;
+    if (stat(path, &sb) != 0 || sb.st_size <= 0)
+        return 0;
+    size_t n = strlen(path);
+    if (n < 4 || strcmp(path + n - 4, ".png") != 0)
+        return 1;
+    unsigned char tail[12];
+    FILE *f = fopen(path, "rb");
+    int ok = f && sb.st_size >= 12 && fseek(f, -12L, SEEK_END) == 0 &&
+             fread(tail, 1, sizeof tail, f) == sizeof tail && memcmp(tail, iend, sizeof iend) == 0;
+    if (f)
+        fclose(f);
+    return ok;
 }
 
 /* gnuplot's first complaint in a log. */
@@ -117,8 +141,7 @@ int dsg_gp_draw(const char *dir, const char *script, const dsg_gp_script *s, int
     for (int k = 0; k < s->n; k++) {
         snprintf(tmp, sizeof tmp, "%s/%s%s", dir, prefix, s->files[k]);
         snprintf(path, sizeof path, "%s/%s", dir, s->files[k]);
-        struct stat sb;
-        if (st == 0 && stat(tmp, &sb) == 0 && sb.st_size > 0) {
+        if (st == 0 && image_whole(tmp)) {
             if (rename(tmp, path) != 0)
                 st = -1;
         } else {

@@ -3,9 +3,12 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "dsg_finish.h"
 #include "dsg_freq.h"
+#include "dsg_generation.h"
+#include "dsg_outputs.h"
 #include "dsg_provenance.h"
 #include "dsg_run.h"
 #include "dsg_shard.h"
@@ -52,6 +55,35 @@ static int join_parts(const char *dir, const dsg_config *cfg, int n_shards, merg
     return n_missing;
 }
 
+/* 0 when no part is running (its lock is free), else -1 with a message. */
+static int parts_idle(const char *dir, int n_shards, char *err, size_t errlen)
+{
+    for (int k = 0; k < n_shards; k++) {
+        char part[1100];
+        dsg_shard_dir(part, sizeof part, dir, k, n_shards);
+        if (access(part, F_OK) != 0)
+            continue;
+        int fd = dsg_lock_dir(part, DSG_LOCK_FILE, 0, NULL, err, errlen);
+        if (fd < 0)
+            return -1;
+        close(fd);
+    }
+    return 0;
+}
+
+/* The per-gait files of every joined gait, from its part into the generation. */
+static int gather_files(const char *dir, const dsg_config *cfg, int n_shards, const merge_state *s,
+                        const char *stage, char *err, size_t errlen)
+{
+    for (int i = 0; i < cfg->n_gaits; i++) {
+        char part[1100];
+        dsg_shard_dir(part, sizeof part, dir, s->shard_of[i], n_shards);
+        if (s->done[i] && dsg_link_gait_outputs(part, stage, &s->rows[i], err, errlen))
+            return -1;
+    }
+    return 0;
+}
+
 static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg, int argc,
                  char *const *argv)
 {
@@ -69,14 +101,25 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
         merge_state_free(&s);
         return 2;
     }
+    char err[1400];
+    dsg_generation gen;
+    int lock = dsg_lock_dir(dir, DSG_LOCK_FILE, 0, NULL, err, sizeof err);
+    if (lock < 0 || parts_idle(dir, n_shards, err, sizeof err) ||
+        dsg_generation_begin(&gen, dir, err, sizeof err)) {
+        fprintf(stderr, "gaitdesign: %s\n", err);
+        if (lock >= 0)
+            close(lock);
+        merge_state_free(&s);
+        return 2;
+    }
     int n_missing = join_parts(dir, cfg, n_shards, &s);
     int n_failed = 0;
     for (int i = 0; i < cfg->n_gaits; i++)
         n_failed += s.failed[i] || !s.done[i];
     dsg_print_summary(stdout, s.rows, cfg->n_gaits);
-    char err[1024];
     int rc = n_failed || n_missing ? 1 : 0;
-    if (dsg_finish_library(dir, cfg, s.rows, s.done, 1, msg, err, sizeof err)) {
+    if (gather_files(dir, cfg, n_shards, &s, gen.stage, err, sizeof err) ||
+        dsg_finish_library(gen.stage, cfg, s.rows, s.done, 1, msg, err, sizeof err)) {
         fprintf(stderr, "gaitdesign: %s\n", err);
         rc = 2;
     }
@@ -91,11 +134,19 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
                           .status = n_missing ? "incomplete" : "finished",
                           .n_gaits = cfg->n_gaits,
                           .n_failed = n_failed};
-    if (rc != 2 && (dsg_write_config_copy(dir, cfg, err, sizeof err) ||
-                    dsg_write_run_record(dir, cfg, &rec, err, sizeof err))) {
+    if (rc != 2 && (dsg_write_config_copy(gen.stage, cfg, err, sizeof err) ||
+                    dsg_write_run_record(gen.stage, cfg, &rec, err, sizeof err) ||
+                    dsg_generation_publish(&gen, err, sizeof err))) {
         fprintf(stderr, "gaitdesign: %s\n", err);
         rc = 2;
     }
+    if (rc == 2) {
+        dsg_generation_abandon(&gen);
+        fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n", dir);
+    } else if (msg) {
+        fprintf(msg, "published %s (generation %ld)\n", dir, gen.number);
+    }
+    close(lock);
     if (msg && n_missing)
         fprintf(msg, "merged %d of %d shards: re-run the missing ones, then merge again\n",
                 n_shards - n_missing, n_shards);

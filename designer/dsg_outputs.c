@@ -1,5 +1,6 @@
 #include "dsg_outputs.h"
 
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -64,7 +65,10 @@ int dsg_write_gait_outputs(const dsg_gait_result *r, const char *dir, dsg_row *r
         }
         remove_output(dir, row->gait, k);
         if (st < 0 && !failed) {
-            snprintf(row->status, sizeof row->status, "io:cannot_write:%s", o->suffix);
+            /* The file and the system's reason, as one CSV field. */
+            snprintf(row->status, sizeof row->status, "io:%s", err);
+            for (char *c = row->status; *c; c++)
+                *c = *c == ',' ? ';' : *c;
             failed = 1;
         }
     }
@@ -73,6 +77,24 @@ int dsg_write_gait_outputs(const dsg_gait_result *r, const char *dir, dsg_row *r
         if (!dsg_gait_outputs[k]->write && !dsg_output_present(row, k, 1))
             remove_output(dir, row->gait, k);
     return failed;
+}
+
+int dsg_link_gait_outputs(const char *from, const char *to, const dsg_row *row, char *err,
+                          size_t errlen)
+{
+    for (int k = 0; k < dsg_n_gait_outputs; k++) {
+        if (!dsg_gait_outputs[k]->write || !((row->outputs >> k) & 1u))
+            continue;
+        char file[DSG_NAME_MAX + 64], src[2048], dst[2048];
+        dsg_output_file(file, sizeof file, row->gait, k);
+        snprintf(src, sizeof src, "%s/%s", from, file);
+        snprintf(dst, sizeof dst, "%s/%s", to, file);
+        if (link(src, dst) != 0) {
+            snprintf(err, errlen, "cannot link %s to %s: %s", src, dst, strerror(errno));
+            return -1;
+        }
+    }
+    return 0;
 }
 
 void dsg_remove_gait_outputs(const char *dir, const char *gait)

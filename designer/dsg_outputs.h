@@ -70,6 +70,12 @@ int dsg_output_index(const char *suffix);
  * when one could not be written (row->status says which). */
 int dsg_write_gait_outputs(const dsg_gait_result *r, const char *dir, dsg_row *row);
 
+/* Hard-links the data files the row records (row->outputs) from directory `from` into `to`
+ * (a merge gathering the parts' files into its generation). Returns 0, or -1 with a
+ * message naming the file and the system's reason. */
+int dsg_link_gait_outputs(const char *from, const char *to, const dsg_row *row, char *err,
+                          size_t errlen);
+
 /* Removes every file of the gait from dir (a failed gait leaves nothing of an earlier
  * run behind to be taken for its own). */
 void dsg_remove_gait_outputs(const char *dir, const char *gait);

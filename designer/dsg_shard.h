@@ -1,6 +1,6 @@
 /* Shards of a library (SPEC 9.6). `run --shard K/N` runs part K of N (whole warm-start
  * chains, dsg_shard_of_gaits) and leaves its rows in DIR/shards/K-of-N/rows.bin next to its
- * config.yaml and run.yaml; the per-gait files go to DIR as in any run. The merge reads
+ * config.yaml, run.yaml and the part's per-gait files (under the part's lock). The merge reads
  * the parts back into the rows of the whole library. */
 #ifndef DSG_SHARD_H
 #define DSG_SHARD_H

@@ -12,6 +12,7 @@
 #include "dsg_file_names.h"
 #include "dsg_finish.h"
 #include "dsg_freq.h"
+#include "dsg_generation.h"
 #include "dsg_io.h"
 #include "dsg_merge.h"
 #include "dsg_provenance.h"
@@ -56,10 +57,11 @@ static void usage(FILE *f)
     fputs(
         "usage: gaitdesign run [CONFIG] [--out DIR] [--jobs N] [--shard K/N | --merge] [--quiet]\n"
         "       gaitdesign analyze [CONFIG] [--out DIR] [--quiet]\n"
-        "       gaitdesign merge DIR [--quiet]\n"
+        "       gaitdesign merge DIR [--quiet]          (each also takes --wait)\n"
         "CONFIG defaults to the built-in copy of configs/paper.yaml; DIR to\n"
         "outputs/<library>. --shard K/N runs part K (0 <= K < N) of the library; merge\n"
-        "(or run --merge) joins the parts in DIR into its summary, plots and report.\n",
+        "(or run --merge) joins the parts in DIR into its summary, plots and report.\n"
+        "One run at a time per DIR: another exits 2, or with --wait waits its turn.\n",
         f);
 }
 
@@ -69,6 +71,7 @@ typedef struct {
     const char *out;
     int jobs;
     int quiet;
+    int wait;            /* --wait: for the output directory's lock */
     int shard, n_shards; /* n_shards 0: the whole library */
     int merge;           /* run --merge, or the merge command */
 } cli_args;
@@ -104,6 +107,8 @@ static int parse_args(int argc, char **argv, cli_args *a)
             }
         } else if (strcmp(argv[i], "--merge") == 0 && is_run) {
             a->merge = 1;
+        } else if (strcmp(argv[i], "--wait") == 0) {
+            a->wait = 1;
         } else if (strcmp(argv[i], "--quiet") == 0) {
             a->quiet = 1;
         } else if (argv[i][0] == '-') {
@@ -134,6 +139,13 @@ static void name_unfinished(const dsg_config *cfg, const int *done, const int *s
     for (int i = 0; i < cfg->n_gaits; i++) {
         n_mine += !shard_of || shard_of[i] == k;
         n_done += done[i];
+    }
+    if (n_done == n_mine) {
+        fprintf(stderr,
+                "gaitdesign: interrupted after all %d gaits had finished, before their "
+                "results were published\n",
+                n_mine);
+        return;
     }
     fprintf(stderr, "gaitdesign: interrupted after %d of %d gaits; not finished:", n_done, n_mine);
     for (int i = 0; i < cfg->n_gaits; i++)
@@ -166,6 +178,35 @@ static int record_run(const char *dir, const dsg_config *cfg, const dsg_run_reco
         return -1;
     }
     return 0;
+}
+
+/* Publishes a whole run's generation (SPEC 9.7) when every file was written, else nothing:
+ * a failed write never replaces the previous results. Returns the exit status. */
+static int publish(dsg_generation *gen, const dsg_config *cfg, const dsg_row *rows,
+                   const dsg_run_record *rec, int rc, int quiet)
+{
+    char err[1400];
+    int bad = rc == 2;
+    for (int i = 0; i < cfg->n_gaits; i++)
+        if (strncmp(rows[i].status, "io:", 3) == 0) {
+            fprintf(stderr, "gaitdesign: %s: %s\n", rows[i].gait, rows[i].status + 3);
+            bad = 1;
+        }
+    if (!bad && record_run(gen->stage, cfg, rec))
+        bad = 1;
+    if (!bad && dsg_generation_publish(gen, err, sizeof err)) {
+        fprintf(stderr, "gaitdesign: %s\n", err);
+        bad = 1;
+    }
+    if (bad) {
+        dsg_generation_abandon(gen);
+        fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n",
+                gen->dir);
+        return 2;
+    }
+    if (!quiet)
+        fprintf(stderr, "published %s (generation %ld)\n", gen->dir, gen->number);
+    return rc;
 }
 
 int main(int argc, char **argv)
@@ -214,33 +255,39 @@ int main(int argc, char **argv)
         dsg_config_free(&cfg);
         return 2;
     }
-    if (dsg_prepare_dir(dir, err, sizeof err)) {
-        fprintf(stderr, "gaitdesign: %s\n", err);
-        dsg_config_free(&cfg);
-        return 2;
-    }
     if (a.merge) {
         int rc = dsg_merge_library(dir, &cfg, a.quiet ? NULL : stderr, argc, argv);
         dsg_config_free(&cfg);
         return rc;
     }
-    /* A shard records itself in its part (DIR/shards/K-of-N), the library's files being
-     * the merge's. */
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    /* A worker that has ended is an EPIPE on its pipe, handled there, not a fatal signal. */
+    signal(SIGPIPE, SIG_IGN);
+    /* One run per directory: a whole run or analysis locks DIR, a shard its part (the
+     * parts of one library run side by side). */
     char rec_dir[1100];
     snprintf(rec_dir, sizeof rec_dir, "%s", dir);
-    if (a.n_shards) {
+    if (a.n_shards)
         dsg_shard_dir(rec_dir, sizeof rec_dir, dir, a.shard, a.n_shards);
-        if (dsg_shard_begin(dir, a.shard, a.n_shards, err, sizeof err)) {
-            fprintf(stderr, "gaitdesign: %s\n", err);
-            dsg_config_free(&cfg);
-            return 2;
-        }
+    int lock = dsg_lock_dir(rec_dir, DSG_LOCK_FILE, a.wait, &interrupted, err, sizeof err);
+    if (lock < 0) {
+        fprintf(stderr, "gaitdesign: %s\n", interrupted ? "interrupted while waiting" : err);
+        dsg_config_free(&cfg);
+        return interrupted ? 130 : 2;
     }
+    /* A shard writes into its part, the merge publishes; a whole run builds a generation. */
+    dsg_generation gen = {0};
+    if (a.n_shards ? dsg_shard_begin(dir, a.shard, a.n_shards, err, sizeof err)
+                   : dsg_generation_begin(&gen, dir, err, sizeof err)) {
+        fprintf(stderr, "gaitdesign: %s\n", err);
+        dsg_config_free(&cfg);
+        return 2;
+    }
+    const char *out = a.n_shards ? rec_dir : gen.stage;
     struct sigevent ev = {.sigev_notify = SIGEV_SIGNAL, .sigev_signo = SIGALRM};
     signal(SIGALRM, on_hard_stop);
     have_hard_stop = timer_create(CLOCK_MONOTONIC, &ev, &hard_stop) == 0;
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
     cfg.stop = &interrupted;
 
     size_t n = (size_t)(cfg.n_gaits ? cfg.n_gaits : 1);
@@ -251,6 +298,7 @@ int main(int argc, char **argv)
     if (!rows || !done || !gait_failed || (a.n_shards && !shard_of) ||
         (shard_of && dsg_shard_of_gaits(&cfg, &ro, a.n_shards, shard_of))) {
         fprintf(stderr, "gaitdesign: out of memory\n");
+        dsg_generation_abandon(&gen);
         free(rows);
         free(done);
         free(gait_failed);
@@ -270,19 +318,18 @@ int main(int argc, char **argv)
     int rc = 0;
     if (strcmp(a.command, "analyze") == 0) {
         dsg_print_analysis(stdout, &cfg, rows);
-        if (dsg_write_analysis(dir, rows, cfg.n_gaits, err, sizeof err)) {
+        if (dsg_write_analysis(out, rows, cfg.n_gaits, err, sizeof err)) {
             fprintf(stderr, "gaitdesign: %s\n", err);
             rc = 2;
-        } else if (!a.quiet) {
-            fprintf(stderr, "wrote %s/analysis.csv\n", dir);
         }
         rc = rc ? rc : failed;
         rec.status = "finished";
     } else {
         /* A shared design couples its gaits: solved before they run (SPEC 9.1). */
-        int ds = dsg_design_shared(&cfg, rows, dir, err, sizeof err);
+        int ds = dsg_design_shared(&cfg, rows, out, err, sizeof err);
         if (ds < 0) {
             fprintf(stderr, "gaitdesign: %s\n", err);
+            dsg_generation_abandon(&gen);
             free(rows);
             free(done);
             free(gait_failed);
@@ -301,10 +348,11 @@ int main(int argc, char **argv)
          * whole run records itself with its results. */
         int nf = a.n_shards && record_run(rec_dir, &cfg, &rec)
                      ? -2
-                     : dsg_run_library(&cfg, dir, &ro, rows, done, err, sizeof err);
+                     : dsg_run_library(&cfg, out, &ro, rows, done, err, sizeof err);
         if (nf < 0) {
             if (nf == -1)
                 fprintf(stderr, "gaitdesign: %s\n", err);
+            dsg_generation_abandon(&gen);
             free(rows);
             free(done);
             free(gait_failed);
@@ -316,11 +364,7 @@ int main(int argc, char **argv)
         for (int i = 0; i < cfg.n_gaits; i++)
             rec.n_failed += gait_failed[i];
         if (interrupted) {
-            dsg_remove_temporaries(dir);
             name_unfinished(&cfg, done, shard_of, a.shard);
-            if (!a.n_shards)
-                fprintf(stderr, "gaitdesign: summary.csv and analysis.csv were left as they "
-                                "were\n");
             rec.status = "interrupted";
             rc = 130;
         } else if (a.n_shards) {
@@ -338,7 +382,7 @@ int main(int argc, char **argv)
             rec.status = rc == 2 ? "incomplete" : "finished";
         } else {
             dsg_print_summary(stdout, rows, cfg.n_gaits);
-            int fs = dsg_finish_library(dir, &cfg, rows, done, a.jobs, a.quiet ? NULL : stderr, err,
+            int fs = dsg_finish_library(out, &cfg, rows, done, a.jobs, a.quiet ? NULL : stderr, err,
                                         sizeof err);
             if (fs) {
                 fprintf(stderr, "gaitdesign: %s\n", err);
@@ -350,9 +394,16 @@ int main(int argc, char **argv)
         }
     }
     rec.end = time(NULL);
-    if (rc != 130 || a.n_shards)
+    if (a.n_shards) {
         if (record_run(rec_dir, &cfg, &rec) && rc != 130)
             rc = 2;
+    } else if (rc == 130 || interrupted) {
+        dsg_generation_abandon(&gen);
+        fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n", dir);
+        rc = 130;
+    } else {
+        rc = publish(&gen, &cfg, rows, &rec, rc, a.quiet);
+    }
     free(rows);
     free(done);
     free(gait_failed);
