@@ -1,6 +1,5 @@
 #include "dsg_io.h"
 
-#include <dirent.h>
 #include <errno.h>
 #include <math.h>
 #include <string.h>
@@ -70,24 +69,6 @@ int dsg_prepare_dir(const char *dir, char *err, size_t errlen)
     }
     dsg_afile_abort(&probe);
     return 0;
-}
-
-void dsg_remove_temporaries(const char *dir)
-{
-    char mine[64];
-    snprintf(mine, sizeof mine, "%s%ld-", tmp_mark, (long)getpid());
-    DIR *d = opendir(dir);
-    if (!d)
-        return;
-    struct dirent *e;
-    while ((e = readdir(d)) != NULL) {
-        if (strncmp(e->d_name, mine, strlen(mine)) == 0) {
-            char p[1024];
-            snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-            unlink(p);
-        }
-    }
-    closedir(d);
 }
 
 void dsg_put_num(FILE *f, double v)

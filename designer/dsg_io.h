@@ -32,7 +32,4 @@ int dsg_write_table(const char *dir, const char *file, const char *header, const
 /* Creates DIR and its parents, and checks that a file can be written in it. */
 int dsg_prepare_dir(const char *dir, char *err, size_t errlen);
 
-/* Removes every temporary file this process left in DIR (after an interrupt). */
-void dsg_remove_temporaries(const char *dir);
-
 #endif
