@@ -55,6 +55,7 @@ void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix)
     int depth = -1, too_deep = 0, n_anchors = 0;
     char key_path[160] = "";
     ix_anchor anchors[IX_ANCHORS];
+    memset(anchors, 0, sizeof anchors);
     for (;;) {
         yaml_event_t ev;
         if (!yaml_parser_parse(&parser, &ev))

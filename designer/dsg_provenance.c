@@ -9,7 +9,7 @@
 
 int dsg_write_config_copy(const char *dir, const dsg_config *cfg, char *err, size_t errlen)
 {
-    dsg_afile af;
+    dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, "config.yaml", err, errlen))
         return -1;
     fwrite(cfg->text, 1, cfg->text_len, af.f);
@@ -139,7 +139,7 @@ static void record(emitter *m, const dsg_config *cfg, const dsg_run_record *r)
 int dsg_write_run_record(const char *dir, const dsg_config *cfg, const dsg_run_record *r, char *err,
                          size_t errlen)
 {
-    dsg_afile af;
+    dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, "run.yaml", err, errlen))
         return -1;
     emitter m = {.ok = 1};

@@ -85,7 +85,7 @@ int dsg_shard_save(const char *dir, int k, int n, const dsg_config *cfg, const d
     snprintf(h.commit, sizeof h.commit, "%s", dsg_tool_commit);
     for (int i = 0; i < cfg->n_gaits; i++)
         h.n_rows += done[i] != 0;
-    dsg_afile af;
+    dsg_afile af = {0};
     if (dsg_afile_open(&af, part, "rows.bin", err, errlen))
         return -1;
     fwrite(&h, sizeof h, 1, af.f);

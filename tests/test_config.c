@@ -12,6 +12,17 @@
 #include "dsg_config.h"
 #include "dyn_freq.h"
 
+/* Two models are the same robot: every matrix entry, the damping and the leg length. */
+static int same_model(const dyn_model *a, const dyn_model *b)
+{
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 2; k++)
+            if (a->J[i][k] != b->J[i][k] || a->K[i][k] != b->K[i][k] || a->G[i][k] != b->G[i][k] ||
+                a->Jinv[i][k] != b->Jinv[i][k])
+                return 0;
+    return a->mu == b->mu && a->leg_length == b->leg_length;
+}
+
 static void test_builtin_library(void **state)
 {
     (void)state;
@@ -149,7 +160,7 @@ static void test_robot_sweep_models(void **state)
         assert_string_equal(g->sweep_key, "hip_stiffness");
         assert_true(g->sweep_value == kh[i]);
     }
-    assert_true(memcmp(&cfg.gaits[4].model, &cfg.model, sizeof cfg.model) == 0);
+    assert_true(same_model(&cfg.gaits[4].model, &cfg.model));
     dsg_config_free(&cfg);
 }
 
@@ -176,7 +187,7 @@ static void test_robot_sweep_pairing(void **state)
         assert_string_equal(j->match, w->name);
         assert_true(w->model.leg_length == len[i] && j->model.leg_length == len[i]);
         assert_true(w->contact.leg_length == len[i] && j->contact.leg_length == len[i]);
-        assert_true(memcmp(&w->model, &j->model, sizeof w->model) == 0);
+        assert_true(same_model(&w->model, &j->model));
         assert_true(w->contact.gamma == wg[i]);
         double Iw = dyn_contact_area(&w->contact);
         assert_true(fabs(dyn_contact_area(&j->contact) - Iw) <= 1e-10 * Iw);
