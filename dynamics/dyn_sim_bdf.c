@@ -1,6 +1,6 @@
 /* CVODE BDF with the dense direct solver and the analytic Jacobian: the `bdf` entry of
  * the integrator table. */
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
 #include <stdlib.h>
