@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "dsg_design.h"
+#include "dsg_floquet.h"
 #include "dsg_freq.h"
 #include "dsg_optimise.h"
 #include "dsg_outputs.h"
@@ -58,15 +59,21 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
         tracked = start.samples != NULL;
     }
     dsg_resonance_curve curve = {0};
-    if (solved && isfinite(res.T_opt))
+    dsg_floquet fl; /* the loops' setups point into it: it stays here */
+    int have_floquet = 0;
+    if (solved && isfinite(res.T_opt)) {
         failed |= dsg_resonance_gait(cfg, gi, &res, row, &curve);
+        have_floquet = dsg_floquet_gait(cfg, gi, &res, row, &fl) == 0;
+        failed |= !have_floquet;
+    }
     if (solved) {
         dsg_gait_result r = {.cfg = cfg,
                              .gi = gi,
                              .row = row,
                              .opt = &res,
                              .track = tracked ? &start : NULL,
-                             .resonance = &curve};
+                             .resonance = &curve,
+                             .floquet = have_floquet ? &fl : NULL};
         if (dsg_write_gait_outputs(&r, dir, row)) {
             dsg_remove_gait_outputs(dir, row->gait);
             row->outputs = 0;

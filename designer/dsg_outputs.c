@@ -15,6 +15,7 @@ const dsg_gait_output *const dsg_gait_outputs[] = {
     &dsg_output_frames_csv,       /* <gait>_frames.csv */
     &dsg_output_track_frames_csv, /* <gait>_track_frames.csv */
     &dsg_output_resonance_csv,    /* <gait>_resonance.csv */
+    &dsg_output_floquet_csv,      /* <gait>_floquet.csv */
     &dsg_output_gif,              /* <gait>.gif */
     &dsg_output_cycle_png,        /* <gait>_cycle.png */
     &dsg_output_track_gif,        /* <gait>_track.gif */

@@ -26,6 +26,7 @@ typedef struct {
     const ocp_result *opt;                /* the solved gait */
     const dyn_track_run *track;           /* the controller's start scenario, or NULL */
     const dsg_resonance_curve *resonance; /* the resonance curve, or NULL */
+    const struct dsg_floquet *floquet;    /* the Floquet multipliers, or NULL */
 } dsg_gait_result;
 
 typedef struct {
@@ -58,6 +59,7 @@ enum { DSG_ANIM_FPS = 25, DSG_ANIM_WIDTH = 480, DSG_ANIM_HEIGHT = 360 };
 
 /* Frames of an animation of `cycles` cycles of period T (s): cycles x 25 x T, rounded. */
 int dsg_anim_frames(double cycles, double T);
+extern const dsg_gait_output dsg_output_floquet_csv;
 
 /* "<gait><suffix>" of output k. */
 void dsg_output_file(char *buf, size_t len, const char *gait, int k);

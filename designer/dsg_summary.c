@@ -76,6 +76,10 @@ const dsg_summary_column dsg_summary_columns[] = {
     TEXT("design_at_bound", design_at_bound, NULL, 0, NULL),
     NUM("effort_config", "N m", effort_config, NULL, 0),
     NUM("design_saving", "%", design_saving, NULL, 0),
+    NUM("floquet_ff_max", "", floquet_ff_max, NULL, 0),
+    NUM("floquet_nl_max", "", floquet_nl_max, NULL, 0),
+    NUM("floquet_track_max", "", floquet_track_max, NULL, 0),
+    TEXT("floquet_unstable", floquet_unstable, NULL, 0, NULL),
 };
 const int dsg_n_summary_columns = (int)(sizeof dsg_summary_columns / sizeof dsg_summary_columns[0]);
 

@@ -29,6 +29,20 @@ static void ocp_reference(void *ctx, double psi, double x[4], double u[2])
     ocp_sample(res, s * res->T_opt, x, u);
 }
 
+void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const ocp_result *res,
+                 dyn_tracker *tr)
+{
+    dyn_tracker_defaults(tr, &cfg->gaits[gi].model, row->mode_ql, res->omega_opt,
+                         cfg->gaits[gi].contact.alpha);
+    const dsg_control *k = &cfg->control;
+    tr->kp = isnan(k->kp) ? tr->kp : k->kp;
+    tr->kd = isnan(k->kd) ? tr->kd : k->kd;
+    tr->k_phase = isnan(k->k_phase) ? tr->k_phase : k->k_phase;
+    tr->k_freq = isnan(k->k_freq) ? tr->k_freq : k->k_freq;
+    tr->ref = ocp_reference;
+    tr->ref_ctx = (void *)res;
+}
+
 /* Largest relative deviation of the last n periods from their mean. */
 static double period_spread(const dyn_track_run *run, int n, double mean)
 {
@@ -45,14 +59,7 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
     const dyn_contact *c = &g->contact;
     double alpha = c->alpha, T = res->T_opt;
     dyn_tracker tr;
-    dyn_tracker_defaults(&tr, &g->model, row->mode_ql, res->omega_opt, alpha);
-    const dsg_control *k = &cfg->control;
-    tr.kp = isnan(k->kp) ? tr.kp : k->kp;
-    tr.kd = isnan(k->kd) ? tr.kd : k->kd;
-    tr.k_phase = isnan(k->k_phase) ? tr.k_phase : k->k_phase;
-    tr.k_freq = isnan(k->k_freq) ? tr.k_freq : k->k_freq;
-    tr.ref = ocp_reference;
-    tr.ref_ctx = (void *)res;
+    dsg_tracker(cfg, gi, row, res, &tr);
     char err[256];
     snprintf(row->track_status, sizeof row->track_status, "ok");
 

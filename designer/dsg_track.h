@@ -8,6 +8,11 @@
 #include "dyn_track.h"
 #include "ocp_solve.h"
 
+/* The entrainment controller of gait gi on its solved gait res: the default gains, or the
+ * config's, playing back res by phase. */
+void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const ocp_result *res,
+                 dyn_tracker *tr);
+
 /* Runs the scenarios on the solved gait res (gait gi) into row; start receives the start
  * scenario's run for the gait's files (released by the caller with dyn_track_run_free;
  * empty when it could not be set up). Returns 0, or 1 when the start scenario could not

@@ -7,11 +7,7 @@
 
 enum { XC_PSI, XC_OMEGA, N_XC };
 
-typedef struct {
-    const dyn_tracker *tr;
-    const dyn_contact *contact; /* plant's, for the exported contact force */
-    dyn_track_run *run;
-} track_ctx;
+typedef dyn_track_loop track_ctx;
 
 /* The reference at the last phase asked for: one field evaluation asks for it twice (the
  * torque and the oscillator's phase error), and an interpolant lookup costs as much as the
@@ -89,14 +85,18 @@ static void track_feedback(void *ctx, double t, const double x[4], const double 
             du_dx[i][k] = (k == i) ? -tr->kp : (k == 2 + i) ? -tr->kd : 0.0;
     if (!du_dxc)
         return;
-    /* The reference is the collocation interpolant, smooth by pieces: its phase slope by
-     * central differences (for CVODE's Newton matrix only). */
-    double h = 1e-6, up[2], um[2], xr[4], uff[2];
+    /* The reference is the collocation interpolant, smooth by pieces, and its torque jumps
+     * where the step meets its mirror (psi a multiple of pi): the phase slope by central
+     * differences, or the one-sided one that does not straddle a jump. */
+    double h = 1e-6, up[2], um[2], u0[2], xr[4], uff[2];
     track_torque(tr, x, xc[XC_PSI] + h, xc[XC_OMEGA], up);
     track_torque(tr, x, xc[XC_PSI] - h, xc[XC_OMEGA], um);
+    track_torque(tr, x, xc[XC_PSI], xc[XC_OMEGA], u0);
     tr->ref(tr->ref_ctx, xc[XC_PSI], xr, uff);
     for (int i = 0; i < 2; i++) {
-        du_dxc[i * N_XC + XC_PSI] = (up[i] - um[i]) / (2.0 * h);
+        double fwd = (up[i] - u0[i]) / h, bwd = (u0[i] - um[i]) / h;
+        int smooth = fabs(fwd - bwd) <= 1e-2 * (fabs(fwd) + fabs(bwd)) + 1e-3;
+        du_dxc[i * N_XC + XC_PSI] = smooth ? 0.5 * (fwd + bwd) : fabs(fwd) < fabs(bwd) ? fwd : bwd;
         du_dxc[i * N_XC + XC_OMEGA] = tr->kd * xr[2 + i] / tr->omega_ref;
     }
 }
@@ -177,6 +177,37 @@ void dyn_track_run_free(dyn_track_run *run)
     free(run->effort_rms);
     free(run->cycle_state);
     memset(run, 0, sizeof *run);
+}
+
+double dyn_track_ref_root(void *ctx, const double x[4], const double *xc)
+{
+    (void)ctx;
+    (void)x;
+    return sin(xc[XC_PSI]);
+}
+
+void dyn_track_ref_restart(void *ctx, double t, const double x[4], const double *xc, int dir)
+{
+    (void)ctx;
+    (void)t;
+    (void)x;
+    (void)xc;
+    (void)dir;
+}
+
+void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_contact *contact,
+                     dyn_track_loop *loop, dyn_sim_setup *s)
+{
+    *loop = (dyn_track_loop){.tr = tr, .contact = contact};
+    *s = (dyn_sim_setup){.model = plant,
+                         .contact = contact,
+                         .feedback = track_feedback,
+                         .feedback_ctx = loop,
+                         .n_ctrl = N_XC,
+                         .ctrl = track_oscillator,
+                         .rtol = 1e-8,
+                         .atol = 1e-10,
+                         .max_events = 1000000};
 }
 
 int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_track_run *run,

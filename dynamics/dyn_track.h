@@ -69,6 +69,24 @@ typedef struct {
     double (*cycle_state)[DYN_TRACK_STATE]; /* at each cycle start: x, psi, omega_c (to resume) */
 } dyn_track_run;
 
+/* What the closed loop's callbacks need (must outlive the setup that points to it). */
+typedef struct {
+    const dyn_tracker *tr;
+    const dyn_contact *contact; /* plant's, for the exported contact force */
+    dyn_track_run *run;         /* samples go there (NULL: none recorded) */
+} dyn_track_loop;
+
+/* The closed loop of tr on plant and contact as a simulation setup: controller states
+ * (psi, omega_c) with ctrl_x0 zero, no push, no samples, rtol 1e-8. */
+void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_contact *contact,
+                     dyn_track_loop *loop, dyn_sim_setup *s);
+
+/* Where the played-back gait's torque jumps (the step meets its mirror: psi a multiple of
+ * pi), as a controller root function, and a controller event that changes nothing (so
+ * that dyn_simulate restarts its integrator there). */
+double dyn_track_ref_root(void *ctx, const double x[4], const double *xc);
+void dyn_track_ref_restart(void *ctx, double t, const double x[4], const double *xc, int dir);
+
 /* Simulates a scenario; run is allocated here and released by dyn_track_run_free.
  * Returns 0 (the run's status is in run->stats.status) or -1 with a message. */
 int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_track_run *run,

@@ -13,7 +13,10 @@
  * Resonance: the nominal walking gait's curve (61 points), by continuation in T from the
  * optimum against a cold fixed-period solve at every point: iterations and ms per point.
  * Co-design: the walking gait with both stiffnesses free against its fixed-parameter solve,
- * the two-gait shared design against its two fixed-parameter solves (SPEC 9.1). */
+ * the two-gait shared design against its two fixed-parameter solves (SPEC 9.1).
+ * Monodromy: for the three cycles of the nominal walking and jogging gaits, the monodromy
+ * by CVODES sensitivities (rtol 1e-10) against central differences of one period
+ * (2 n simulations at rtol 1e-12): median ms of 3 runs each and their difference. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,6 +26,7 @@
 #include <unistd.h>
 
 #include "dsg_config.h"
+#include "dsg_floquet.h"
 #include "dsg_freq.h"
 #include "dsg_gait.h"
 #include "dsg_optimise.h"
@@ -341,6 +345,54 @@ static int bench_design(const dsg_config *cfg, const int *gaits, const dsg_row *
            "|\n",
            it[3], ms[3], ms[3] / (ms[0] + ms[2]), e[3][0], e[3][1], stat[3]);
     return 0;
+
+static double median3(double a, double b, double c)
+{
+    return fmax(fmin(a, b), fmin(fmax(a, b), c));
+}
+
+/* The monodromy of each cycle of gait gi by sensitivities and by finite differences. */
+static int bench_monodromy(const dsg_config *cfg, int gi, dsg_row *row)
+{
+    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
+    ocp_result opt;
+    char err[256];
+    if (ocp_solve(&prob, &cfg->ocp, NULL, &opt, err, sizeof err))
+        return -1;
+    dsg_natural_gait(cfg, gi, row);
+    dsg_floquet fl;
+    int st = dsg_floquet_gait(cfg, gi, &opt, row, &fl);
+    for (int k = 0; k < DSG_FLOQUET_CYCLES && !st; k++) {
+        const dyn_floquet *c = &fl.cycle[k];
+        if (!fl.ran[k] || c->status != DYN_SIM_OK)
+            continue;
+        double M[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX], F[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX];
+        double ms_s[3], ms_f[3];
+        dyn_monodromy_options o = dyn_monodromy_options_default();
+        o.ctrl_root_jumps = k == DSG_FLOQUET_TRACK;
+        dyn_sim_setup fd = fl.setup[k];
+        fd.rtol = 1e-12;
+        fd.atol = 1e-14;
+        dyn_sim_stats ss;
+        for (int r = 0; r < 3 && !st; r++) {
+            double t0 = now_ms();
+            st |= dyn_monodromy(&fl.setup[k], c->x0, c->T, &o, M, NULL, &ss, err, sizeof err);
+            double t1 = now_ms();
+            st |= dyn_monodromy_fd(&fd, c->x0, c->T, 1e-5, F, err, sizeof err);
+            ms_s[r] = t1 - t0;
+            ms_f[r] = now_ms() - t1;
+        }
+        double d = 0.0, m = 0.0;
+        for (int j = 0; j < c->n * c->n; j++) {
+            d = fmax(d, fabs(M[j] - F[j]));
+            m = fmax(m, fabs(F[j]));
+        }
+        printf("| %-10s | %-5s | %2d | %16.2f | %16.2f | %9.1e |\n", cfg->gaits[gi].name,
+               dsg_floquet_cycle_names[k], c->n, median3(ms_s[0], ms_s[1], ms_s[2]),
+               median3(ms_f[0], ms_f[1], ms_f[2]), d / m);
+    }
+    ocp_result_free(&opt);
+    return st ? -1 : 0;
 }
 
 int main(void)
@@ -392,6 +444,11 @@ int main(void)
     st |= bench_sweeps();
     st |= bench_resonance(&cfg, gaits[0], &rows[0]);
     st |= bench_design(&cfg, gaits, rows);
+
+    printf("\n| gait       | cycle |  n | sensitivities ms | central FD ms    | max |dM|/|M| |\n");
+    printf("|------------|-------|----|------------------|------------------|-----------|\n");
+    for (int k = 0; k < 2; k++)
+        st |= bench_monodromy(&cfg, gaits[k], &rows[k]);
     dsg_config_free(&cfg);
     return st ? 1 : 0;
 }

@@ -1,0 +1,226 @@
+#include "dyn_floquet.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dyn_sim_modes.h"
+
+void dgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv, double *b,
+            const int *ldb, int *info);
+
+/* Solves A z = b (n x n, row-major A) in place of b. Returns 0, or -1 when singular. */
+static int solve(int n, const double *A, double *b)
+{
+    double a[(DYN_SIM_NX_MAX + 1) * (DYN_SIM_NX_MAX + 1)];
+    int ipiv[DYN_SIM_NX_MAX + 1], one = 1, info = 0;
+    for (int r = 0; r < n; r++)
+        for (int k = 0; k < n; k++)
+            a[k * n + r] = A[r * n + k]; /* column-major for LAPACK */
+    dgesv_(&n, &one, a, &n, ipiv, b, &n, &info);
+    return info == 0 ? 0 : -1;
+}
+
+static void field_at(const dyn_sim_setup *s, double t, const double *x, double *f)
+{
+    dyn_sim_modes c;
+    dyn_sim_modes_init(&c, s, x);
+    dyn_sim_modes_field(&c, t, x, f, NULL);
+}
+
+/* An autonomous orbit's monodromy maps the flow direction u = f(x0) / |f(x0)| to itself:
+ * in an orthonormal basis (u, Q) it is block triangular, [[u'Mu, u'MQ], [0, Q'MQ]]. The
+ * trivial multiplier is u'Mu (1 when the sensitivities and the orbit are right), the
+ * others the eigenvalues of Q'MQ (a nearly neutral direction does not mix with it). Q
+ * from a Householder reflection taking e_1 to -+u. Returns 0 or -1. */
+static int trivial_split(int n, const dyn_sim_setup *s, dyn_floquet *out)
+{
+    double f[DYN_SIM_NX_MAX], v[DYN_SIM_NX_MAX], H[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX];
+    field_at(s, 0.0, out->x0, f);
+    double nf = 0.0;
+    for (int k = 0; k < n; k++)
+        nf += f[k] * f[k];
+    nf = sqrt(nf);
+    if (!(nf > 0.0))
+        return -1;
+    for (int k = 0; k < n; k++)
+        v[k] = f[k] / nf;
+    double lt = 0.0;
+    for (int a = 0; a < n; a++)
+        for (int b = 0; b < n; b++)
+            lt += v[a] * out->M[a * n + b] * v[b];
+    v[0] += v[0] >= 0.0 ? 1.0 : -1.0;
+    double vv = 0.0;
+    for (int k = 0; k < n; k++)
+        vv += v[k] * v[k];
+    for (int a = 0; a < n; a++)
+        for (int b = 0; b < n; b++)
+            H[a * n + b] = (a == b ? 1.0 : 0.0) - 2.0 * v[a] * v[b] / vv;
+    /* B = Q' M Q with Q the columns 1..n-1 of H. */
+    int m = n - 1;
+    double B[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX];
+    for (int i = 0; i < m; i++)
+        for (int j = 0; j < m; j++) {
+            double w = 0.0;
+            for (int a = 0; a < n; a++)
+                for (int b = 0; b < n; b++)
+                    w += H[a * n + 1 + i] * out->M[a * n + b] * H[b * n + 1 + j];
+            B[i * m + j] = w;
+        }
+    if (dyn_eigenvalues(m, B, out->re, out->im))
+        return -1;
+    out->re[m] = lt;
+    out->im[m] = 0.0;
+    out->trivial = m;
+    return 0;
+}
+
+/* The period map's residual r = x(T; x0) - x0 - shift (max norm in *res) and monodromy M
+ * at (x0, T); xe the state at T. Returns 0, or -1 when the solver cannot be set up. */
+static int period_map(const dyn_sim_setup *s, const double *x0, double T, const double *shift,
+                      const dyn_monodromy_options *o, dyn_floquet *out, double *M, double *xe,
+                      double *r, double *res, char *err, size_t errlen)
+{
+    int n = 4 + s->n_ctrl;
+    if (dyn_monodromy(s, x0, T, o, M, xe, &out->stats, err, errlen))
+        return -1;
+    out->status = out->stats.status;
+    *res = INFINITY;
+    if (out->status != DYN_SIM_OK)
+        return 0;
+    *res = 0.0;
+    for (int k = 0; k < n; k++) {
+        r[k] = xe[k] - x0[k] - (shift ? shift[k] : 0.0);
+        *res = fmax(*res, fabs(r[k]));
+    }
+    return 0;
+}
+
+int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, int autonomous,
+                      const double *shift, const dyn_monodromy_options *o, dyn_floquet *out,
+                      char *err, size_t errlen)
+{
+    int n = 4 + s->n_ctrl, m = autonomous ? n + 1 : n;
+    memset(out, 0, sizeof *out);
+    out->n = n;
+    out->autonomous = autonomous;
+    out->trivial = -1;
+    out->max_modulus = NAN;
+    memcpy(out->x0, x_guess, (size_t)n * sizeof *x_guess);
+    out->T = T;
+    double f0[DYN_SIM_NX_MAX], xe[DYN_SIM_NX_MAX], r[DYN_SIM_NX_MAX + 1], res;
+    field_at(s, 0.0, x_guess, f0);
+    if (period_map(s, out->x0, out->T, shift, o, out, out->M, xe, r, &res, err, errlen))
+        return -1;
+    /* Damped Newton on x(T; x0) - x0 - shift = 0, with f(x_guess) . (x0 - x_guess) = 0
+     * fixing the phase of an autonomous orbit: a nearly neutral direction (an amplitude
+     * the loop hardly restores) makes full steps overshoot. */
+    int it = 0;
+    for (; it < 12 && out->status == DYN_SIM_OK && res > 1e-11; it++) {
+        double A[(DYN_SIM_NX_MAX + 1) * (DYN_SIM_NX_MAX + 1)] = {0}, d[DYN_SIM_NX_MAX + 1];
+        double fe[DYN_SIM_NX_MAX];
+        if (autonomous)
+            field_at(s, out->T, xe, fe);
+        for (int a = 0; a < n; a++) {
+            for (int b = 0; b < n; b++)
+                A[a * m + b] = out->M[a * n + b] - (a == b ? 1.0 : 0.0);
+            if (autonomous)
+                A[a * m + n] = fe[a];
+            d[a] = -r[a];
+        }
+        if (autonomous) {
+            double ph = 0.0;
+            for (int b = 0; b < n; b++) {
+                A[n * m + b] = f0[b];
+                ph += f0[b] * (out->x0[b] - x_guess[b]);
+            }
+            d[n] = -ph;
+        }
+        if (solve(m, A, d))
+            break;
+        int accepted = 0;
+        for (double lam = 1.0; lam > 1e-3 && !accepted; lam *= 0.5) {
+            double x1[DYN_SIM_NX_MAX], T1 = autonomous ? out->T + lam * d[n] : out->T;
+            double M1[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX], xe1[DYN_SIM_NX_MAX], r1[DYN_SIM_NX_MAX];
+            double res1;
+            for (int k = 0; k < n; k++)
+                x1[k] = out->x0[k] + lam * d[k];
+            dyn_sim_status keep = out->status;
+            if (period_map(s, x1, T1, shift, o, out, M1, xe1, r1, &res1, err, errlen))
+                return -1;
+            if (out->status == DYN_SIM_OK && res1 < res) {
+                memcpy(out->x0, x1, sizeof x1);
+                out->T = T1;
+                memcpy(out->M, M1, sizeof M1);
+                memcpy(xe, xe1, sizeof xe1);
+                memcpy(r, r1, sizeof r1);
+                res = res1;
+                accepted = 1;
+            }
+            out->status = keep;
+        }
+        if (!accepted)
+            break;
+    }
+    out->residual = res;
+    out->newton_iterations = it;
+    if (out->status != DYN_SIM_OK)
+        return 0;
+    if (!autonomous) {
+        if (dyn_eigenvalues(n, out->M, out->re, out->im))
+            return 0;
+    } else if (trivial_split(n, s, out)) {
+        return 0;
+    }
+    out->max_modulus = 0.0;
+    for (int k = 0; k < n; k++)
+        if (k != out->trivial)
+            out->max_modulus = fmax(out->max_modulus, hypot(out->re[k], out->im[k]));
+    return 0;
+}
+
+dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, const double mode[2],
+                                  double omega0, dyn_natural_fb *fb, double x_end[4])
+{
+    *fb = (dyn_natural_fb){.model = m,
+                           .z = {1.0, mode[1] / mode[0]},
+                           .alpha = c->alpha,
+                           .gain_p = 2.0,
+                           .gain_i = 0.3,
+                           .kappa = 1.0};
+    dyn_sim_setup s = {.model = m,
+                       .contact = c,
+                       .feedback = dyn_natural_feedback,
+                       .feedback_ctx = fb,
+                       .ctrl_root = dyn_natural_root,
+                       .on_ctrl_root = dyn_natural_turn,
+                       .rtol = 1e-10,
+                       .atol = 1e-12,
+                       .max_events = 200000};
+    /* From the start of the omega_nl measurement (dyn_natural.c), on in chunks until the
+     * gain has settled: the in-phase mode, damped only by mu, takes minutes to go. */
+    double x0[4] = {0.5 * c->alpha * fb->z[0], 0.5 * c->alpha * fb->z[1], 0.0, 0.0};
+    double T0 = 2.0 * M_PI / omega0;
+    dyn_sim_stats st = {0};
+    char err[200];
+    int rc = 0;
+    for (int k = 0; k < 20 && !rc; k++) {
+        double kappa = fb->kappa_i;
+        rc = dyn_simulate(&s, x0, k ? 20.0 : 40.0 + 12.0 * T0, NULL, &st, err, sizeof err);
+        memcpy(x0, st.x_end, sizeof x0);
+        fb->n_turn_eta = 0;
+        if (rc || st.status != DYN_SIM_OK || fabs(fb->kappa_i - kappa) < 1e-12)
+            break;
+    }
+    free(fb->turn_eta);
+    fb->turn_eta = NULL;
+    fb->n_turn_eta = fb->cap_turn_eta = 0;
+    /* Held at its integral part: the proportional part follows the error of the last
+     * turning point, which alternates in sign on an orbit whose two half-swings differ. */
+    fb->kappa = fb->kappa_i;
+    if (rc)
+        return DYN_SIM_SOLVER_ERROR;
+    memcpy(x_end, st.x_end, 4 * sizeof *x_end);
+    return st.status;
+}
