@@ -86,6 +86,7 @@ typedef struct {
     dsg_control control;
     dsg_resonance_band resonance;
     int animation_cycles; /* animation.cycles: of the optimal gait per animation, 0: none */
+    int floquet; /* 1: the Floquet multipliers of every gait (SPEC 9.3; analysis.floquet) */
     const dyn_sim_integrator *sim_integrator; /* sim.integrator (NULL: the default) */
     double sim_rtol; /* sim.rtol, relative tolerance of every simulation (0: their defaults) */
     dsg_gait *gaits;

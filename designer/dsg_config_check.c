@@ -337,3 +337,16 @@ int dsg_cfg_build_sim(const dsg_cfg_ctx *c, const raw_sim *rs, dsg_config *cfg)
     }
     return 0;
 }
+
+/* analysis.floquet: true or false as written (cyaml takes any other word for false). */
+int dsg_cfg_build_floquet(const dsg_cfg_ctx *c, const raw_analysis *ra, int *on)
+{
+    *on = 1;
+    if (!ra || !ra->floquet)
+        return 0;
+    const char *t = dsg_cfg_index_text(c->ix, "analysis.floquet");
+    if (t && strcmp(t, "true") != 0 && strcmp(t, "false") != 0)
+        return dsg_cfg_fail(c, "analysis.floquet", "must be true or false (got '%s')", t);
+    *on = *ra->floquet;
+    return 0;
+}

@@ -15,6 +15,7 @@
 
 #include <cyaml/cyaml.h>
 #include <stdarg.h>
+#include <stdbool.h>
 #include <stddef.h>
 
 #include "dsg_config.h"
@@ -101,6 +102,7 @@ typedef struct {
 
 typedef struct {
     raw_resonance *resonance;
+    bool *floquet;
 } raw_analysis;
 
 typedef struct {
@@ -262,6 +264,8 @@ int dsg_cfg_build_animation(const dsg_cfg_ctx *c, const raw_animation *ra, int *
 
 /* The resonance band of analysis: (SPEC 9.2), its defaults when absent. */
 int dsg_cfg_build_resonance(const dsg_cfg_ctx *c, const raw_analysis *ra, dsg_resonance_band *b);
+/* Whether the Floquet multipliers are computed (analysis.floquet, default true). */
+int dsg_cfg_build_floquet(const dsg_cfg_ctx *c, const raw_analysis *ra, int *on);
 /* The simulations' integrator and tolerance (sim:, SPEC 9.4) into cfg. */
 int dsg_cfg_build_sim(const dsg_cfg_ctx *c, const raw_sim *rs, dsg_config *cfg);
 

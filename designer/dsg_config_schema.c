@@ -43,7 +43,7 @@ static const cyaml_schema_field_t animation_fields[] = {
     CYAML_FIELD_INT_PTR("cycles", OPT, raw_animation, cycles), CYAML_FIELD_END};
 static const cyaml_schema_field_t analysis_fields[] = {
     CYAML_FIELD_MAPPING_PTR("resonance", OPT, raw_analysis, resonance, resonance_fields),
-    CYAML_FIELD_END};
+    CYAML_FIELD_BOOL_PTR("floquet", OPT, raw_analysis, floquet), CYAML_FIELD_END};
 
 static const cyaml_schema_field_t contact_fields[] = {
     CYAML_FIELD_FLOAT_PTR("walking_gamma", OPT, raw_contact, walking_gamma), CYAML_FIELD_END};

@@ -51,7 +51,7 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
                                                 .rtol = o.rtol,
                                                 .atol = o.atol,
                                                 .max_events = 100000};
-    double x[DYN_SIM_NX_MAX] = {0}, u[2];
+    double x[DYN_SIM_NX] = {0}, u[2];
     ocp_sample(res, fl->t0, x, u);
     int st = dyn_floquet_orbit(&fl->setup[DSG_FLOQUET_FF], x, T, 0, NULL, &o,
                                &fl->cycle[DSG_FLOQUET_FF], err, sizeof err);

@@ -25,8 +25,8 @@ typedef struct dsg_floquet {
     dyn_tracker tracker;
     dyn_track_loop loop;
     dyn_sim_setup setup[DSG_FLOQUET_CYCLES];
-    double shift[DSG_FLOQUET_CYCLES][DYN_SIM_NX_MAX]; /* x(T) - x0 on the orbit */
-    int ran[DSG_FLOQUET_CYCLES];                      /* 1: cycle[k] holds an orbit */
+    double shift[DSG_FLOQUET_CYCLES][DYN_SIM_NX]; /* x(T) - x0 on the orbit */
+    int ran[DSG_FLOQUET_CYCLES];                  /* 1: cycle[k] holds an orbit */
     dyn_floquet cycle[DSG_FLOQUET_CYCLES];
 } dsg_floquet;
 

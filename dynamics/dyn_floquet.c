@@ -13,8 +13,8 @@ void dgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv,
 /* Solves A z = b (n x n, row-major A) in place of b. Returns 0, or -1 when singular. */
 static int solve(int n, const double *A, double *b)
 {
-    double a[(DYN_SIM_NX_MAX + 1) * (DYN_SIM_NX_MAX + 1)];
-    int ipiv[DYN_SIM_NX_MAX + 1], one = 1, info = 0;
+    double a[(DYN_SIM_NX + 1) * (DYN_SIM_NX + 1)];
+    int ipiv[DYN_SIM_NX + 1], one = 1, info = 0;
     for (int r = 0; r < n; r++)
         for (int k = 0; k < n; k++)
             a[k * n + r] = A[r * n + k]; /* column-major for LAPACK */
@@ -25,8 +25,11 @@ static int solve(int n, const double *A, double *b)
 static void field_at(const dyn_sim_setup *s, double t, const double *x, double *f)
 {
     dyn_sim_modes c;
-    dyn_sim_modes_init(&c, s, x);
-    dyn_sim_modes_field(&c, t, x, f, NULL);
+    double xs[DYN_SIM_NX];
+    memcpy(xs, x, (size_t)(4 + s->n_ctrl) * sizeof *x);
+    dyn_sim_modes_init(&c, s);
+    dyn_sim_modes_start(&c, t, xs);
+    dyn_sim_modes_field(&c, t, xs, f, NULL);
 }
 
 /* An autonomous orbit's monodromy maps the flow direction u = f(x0) / |f(x0)| to itself:
@@ -36,7 +39,7 @@ static void field_at(const dyn_sim_setup *s, double t, const double *x, double *
  * from a Householder reflection taking e_1 to -+u. Returns 0 or -1. */
 static int trivial_split(int n, const dyn_sim_setup *s, dyn_floquet *out)
 {
-    double f[DYN_SIM_NX_MAX], v[DYN_SIM_NX_MAX], H[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX];
+    double f[DYN_SIM_NX], v[DYN_SIM_NX], H[DYN_SIM_NX * DYN_SIM_NX];
     field_at(s, 0.0, out->x0, f);
     double nf = 0.0;
     for (int k = 0; k < n; k++)
@@ -59,7 +62,7 @@ static int trivial_split(int n, const dyn_sim_setup *s, dyn_floquet *out)
             H[a * n + b] = (a == b ? 1.0 : 0.0) - 2.0 * v[a] * v[b] / vv;
     /* B = Q' M Q with Q the columns 1..n-1 of H. */
     int m = n - 1;
-    double B[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX];
+    double B[DYN_SIM_NX * DYN_SIM_NX];
     for (int i = 0; i < m; i++)
         for (int j = 0; j < m; j++) {
             double w = 0.0;
@@ -109,7 +112,7 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
     out->max_modulus = NAN;
     memcpy(out->x0, x_guess, (size_t)n * sizeof *x_guess);
     out->T = T;
-    double f0[DYN_SIM_NX_MAX], xe[DYN_SIM_NX_MAX], r[DYN_SIM_NX_MAX + 1], res;
+    double f0[DYN_SIM_NX], xe[DYN_SIM_NX], r[DYN_SIM_NX + 1], res;
     field_at(s, 0.0, x_guess, f0);
     if (period_map(s, out->x0, out->T, shift, o, out, out->M, xe, r, &res, err, errlen))
         return -1;
@@ -118,8 +121,8 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
      * the loop hardly restores) makes full steps overshoot. */
     int it = 0;
     for (; it < 12 && out->status == DYN_SIM_OK && res > 1e-11; it++) {
-        double A[(DYN_SIM_NX_MAX + 1) * (DYN_SIM_NX_MAX + 1)] = {0}, d[DYN_SIM_NX_MAX + 1];
-        double fe[DYN_SIM_NX_MAX];
+        double A[(DYN_SIM_NX + 1) * (DYN_SIM_NX + 1)] = {0}, d[DYN_SIM_NX + 1];
+        double fe[DYN_SIM_NX];
         if (autonomous)
             field_at(s, out->T, xe, fe);
         for (int a = 0; a < n; a++) {
@@ -141,8 +144,8 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
             break;
         int accepted = 0;
         for (double lam = 1.0; lam > 1e-3 && !accepted; lam *= 0.5) {
-            double x1[DYN_SIM_NX_MAX], T1 = autonomous ? out->T + lam * d[n] : out->T;
-            double M1[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX], xe1[DYN_SIM_NX_MAX], r1[DYN_SIM_NX_MAX];
+            double x1[DYN_SIM_NX], T1 = autonomous ? out->T + lam * d[n] : out->T;
+            double M1[DYN_SIM_NX * DYN_SIM_NX], xe1[DYN_SIM_NX], r1[DYN_SIM_NX];
             double res1;
             for (int k = 0; k < n; k++)
                 x1[k] = out->x0[k] + lam * d[k];
@@ -205,12 +208,12 @@ dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, cons
     dyn_sim_stats st = {0};
     char err[200];
     int rc = 0;
-    for (int k = 0; k < 20 && !rc; k++) {
+    for (int k = 0; k < 10 && !rc; k++) {
         double kappa = fb->kappa_i;
         rc = dyn_simulate(&s, x0, k ? 20.0 : 40.0 + 12.0 * T0, NULL, &st, err, sizeof err);
         memcpy(x0, st.x_end, sizeof x0);
         fb->n_turn_eta = 0;
-        if (rc || st.status != DYN_SIM_OK || fabs(fb->kappa_i - kappa) < 1e-12)
+        if (rc || st.status != DYN_SIM_OK || fabs(fb->kappa_i - kappa) < 1e-10)
             break;
     }
     free(fb->turn_eta);

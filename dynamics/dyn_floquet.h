@@ -13,12 +13,12 @@
 #include "dyn_sim_modes.h"
 
 typedef struct {
-    int n;                                     /* states (plant and controller) */
-    int autonomous;                            /* 1: T was solved for, multiplier 1 is trivial */
-    double x0[DYN_SIM_NX_MAX];                 /* a point of the orbit */
-    double T;                                  /* s, its period */
-    double M[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX]; /* monodromy over T from x0 */
-    double re[DYN_SIM_NX_MAX], im[DYN_SIM_NX_MAX]; /* multipliers */
+    int n;                                 /* states (plant and controller) */
+    int autonomous;                        /* 1: T was solved for, multiplier 1 is trivial */
+    double x0[DYN_SIM_NX];                 /* a point of the orbit */
+    double T;                              /* s, its period */
+    double M[DYN_SIM_NX * DYN_SIM_NX];     /* monodromy over T from x0 */
+    double re[DYN_SIM_NX], im[DYN_SIM_NX]; /* multipliers */
     int trivial;        /* index of the trivial multiplier, -1 for a forced loop */
     double max_modulus; /* largest modulus of the nontrivial multipliers */
     double residual;    /* |x(T) - x0 - shift|, max norm, on return */

@@ -37,7 +37,7 @@ dyn_monodromy_options dyn_monodromy_options_default(void)
 
 typedef struct {
     dyn_sim_modes modes;
-    double J[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX];
+    double J[DYN_SIM_NX * DYN_SIM_NX];
 } sens_ctx;
 
 static int check(int flag, const char *what, char *err, size_t errlen)
@@ -64,7 +64,7 @@ static int cb_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *ud, N
     (void)t3;
     sens_ctx *c = ud;
     int n = c->modes.n;
-    double f[DYN_SIM_NX_MAX];
+    double f[DYN_SIM_NX];
     dyn_sim_modes_field(&c->modes, t, N_VGetArrayPointer(y), f, c->J);
     for (int i = 0; i < n; i++)
         for (int k = 0; k < n; k++)
@@ -74,9 +74,8 @@ static int cb_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *ud, N
 
 static int cb_roots(realtype t, N_Vector y, realtype *g, void *ud)
 {
-    (void)t;
     sens_ctx *c = ud;
-    dyn_sim_modes_roots(&c->modes, N_VGetArrayPointer(y), g);
+    dyn_sim_modes_roots(&c->modes, t, N_VGetArrayPointer(y), g);
     return 0;
 }
 
@@ -89,7 +88,7 @@ static int cb_sens(int ns, realtype t, N_Vector y, N_Vector ydot, N_Vector *yS, 
     (void)t2;
     sens_ctx *c = ud;
     int n = c->modes.n;
-    double f[DYN_SIM_NX_MAX];
+    double f[DYN_SIM_NX];
     dyn_sim_modes_field(&c->modes, t, N_VGetArrayPointer(y), f, c->J);
     for (int k = 0; k < ns; k++) {
         const double *s = N_VGetArrayPointer(yS[k]);
@@ -121,17 +120,20 @@ static void root_gradient(int n, int r, double *grad)
 /* Carries the sensitivities across an event: the modes switch, and for every contact root
  * found the field's jump enters through the saltation matrix (identity where the field is
  * continuous: the contact and saturation boundaries of (2)). */
-static void cross_event(sens_ctx *c, double t, const double *x, const int *found, int saltation,
-                        N_Vector *yS)
+static int cross_event(sens_ctx *c, double t, double *x, const int *found, int saltation,
+                       N_Vector *yS)
 {
     int n = c->modes.n;
-    double f_minus[DYN_SIM_NX_MAX], f_plus[DYN_SIM_NX_MAX], grad[DYN_SIM_NX_MAX];
-    double S[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX];
+    double f_minus[DYN_SIM_NX], f_plus[DYN_SIM_NX], grad[DYN_SIM_NX];
+    double S[DYN_SIM_NX * DYN_SIM_NX];
     dyn_sim_modes_field(&c->modes, t, x, f_minus, NULL);
-    dyn_sim_modes_update(&c->modes, x, found);
+    /* A leg that sticks (SPEC 9.4) has its velocity reset: a different map, not handled
+     * here. */
+    if (dyn_sim_modes_update(&c->modes, t, x, found) > 0)
+        return -1;
     dyn_sim_modes_field(&c->modes, t, x, f_plus, NULL);
     if (!saltation)
-        return;
+        return 0;
     /* Simultaneous roots are crossed one after the other through the same jump; only the
      * first takes it (the field has jumped once). */
     for (int r = 0; r < DYN_ROOT_GAIT; r++) {
@@ -147,12 +149,13 @@ static void cross_event(sens_ctx *c, double t, const double *x, const int *found
         apply(n, S, yS);
         memcpy(f_minus, f_plus, sizeof f_plus);
     }
+    return 0;
 }
 
 /* Multiplies every sensitivity by S. */
 static void apply(int n, const double *S, N_Vector *yS)
 {
-    double tmp[DYN_SIM_NX_MAX];
+    double tmp[DYN_SIM_NX];
     for (int j = 0; j < n; j++) {
         double *v = N_VGetArrayPointer(yS[j]);
         for (int a = 0; a < n; a++) {
@@ -174,7 +177,7 @@ static void cross_ctrl_event(sens_ctx *c, double t, const double *x, int saltati
     int n = c->modes.n;
     if (!saltation || !s->ctrl_root)
         return;
-    double grad[DYN_SIM_NX_MAX], xp[DYN_SIM_NX_MAX], xm[DYN_SIM_NX_MAX], g2 = 0.0;
+    double grad[DYN_SIM_NX], xp[DYN_SIM_NX], xm[DYN_SIM_NX], g2 = 0.0;
     for (int k = 0; k < n; k++) {
         double h = 1e-7 * (1.0 + fabs(x[k]));
         memcpy(xp, x, (size_t)n * sizeof *x);
@@ -186,8 +189,7 @@ static void cross_ctrl_event(sens_ctx *c, double t, const double *x, int saltati
                   (2.0 * h);
         g2 += grad[k] * grad[k];
     }
-    double f[DYN_SIM_NX_MAX], fm[DYN_SIM_NX_MAX], fp[DYN_SIM_NX_MAX],
-        S[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX];
+    double f[DYN_SIM_NX], fm[DYN_SIM_NX], fp[DYN_SIM_NX], S[DYN_SIM_NX * DYN_SIM_NX];
     dyn_sim_modes_field(&c->modes, t, x, f, NULL);
     double d = 0.0;
     for (int k = 0; k < n; k++)
@@ -214,7 +216,9 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
         return -1;
     }
     sens_ctx c;
-    dyn_sim_modes_init(&c.modes, s, x0);
+    double xs[DYN_SIM_NX];
+    memcpy(xs, x0, (size_t)(4 + s->n_ctrl) * sizeof *x0);
+    dyn_sim_modes_init(&c.modes, s);
     int n = c.modes.n;
     SUNContext ctx = NULL;
     if (check(SUNContext_Create(NULL, &ctx), "SUNContext_Create", err, errlen))
@@ -230,7 +234,8 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
         rc = -1;
     }
     if (!rc) {
-        memcpy(N_VGetArrayPointer(y), x0, (size_t)n * sizeof *x0);
+        dyn_sim_modes_start(&c.modes, 0.0, xs);
+        memcpy(N_VGetArrayPointer(y), xs, (size_t)n * sizeof *xs);
         for (int k = 0; k < n; k++) {
             N_VConst(0.0, yS[k]);
             N_VGetArrayPointer(yS[k])[k] = 1.0;
@@ -295,15 +300,14 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
             st->status = DYN_SIM_SOLVER_ERROR;
             break;
         }
-        const double *x = N_VGetArrayPointer(y);
+        double *x = N_VGetArrayPointer(y);
         if (found[DYN_ROOT_CTRL] && o->ctrl_root_jumps)
             cross_ctrl_event(&c, t, x, o->saltation, yS);
-        cross_event(&c, t, x, found, o->saltation, yS);
-        for (int i = 0; i < 2; i++)
-            if (found[DYN_ROOT_V + i] && dyn_sim_modes_sticks(&c.modes, t, x, i))
-                st->status = DYN_SIM_SLIDING;
-        if (st->status != DYN_SIM_OK)
+        if (cross_event(&c, t, x, found, o->saltation, yS)) {
+            st->status = DYN_SIM_SLIDING;
+            snprintf(err, errlen, "a leg sticks at t = %g", t);
             break;
+        }
         long s1 = 0, r1 = 0, j1 = 0;
         CVodeGetNumSteps(cv, &s1);
         CVodeGetNumRhsEvals(cv, &r1);
@@ -376,7 +380,7 @@ int dyn_monodromy_fd(const dyn_sim_setup *s, const double *x0, double T, double 
 {
     int n = 4 + s->n_ctrl;
     for (int k = 0; k < n; k++) {
-        double xp[DYN_SIM_NX_MAX], xm[DYN_SIM_NX_MAX], ep[DYN_SIM_NX_MAX], em[DYN_SIM_NX_MAX];
+        double xp[DYN_SIM_NX], xm[DYN_SIM_NX], ep[DYN_SIM_NX], em[DYN_SIM_NX];
         memcpy(xp, x0, (size_t)n * sizeof *x0);
         memcpy(xm, x0, (size_t)n * sizeof *x0);
         double d = h * (1.0 + fabs(x0[k]));
@@ -392,12 +396,12 @@ int dyn_monodromy_fd(const dyn_sim_setup *s, const double *x0, double T, double 
 
 int dyn_eigenvalues(int n, const double *A, double *re, double *im)
 {
-    double a[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX], work[16 * DYN_SIM_NX_MAX], vl[1], vr[1];
-    if (n < 1 || n > DYN_SIM_NX_MAX)
+    double a[DYN_SIM_NX * DYN_SIM_NX], work[16 * DYN_SIM_NX], vl[1], vr[1];
+    if (n < 1 || n > DYN_SIM_NX)
         return -1;
     /* dgeev takes column-major storage: the transpose has the same eigenvalues. */
     memcpy(a, A, (size_t)(n * n) * sizeof *a);
-    int lwork = 16 * DYN_SIM_NX_MAX, one = 1, info = 0;
+    int lwork = 16 * DYN_SIM_NX, one = 1, info = 0;
     dgeev_("N", "N", &n, a, &n, re, im, vl, &one, vr, &one, work, &lwork, &info);
     return info == 0 ? 0 : -1;
 }

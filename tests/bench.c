@@ -366,7 +366,7 @@ static int bench_monodromy(const dsg_config *cfg, int gi, dsg_row *row)
         const dyn_floquet *c = &fl.cycle[k];
         if (!fl.ran[k] || c->status != DYN_SIM_OK)
             continue;
-        double M[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX], F[DYN_SIM_NX_MAX * DYN_SIM_NX_MAX];
+        double M[DYN_SIM_NX * DYN_SIM_NX], F[DYN_SIM_NX * DYN_SIM_NX];
         double ms_s[3], ms_f[3];
         dyn_monodromy_options o = dyn_monodromy_options_default();
         o.ctrl_root_jumps = k == DSG_FLOQUET_TRACK;

@@ -309,6 +309,9 @@ static void test_invalid_configs(void **state)
         {"library: x\nanalysis:\n  resonance: { from: 0 }\n"
          "gaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
          "analysis.resonance.from", 3},
+        {"library: x\nanalysis:\n  floquet: maybe\n"
+         "gaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "analysis.floquet", 3},
         /* the simulations */
         {"library: x\nsim:\n  integrator: rk4\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
          "sim.integrator", 3},

@@ -103,7 +103,7 @@ static double rel_diff(int n, const double *A, const double *B)
     return d / s;
 }
 
-enum { NX2 = DYN_SIM_NX_MAX * DYN_SIM_NX_MAX };
+enum { NX2 = DYN_SIM_NX * DYN_SIM_NX };
 static const double FD_STEP = 1e-5;
 
 /* How close the orbit's turning points come to a contact or saturation boundary (rad):

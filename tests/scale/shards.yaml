@@ -2,7 +2,7 @@
 # of 5 and 1), its jogging partners (5 and 1) and three gaits of their own.
 library: shards
 ocp: { intervals: 30 }
-analysis: { resonance: { points: 0 } }
+analysis: { resonance: { points: 0 }, floquet: false }
 animation: { cycles: 0 }
 gaits:
   - name: walk

@@ -1,9 +1,9 @@
 # A quick 40-gait library for the Slurm and GNU parallel tests: ten walking forces
 # at two hip stiffnesses (a robot sweep), each with its equal-area jogging partner,
-# on a coarse mesh and without the resonance curves and animations.
+# on a coarse mesh and without the resonance curves, Floquet multipliers and animations.
 library: sweep40
 ocp: { intervals: 30 }
-analysis: { resonance: { points: 0 } }
+analysis: { resonance: { points: 0 }, floquet: false }
 animation: { cycles: 0 }
 gaits:
   - name: walk
