@@ -63,7 +63,7 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
     int have_floquet = 0;
     if (solved && isfinite(res.T_opt)) {
         failed |= dsg_resonance_gait(cfg, gi, &res, row, &curve);
-        if (cfg->floquet) {
+        if (cfg->floquet && !ocp_halted(&cfg->ocp)) {
             have_floquet = dsg_floquet_gait(cfg, gi, &res, row, &fl) == 0;
             failed |= !have_floquet;
         }
