@@ -16,7 +16,7 @@
  * the two-gait shared design against its two fixed-parameter solves (SPEC 9.1).
  * Monodromy: for the three cycles of the nominal walking and jogging gaits, the monodromy
  * by CVODES sensitivities (rtol 1e-10) against central differences of one period
- * (2 n simulations at rtol 1e-12): median ms of 3 runs each and their difference. */
+ * (2 n simulations at rtol 1e-12): median CPU ms of 3 runs each and their difference. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -345,6 +345,7 @@ static int bench_design(const dsg_config *cfg, const int *gaits, const dsg_row *
            "|\n",
            it[3], ms[3], ms[3] / (ms[0] + ms[2]), e[3][0], e[3][1], stat[3]);
     return 0;
+}
 
 static double median3(double a, double b, double c)
 {
@@ -375,19 +376,19 @@ static int bench_monodromy(const dsg_config *cfg, int gi, dsg_row *row)
         fd.atol = 1e-14;
         dyn_sim_stats ss;
         for (int r = 0; r < 3 && !st; r++) {
-            double t0 = now_ms();
+            double t0 = cpu_ms();
             st |= dyn_monodromy(&fl.setup[k], c->x0, c->T, &o, M, NULL, &ss, err, sizeof err);
-            double t1 = now_ms();
+            double t1 = cpu_ms();
             st |= dyn_monodromy_fd(&fd, c->x0, c->T, 1e-5, F, err, sizeof err);
             ms_s[r] = t1 - t0;
-            ms_f[r] = now_ms() - t1;
+            ms_f[r] = cpu_ms() - t1;
         }
         double d = 0.0, m = 0.0;
         for (int j = 0; j < c->n * c->n; j++) {
             d = fmax(d, fabs(M[j] - F[j]));
             m = fmax(m, fabs(F[j]));
         }
-        printf("| %-10s | %-5s | %2d | %16.2f | %16.2f | %9.1e |\n", cfg->gaits[gi].name,
+        printf("| %-10s | %-5s | %2d | %20.2f | %17.2f | %9.1e |\n", cfg->gaits[gi].name,
                dsg_floquet_cycle_names[k], c->n, median3(ms_s[0], ms_s[1], ms_s[2]),
                median3(ms_f[0], ms_f[1], ms_f[2]), d / m);
     }
@@ -444,9 +445,9 @@ int main(void)
     st |= bench_sweeps();
     st |= bench_resonance(&cfg, gaits[0], &rows[0]);
     st |= bench_design(&cfg, gaits, rows);
-
-    printf("\n| gait       | cycle |  n | sensitivities ms | central FD ms    | max |dM|/|M| |\n");
-    printf("|------------|-------|----|------------------|------------------|-----------|\n");
+    printf("\n| gait       | cycle |  n | sensitivities CPU ms | central FD CPU ms | max |dM|/|M| "
+           "|\n");
+    printf("|------------|-------|----|----------------------|-------------------|-----------|\n");
     for (int k = 0; k < 2; k++)
         st |= bench_monodromy(&cfg, gaits[k], &rows[k]);
     dsg_config_free(&cfg);
