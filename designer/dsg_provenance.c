@@ -150,6 +150,7 @@ int dsg_write_run_record(const char *dir, const dsg_config *cfg, const dsg_run_r
     }
     yaml_emitter_set_output_file(&m.e, af.f);
     yaml_emitter_set_unicode(&m.e, 1);
+    yaml_emitter_set_width(&m.e, -1); /* the command line on one line */
     record(&m, cfg, r);
     if (m.ok && !yaml_emitter_flush(&m.e))
         m.ok = 0;

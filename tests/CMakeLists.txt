@@ -18,6 +18,7 @@ gd_test(test_sim)
 gd_test(test_track)
 gd_test(test_pipeline)
 gd_test(test_sweep)
+gd_test(test_provenance)
 gd_test(test_resonance)
 gd_test(test_design)
 add_test(NAME design_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/design_config_test.sh

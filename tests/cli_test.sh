@@ -54,6 +54,10 @@ awk -F, 'NR > 1 { s = ($11 - $10) / $10; if (s < 0) s = -s;
          END { printf "walking shift >= %.4f%%, jogging shift <= %.4f%%\n", 100*mw, 100*mj;
                exit !(mw >= 10 * mj && mj > 0) }' "$csv"
 check "walking shift is at least ten times the jogging shift" $?
+# Provenance (SPEC 9.6): the built-in library's config.yaml is its embedded text, the copy
+# of configs/paper.yaml.
+cmp -s "$tmp/elsewhere/outputs/paper-fig1c/config.yaml" "$(dirname "$0")/../configs/paper.yaml"
+check "analyze: config.yaml is the built-in configs/paper.yaml" $?
 # A second analyze replaces the file whole and leaves no temporary behind.
 (cd "$tmp/elsewhere" && "$gd" analyze --quiet >/dev/null 2>&1)
 left=$(ls -a "$tmp/elsewhere/outputs/paper-fig1c" | grep -c gd-tmp)
@@ -90,6 +94,11 @@ check "--jobs 2 summary rows are byte-identical to --jobs 1 (but solve_ms)" $?
 check "seven gaits in config order" $([ "$(cut -d, -f1 "$tmp/j2/summary.csv" | tr '\n' ' ')" = "gait walk_F_w90 walk_F_w110 walk_F_w130 jog_F_w90 jog_F_w110 jog_F_w130 free " ] && echo 0 || echo 1)
 cmp -s "$tmp/j1/walk_F_w110.csv" "$tmp/j2/walk_F_w110.csv"
 check "a gait's trajectory file is identical too" $?
+cmp -s "$tmp/par.yaml" "$tmp/j2/config.yaml"
+check "run: config.yaml is the config file byte for byte" $?
+grep -q '^command: \[.*"--jobs", "2",' "$tmp/j2/run.yaml" && grep -q '^shard: all$' "$tmp/j2/run.yaml" &&
+  grep -q '^status: finished$' "$tmp/j2/run.yaml" && grep -q '^end: ' "$tmp/j2/run.yaml"
+check "run: run.yaml records the command line, the shard and the end" $?
 
 # Plots: valid PNG files when gnuplot is present; the data and script when it is not.
 if command -v gnuplot >/dev/null; then
