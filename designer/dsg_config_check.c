@@ -92,11 +92,11 @@ static int is_numeric_key(const char *name)
 int dsg_cfg_check_number_texts(const dsg_cfg_ctx *c)
 {
     for (int i = 0; i < c->ix->n; i++) {
-        const dsg_cfg_key_line *e = &c->ix->v[i];
-        if (!e->value[0])
+        const char *path = dsg_cfg_index_path(c->ix, i), *value = dsg_cfg_index_value(c->ix, i);
+        if (!value[0])
             continue;
         char leaf[160];
-        snprintf(leaf, sizeof leaf, "%s", e->path);
+        snprintf(leaf, sizeof leaf, "%s", path);
         char *br = strrchr(leaf, '[');
         if (br && br[strlen(br) - 1] == ']')
             *br = '\0';
@@ -105,10 +105,10 @@ int dsg_cfg_check_number_texts(const dsg_cfg_ctx *c)
             continue;
         char *end = NULL;
         errno = 0;
-        double v = strtod(e->value, &end);
+        double v = strtod(value, &end);
         (void)v;
-        if (end == e->value || *end != '\0' || errno == ERANGE)
-            return dsg_cfg_fail(c, e->path, "'%s' is not a number that fits a double", e->value);
+        if (end == value || *end != '\0' || errno == ERANGE)
+            return dsg_cfg_fail(c, path, "'%s' is not a number that fits a double", value);
     }
     return 0;
 }

@@ -442,44 +442,22 @@ static int resolve_contact(const dsg_cfg_ctx *c, const raw_gait *g, const expand
     return st ? dsg_cfg_fail(c, p, "%s", why) : 0;
 }
 
-static int add_gait(dsg_config *cfg, int *cap, const dsg_gait *g)
-{
-    if (cfg->n_gaits == *cap) {
-        int nc = *cap ? 2 * *cap : 16;
-        dsg_gait *v = realloc(cfg->gaits, (size_t)nc * sizeof *v);
-        if (!v)
-            return -1;
-        cfg->gaits = v;
-        *cap = nc;
-    }
-    cfg->gaits[cfg->n_gaits++] = *g;
-    return 0;
-}
-
-/* Back to the config's order: walking-first resolution put matched gaits last. */
-static int restore_order(const dsg_cfg_ctx *c, const raw_config *rc, const expanded_list *ex,
-                         dsg_config *cfg)
-{
-    dsg_gait *ordered = malloc((size_t)cfg->n_gaits * sizeof *ordered);
-    if (!ordered)
-        return dsg_cfg_fail(c, "gaits", "out of memory");
-    for (int i = 0; i < ex->n; i++) {
-        char name[DSG_NAME_MAX];
-        snprintf(name, sizeof name, "%s%s", rc->gaits[ex->v[i].entry].name, ex->v[i].suffix);
-        ordered[i] = cfg->gaits[find_gait(cfg, name)];
-    }
-    free(cfg->gaits);
-    cfg->gaits = ordered;
-    return 0;
-}
-
 int dsg_cfg_expand_gaits(const dsg_cfg_ctx *c, const raw_config *rc, dsg_config *cfg)
 {
     expanded_list ex = {0};
-    int status = 0, cap = 0;
+    int status = 0;
     for (unsigned gi = 0; gi < rc->gaits_count && !status; gi++)
         status = expand_entry(c, rc, gi, &ex);
-    /* Contacts: walking (and unmatched) gaits first, then the gaits matching their area. */
+    /* Every gait in its place in the config's order, contacts resolved walking (and
+     * unmatched) gaits first, then the gaits matching their area; a place not yet filled
+     * has the name "", which no gait has. */
+    if (!status && ex.n > 0) {
+        cfg->gaits = calloc((size_t)ex.n, sizeof *cfg->gaits);
+        if (!cfg->gaits)
+            status = dsg_cfg_fail(c, "gaits", "out of memory");
+        else
+            cfg->n_gaits = ex.n;
+    }
     for (int pass = 0; pass < 2 && !status; pass++) {
         for (int i = 0; i < ex.n && !status; i++) {
             const raw_gait *g = &rc->gaits[ex.v[i].entry];
@@ -492,12 +470,10 @@ int dsg_cfg_expand_gaits(const dsg_cfg_ctx *c, const raw_config *rc, dsg_config 
                 snprintf(p, sizeof p, "gaits[%d].name", ex.v[i].entry);
                 status = dsg_cfg_fail(c, p, "gait name '%s' is used twice", out.name);
             }
-            if (!status && add_gait(cfg, &cap, &out))
-                status = dsg_cfg_fail(c, "gaits", "out of memory");
+            if (!status)
+                cfg->gaits[i] = out;
         }
     }
-    if (!status)
-        status = restore_order(c, rc, &ex, cfg);
     free(ex.v);
     return status;
 }

@@ -1,11 +1,34 @@
 /* The line index of a config (every mapping key's path, "gaits[1].alpha", with its line and
  * scalar text, read with libyaml) and the error messages that name file, line and key. */
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <yaml.h>
 
 #include "dsg_config_parts.h"
+
+/* Copies text (at most max characters) into the arena; returns its offset, or -1. */
+static int arena_add(dsg_cfg_index *ix, const char *text, size_t max)
+{
+    size_t n = strlen(text);
+    n = n < max ? n : max;
+    if (ix->used + n + 1 > ix->size) {
+        size_t size = ix->size ? 2 * ix->size : 4096;
+        while (size < ix->used + n + 1)
+            size *= 2;
+        char *a = size <= (size_t)INT_MAX ? realloc(ix->arena, size) : NULL;
+        if (!a)
+            return -1;
+        ix->arena = a;
+        ix->size = size;
+    }
+    int at = (int)ix->used;
+    memcpy(ix->arena + at, text, n);
+    ix->arena[at + n] = '\0';
+    ix->used += n + 1;
+    return at;
+}
 
 static void index_add(dsg_cfg_index *ix, const char *path, int line)
 {
@@ -17,20 +40,27 @@ static void index_add(dsg_cfg_index *ix, const char *path, int line)
         ix->v = v;
         ix->cap = cap;
     }
-    snprintf(ix->v[ix->n].path, sizeof ix->v[ix->n].path, "%s", path);
-    ix->v[ix->n].line = line;
-    ix->v[ix->n].value[0] = '\0';
-    ix->n++;
+    int at = arena_add(ix, path, 159);
+    if (at < 0)
+        return;
+    ix->v[ix->n++] = (dsg_cfg_key_line){.line = line, .path = at, .value = -1};
 }
 
-/* Records the text of the scalar at the last entry named path. */
+/* Records the text of the scalar at path, the entry just added. */
 static void index_value(dsg_cfg_index *ix, const char *path, const char *text)
 {
-    for (int i = ix->n - 1; i >= 0; i--)
-        if (strcmp(ix->v[i].path, path) == 0) {
-            snprintf(ix->v[i].value, sizeof ix->v[i].value, "%s", text);
-            return;
-        }
+    if (ix->n > 0 && strcmp(dsg_cfg_index_path(ix, ix->n - 1), path) == 0)
+        ix->v[ix->n - 1].value = arena_add(ix, text, 39);
+}
+
+const char *dsg_cfg_index_path(const dsg_cfg_index *ix, int i)
+{
+    return ix->arena + ix->v[i].path;
+}
+
+const char *dsg_cfg_index_value(const dsg_cfg_index *ix, int i)
+{
+    return ix->v[i].value >= 0 ? ix->arena + ix->v[i].value : "";
 }
 
 enum { IX_DEPTH = 16, IX_ANCHORS = 64 };
@@ -125,13 +155,14 @@ void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix)
 void dsg_cfg_index_free(dsg_cfg_index *ix)
 {
     free(ix->v);
+    free(ix->arena);
     *ix = (dsg_cfg_index){0};
 }
 
 int dsg_cfg_index_last_line(const dsg_cfg_index *ix, const char *path)
 {
     for (int i = ix->n - 1; i >= 0; i--)
-        if (strcmp(ix->v[i].path, path) == 0)
+        if (strcmp(dsg_cfg_index_path(ix, i), path) == 0)
             return ix->v[i].line;
     return 0;
 }
@@ -139,7 +170,7 @@ int dsg_cfg_index_last_line(const dsg_cfg_index *ix, const char *path)
 int dsg_cfg_index_line(const dsg_cfg_index *ix, const char *path)
 {
     for (int i = 0; i < ix->n; i++)
-        if (strcmp(ix->v[i].path, path) == 0)
+        if (strcmp(dsg_cfg_index_path(ix, i), path) == 0)
             return ix->v[i].line;
     return 0;
 }
@@ -147,8 +178,8 @@ int dsg_cfg_index_line(const dsg_cfg_index *ix, const char *path)
 const char *dsg_cfg_index_text(const dsg_cfg_index *ix, const char *path)
 {
     for (int i = 0; i < ix->n; i++)
-        if (strcmp(ix->v[i].path, path) == 0)
-            return ix->v[i].value;
+        if (strcmp(dsg_cfg_index_path(ix, i), path) == 0)
+            return dsg_cfg_index_value(ix, i);
     return NULL;
 }
 

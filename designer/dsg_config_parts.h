@@ -183,17 +183,25 @@ void dsg_cfg_schema_init(dsg_cfg_schema *s);
 
 /* ---- Line index and errors ---- */
 
+/* One indexed key; its texts live in the index's arena (a library of thousands of swept
+ * values keeps a few dozen bytes per value). */
 typedef struct {
-    char path[160]; /* "gaits[1].alpha" */
     int line;
-    char value[40]; /* the scalar's text, when the entry holds one (else "") */
+    int path;  /* offset of "gaits[1].alpha" in the arena */
+    int value; /* offset of the scalar's text (at most 39 characters), -1: none */
 } dsg_cfg_key_line;
 
 typedef struct {
     dsg_cfg_key_line *v;
     int n, cap;
     char nul_path[160]; /* the first scalar with a NUL character in it ("" if none) */
+    char *arena;
+    size_t used, size;
 } dsg_cfg_index;
+
+/* The path and the scalar text ("" when none) of entry i. */
+const char *dsg_cfg_index_path(const dsg_cfg_index *ix, int i);
+const char *dsg_cfg_index_value(const dsg_cfg_index *ix, int i);
 
 /* Indexes every mapping key and sequence entry of the document with its line. */
 void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix);

@@ -1,5 +1,7 @@
 add_executable(gd_bench EXCLUDE_FROM_ALL bench.c)
 target_link_libraries(gd_bench PRIVATE gd_designer)
+target_compile_definitions(gd_bench PRIVATE GD_GAITDESIGN="$<TARGET_FILE:gaitdesign>")
+add_dependencies(gd_bench gaitdesign)
 add_custom_target(bench COMMAND gd_bench DEPENDS gd_bench USES_TERMINAL
                   COMMENT "Benchmark: optimiser (nominal walking and jogging)")
 

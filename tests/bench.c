@@ -16,12 +16,18 @@
  * the two-gait shared design against its two fixed-parameter solves (SPEC 9.1).
  * Monodromy: for the three cycles of the nominal walking and jogging gaits, the monodromy
  * by CVODES sensitivities (rtol 1e-10) against central differences of one period
- * (2 n simulations at rtol 1e-12): median CPU ms of 3 runs each and their difference. */
+ * (2 n simulations at rtol 1e-12): median CPU ms of 3 runs each and their difference.
+ * Memory: peak RSS (of gaitdesign and its workers and plot processes, from wait4) of
+ * `analyze` on 200 and 2,000 gaits and of `run` on 200 and 400 gaits, against 200. The run
+ * library is a cheap one (10 intervals, one mesh, ERK simulations, no resonance curve).
+ * `gd_bench memory` runs only these rows. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -219,6 +225,98 @@ static int bench_sweeps(void)
     return st;
 }
 
+/* Runs gaitdesign COMMAND on a swept walking library of n gaits in a fresh directory.
+ * Returns its peak RSS in KiB (its own, its workers' and its plot processes'), or -1. */
+static long peak_rss_kib(const char *command, int n, const char *extra, int plots, double *wall_s)
+{
+    char dir[] = "/tmp/gd-bench-mem-XXXXXX";
+    if (!mkdtemp(dir))
+        return -1;
+    char cfg_path[128], out[128];
+    snprintf(cfg_path, sizeof cfg_path, "%s/lib.yaml", dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    FILE *f = fopen(cfg_path, "w");
+    if (!f)
+        return -1;
+    fprintf(f,
+            "library: mem%d\n%sgaits:\n  - name: walk\n    type: walking\n    alpha: 0.4\n"
+            "    F_w: 100\n    sweep:\n      F_w: [",
+            n, extra);
+    for (int i = 0; i < n; i++)
+        fprintf(f, "%s%.2f", i ? ", " : "", 40.0 + 60.0 * i / n);
+    fprintf(f, "]\n");
+    fclose(f);
+    struct timespec a, b;
+    clock_gettime(CLOCK_MONOTONIC, &a);
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid == 0) {
+        if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))
+            _exit(127);
+        /* Without gnuplot on the PATH the run writes the plot data and script only. */
+        if (!plots)
+            setenv("PATH", "/nonexistent", 1);
+        if (strcmp(command, "run") == 0)
+            execl(GD_GAITDESIGN, "gaitdesign", command, cfg_path, "--out", out, "--jobs", "2",
+                  "--quiet", (char *)NULL);
+        else
+            execl(GD_GAITDESIGN, "gaitdesign", command, cfg_path, "--out", out, "--quiet",
+                  (char *)NULL);
+        _exit(127);
+    }
+    int status = 0;
+    struct rusage ru;
+    long kib = -1;
+    if (pid > 0 && wait4(pid, &status, 0, &ru) == pid && WIFEXITED(status) &&
+        WEXITSTATUS(status) <= 1)
+        kib = ru.ru_maxrss;
+    clock_gettime(CLOCK_MONOTONIC, &b);
+    *wall_s = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
+    char rm[256];
+    snprintf(rm, sizeof rm, "rm -rf '%s'", dir);
+    if (system(rm) != 0)
+        fprintf(stderr, "bench: could not remove %s\n", dir);
+    return kib;
+}
+
+static int bench_memory(void)
+{
+    static const char cheap[] = "ocp: { intervals: 10, coarse_intervals: 0 }\n"
+                                "sim: { integrator: erk }\n"
+                                "analysis: { resonance: { points: 0 } }\n";
+    static const struct {
+        const char *label, *command;
+        int n;
+        const char *extra;
+        int plots;
+    } rows[] = {{"analyze", "analyze", 200, "", 0},
+                {"analyze", "analyze", 2000, "", 0},
+                {"run --jobs 2, no gnuplot", "run", 200, cheap, 0},
+                {"run --jobs 2, no gnuplot", "run", 400, cheap, 0},
+                {"run --jobs 2, with gnuplot", "run", 200, cheap, 1},
+                {"run --jobs 2, with gnuplot", "run", 400, cheap, 1}};
+    printf("\n| memory: gaitdesign           | gaits | peak RSS MiB | vs 200 gaits | wall s |\n");
+    printf("|------------------------------|-------|--------------|--------------|--------|\n");
+    long base = 0;
+    int st = 0;
+    for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
+        double wall = 0.0;
+        long kib = peak_rss_kib(rows[k].command, rows[k].n, rows[k].extra, rows[k].plots, &wall);
+        if (kib < 0) {
+            st = -1;
+            printf("| %-28s | %5d | failed       |              |        |\n", rows[k].label,
+                   rows[k].n);
+            continue;
+        }
+        if (rows[k].n == 200)
+            base = kib; /* the row before is the same command on 200 gaits */
+        printf("| %-28s | %5d | %12.1f | %12.2f | %6.1f |\n", rows[k].label, rows[k].n,
+               (double)kib / 1024.0, base ? (double)kib / (double)base : NAN, wall);
+        fflush(stdout);
+    }
+    return st;
+}
+
 /* The resonance curve of gait gi by continuation, then each point solved cold. */
 static int bench_resonance(const dsg_config *cfg, int gi, const dsg_row *row)
 {
@@ -396,8 +494,10 @@ static int bench_monodromy(const dsg_config *cfg, int gi, dsg_row *row)
     return st ? -1 : 0;
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    if (argc > 1 && strcmp(argv[1], "memory") == 0)
+        return bench_memory() ? 1 : 0;
     dsg_config cfg;
     char err[512];
     if (dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len, "built-in", &cfg,
@@ -450,6 +550,7 @@ int main(void)
     printf("|------------|-------|----|----------------------|-------------------|-----------|\n");
     for (int k = 0; k < 2; k++)
         st |= bench_monodromy(&cfg, gaits[k], &rows[k]);
+    st |= bench_memory();
     dsg_config_free(&cfg);
     return st ? 1 : 0;
 }
