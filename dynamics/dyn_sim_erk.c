@@ -3,6 +3,7 @@
  * not stiff (the stiffest contact gives about 30 rad/s), so a one-step method restarts at
  * full order after every event, where BDF falls back to order 1. */
 #include <arkode/arkode_erkstep.h>
+#include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -60,6 +61,91 @@ static int cb_roots(realtype t, N_Vector y, realtype *g, void *ud)
     return 0;
 }
 
+/* The vector operations ERKStep calls on every step, compiled with the project: Debian's
+ * SUNDIALS 6.4.1 is built without optimisation, and on a 4- to 6-state system these calls
+ * cost more than the field (callgrind, README). Same arithmetic in the same order as
+ * N_VLinearCombination_Serial and the other serial kernels. */
+static int vec_linear_combination(int nvec, realtype *c, N_Vector *X, N_Vector z)
+{
+    sunindextype n = NV_LENGTH_S(z);
+    realtype *zd = NV_DATA_S(z);
+    const realtype *x0 = NV_DATA_S(X[0]);
+    for (sunindextype j = 0; j < n; j++)
+        zd[j] = c[0] * x0[j]; /* X[0] may be z; the others never are (ARKODE) */
+    for (int i = 1; i < nvec; i++) {
+        const realtype *xd = NV_DATA_S(X[i]);
+        realtype ci = c[i];
+        for (sunindextype j = 0; j < n; j++)
+            zd[j] += ci * xd[j];
+    }
+    return 0;
+}
+
+static void vec_linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
+{
+    const realtype *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
+    realtype *zd = NV_DATA_S(z);
+    for (sunindextype j = 0; j < NV_LENGTH_S(z); j++)
+        zd[j] = a * xd[j] + b * yd[j];
+}
+
+static void vec_scale(realtype c, N_Vector x, N_Vector z)
+{
+    const realtype *xd = NV_DATA_S(x);
+    realtype *zd = NV_DATA_S(z);
+    for (sunindextype j = 0; j < NV_LENGTH_S(z); j++)
+        zd[j] = c * xd[j];
+}
+
+static void vec_abs(N_Vector x, N_Vector z)
+{
+    for (sunindextype j = 0; j < NV_LENGTH_S(z); j++)
+        NV_DATA_S(z)[j] = fabs(NV_DATA_S(x)[j]);
+}
+
+static void vec_inv(N_Vector x, N_Vector z)
+{
+    for (sunindextype j = 0; j < NV_LENGTH_S(z); j++)
+        NV_DATA_S(z)[j] = 1.0 / NV_DATA_S(x)[j];
+}
+
+static void vec_add_const(N_Vector x, realtype b, N_Vector z)
+{
+    for (sunindextype j = 0; j < NV_LENGTH_S(z); j++)
+        NV_DATA_S(z)[j] = NV_DATA_S(x)[j] + b;
+}
+
+static realtype vec_min(N_Vector x)
+{
+    realtype m = NV_DATA_S(x)[0];
+    for (sunindextype j = 1; j < NV_LENGTH_S(x); j++)
+        if (NV_DATA_S(x)[j] < m)
+            m = NV_DATA_S(x)[j];
+    return m;
+}
+
+static realtype vec_wrms_norm(N_Vector x, N_Vector w)
+{
+    realtype s = 0.0;
+    for (sunindextype j = 0; j < NV_LENGTH_S(x); j++) {
+        realtype p = NV_DATA_S(x)[j] * NV_DATA_S(w)[j];
+        s += p * p;
+    }
+    return sqrt(s / (realtype)NV_LENGTH_S(x));
+}
+
+static void use_compiled_ops(N_Vector v)
+{
+    v->ops->nvlinearcombination = vec_linear_combination;
+    v->ops->nvlinearsum = vec_linear_sum;
+    v->ops->nvscale = vec_scale;
+    v->ops->nvabs = vec_abs;
+    v->ops->nvinv = vec_inv;
+    v->ops->nvaddconst = vec_add_const;
+    v->ops->nvmin = vec_min;
+    v->ops->nvwrmsnorm = vec_wrms_norm;
+}
+
 static void erk_free(void *mem)
 {
     erk_mem *e = mem;
@@ -96,6 +182,8 @@ static void *erk_alloc(const dyn_sim_system *sys, double t0, const double *x0, d
         erk_free(e);
         return NULL;
     }
+    if (e->y)
+        use_compiled_ops(e->y);
     e->tmp = e->y ? N_VClone(e->y) : NULL;
     if (!e->y || !e->tmp) {
         snprintf(err, errlen, "cannot allocate the ERKStep solver");
