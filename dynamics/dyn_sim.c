@@ -236,7 +236,7 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
         st->events++;
         if (log && found[DYN_ROOT_GAIT] > 0)
             log_crossing(log, c.n, t, x);
-        if (log && found[DYN_ROOT_V])
+        if (log && found[DYN_ROOT_V] && !c.stuck[0])
             dyn_sim_append(&log->turn_q1, &log->n_turns, &log->cap_turns, x[0]);
         int restart = 0;
         if (found[DYN_ROOT_CTRL] && s->on_ctrl_root) {

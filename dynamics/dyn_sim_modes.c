@@ -190,17 +190,14 @@ void dyn_sim_modes_roots(const dyn_sim_modes *c, double t, const double *x, doub
     for (int i = 0; i < 2; i++) {
         /* The boundaries of the force law matter only while the contact is on: a leg
          * swinging forward crosses them without a kink (its region is set again from the
-         * state when its contact comes on). A stuck leg does not move: its roots are its
+         * state when its contact comes on). A stuck leg does not move: its root is its
          * share c_i reaching 0 or 1. */
         int on = k->type != DYN_GAIT_FREE && !c->stuck[i] && (c->contact[i] || smooth);
         int sat = c->has_sat && on;
-        g[DYN_ROOT_V + i] = c->stuck[i] ? 1.0 : x[2 + i];
-        g[DYN_ROOT_XC + 2 * i] = on ? x[i] - k->x_contact : 1.0;
-        g[DYN_ROOT_XC + 2 * i + 1] = on ? x[i] + k->x_contact : 1.0;
-        g[DYN_ROOT_XS + 2 * i] = sat ? x[i] - k->x_sat : 1.0;
-        g[DYN_ROOT_XS + 2 * i + 1] = sat ? x[i] + k->x_sat : 1.0;
-        g[DYN_ROOT_STICK + 2 * i] = c->stuck[i] ? cs[i] : 1.0;
-        g[DYN_ROOT_STICK + 2 * i + 1] = c->stuck[i] ? 1.0 - cs[i] : 1.0;
+        double q = x[i], a = fabs(q), sq = c->side[i] * q;
+        g[DYN_ROOT_V + i] = c->stuck[i] ? fmin(cs[i], 1.0 - cs[i]) : x[2 + i];
+        g[DYN_ROOT_XC + i] = on ? (c->region[i] == DYN_REGION_FLIGHT ? sq : a) - k->x_contact : 1.0;
+        g[DYN_ROOT_XS + i] = sat ? (c->region[i] == DYN_REGION_SATURATED ? a : sq) - k->x_sat : 1.0;
     }
     g[DYN_ROOT_GAIT] = x[0] - x[1];
     g[DYN_ROOT_CTRL] = c->s->ctrl_root ? c->s->ctrl_root(c->s->feedback_ctx, x, x + 4) : 1.0;
@@ -225,6 +222,13 @@ static int region_of(const dyn_sim_modes *c, double q)
     if (k->x_sat > 0.0 && a < k->x_sat)
         return DYN_REGION_SATURATED;
     return DYN_REGION_SPRING;
+}
+
+/* The region of leg i and the side of q_i it is on. */
+static void set_region(dyn_sim_modes *c, int i, int region, double q)
+{
+    c->region[i] = region;
+    c->side[i] = q < 0.0 ? -1 : 1;
 }
 
 void dyn_sim_modes_init(dyn_sim_modes *c, const dyn_sim_setup *s)
@@ -286,14 +290,14 @@ void dyn_sim_modes_start(dyn_sim_modes *c, double t, double *x)
      * ahead. */
     for (int i = 0; i < 2; i++) {
         if (x[2 + i] == 0.0) {
-            c->region[i] = region_of(c, x[i]);
+            set_region(c, i, region_of(c, x[i]), x[i]);
             c->contact[i] = accel_ahead(c, t, x, i, 1) < 0.0;
         }
     }
     for (int i = 0; i < 2; i++) {
         double dir = x[2 + i] != 0.0 ? x[2 + i] : accel_ahead(c, t, x, i, c->contact[i]);
         double ahead = x[i] + (dir > 0.0 ? 1.0 : -1.0) * 1e-12 * (1.0 + fabs(x[i]));
-        c->region[i] = region_of(c, ahead);
+        set_region(c, i, region_of(c, ahead), ahead);
     }
     for (int i = 0; i < 2; i++)
         if (x[2 + i] == 0.0 && sticks(c, t, x, i))
@@ -304,37 +308,37 @@ int dyn_sim_modes_update(dyn_sim_modes *c, double t, double *x, const int *found
 {
     const dyn_contact *k = c->k;
     int inside = k->x_sat >= k->x_contact ? DYN_REGION_SATURATED : DYN_REGION_SPRING;
+    int left[2] = {0, 0};
+    double cs[2] = {0.0, 0.0};
+    if (found && (c->stuck[0] || c->stuck[1]))
+        dyn_sim_modes_stick_share(c, t, x, cs);
     for (int i = 0; i < 2; i++) {
         if (c->stuck[i]) {
             /* Leaving the stuck mode: c_i at 1 swings back with the contact on, at 0
              * forward with it off. */
-            const int *fk = found ? found + DYN_ROOT_STICK + 2 * i : NULL;
-            if (fk && (fk[0] || fk[1])) {
+            if (found && found[DYN_ROOT_V + i]) {
                 c->stuck[i] = 0;
-                c->contact[i] = fk[1] != 0;
+                c->contact[i] = cs[i] > 0.5;
+                left[i] = 1;
             }
             continue;
         }
         c->contact[i] = x[2 + i] < 0.0;
-        c->region[i] = region_of(c, x[i]);
+        set_region(c, i, region_of(c, x[i]), x[i]);
         if (!found)
             continue;
-        const int *fc = found + DYN_ROOT_XC + 2 * i, *fs = found + DYN_ROOT_XS + 2 * i;
+        int fc = found[DYN_ROOT_XC + i], fs = found[DYN_ROOT_XS + i];
         if (found[DYN_ROOT_V + i])
             c->contact[i] = found[DYN_ROOT_V + i] < 0;
-        if (fc[0])
-            c->region[i] = fc[0] > 0 ? DYN_REGION_FLIGHT : inside;
-        if (fc[1])
-            c->region[i] = fc[1] > 0 ? inside : DYN_REGION_FLIGHT;
-        if (fs[0])
-            c->region[i] = fs[0] > 0 ? DYN_REGION_SPRING : DYN_REGION_SATURATED;
-        if (fs[1])
-            c->region[i] = fs[1] > 0 ? DYN_REGION_SATURATED : DYN_REGION_SPRING;
+        if (fc)
+            c->region[i] = fc > 0 ? DYN_REGION_FLIGHT : inside;
+        if (fs)
+            c->region[i] = fs > 0 ? DYN_REGION_SPRING : DYN_REGION_SATURATED;
     }
     /* A leg whose velocity has just reversed into a sliding mode sticks: held at rest. */
     int stuck = 0;
     for (int i = 0; found && i < 2; i++) {
-        if (found[DYN_ROOT_V + i] && sticks(c, t, x, i)) {
+        if (!left[i] && found[DYN_ROOT_V + i] && sticks(c, t, x, i)) {
             c->stuck[i] = 1;
             x[2 + i] = 0.0;
             stuck++;

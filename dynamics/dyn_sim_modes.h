@@ -7,17 +7,18 @@
 
 #include "dyn_sim.h"
 
-/* Root functions: each leg's velocity, its two contact boundaries and two saturation
- * boundaries, the gait crossing q1 - q2, the controller's own event, and a stuck leg's
- * Filippov share c and 1 - c. */
+/* Root functions, one per leg and kind (ARKODE and CVODE loop over all of them at every
+ * step): each leg's velocity, or while it is stuck its Filippov share c reaching 0 or 1
+ * (min(c, 1 - c)); its contact boundary and its saturation boundary (|q_i| against the
+ * bound inside, the side it is on outside, so that no step can jump a region); the gait
+ * crossing q1 - q2; the controller's own event. */
 enum {
     DYN_ROOT_V = 0,
     DYN_ROOT_XC = 2,
-    DYN_ROOT_XS = 6,
-    DYN_ROOT_GAIT = 10,
-    DYN_ROOT_CTRL = 11,
-    DYN_ROOT_STICK = 12,
-    DYN_N_ROOTS = 16
+    DYN_ROOT_XS = 4,
+    DYN_ROOT_GAIT = 6,
+    DYN_ROOT_CTRL = 7,
+    DYN_N_ROOTS = 8
 };
 enum { DYN_REGION_FLIGHT, DYN_REGION_SPRING, DYN_REGION_SATURATED };
 
@@ -28,6 +29,7 @@ typedef struct {
     int contact[2]; /* c(q_i') held between events */
     int stuck[2];   /* held at q_i' = 0 by the Filippov combination (SPEC 9.4) */
     int region[2];
+    int side[2]; /* sign of q_i when its region was set */
     int has_sat; /* saturation boundary distinct from the contact boundary */
     int dist_on; /* disturbance torque applied, held between breakpoints */
 } dyn_sim_modes;
