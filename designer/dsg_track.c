@@ -23,9 +23,7 @@ static const double STEADY_SPREAD = 1e-3; /* relative spread of periods of a ste
 static void ocp_reference(void *ctx, double psi, double x[4], double u[2])
 {
     const ocp_result *res = ctx;
-    double s = fmod(psi / (2.0 * M_PI), 1.0);
-    if (s < 0.0)
-        s += 1.0;
+    double c = psi / (2.0 * M_PI), s = c - floor(c); /* = fmod(c, 1) wrapped, at less cost */
     ocp_sample(res, s * res->T_opt, x, u);
 }
 

@@ -50,14 +50,14 @@ static void cb_error(int code, const char *module, const char *function, char *m
 static int cb_rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
 {
     const erk_mem *e = ud;
-    e->sys.rhs(e->sys.ctx, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    e->sys.rhs(e->sys.ctx, t, NV_DATA_S(y), NV_DATA_S(ydot));
     return 0;
 }
 
 static int cb_roots(realtype t, N_Vector y, realtype *g, void *ud)
 {
     const erk_mem *e = ud;
-    e->sys.roots(e->sys.ctx, t, N_VGetArrayPointer(y), g);
+    e->sys.roots(e->sys.ctx, t, NV_DATA_S(y), g);
     return 0;
 }
 
@@ -190,7 +190,7 @@ static void *erk_alloc(const dyn_sim_system *sys, double t0, const double *x0, d
         erk_free(e);
         return NULL;
     }
-    double *yv = N_VGetArrayPointer(e->y);
+    double *yv = NV_DATA_S(e->y);
     for (int i = 0; i < sys->n; i++)
         yv[i] = x0[i];
     e->ark = ERKStepCreate(cb_rhs, t0, e->y, e->sunctx);
@@ -233,7 +233,7 @@ static int erk_reinit(void *mem, double t, const double *x, char *err, size_t er
      * saves ARKODE's estimate of a first step and the growth back from it. */
     double h = 0.0;
     ERKStepGetLastStep(e->ark, &h);
-    double *yv = N_VGetArrayPointer(e->y);
+    double *yv = NV_DATA_S(e->y);
     for (int i = 0; i < e->sys.n; i++)
         yv[i] = x[i];
     return check(ERKStepReInit(e->ark, cb_rhs, t, e->y), "ERKStepReInit", err, errlen) ||
@@ -252,7 +252,7 @@ static int erk_step(void *mem, double t_end, double *t, double *x, int *found)
 {
     erk_mem *e = mem;
     int flag = ERKStepEvolve(e->ark, t_end, e->y, t, ARK_ONE_STEP);
-    const double *yv = N_VGetArrayPointer(e->y);
+    const double *yv = NV_DATA_S(e->y);
     for (int i = 0; i < e->sys.n; i++)
         x[i] = yv[i];
     if (flag < 0)
@@ -269,7 +269,7 @@ static int erk_dense(void *mem, double t, double *x)
     erk_mem *e = mem;
     if (ERKStepGetDky(e->ark, t, 0, e->tmp) < 0)
         return -1;
-    const double *v = N_VGetArrayPointer(e->tmp);
+    const double *v = NV_DATA_S(e->tmp);
     for (int i = 0; i < e->sys.n; i++)
         x[i] = v[i];
     return 0;

@@ -104,8 +104,8 @@ static double sim_line(const char *gait, const char *what, const char *how, doub
 static void bench_reference(void *ctx, double psi, double x[4], double u[2])
 {
     const ocp_result *res = ctx;
-    double s = fmod(psi / (2.0 * M_PI), 1.0);
-    ocp_sample(res, (s < 0.0 ? s + 1.0 : s) * res->T_opt, x, u);
+    double c = psi / (2.0 * M_PI);
+    ocp_sample(res, (c - floor(c)) * res->T_opt, x, u);
 }
 
 /* The simulations of one gait, median CPU time of RUNS: the omega_nl one as before this
