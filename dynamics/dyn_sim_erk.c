@@ -65,19 +65,33 @@ static int cb_roots(realtype t, N_Vector y, realtype *g, void *ud)
  * SUNDIALS 6.4.1 is built without optimisation, and on a 4- to 6-state system these calls
  * cost more than the field (callgrind, README). Same arithmetic in the same order as
  * N_VLinearCombination_Serial and the other serial kernels. */
-static int vec_linear_combination(int nvec, realtype *c, N_Vector *X, N_Vector z)
+/* z = sum c_i X_i over n entries, in a local accumulator (it aliases nothing; X[0] may be
+ * z, the others never are in ARKODE); inlined with n constant for the common sizes. */
+static inline void lin_comb(int n, int nvec, const realtype *c, const N_Vector *X, realtype *zd)
 {
-    sunindextype n = NV_LENGTH_S(z);
-    realtype *zd = NV_DATA_S(z);
+    realtype acc[DYN_SIM_NX];
     const realtype *x0 = NV_DATA_S(X[0]);
-    for (sunindextype j = 0; j < n; j++)
-        zd[j] = c[0] * x0[j]; /* X[0] may be z; the others never are (ARKODE) */
+    for (int j = 0; j < n; j++)
+        acc[j] = c[0] * x0[j];
     for (int i = 1; i < nvec; i++) {
         const realtype *xd = NV_DATA_S(X[i]);
         realtype ci = c[i];
-        for (sunindextype j = 0; j < n; j++)
-            zd[j] += ci * xd[j];
+        for (int j = 0; j < n; j++)
+            acc[j] += ci * xd[j];
     }
+    for (int j = 0; j < n; j++)
+        zd[j] = acc[j];
+}
+
+static int vec_linear_combination(int nvec, realtype *c, N_Vector *X, N_Vector z)
+{
+    int n = (int)NV_LENGTH_S(z);
+    if (n == 4) /* the plant */
+        lin_comb(4, nvec, c, X, NV_DATA_S(z));
+    else if (n == 6) /* plant and tracker's oscillator */
+        lin_comb(6, nvec, c, X, NV_DATA_S(z));
+    else
+        lin_comb(n, nvec, c, X, NV_DATA_S(z));
     return 0;
 }
 
