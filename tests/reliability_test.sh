@@ -61,9 +61,18 @@ kill -TERM $pid
 wait $pid
 rc=$?
 ms=$((($(date +%s%N) - t0) / 1000000))
-sleep 0.1
+# A worker killed with its parent is reaped by init, not at once: it is gone when it no
+# longer runs (absent, or a zombie), polled for up to a second.
 alive=0
-for k in $kids; do kill -0 "$k" 2>/dev/null && alive=$((alive + 1)); done
+for _ in $(seq 20); do
+  alive=0
+  for k in $kids; do
+    st=$(ps -o stat= -p "$k" 2>/dev/null)
+    [ -n "$st" ] && [ "${st#Z}" = "$st" ] && alive=$((alive + 1))
+  done
+  [ $alive = 0 ] && break
+  sleep 0.05
+done
 check "SIGTERM during a long solve: exit 130 ($rc) in $ms ms" $([ $rc = 130 ] && [ $ms -lt 1100 ] && echo 0 || echo 1)
 check "its ${kids:+workers }($kids) are gone ($alive alive)" $([ -n "$kids" ] && [ $alive = 0 ] && echo 0 || echo 1)
 
