@@ -155,7 +155,7 @@ static int cross_event(sens_ctx *c, double t, double *x, const int *found, int s
 /* Multiplies every sensitivity by S. */
 static void apply(int n, const double *S, N_Vector *yS)
 {
-    double tmp[DYN_SIM_NX];
+    double tmp[DYN_SIM_NX] = {0};
     for (int j = 0; j < n; j++) {
         double *v = N_VGetArrayPointer(yS[j]);
         for (int a = 0; a < n; a++) {

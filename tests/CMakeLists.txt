@@ -46,6 +46,9 @@ if(VALGRIND_PROGRAM AND NOT GD_SANITIZE AND NOT GD_FUZZ)
   set_tests_properties(valgrind_run PROPERTIES LABELS valgrind TIMEOUT 600)
 endif()
 add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh $<TARGET_FILE:gaitdesign>)
+# Faults of the file system and of signals (kill -9, full disks, locks): label faults, run
+# in the Release pass; the sanitizer pass (`ctest -LE "valgrind|faults"`) has the rest.
+set_tests_properties(reliability PROPERTIES LABELS faults)
 add_test(NAME failure_paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failure_test.sh $<TARGET_FILE:gaitdesign>)
 
 # Shards and their merge (SPEC 9.6) against one run of the same library.
