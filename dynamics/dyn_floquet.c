@@ -39,7 +39,7 @@ static void field_at(const dyn_sim_setup *s, double t, const double *x, double *
  * from a Householder reflection taking e_1 to -+u. Returns 0 or -1. */
 static int trivial_split(int n, const dyn_sim_setup *s, dyn_floquet *out)
 {
-    double f[DYN_SIM_NX], v[DYN_SIM_NX], H[DYN_SIM_NX * DYN_SIM_NX];
+    double f[DYN_SIM_NX] = {0}, v[DYN_SIM_NX] = {0}, H[DYN_SIM_NX * DYN_SIM_NX];
     field_at(s, 0.0, out->x0, f);
     double nf = 0.0;
     for (int k = 0; k < n; k++)
@@ -112,7 +112,7 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
     out->max_modulus = NAN;
     memcpy(out->x0, x_guess, (size_t)n * sizeof *x_guess);
     out->T = T;
-    double f0[DYN_SIM_NX], xe[DYN_SIM_NX], r[DYN_SIM_NX + 1], res;
+    double f0[DYN_SIM_NX] = {0}, xe[DYN_SIM_NX] = {0}, r[DYN_SIM_NX + 1] = {0}, res = 0.0;
     field_at(s, 0.0, x_guess, f0);
     if (period_map(s, out->x0, out->T, shift, o, out, out->M, xe, r, &res, err, errlen))
         return -1;
@@ -122,7 +122,7 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
     int it = 0;
     for (; it < 12 && out->status == DYN_SIM_OK && res > 1e-11; it++) {
         double A[(DYN_SIM_NX + 1) * (DYN_SIM_NX + 1)] = {0}, d[DYN_SIM_NX + 1];
-        double fe[DYN_SIM_NX];
+        double fe[DYN_SIM_NX] = {0};
         if (autonomous)
             field_at(s, out->T, xe, fe);
         for (int a = 0; a < n; a++) {

@@ -286,15 +286,15 @@ static int bench_memory(void)
                                 "analysis: { resonance: { points: 0 } }\n";
     static const struct {
         const char *label, *command;
-        int n;
         const char *extra;
+        int n;
         int plots;
-    } rows[] = {{"analyze", "analyze", 200, "", 0},
-                {"analyze", "analyze", 2000, "", 0},
-                {"run --jobs 2, no gnuplot", "run", 200, cheap, 0},
-                {"run --jobs 2, no gnuplot", "run", 400, cheap, 0},
-                {"run --jobs 2, with gnuplot", "run", 200, cheap, 1},
-                {"run --jobs 2, with gnuplot", "run", 400, cheap, 1}};
+    } rows[] = {{"analyze", "analyze", "", 200, 0},
+                {"analyze", "analyze", "", 2000, 0},
+                {"run --jobs 2, no gnuplot", "run", cheap, 200, 0},
+                {"run --jobs 2, no gnuplot", "run", cheap, 400, 0},
+                {"run --jobs 2, with gnuplot", "run", cheap, 200, 1},
+                {"run --jobs 2, with gnuplot", "run", cheap, 400, 1}};
     printf("\n| memory: gaitdesign           | gaits | peak RSS MiB | vs 200 gaits | wall s |\n");
     printf("|------------------------------|-------|--------------|--------------|--------|\n");
     long base = 0;
@@ -466,7 +466,7 @@ static int bench_monodromy(const dsg_config *cfg, int gi, dsg_row *row)
         if (!fl.ran[k] || c->status != DYN_SIM_OK)
             continue;
         double M[DYN_SIM_NX * DYN_SIM_NX], F[DYN_SIM_NX * DYN_SIM_NX];
-        double ms_s[3], ms_f[3];
+        double ms_s[3] = {0}, ms_f[3] = {0};
         dyn_monodromy_options o = dyn_monodromy_options_default();
         o.ctrl_root_jumps = k == DSG_FLOQUET_TRACK;
         dyn_sim_setup fd = fl.setup[k];

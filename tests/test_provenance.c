@@ -96,7 +96,7 @@ static void test_run_record_round_trip(void **state)
                     "- dash",
                     "yes",
                     "123",
-                    "\xc3\xbcnic\xc3\xb6"
+                    "\xc3\xbcnic\xc3\xb6" /* NOLINT(bugprone-suspicious-missing-comma) */
                     "de",
                     "tab\there"};
     const int argc = sizeof argv / sizeof argv[0];
