@@ -74,7 +74,11 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
     }
 
     /* The entrainment loop, settled from the gait's start: state, phase, frequency. */
-    dsg_tracker(cfg, gi, row, res, &fl->tracker);
+    if (dsg_reference_init(&fl->reference, res, err, sizeof err)) {
+        snprintf(row->status, sizeof row->status, "floquet:setup_failed");
+        return 1;
+    }
+    dsg_tracker(cfg, gi, row, &fl->reference, &fl->tracker);
     dyn_sim_setup *ts = &fl->setup[DSG_FLOQUET_TRACK];
     dyn_track_setup(&fl->tracker, &g->model, &g->contact, &fl->loop, ts);
     ts->rtol = o.rtol;
@@ -118,4 +122,9 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
         }
     }
     return 0;
+}
+
+void dsg_floquet_free(dsg_floquet *fl)
+{
+    dsg_reference_free(&fl->reference);
 }

@@ -6,6 +6,7 @@
 #define DSG_FLOQUET_H
 
 #include "dsg_config.h"
+#include "dsg_reference.h"
 #include "dsg_summary.h"
 #include "dyn_floquet.h"
 #include "dyn_track.h"
@@ -19,9 +20,10 @@ extern const char *const dsg_floquet_cycle_names[DSG_FLOQUET_CYCLES];
 /* The three loops and their orbits. The setups point into this struct: it stays where
  * dsg_floquet_gait filled it. */
 typedef struct dsg_floquet {
-    const ocp_result *gait; /* the optimal gait the feed-forward plays */
-    double t0;              /* s, where on the gait the forced cycle starts */
-    dyn_natural_fb natural; /* gain held */
+    const ocp_result *gait;  /* the optimal gait the feed-forward plays */
+    double t0;               /* s, where on the gait the forced cycle starts */
+    dyn_natural_fb natural;  /* gain held */
+    dsg_reference reference; /* the tracker's */
     dyn_tracker tracker;
     dyn_track_loop loop;
     dyn_sim_setup setup[DSG_FLOQUET_CYCLES];
@@ -35,5 +37,8 @@ typedef struct dsg_floquet {
  * loop could not be set up (row->status says why). */
 int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,
                      dsg_floquet *fl);
+
+/* Releases what dsg_floquet_gait allocated in fl. */
+void dsg_floquet_free(dsg_floquet *fl);
 
 #endif

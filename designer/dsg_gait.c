@@ -59,7 +59,7 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
         tracked = start.samples != NULL;
     }
     dsg_resonance_curve curve = {0};
-    dsg_floquet fl; /* the loops' setups point into it: it stays here */
+    dsg_floquet fl = {0}; /* the loops' setups point into it: it stays here */
     int have_floquet = 0;
     if (solved && isfinite(res.T_opt)) {
         failed |= dsg_resonance_gait(cfg, gi, &res, row, &curve);
@@ -87,6 +87,7 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
     }
     dyn_track_run_free(&start);
     dsg_resonance_curve_free(&curve);
+    dsg_floquet_free(&fl);
     if (warm_out && solved)
         ocp_warm_copy(warm_out, &res.warm);
     ocp_result_free(&res);

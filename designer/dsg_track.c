@@ -19,26 +19,18 @@ static const double PUSH_DURATION = 0.05; /* s */
 static const double SETTLE_ERR = 0.02;    /* of alpha, tracking error counted as settled */
 static const double STEADY_SPREAD = 1e-3; /* relative spread of periods of a steady gait */
 
-/* The optimal gait at phase psi, from the collocation solution's own interpolant. */
-static void ocp_reference(void *ctx, double psi, double x[4], double u[2])
-{
-    const ocp_result *res = ctx;
-    double c = psi / (2.0 * M_PI), s = c - floor(c); /* = fmod(c, 1) wrapped, at less cost */
-    ocp_sample(res, s * res->T_opt, x, u);
-}
-
-void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const ocp_result *res,
+void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const dsg_reference *ref,
                  dyn_tracker *tr)
 {
-    dyn_tracker_defaults(tr, &cfg->gaits[gi].model, row->mode_ql, res->omega_opt,
+    dyn_tracker_defaults(tr, &cfg->gaits[gi].model, row->mode_ql, ref->gait->omega_opt,
                          cfg->gaits[gi].contact.alpha);
     const dsg_control *k = &cfg->control;
     tr->kp = isnan(k->kp) ? tr->kp : k->kp;
     tr->kd = isnan(k->kd) ? tr->kd : k->kd;
     tr->k_phase = isnan(k->k_phase) ? tr->k_phase : k->k_phase;
     tr->k_freq = isnan(k->k_freq) ? tr->k_freq : k->k_freq;
-    tr->ref = ocp_reference;
-    tr->ref_ctx = (void *)res;
+    tr->ref = dsg_reference_at;
+    tr->ref_ctx = (void *)ref;
 }
 
 /* Largest relative deviation of the last n periods from their mean. */
@@ -50,16 +42,15 @@ static double period_spread(const dyn_track_run *run, int n, double mean)
     return d;
 }
 
-int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,
-                   dyn_track_run *start)
+/* The scenarios of dsg_track_gait with the tracker tr of the solved gait res. */
+static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
+                           const dyn_tracker *trp, dsg_row *row, dyn_track_run *start)
 {
     const dsg_gait *g = &cfg->gaits[gi];
     const dyn_contact *c = &g->contact;
     double alpha = c->alpha, T = res->T_opt;
-    dyn_tracker tr;
-    dsg_tracker(cfg, gi, row, res, &tr);
+    dyn_tracker tr = *trp;
     char err[256];
-    snprintf(row->track_status, sizeof row->track_status, "ok");
 
     /* Start: from q = (0.1, -0.1) at rest, oscillator at omega_ql and at the phase of
      * that state (a forward extreme of leg 1, where the gait starts). */
@@ -158,4 +149,22 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
         dyn_track_run_free(&run);
     }
     return 0;
+}
+
+int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,
+                   dyn_track_run *start)
+{
+    snprintf(row->track_status, sizeof row->track_status, "ok");
+    memset(start, 0, sizeof *start);
+    dsg_reference ref;
+    char err[256];
+    if (dsg_reference_init(&ref, res, err, sizeof err)) {
+        snprintf(row->track_status, sizeof row->track_status, "sim:setup_failed");
+        return 1;
+    }
+    dyn_tracker tr;
+    dsg_tracker(cfg, gi, row, &ref, &tr);
+    int st = track_scenarios(cfg, gi, res, &tr, row, start);
+    dsg_reference_free(&ref);
+    return st;
 }

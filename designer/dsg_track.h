@@ -4,13 +4,14 @@
 #define DSG_TRACK_H
 
 #include "dsg_config.h"
+#include "dsg_reference.h"
 #include "dsg_summary.h"
 #include "dyn_track.h"
 #include "ocp_solve.h"
 
-/* The entrainment controller of gait gi on its solved gait res: the default gains, or the
- * config's, playing back res by phase. */
-void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const ocp_result *res,
+/* The entrainment controller of gait gi on the reference ref of its solved gait: the
+ * default gains, or the config's, playing back ref by phase (ref must outlive tr). */
+void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const dsg_reference *ref,
                  dyn_tracker *tr);
 
 /* Runs the scenarios on the solved gait res (gait gi) into row; start receives the start

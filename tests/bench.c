@@ -37,6 +37,7 @@
 #include "dsg_gait.h"
 #include "dsg_optimise.h"
 #include "dsg_outputs.h"
+#include "dsg_reference.h"
 #include "dsg_resonance.h"
 #include "dsg_run.h"
 #include "dyn_natural.h"
@@ -100,14 +101,6 @@ static double sim_line(const char *gait, const char *what, const char *how, doub
     return rate;
 }
 
-/* The optimal gait at phase psi (the pipeline's reference, dsg_track.c). */
-static void bench_reference(void *ctx, double psi, double x[4], double u[2])
-{
-    const ocp_result *res = ctx;
-    double c = psi / (2.0 * M_PI);
-    ocp_sample(res, (c - floor(c)) * res->T_opt, x, u);
-}
-
 /* The simulations of one gait, median CPU time of RUNS: the omega_nl one as before this
  * issue (bdf at rtol 1e-10) and with each integrator at the defaults, then the controller's
  * start scenario (40 T) with each integrator. */
@@ -151,10 +144,17 @@ static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
         ocp_result_free(&res);
         return -1;
     }
+    /* The pipeline's reference (dsg_reference.c) with the default gains. */
+    dsg_reference ref;
+    char err[256];
+    if (dsg_reference_init(&ref, &res, err, sizeof err)) {
+        ocp_result_free(&res);
+        return -1;
+    }
     dyn_tracker tr;
     dyn_tracker_defaults(&tr, &g->model, row->mode_ql, res.omega_opt, g->contact.alpha);
-    tr.ref = bench_reference;
-    tr.ref_ctx = &res;
+    tr.ref = dsg_reference_at;
+    tr.ref_ctx = &ref;
     int failed = 0;
     for (size_t v = 0; v < sizeof tr_v / sizeof tr_v[0] && !failed; v++) {
         dyn_track_scenario sc = {.plant = &g->model,
@@ -165,7 +165,6 @@ static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
                                  .sample_dt = res.T_opt / 100.0,
                                  .integrator = tr_v[v].ig};
         dyn_track_run run = {0};
-        char err[256];
         for (int k = 0; k < RUNS && !failed; k++) {
             dyn_track_run_free(&run);
             double t0 = cpu_ms();
@@ -180,6 +179,7 @@ static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
         base = v ? base : rate;
         dyn_track_run_free(&run);
     }
+    dsg_reference_free(&ref);
     ocp_result_free(&res);
     return failed ? -1 : 0;
 }
@@ -490,6 +490,7 @@ static int bench_monodromy(const dsg_config *cfg, int gi, dsg_row *row)
                dsg_floquet_cycle_names[k], c->n, median3(ms_s[0], ms_s[1], ms_s[2]),
                median3(ms_f[0], ms_f[1], ms_f[2]), d / m);
     }
+    dsg_floquet_free(&fl);
     ocp_result_free(&opt);
     return st ? -1 : 0;
 }

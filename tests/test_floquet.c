@@ -58,6 +58,7 @@ static gait *gait_load(const char *yaml, int gi)
 
 static void gait_free(gait *g)
 {
+    dsg_floquet_free(&g->fl);
     ocp_result_free(&g->opt);
     dsg_config_free(&g->cfg);
     free(g);
