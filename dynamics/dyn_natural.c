@@ -89,6 +89,7 @@ static void add_stats(dyn_sim_stats *sum, const dyn_sim_stats *st)
     sum->status = st->status;
     memcpy(sum->message, st->message, sizeof sum->message);
     sum->steps += st->steps;
+    sum->rejected += st->rejected;
     sum->rhs_evals += st->rhs_evals;
     sum->jac_evals += st->jac_evals;
     sum->events += st->events;

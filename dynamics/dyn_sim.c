@@ -276,7 +276,7 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
     st->t_end = t;
     memcpy(st->x_end, x, 4 * sizeof *x);
     memcpy(st->xc_end, x + 4, (size_t)s->n_ctrl * sizeof *x);
-    ig->counters(mem, &st->steps, &st->rhs_evals, &st->jac_evals);
+    ig->counters(mem, &st->steps, &st->rejected, &st->rhs_evals, &st->jac_evals);
     ig->free(mem);
     return 0;
 }

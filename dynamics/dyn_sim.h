@@ -107,6 +107,7 @@ typedef struct {
     double x_end[4];
     double xc_end[DYN_SIM_MAX_CTRL];
     long steps, rhs_evals, jac_evals, events;
+    long rejected;        /* steps rejected by the integrator's error test */
     double stuck_time[2]; /* s, each leg's time in the stuck mode */
     double max_straddle;  /* largest |g| of a contact root function of opposite sign at the
                            * two ends of one step: 0 when every switch lands on its event */

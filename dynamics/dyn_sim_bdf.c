@@ -17,9 +17,9 @@ typedef struct {
     SUNMatrix A;
     SUNLinearSolver LS;
     void *cv;
-    double *jbuf;         /* n x n, the system's Jacobian before it goes into A */
-    long steps, rhs, jac; /* counted before each re-initialisation (which resets CVODE's) */
-    char message[160];    /* SUNDIALS' text of the last error */
+    double *jbuf;                /* n x n, the system's Jacobian before it goes into A */
+    long steps, fails, rhs, jac; /* counted before each re-initialisation (which resets CVODE's) */
+    char message[160];           /* SUNDIALS' text of the last error */
 } bdf_mem;
 
 /* One checking helper for every SUNDIALS return code, as in the SUNDIALS examples. */
@@ -137,11 +137,13 @@ static void *bdf_alloc(const dyn_sim_system *sys, double t0, const double *x0, d
 
 static void bdf_accumulate(bdf_mem *b)
 {
-    long steps = 0, rhs = 0, jac = 0;
+    long steps = 0, fails = 0, rhs = 0, jac = 0;
     CVodeGetNumSteps(b->cv, &steps);
+    CVodeGetNumErrTestFails(b->cv, &fails);
     CVodeGetNumRhsEvals(b->cv, &rhs);
     CVodeGetNumJacEvals(b->cv, &jac);
     b->steps += steps;
+    b->fails += fails;
     b->rhs += rhs;
     b->jac += jac;
 }
@@ -194,14 +196,16 @@ static const char *bdf_message(void *mem)
     return ((const bdf_mem *)mem)->message;
 }
 
-static void bdf_counters(void *mem, long *steps, long *rhs_evals, long *jac_evals)
+static void bdf_counters(void *mem, long *steps, long *rejected, long *rhs_evals, long *jac_evals)
 {
     bdf_mem *b = mem;
-    long s = 0, r = 0, j = 0;
+    long s = 0, f = 0, r = 0, j = 0;
     CVodeGetNumSteps(b->cv, &s);
+    CVodeGetNumErrTestFails(b->cv, &f);
     CVodeGetNumRhsEvals(b->cv, &r);
     CVodeGetNumJacEvals(b->cv, &j);
     *steps = b->steps + s;
+    *rejected = b->fails + f;
     *rhs_evals = b->rhs + r;
     *jac_evals = b->jac + j;
 }

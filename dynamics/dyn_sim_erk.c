@@ -24,8 +24,8 @@ typedef struct {
     N_Vector y, tmp;
     void *ark;
     double t_stop;
-    long steps, rhs;   /* counted before each re-initialisation (which resets ARKODE's) */
-    char message[160]; /* SUNDIALS' text of the last error */
+    long steps, fails, rhs; /* counted before each re-initialisation (which resets ARKODE's) */
+    char message[160];      /* SUNDIALS' text of the last error */
 } erk_mem;
 
 /* One checking helper for every SUNDIALS return code, as in the SUNDIALS examples. */
@@ -232,10 +232,12 @@ static void *erk_alloc(const dyn_sim_system *sys, double t0, const double *x0, d
 
 static void erk_accumulate(erk_mem *e)
 {
-    long steps = 0, rhs = 0;
+    long steps = 0, fails = 0, rhs = 0;
     ERKStepGetNumSteps(e->ark, &steps);
+    ERKStepGetNumErrTestFails(e->ark, &fails);
     ERKStepGetNumRhsEvals(e->ark, &rhs);
     e->steps += steps;
+    e->fails += fails;
     e->rhs += rhs;
 }
 
@@ -294,13 +296,15 @@ static const char *erk_message(void *mem)
     return ((const erk_mem *)mem)->message;
 }
 
-static void erk_counters(void *mem, long *steps, long *rhs_evals, long *jac_evals)
+static void erk_counters(void *mem, long *steps, long *rejected, long *rhs_evals, long *jac_evals)
 {
     erk_mem *e = mem;
-    long s = 0, r = 0;
+    long s = 0, f = 0, r = 0;
     ERKStepGetNumSteps(e->ark, &s);
+    ERKStepGetNumErrTestFails(e->ark, &f);
     ERKStepGetNumRhsEvals(e->ark, &r);
     *steps = e->steps + s;
+    *rejected = e->fails + f;
     *rhs_evals = e->rhs + r;
     *jac_evals = 0;
 }

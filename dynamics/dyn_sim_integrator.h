@@ -38,8 +38,9 @@ struct dyn_sim_integrator {
     /* The integrator's own text of its last error ("" if none): SUNDIALS' error handler
      * writes it here instead of stderr. */
     const char *(*message)(void *mem);
-    /* Counters since alloc, over all re-initialisations. */
-    void (*counters)(void *mem, long *steps, long *rhs_evals, long *jac_evals);
+    /* Counters since alloc, over all re-initialisations: steps taken, steps rejected by the
+     * error test, RHS and Jacobian evaluations. */
+    void (*counters)(void *mem, long *steps, long *rejected, long *rhs_evals, long *jac_evals);
     void (*free)(void *mem);
 };
 
