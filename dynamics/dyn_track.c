@@ -14,17 +14,23 @@ typedef dyn_track_loop track_ctx;
  * rest of the field. */
 typedef struct {
     dyn_ref_fn ref;
+    dyn_ref_half_fn ref_half; /* NULL: ref */
     void *ctx;
     int valid;
+    long half, half_at; /* held half cycle, and the one the cached values are on */
     double psi, x[4], u[2];
 } ref_cache;
 
 static void cached_ref(void *ctx, double psi, double x_ref[4], double u_ff[2])
 {
     ref_cache *rc = ctx;
-    if (!rc->valid || psi != rc->psi) {
-        rc->ref(rc->ctx, psi, rc->x, rc->u);
+    if (!rc->valid || psi != rc->psi || rc->half != rc->half_at) {
+        if (rc->ref_half)
+            rc->ref_half(rc->ctx, psi, rc->half, rc->x, rc->u);
+        else
+            rc->ref(rc->ctx, psi, rc->x, rc->u);
         rc->psi = psi;
+        rc->half_at = rc->half;
         rc->valid = 1;
     }
     memcpy(x_ref, rc->x, sizeof rc->x);
@@ -188,11 +194,15 @@ double dyn_track_ref_root(void *ctx, const double x[4], const double *xc)
 
 void dyn_track_ref_restart(void *ctx, double t, const double x[4], const double *xc, int dir)
 {
-    (void)ctx;
     (void)t;
     (void)x;
-    (void)xc;
-    (void)dir;
+    const track_ctx *c = ctx;
+    if (!c->ref_half)
+        return;
+    /* sin(psi) crossing in direction dir at the multiple b pi: psi moves the way of
+     * dir cos(psi), into half cycle b or b - 1. */
+    double b = floor(xc[XC_PSI] / M_PI + 0.5);
+    *c->ref_half = (long)b - (dir * cos(xc[XC_PSI]) < 0.0 ? 1 : 0);
 }
 
 void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_contact *contact,
@@ -228,11 +238,17 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
         snprintf(err, errlen, "out of memory for %d tracking samples", run->cap_samples);
         return -1;
     }
-    ref_cache cache = {.ref = tr->ref, .ctx = tr->ref_ctx};
+    ref_cache cache = {.ref = tr->ref,
+                       .ref_half = tr->ref_half,
+                       .ctx = tr->ref_ctx,
+                       .half = (long)floor(sc->psi0 / M_PI)};
     dyn_tracker trc = *tr;
     trc.ref = cached_ref;
     trc.ref_ctx = &cache;
-    track_ctx c = {.tr = &trc, .contact = sc->contact, .run = run};
+    track_ctx c = {.tr = &trc,
+                   .contact = sc->contact,
+                   .run = run,
+                   .ref_half = tr->ref_half ? &cache.half : NULL};
     dyn_sim_setup s = {.model = sc->plant,
                        .contact = sc->contact,
                        .feedback = track_feedback,
@@ -240,6 +256,9 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                        .n_ctrl = N_XC,
                        .ctrl = track_oscillator,
                        .ctrl_x0 = {sc->psi0, sc->omega0},
+                       /* A reference by half cycles: held between the events at its jumps. */
+                       .ctrl_root = tr->ref_half ? dyn_track_ref_root : NULL,
+                       .on_ctrl_root = tr->ref_half ? dyn_track_ref_restart : NULL,
                        .dist_t0 = sc->push_t0,
                        .dist_t1 = sc->push_t1,
                        .dist_u = {sc->push_u[0], sc->push_u[1]},

@@ -14,17 +14,25 @@
  * feed-forward torque (N m). */
 typedef void (*dyn_ref_fn)(void *ctx, double psi, double x_ref[4], double u_ff[2]);
 
+/* The same on one half cycle: a gait whose torque jumps where its step meets the mirror
+ * (psi a multiple of pi) is smooth on each half cycle [k pi, (k + 1) pi]; this evaluates the
+ * branch of half cycle k, continued smoothly beyond its ends. A closed-loop simulation holds
+ * k between its events at the multiples of pi, so that no integrator step straddles the
+ * jump. */
+typedef void (*dyn_ref_half_fn)(void *ctx, double psi, long k, double x_ref[4], double u_ff[2]);
+
 typedef struct {
     const dyn_model *design; /* model the gait was designed for: sets the gait coordinate */
     double z[2];             /* gait mode shape */
     dyn_ref_fn ref;
-    void *ref_ctx;
-    double omega_ref; /* rad/s, frequency of the reference (omega_opt) */
-    double kp;        /* N m/rad, PD stiffness on q - q_ref */
-    double kd;        /* N m s/rad, PD damping on q' - q_ref' */
-    double k_phase;   /* 1/s, phase coupling of the oscillator */
-    double k_freq;    /* 1/s^2, frequency adaptation */
-    double amp_floor; /* rad, floor of the measured phase radius (near rest) */
+    dyn_ref_half_fn ref_half; /* NULL, or ref by half cycles (held by dyn_track_simulate) */
+    void *ref_ctx;            /* of both */
+    double omega_ref;         /* rad/s, frequency of the reference (omega_opt) */
+    double kp;                /* N m/rad, PD stiffness on q - q_ref */
+    double kd;                /* N m s/rad, PD damping on q' - q_ref' */
+    double k_phase;           /* 1/s, phase coupling of the oscillator */
+    double k_freq;            /* 1/s^2, frequency adaptation */
+    double amp_floor;         /* rad, floor of the measured phase radius (near rest) */
 } dyn_tracker;
 
 /* Default gains: PD about as stiff as the gait mode itself (J omega^2 = 349 N m/rad on the
@@ -74,6 +82,7 @@ typedef struct {
     const dyn_tracker *tr;
     const dyn_contact *contact; /* plant's, for the exported contact force */
     dyn_track_run *run;         /* samples go there (NULL: none recorded) */
+    long *ref_half;             /* the half cycle the reference holds (NULL: none held) */
 } dyn_track_loop;
 
 /* The closed loop of tr on plant and contact as a simulation setup: controller states
@@ -82,8 +91,8 @@ void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_co
                      dyn_track_loop *loop, dyn_sim_setup *s);
 
 /* Where the played-back gait's torque jumps (the step meets its mirror: psi a multiple of
- * pi), as a controller root function, and a controller event that changes nothing (so
- * that dyn_simulate restarts its integrator there). */
+ * pi), as a controller root function, and the controller event there (dyn_simulate restarts
+ * its integrator): the held half cycle, if any, moves on to the one psi enters. */
 double dyn_track_ref_root(void *ctx, const double x[4], const double *xc);
 void dyn_track_ref_restart(void *ctx, double t, const double x[4], const double *xc, int dir);
 

@@ -26,6 +26,7 @@ gd_test(test_design)
 add_test(NAME design_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/design_config_test.sh
                                $<TARGET_FILE:gaitdesign>)
 gd_test(test_floquet)
+gd_test(test_reference)
 
 # Every seed and every input the fuzzer ever crashed on loads or fails cleanly.
 gd_test(test_corpus)

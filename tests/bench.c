@@ -20,7 +20,7 @@
  * Memory: peak RSS (of gaitdesign and its workers and plot processes, from wait4) of
  * `analyze` on 200 and 2,000 gaits and of `run` on 200 and 400 gaits, against 200. The run
  * library is a cheap one (10 intervals, one mesh, ERK simulations, no resonance curve).
- * `gd_bench memory` runs only these rows. */
+ * `gd_bench memory` runs only these rows, `gd_bench sim` only the simulation rows. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -93,10 +93,11 @@ static double sim_line(const char *gait, const char *what, const char *how, doub
                        double ms, const dyn_sim_stats *st, double base_rate)
 {
     double rate = 1e3 * cycles / ms;
-    printf("| %-10s | %-16s | %-14s | %6.1f | %8.2f | %8.0f | %6.2f | %9.1f | %9.1f | %7.2f | "
-           "%6.0f |\n",
+    printf("| %-10s | %-16s | %-22s | %6.1f | %8.2f | %8.0f | %6.2f | %9.1f | %9.1f | %7.1f | "
+           "%7.2f | %6.0f |\n",
            gait, what, how, cycles, ms, rate, base_rate > 0.0 ? rate / base_rate : 1.0,
-           (double)st->rhs_evals / cycles, (double)st->steps / cycles, (double)st->events / cycles,
+           (double)st->rhs_evals / cycles, (double)st->steps / cycles,
+           (double)st->rejected / cycles, (double)st->events / cycles,
            1e6 * ms / (double)st->rhs_evals);
     return rate;
 }
@@ -116,7 +117,10 @@ static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
     } nl_v[] = {{bdf, 1e-10, "bdf, rtol 1e-10"},
                 {bdf, DYN_NL_RTOL, "bdf"},
                 {erk, DYN_NL_RTOL, "erk"}},
-      tr_v[] = {{bdf, DYN_TRACK_RTOL, "bdf"}, {erk, DYN_TRACK_RTOL, "erk"}};
+      tr_v[] = {{bdf, DYN_TRACK_RTOL, "bdf, colloc. ref"},
+                {erk, DYN_TRACK_RTOL, "erk, colloc. ref"},
+                {bdf, DYN_TRACK_RTOL, "bdf"},
+                {erk, DYN_TRACK_RTOL, "erk"}};
     double base = 0.0, ms[RUNS];
     for (size_t v = 0; v < sizeof nl_v / sizeof nl_v[0]; v++) {
         dyn_nl_setup nl = {.model = &g->model,
@@ -153,10 +157,13 @@ static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
     }
     dyn_tracker tr;
     dyn_tracker_defaults(&tr, &g->model, row->mode_ql, res.omega_opt, g->contact.alpha);
-    tr.ref = dsg_reference_at;
     tr.ref_ctx = &ref;
     int failed = 0;
     for (size_t v = 0; v < sizeof tr_v / sizeof tr_v[0] && !failed; v++) {
+        /* The first two rows play the collocation interpolant (the reference before the
+         * spline). */
+        tr.ref = v < 2 ? dsg_reference_collocation_at : dsg_reference_at;
+        tr.ref_half = v < 2 ? NULL : dsg_reference_half_at;
         dyn_track_scenario sc = {.plant = &g->model,
                                  .contact = &g->contact,
                                  .x0 = {0.1, -0.1, 0.0, 0.0},
@@ -510,12 +517,14 @@ int main(int argc, char **argv)
     dsg_row rows[2];
     for (int k = 0; k < 2; k++)
         dsg_analyze_gait(&cfg, gaits[k], &rows[k]);
+    int st = 0, only_sim = argc > 1 && strcmp(argv[1], "sim") == 0;
+    if (only_sim)
+        goto sim;
     printf("| gait       | hessian        |     N | it per stage |  it   | median ms | ms / it |"
            "    objective |     T_opt | stat |\n");
     printf("|------------|----------------|-------|--------------|-------|-----------|---------|"
            "--------------|-----------|------|\n");
     static const int Ns[] = {25, 50, 100, 200, 400, 800};
-    int st = 0;
     for (int k = 0; k < 2; k++) {
         for (size_t i = 0; i < sizeof Ns / sizeof Ns[0]; i++) {
             ocp_options o = cfg.ocp;
@@ -535,14 +544,18 @@ int main(int argc, char **argv)
         o.hessian = OCP_HESSIAN_LIMITED_MEMORY;
         st |= bench_one(&cfg, gaits[k], &rows[k], o, "limited-memory");
     }
+sim:
     printf(
-        "\n| gait       | simulation       | integrator     | cycles |   CPU ms | cycles/s | ratio "
-        "| RHS/cycle | steps/cyc | ev/cyc  | ns/RHS |\n");
-    printf(
-        "|------------|------------------|----------------|--------|----------|----------|-------"
-        "-|-----------|-----------|---------|--------|\n");
+        "\n| gait       | simulation       | integrator             | cycles |   CPU ms | cycles/s "
+        "| ratio  | RHS/cycle | steps/cyc | rej/cyc | ev/cyc  | ns/RHS |\n");
+    printf("|------------|------------------|------------------------|--------|----------|---------"
+           "-|--------|-----------|-----------|---------|---------|--------|\n");
     for (int k = 0; k < 2; k++)
         st |= bench_sim(&cfg, gaits[k], &rows[k]);
+    if (only_sim) {
+        dsg_config_free(&cfg);
+        return st ? 1 : 0;
+    }
     st |= bench_sweeps();
     st |= bench_resonance(&cfg, gaits[0], &rows[0]);
     st |= bench_design(&cfg, gaits, rows);
