@@ -9,44 +9,15 @@
 
 #include "dyn_sim.h"
 #include "dyn_sim_integrator.h"
+#include "dyn_sim_sundials.h"
 
 typedef struct {
-    dyn_sim_system sys;
-    SUNContext sunctx;
-    N_Vector y, tmp;
+    dyn_sun_common c; /* first: the solver's user data */
     SUNMatrix A;
     SUNLinearSolver LS;
     void *cv;
-    double *jbuf;                /* n x n, the system's Jacobian before it goes into A */
-    long steps, fails, rhs, jac; /* counted before each re-initialisation (which resets CVODE's) */
-    char message[160];           /* SUNDIALS' text of the last error */
+    double *jbuf; /* n x n, the system's Jacobian before it goes into A */
 } bdf_mem;
-
-/* One checking helper for every SUNDIALS return code, as in the SUNDIALS examples. */
-static int check(int flag, const char *what, char *err, size_t errlen)
-{
-    if (flag >= 0)
-        return 0;
-    snprintf(err, errlen, "%s failed with flag %d", what, flag);
-    return -1;
-}
-
-/* SUNDIALS' error text goes into the memory, not to stderr: the caller puts it in the
- * gait's row. */
-static void cb_error(int code, const char *module, const char *function, char *msg, void *ud)
-{
-    (void)code;
-    (void)module;
-    bdf_mem *m = ud;
-    snprintf(m->message, sizeof m->message, "%s: %s", function, msg);
-}
-
-static int cb_rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
-{
-    const bdf_mem *b = ud;
-    b->sys.rhs(b->sys.ctx, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-    return 0;
-}
 
 static int cb_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *ud, N_Vector t1,
                   N_Vector t2, N_Vector t3)
@@ -56,18 +27,11 @@ static int cb_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *ud, N
     (void)t2;
     (void)t3;
     const bdf_mem *b = ud;
-    int n = b->sys.n;
-    b->sys.jac(b->sys.ctx, t, N_VGetArrayPointer(y), b->jbuf);
+    int n = b->c.sys.n;
+    b->c.sys.jac(b->c.sys.ctx, t, NV_DATA_S(y), b->jbuf);
     for (int i = 0; i < n; i++)
         for (int k = 0; k < n; k++)
             SM_ELEMENT_D(Jm, i, k) = b->jbuf[i * n + k];
-    return 0;
-}
-
-static int cb_roots(realtype t, N_Vector y, realtype *g, void *ud)
-{
-    const bdf_mem *b = ud;
-    b->sys.roots(b->sys.ctx, t, N_VGetArrayPointer(y), g);
     return 0;
 }
 
@@ -81,11 +45,7 @@ static void bdf_free(void *mem)
         SUNLinSolFree(b->LS);
     if (b->A)
         SUNMatDestroy(b->A);
-    if (b->tmp)
-        N_VDestroy(b->tmp);
-    if (b->y)
-        N_VDestroy(b->y);
-    SUNContext_Free(&b->sunctx);
+    dyn_sun_common_free(&b->c);
     free(b->jbuf);
     free(b);
 }
@@ -98,79 +58,72 @@ static void *bdf_alloc(const dyn_sim_system *sys, double t0, const double *x0, d
         snprintf(err, errlen, "cannot allocate the CVODE solver");
         return NULL;
     }
-    b->sys = *sys;
     int n = sys->n;
-    if (check(SUNContext_Create(NULL, &b->sunctx), "SUNContext_Create", err, errlen)) {
-        free(b);
+    if (dyn_sun_common_init(&b->c, sys, x0, NULL, "CVODE", err, errlen)) {
+        bdf_free(b);
         return NULL;
     }
-    b->y = N_VNew_Serial(n, b->sunctx);
-    b->tmp = N_VNew_Serial(n, b->sunctx);
-    b->A = SUNDenseMatrix(n, n, b->sunctx);
-    b->LS = b->y && b->A ? SUNLinSol_Dense(b->y, b->A, b->sunctx) : NULL;
-    b->cv = CVodeCreate(CV_BDF, b->sunctx);
+    SUNContext ctx = b->c.sunctx;
+    b->A = SUNDenseMatrix(n, n, ctx);
+    b->LS = b->A ? SUNLinSol_Dense(b->c.y, b->A, ctx) : NULL;
+    b->cv = CVodeCreate(CV_BDF, ctx);
     b->jbuf = malloc((size_t)(n * n) * sizeof *b->jbuf);
-    if (!b->y || !b->tmp || !b->A || !b->LS || !b->cv || !b->jbuf) {
+    if (!b->A || !b->LS || !b->cv || !b->jbuf) {
         snprintf(err, errlen, "cannot allocate the CVODE solver");
         bdf_free(b);
         return NULL;
     }
-    double *yv = N_VGetArrayPointer(b->y);
-    for (int i = 0; i < n; i++)
-        yv[i] = x0[i];
     void *cv = b->cv;
-    if (check(CVodeInit(cv, cb_rhs, t0, b->y), "CVodeInit", err, errlen) ||
-        check(CVodeSStolerances(cv, rtol, atol), "CVodeSStolerances", err, errlen) ||
-        check(CVodeSetUserData(cv, b), "CVodeSetUserData", err, errlen) ||
-        check(CVodeSetErrHandlerFn(cv, cb_error, b), "CVodeSetErrHandlerFn", err, errlen) ||
-        check(CVodeSetLinearSolver(cv, b->LS, b->A), "CVodeSetLinearSolver", err, errlen) ||
-        check(CVodeSetJacFn(cv, cb_jac), "CVodeSetJacFn", err, errlen) ||
-        check(CVodeRootInit(cv, sys->n_roots, cb_roots), "CVodeRootInit", err, errlen) ||
-        check(CVodeSetNoInactiveRootWarn(cv), "CVodeSetNoInactiveRootWarn", err, errlen) ||
-        check(CVodeSetStopTime(cv, t_stop), "CVodeSetStopTime", err, errlen) ||
-        check(CVodeSetMaxNumSteps(cv, 100000), "CVodeSetMaxNumSteps", err, errlen)) {
+    if (dyn_sun_check(CVodeInit(cv, dyn_sun_rhs, t0, b->c.y), "CVodeInit", err, errlen) ||
+        dyn_sun_check(CVodeSStolerances(cv, rtol, atol), "CVodeSStolerances", err, errlen) ||
+        dyn_sun_check(CVodeSetUserData(cv, b), "CVodeSetUserData", err, errlen) ||
+        dyn_sun_check(CVodeSetErrHandlerFn(cv, dyn_sun_error, b), "CVodeSetErrHandlerFn", err,
+                      errlen) ||
+        dyn_sun_check(CVodeSetLinearSolver(cv, b->LS, b->A), "CVodeSetLinearSolver", err, errlen) ||
+        dyn_sun_check(CVodeSetJacFn(cv, cb_jac), "CVodeSetJacFn", err, errlen) ||
+        dyn_sun_check(CVodeRootInit(cv, sys->n_roots, dyn_sun_roots), "CVodeRootInit", err,
+                      errlen) ||
+        dyn_sun_check(CVodeSetNoInactiveRootWarn(cv), "CVodeSetNoInactiveRootWarn", err, errlen) ||
+        dyn_sun_check(CVodeSetStopTime(cv, t_stop), "CVodeSetStopTime", err, errlen) ||
+        dyn_sun_check(CVodeSetMaxNumSteps(cv, 100000), "CVodeSetMaxNumSteps", err, errlen)) {
         bdf_free(b);
         return NULL;
     }
     return b;
 }
 
-static void bdf_accumulate(bdf_mem *b)
+/* The solver's counters since its last re-initialisation. */
+static void bdf_counts(const bdf_mem *b, long *steps, long *fails, long *rhs, long *jac)
 {
-    long steps = 0, fails = 0, rhs = 0, jac = 0;
-    CVodeGetNumSteps(b->cv, &steps);
-    CVodeGetNumErrTestFails(b->cv, &fails);
-    CVodeGetNumRhsEvals(b->cv, &rhs);
-    CVodeGetNumJacEvals(b->cv, &jac);
-    b->steps += steps;
-    b->fails += fails;
-    b->rhs += rhs;
-    b->jac += jac;
+    *steps = *fails = *rhs = *jac = 0;
+    CVodeGetNumSteps(b->cv, steps);
+    CVodeGetNumErrTestFails(b->cv, fails);
+    CVodeGetNumRhsEvals(b->cv, rhs);
+    CVodeGetNumJacEvals(b->cv, jac);
 }
 
 static int bdf_reinit(void *mem, double t, const double *x, char *err, size_t errlen)
 {
     bdf_mem *b = mem;
-    bdf_accumulate(b);
-    double *yv = N_VGetArrayPointer(b->y);
-    for (int i = 0; i < b->sys.n; i++)
-        yv[i] = x[i];
-    return check(CVodeReInit(b->cv, t, b->y), "CVodeReInit", err, errlen);
+    dyn_sun_common *c = &b->c;
+    long s, f, r, j;
+    bdf_counts(b, &s, &f, &r, &j);
+    dyn_sun_totals(c, s, f, r, j, &c->steps, &c->fails, &c->rhs, &c->jac);
+    dyn_sun_set(c, c->y, x);
+    return dyn_sun_check(CVodeReInit(b->cv, t, c->y), "CVodeReInit", err, errlen);
 }
 
 static int bdf_set_stop(void *mem, double t_stop, char *err, size_t errlen)
 {
     bdf_mem *b = mem;
-    return check(CVodeSetStopTime(b->cv, t_stop), "CVodeSetStopTime", err, errlen);
+    return dyn_sun_check(CVodeSetStopTime(b->cv, t_stop), "CVodeSetStopTime", err, errlen);
 }
 
 static int bdf_step(void *mem, double t_end, double *t, double *x, int *found)
 {
     bdf_mem *b = mem;
-    int flag = CVode(b->cv, t_end, b->y, t, CV_ONE_STEP);
-    const double *yv = N_VGetArrayPointer(b->y);
-    for (int i = 0; i < b->sys.n; i++)
-        x[i] = yv[i];
+    int flag = CVode(b->cv, t_end, b->c.y, t, CV_ONE_STEP);
+    dyn_sun_get(&b->c, b->c.y, x);
     if (flag < 0)
         return flag;
     if (flag == CV_ROOT_RETURN) {
@@ -183,31 +136,23 @@ static int bdf_step(void *mem, double t_end, double *t, double *x, int *found)
 static int bdf_dense(void *mem, double t, double *x)
 {
     bdf_mem *b = mem;
-    if (CVodeGetDky(b->cv, t, 0, b->tmp) < 0)
+    if (CVodeGetDky(b->cv, t, 0, b->c.tmp) < 0)
         return -1;
-    const double *v = N_VGetArrayPointer(b->tmp);
-    for (int i = 0; i < b->sys.n; i++)
-        x[i] = v[i];
+    dyn_sun_get(&b->c, b->c.tmp, x);
     return 0;
 }
 
 static const char *bdf_message(void *mem)
 {
-    return ((const bdf_mem *)mem)->message;
+    return ((const bdf_mem *)mem)->c.message;
 }
 
 static void bdf_counters(void *mem, long *steps, long *rejected, long *rhs_evals, long *jac_evals)
 {
-    bdf_mem *b = mem;
-    long s = 0, f = 0, r = 0, j = 0;
-    CVodeGetNumSteps(b->cv, &s);
-    CVodeGetNumErrTestFails(b->cv, &f);
-    CVodeGetNumRhsEvals(b->cv, &r);
-    CVodeGetNumJacEvals(b->cv, &j);
-    *steps = b->steps + s;
-    *rejected = b->fails + f;
-    *rhs_evals = b->rhs + r;
-    *jac_evals = b->jac + j;
+    const bdf_mem *b = mem;
+    long s, f, r, j;
+    bdf_counts(b, &s, &f, &r, &j);
+    dyn_sun_totals(&b->c, s, f, r, j, steps, rejected, rhs_evals, jac_evals);
 }
 
 const dyn_sim_integrator dyn_sim_bdf = {.name = "bdf",

@@ -10,6 +10,7 @@
 
 #include "dyn_sim.h"
 #include "dyn_sim_integrator.h"
+#include "dyn_sim_sundials.h"
 
 /* Chosen by measurement (README): Dormand-Prince 7(4)5; Verner 8(5)6 takes more steps,
  * Fehlberg 13(7)8 fewer but its error estimate lets omega_nl and amp_nl drift by 1e-6. */
@@ -19,47 +20,10 @@ static const ARKODE_ERKTableID ERK_TABLE = ARKODE_DORMAND_PRINCE_7_4_5;
 static const int ERK_DENSE_DEGREE = 3;
 
 typedef struct {
-    dyn_sim_system sys;
-    SUNContext sunctx;
-    N_Vector y, tmp;
+    dyn_sun_common c; /* first: the solver's user data */
     void *ark;
     double t_stop;
-    long steps, fails, rhs; /* counted before each re-initialisation (which resets ARKODE's) */
-    char message[160];      /* SUNDIALS' text of the last error */
 } erk_mem;
-
-/* One checking helper for every SUNDIALS return code, as in the SUNDIALS examples. */
-static int check(int flag, const char *what, char *err, size_t errlen)
-{
-    if (flag >= 0)
-        return 0;
-    snprintf(err, errlen, "%s failed with flag %d", what, flag);
-    return -1;
-}
-
-/* SUNDIALS' error text goes into the memory, not to stderr: the caller puts it in the
- * gait's row. */
-static void cb_error(int code, const char *module, const char *function, char *msg, void *ud)
-{
-    (void)code;
-    (void)module;
-    erk_mem *m = ud;
-    snprintf(m->message, sizeof m->message, "%s: %s", function, msg);
-}
-
-static int cb_rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
-{
-    const erk_mem *e = ud;
-    e->sys.rhs(e->sys.ctx, t, NV_DATA_S(y), NV_DATA_S(ydot));
-    return 0;
-}
-
-static int cb_roots(realtype t, N_Vector y, realtype *g, void *ud)
-{
-    const erk_mem *e = ud;
-    e->sys.roots(e->sys.ctx, t, NV_DATA_S(y), g);
-    return 0;
-}
 
 /* The vector operations ERKStep calls on every step, compiled with the project: Debian's
  * SUNDIALS 6.4.1 is built without optimisation, and on a 4- to 6-state system these calls
@@ -160,17 +124,24 @@ static void use_compiled_ops(N_Vector v)
     v->ops->nvwrmsnorm = vec_wrms_norm;
 }
 
+/* Fused vector operations: one pass over the stages instead of one per stage; the vectors
+ * ERKStep clones from y inherit them, and the compiled ones. */
+static int prepare_vector(N_Vector y, char *err, size_t errlen)
+{
+    if (dyn_sun_check(N_VEnableFusedOps_Serial(y, SUNTRUE), "N_VEnableFusedOps_Serial", err,
+                      errlen))
+        return -1;
+    use_compiled_ops(y);
+    return 0;
+}
+
 static void erk_free(void *mem)
 {
     erk_mem *e = mem;
     if (!e)
         return;
     ERKStepFree(&e->ark);
-    if (e->tmp)
-        N_VDestroy(e->tmp);
-    if (e->y)
-        N_VDestroy(e->y);
-    SUNContext_Free(&e->sunctx);
+    dyn_sun_common_free(&e->c);
     free(e);
 }
 
@@ -182,95 +153,76 @@ static void *erk_alloc(const dyn_sim_system *sys, double t0, const double *x0, d
         snprintf(err, errlen, "cannot allocate the ERKStep solver");
         return NULL;
     }
-    e->sys = *sys;
     e->t_stop = t_stop;
-    if (check(SUNContext_Create(NULL, &e->sunctx), "SUNContext_Create", err, errlen)) {
-        free(e);
-        return NULL;
-    }
-    e->y = N_VNew_Serial(sys->n, e->sunctx);
-    /* Fused vector operations: one pass over the stages instead of one per stage; the
-     * vectors ERKStep clones from y inherit it. */
-    if (e->y &&
-        check(N_VEnableFusedOps_Serial(e->y, SUNTRUE), "N_VEnableFusedOps_Serial", err, errlen)) {
+    if (dyn_sun_common_init(&e->c, sys, x0, prepare_vector, "ERKStep", err, errlen)) {
         erk_free(e);
         return NULL;
     }
-    if (e->y)
-        use_compiled_ops(e->y);
-    e->tmp = e->y ? N_VClone(e->y) : NULL;
-    if (!e->y || !e->tmp) {
-        snprintf(err, errlen, "cannot allocate the ERKStep solver");
-        erk_free(e);
-        return NULL;
-    }
-    double *yv = NV_DATA_S(e->y);
-    for (int i = 0; i < sys->n; i++)
-        yv[i] = x0[i];
-    e->ark = ERKStepCreate(cb_rhs, t0, e->y, e->sunctx);
+    e->ark = ERKStepCreate(dyn_sun_rhs, t0, e->c.y, e->c.sunctx);
     if (!e->ark) {
         snprintf(err, errlen, "ERKStepCreate failed");
         erk_free(e);
         return NULL;
     }
     void *a = e->ark;
-    if (check(ERKStepSStolerances(a, rtol, atol), "ERKStepSStolerances", err, errlen) ||
-        check(ERKStepSetUserData(a, e), "ERKStepSetUserData", err, errlen) ||
-        check(ERKStepSetErrHandlerFn(a, cb_error, e), "ERKStepSetErrHandlerFn", err, errlen) ||
-        check(ERKStepSetTableNum(a, ERK_TABLE), "ERKStepSetTableNum", err, errlen) ||
-        check(ERKStepSetInterpolantDegree(a, ERK_DENSE_DEGREE), "ERKStepSetInterpolantDegree", err,
-              errlen) ||
-        check(ERKStepRootInit(a, sys->n_roots, cb_roots), "ERKStepRootInit", err, errlen) ||
-        check(ERKStepSetNoInactiveRootWarn(a), "ERKStepSetNoInactiveRootWarn", err, errlen) ||
-        check(ERKStepSetStopTime(a, t_stop), "ERKStepSetStopTime", err, errlen) ||
-        check(ERKStepSetMaxNumSteps(a, 100000), "ERKStepSetMaxNumSteps", err, errlen)) {
+    if (dyn_sun_check(ERKStepSStolerances(a, rtol, atol), "ERKStepSStolerances", err, errlen) ||
+        dyn_sun_check(ERKStepSetUserData(a, e), "ERKStepSetUserData", err, errlen) ||
+        dyn_sun_check(ERKStepSetErrHandlerFn(a, dyn_sun_error, e), "ERKStepSetErrHandlerFn", err,
+                      errlen) ||
+        dyn_sun_check(ERKStepSetTableNum(a, ERK_TABLE), "ERKStepSetTableNum", err, errlen) ||
+        dyn_sun_check(ERKStepSetInterpolantDegree(a, ERK_DENSE_DEGREE),
+                      "ERKStepSetInterpolantDegree", err, errlen) ||
+        dyn_sun_check(ERKStepRootInit(a, sys->n_roots, dyn_sun_roots), "ERKStepRootInit", err,
+                      errlen) ||
+        dyn_sun_check(ERKStepSetNoInactiveRootWarn(a), "ERKStepSetNoInactiveRootWarn", err,
+                      errlen) ||
+        dyn_sun_check(ERKStepSetStopTime(a, t_stop), "ERKStepSetStopTime", err, errlen) ||
+        dyn_sun_check(ERKStepSetMaxNumSteps(a, 100000), "ERKStepSetMaxNumSteps", err, errlen)) {
         erk_free(e);
         return NULL;
     }
     return e;
 }
 
-static void erk_accumulate(erk_mem *e)
+/* The solver's counters since its last re-initialisation. */
+static void erk_counts(const erk_mem *e, long *steps, long *fails, long *rhs)
 {
-    long steps = 0, fails = 0, rhs = 0;
-    ERKStepGetNumSteps(e->ark, &steps);
-    ERKStepGetNumErrTestFails(e->ark, &fails);
-    ERKStepGetNumRhsEvals(e->ark, &rhs);
-    e->steps += steps;
-    e->fails += fails;
-    e->rhs += rhs;
+    *steps = *fails = *rhs = 0;
+    ERKStepGetNumSteps(e->ark, steps);
+    ERKStepGetNumErrTestFails(e->ark, fails);
+    ERKStepGetNumRhsEvals(e->ark, rhs);
 }
 
 static int erk_reinit(void *mem, double t, const double *x, char *err, size_t errlen)
 {
     erk_mem *e = mem;
-    erk_accumulate(e);
+    dyn_sun_common *c = &e->c;
+    long s, f, r;
+    erk_counts(e, &s, &f, &r);
+    dyn_sun_totals(c, s, f, r, 0, &c->steps, &c->fails, &c->rhs, &c->jac);
     /* The step size just before an event suits the motion just after it: starting there
      * saves ARKODE's estimate of a first step and the growth back from it. */
     double h = 0.0;
     ERKStepGetLastStep(e->ark, &h);
-    double *yv = NV_DATA_S(e->y);
-    for (int i = 0; i < e->sys.n; i++)
-        yv[i] = x[i];
-    return check(ERKStepReInit(e->ark, cb_rhs, t, e->y), "ERKStepReInit", err, errlen) ||
-           check(ERKStepSetInitStep(e->ark, h), "ERKStepSetInitStep", err, errlen) ||
-           check(ERKStepSetStopTime(e->ark, e->t_stop), "ERKStepSetStopTime", err, errlen);
+    dyn_sun_set(c, c->y, x);
+    return dyn_sun_check(ERKStepReInit(e->ark, dyn_sun_rhs, t, c->y), "ERKStepReInit", err,
+                         errlen) ||
+           dyn_sun_check(ERKStepSetInitStep(e->ark, h), "ERKStepSetInitStep", err, errlen) ||
+           dyn_sun_check(ERKStepSetStopTime(e->ark, e->t_stop), "ERKStepSetStopTime", err, errlen);
 }
 
 static int erk_set_stop(void *mem, double t_stop, char *err, size_t errlen)
 {
     erk_mem *e = mem;
     e->t_stop = t_stop;
-    return check(ERKStepSetStopTime(e->ark, t_stop), "ERKStepSetStopTime", err, errlen);
+    return dyn_sun_check(ERKStepSetStopTime(e->ark, t_stop), "ERKStepSetStopTime", err, errlen);
 }
 
 static int erk_step(void *mem, double t_end, double *t, double *x, int *found)
 {
     erk_mem *e = mem;
-    int flag = ERKStepEvolve(e->ark, t_end, e->y, t, ARK_ONE_STEP);
-    const double *yv = NV_DATA_S(e->y);
-    for (int i = 0; i < e->sys.n; i++)
-        x[i] = yv[i];
+    int flag = ERKStepEvolve(e->ark, t_end, e->c.y, t, ARK_ONE_STEP);
+    dyn_sun_get(&e->c, e->c.y, x);
     if (flag < 0)
         return flag;
     if (flag == ARK_ROOT_RETURN) {
@@ -283,30 +235,23 @@ static int erk_step(void *mem, double t_end, double *t, double *x, int *found)
 static int erk_dense(void *mem, double t, double *x)
 {
     erk_mem *e = mem;
-    if (ERKStepGetDky(e->ark, t, 0, e->tmp) < 0)
+    if (ERKStepGetDky(e->ark, t, 0, e->c.tmp) < 0)
         return -1;
-    const double *v = NV_DATA_S(e->tmp);
-    for (int i = 0; i < e->sys.n; i++)
-        x[i] = v[i];
+    dyn_sun_get(&e->c, e->c.tmp, x);
     return 0;
 }
 
 static const char *erk_message(void *mem)
 {
-    return ((const erk_mem *)mem)->message;
+    return ((const erk_mem *)mem)->c.message;
 }
 
 static void erk_counters(void *mem, long *steps, long *rejected, long *rhs_evals, long *jac_evals)
 {
-    erk_mem *e = mem;
-    long s = 0, f = 0, r = 0;
-    ERKStepGetNumSteps(e->ark, &s);
-    ERKStepGetNumErrTestFails(e->ark, &f);
-    ERKStepGetNumRhsEvals(e->ark, &r);
-    *steps = e->steps + s;
-    *rejected = e->fails + f;
-    *rhs_evals = e->rhs + r;
-    *jac_evals = 0;
+    const erk_mem *e = mem;
+    long s, f, r;
+    erk_counts(e, &s, &f, &r);
+    dyn_sun_totals(&e->c, s, f, r, 0, steps, rejected, rhs_evals, jac_evals);
 }
 
 const dyn_sim_integrator dyn_sim_erk = {.name = "erk",

@@ -1,0 +1,72 @@
+#include "dyn_sim_sundials.h"
+
+#include <stdio.h>
+#include <string.h>
+
+int dyn_sun_check(int flag, const char *what, char *err, size_t errlen)
+{
+    if (flag >= 0)
+        return 0;
+    snprintf(err, errlen, "%s failed with flag %d", what, flag);
+    return -1;
+}
+
+void dyn_sun_error(int code, const char *module, const char *function, char *msg, void *ud)
+{
+    (void)code;
+    (void)module;
+    dyn_sun_common *c = ud;
+    snprintf(c->message, sizeof c->message, "%s: %s", function, msg);
+}
+
+int dyn_sun_rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
+{
+    const dyn_sun_common *c = ud;
+    c->sys.rhs(c->sys.ctx, t, NV_DATA_S(y), NV_DATA_S(ydot));
+    return 0;
+}
+
+int dyn_sun_roots(realtype t, N_Vector y, realtype *g, void *ud)
+{
+    const dyn_sun_common *c = ud;
+    c->sys.roots(c->sys.ctx, t, NV_DATA_S(y), g);
+    return 0;
+}
+
+int dyn_sun_common_init(dyn_sun_common *c, const dyn_sim_system *sys, const double *x0,
+                        int (*prepare)(N_Vector y, char *err, size_t errlen), const char *solver,
+                        char *err, size_t errlen)
+{
+    c->sys = *sys;
+    if (dyn_sun_check(SUNContext_Create(NULL, &c->sunctx), "SUNContext_Create", err, errlen))
+        return -1;
+    c->y = N_VNew_Serial(sys->n, c->sunctx);
+    if (c->y && prepare && prepare(c->y, err, errlen))
+        return -1;
+    c->tmp = c->y ? N_VClone(c->y) : NULL;
+    if (!c->y || !c->tmp) {
+        snprintf(err, errlen, "cannot allocate the %s solver", solver);
+        return -1;
+    }
+    dyn_sun_set(c, c->y, x0);
+    return 0;
+}
+
+void dyn_sun_common_free(dyn_sun_common *c)
+{
+    if (c->tmp)
+        N_VDestroy(c->tmp);
+    if (c->y)
+        N_VDestroy(c->y);
+    if (c->sunctx)
+        SUNContext_Free(&c->sunctx);
+}
+
+void dyn_sun_totals(const dyn_sun_common *c, long steps, long fails, long rhs, long jac,
+                    long *t_steps, long *t_fails, long *t_rhs, long *t_jac)
+{
+    *t_steps = c->steps + steps;
+    *t_fails = c->fails + fails;
+    *t_rhs = c->rhs + rhs;
+    *t_jac = c->jac + jac;
+}
