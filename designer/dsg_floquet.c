@@ -25,6 +25,12 @@ static void feed_forward(void *ctx, double t, const double x[4], const double *x
     memset(du_dx, 0, 8 * sizeof(double));
 }
 
+/* The orbits' simulations with CVODE BDF, the method of the monodromy's sensitivities
+ * (CVODES): the open loop plays the collocation torque in time, kinked at every node, and
+ * only with BDF does its period map pass the finite-difference cross-check (test_floquet,
+ * README). */
+static const dyn_sim_integrator *const ORBIT_INTEGRATOR = &dyn_sim_bdf;
+
 /* Monodromy tolerances: tight enough that finite differences of one period agree. */
 static dyn_monodromy_options options(void)
 {
@@ -48,6 +54,7 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
                                                 .contact = &g->contact,
                                                 .feedback = feed_forward,
                                                 .feedback_ctx = fl,
+                                                .integrator = ORBIT_INTEGRATOR,
                                                 .rtol = o.rtol,
                                                 .atol = o.atol,
                                                 .max_events = 100000};
@@ -65,6 +72,7 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
                                                     .contact = &g->contact,
                                                     .feedback = dyn_natural_feedback,
                                                     .feedback_ctx = &fl->natural,
+                                                    .integrator = ORBIT_INTEGRATOR,
                                                     .rtol = o.rtol,
                                                     .atol = o.atol,
                                                     .max_events = 100000};
@@ -81,6 +89,7 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
     dsg_tracker(cfg, gi, row, &fl->reference, &fl->tracker);
     dyn_sim_setup *ts = &fl->setup[DSG_FLOQUET_TRACK];
     dyn_track_setup(&fl->tracker, &g->model, &g->contact, &fl->loop, ts);
+    ts->integrator = ORBIT_INTEGRATOR;
     ts->rtol = o.rtol;
     ts->atol = o.atol;
     ts->ctrl_root = dyn_track_ref_root;

@@ -12,9 +12,11 @@
 
 static const dyn_sim_integrator *const integrators[] = {&dyn_sim_bdf, &dyn_sim_erk};
 
+/* ERKStep: between events the field is smooth and not stiff, and a one-step method restarts
+ * at full order (the benchmark's simulation rows). */
 const dyn_sim_integrator *dyn_sim_default_integrator(void)
 {
-    return integrators[0];
+    return &dyn_sim_erk;
 }
 
 const dyn_sim_integrator *dyn_sim_integrator_named(const char *name)

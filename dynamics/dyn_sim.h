@@ -35,7 +35,7 @@ extern const dyn_sim_integrator dyn_sim_bdf;
 /* SUNDIALS ARKODE ERKStep, explicit Runge-Kutta (dyn_sim_erk.c). */
 extern const dyn_sim_integrator dyn_sim_erk;
 
-/* The default integrator, and the one named `name` (NULL if none). */
+/* The default integrator (erk), and the one named `name` (NULL if none). */
 const dyn_sim_integrator *dyn_sim_default_integrator(void);
 const dyn_sim_integrator *dyn_sim_integrator_named(const char *name);
 
