@@ -45,13 +45,17 @@ void dyn_tracker_defaults(dyn_tracker *tr, const dyn_model *design, const double
     tr->z[0] = z[0];
     tr->z[1] = z[1];
     tr->omega_ref = omega_ref;
-    /* Chosen by measurement on the built-in gaits (kp 30 to 500, k 2 to 10): weaker PD
-     * lets a walking gait drift into an asymmetric orbit, or a leg stick at its front
-     * extreme where the contact boundary sits (delta = 1). */
+    /* The PD holds the plant on the reference, so near the gait the phase lead sees a
+     * frequency error only through the plant's small lag, e = -l (psi' - omega), and the slow
+     * (frequency) multiplier is exp(-T k_freq l / (1 + k_phase l)): a phase coupling only
+     * dilutes it, the integral gain sets it. Far from the gait e reaches 1, where that gain
+     * would swing omega_c to zero within a cycle: hence the bound on its rate. A weaker PD
+     * lets a walking gait drift into an asymmetric orbit or a leg stick (delta = 1). */
     tr->kp = 400.0;
-    tr->kd = 40.0;
-    tr->k_phase = 8.0;
-    tr->k_freq = 8.0;
+    tr->kd = 60.0;
+    tr->k_phase = 2.0;
+    tr->k_freq = 60.0;
+    tr->freq_rate_max = 0.05 * omega_ref * omega_ref;
     tr->amp_floor = 0.05 * alpha;
 }
 
@@ -107,15 +111,31 @@ static void track_feedback(void *ctx, double t, const double x[4], const double 
     }
 }
 
-/* Adaptive-frequency oscillator: psi' = omega_c + k_phase e, omega_c' = k_freq e. */
+/* omega_c' = k_freq e, bounded smoothly by freq_rate_max (slope k_freq at e = 0), and its
+ * slope in e. */
+static double freq_rate(const dyn_tracker *tr, double e, double *slope)
+{
+    double w = tr->freq_rate_max;
+    if (!(w > 0.0)) {
+        *slope = tr->k_freq;
+        return tr->k_freq * e;
+    }
+    double th = tanh(tr->k_freq * e / w);
+    *slope = tr->k_freq * (1.0 - th * th);
+    return w * th;
+}
+
+/* Adaptive-frequency oscillator: psi' = omega_c + k_phase e, omega_c' = k_freq e (rate
+ * bounded). */
 static void track_oscillator(void *ctx, double t, const double x[4], const double *xc, double *dxc,
                              double *jac)
 {
     (void)t;
     const dyn_tracker *tr = ((const track_ctx *)ctx)->tr;
     double e = phase_error(tr, x, xc[XC_PSI], xc[XC_OMEGA]);
+    double slope;
     dxc[XC_PSI] = xc[XC_OMEGA] + tr->k_phase * e;
-    dxc[XC_OMEGA] = tr->k_freq * e;
+    dxc[XC_OMEGA] = freq_rate(tr, e, &slope);
     if (!jac)
         return;
     /* Rows over (x, psi, omega_c): central differences of e, exact in omega_c' own term. */
@@ -142,7 +162,7 @@ static void track_oscillator(void *ctx, double t, const double x[4], const doubl
     }
     for (int k = 0; k < NCOL; k++) {
         jac[XC_PSI * NCOL + k] = tr->k_phase * de[k] + (k == 4 + XC_OMEGA ? 1.0 : 0.0);
-        jac[XC_OMEGA * NCOL + k] = tr->k_freq * de[k];
+        jac[XC_OMEGA * NCOL + k] = slope * de[k];
     }
 }
 

@@ -31,13 +31,15 @@ typedef struct {
     double kp;                /* N m/rad, PD stiffness on q - q_ref */
     double kd;                /* N m s/rad, PD damping on q' - q_ref' */
     double k_phase;           /* 1/s, phase coupling of the oscillator */
-    double k_freq;            /* 1/s^2, frequency adaptation */
+    double k_freq;            /* 1/s^2, frequency adaptation (its slope at the gait) */
+    double freq_rate_max;     /* rad/s^2, bound of the adaptation rate |omega_c'| (0: none) */
     double amp_floor;         /* rad, floor of the measured phase radius (near rest) */
 } dyn_tracker;
 
 /* Default gains: PD about as stiff as the gait mode itself (J omega^2 = 349 N m/rad on the
- * nominal model; at steady state it carries almost no torque, the feed-forward does), and
- * an overdamped phase loop s^2 + k_phase s + k_freq with time constants 0.15 s and 0.85 s. */
+ * nominal model; at steady state it carries almost no torque, the feed-forward does), a
+ * weak phase coupling and a strong frequency adaptation whose rate is bounded by
+ * 0.05 omega_ref^2 (see dyn_track.c for why). */
 void dyn_tracker_defaults(dyn_tracker *tr, const dyn_model *design, const double z[2],
                           double omega_ref, double alpha);
 

@@ -1,7 +1,9 @@
 /* The pipeline on the built-in library against the targets of the simulation and control
  * issue: omega_nl against omega_opt and amp_nl against alpha (two independent routes to the
- * natural gait: simulation of the exact model, optimisation of the smoothed one), and the
- * entrainment controller's start, push and mismatch scenarios. */
+ * natural gait: simulation of the exact model, optimisation of the smoothed one), the
+ * entrainment controller's start, push and mismatch scenarios, and its convergence: the
+ * slowest Floquet multiplier of the tracked gait and the period of each cycle of the start
+ * scenario (from <gait>_track_cycles.csv) against T_opt. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -64,6 +66,25 @@ static void test_builtin_targets(void **state)
         assert_non_null(fgets(line, sizeof line, f));
         assert_string_equal(line, "t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c\n");
         fclose(f);
+        /* Issue 12: the entrainment loop contracts at least by half a cycle, and from the
+         * 10th cycle of the start on every period is within 0.2 % of T_opt. */
+        assert_true(r.floquet_track_max <= 0.5);
+        snprintf(path, sizeof path, "%s/%s_track_cycles.csv", dir, cfg.gaits[i].name);
+        f = fopen(path, "r");
+        assert_non_null(f);
+        assert_non_null(fgets(line, sizeof line, f));
+        int cycle, late = 0;
+        double t0, period, worst = 0.0;
+        while (fscanf(f, "%d,%lf,%lf,%*f,%*f", &cycle, &t0, &period) == 3)
+            if (cycle >= 9) {
+                worst = fmax(worst, fabs(period - r.T_opt) / r.T_opt);
+                late++;
+            }
+        fclose(f);
+        printf("%-10s floquet_track_max %.4f, periods of cycles 10 to %d within %.2e of T_opt\n",
+               cfg.gaits[i].name, r.floquet_track_max, late + 9, worst);
+        assert_true(late >= 20);
+        assert_true(worst <= 0.002);
         dsg_remove_gait_outputs(dir, cfg.gaits[i].name);
     }
     dsg_config_free(&cfg);
@@ -84,7 +105,7 @@ static void simulate_gait(const dsg_config *cfg, int gi, const ocp_result *res, 
 static void assert_close(const char *gait, const char *what, double a, double b, double scale,
                          double rtol)
 {
-    double d = fabs(a - b) / fmax(fmax(fabs(a), fabs(b)), scale);
+    double d = a == b ? 0.0 : fabs(a - b) / fmax(fmax(fabs(a), fabs(b)), scale); /* 0 and 0 */
     printf("  %-10s %-22s bdf %.12g erk %.12g rel %.1e\n", gait, what, a, b, d);
     if (!(d <= rtol))
         fail_msg("%s %s: bdf %.12g and erk %.12g differ by %.2e relative", gait, what, a, b, d);

@@ -121,10 +121,11 @@ static void test_finds_the_frequency(void **state)
            settled, P, T, last[10], f.ref.w, e);
     assert_true(settled >= 0 && settled < 15);
     assert_true(run.err_rms[0] > 0.0);
-    /* Strong PD lets the plant follow almost any rate, so the frequency converges slowly:
-     * from 8 % to 1e-4 in 40 cycles is what the phase loop must at least do. */
-    assert_true(fabs(P - T) / T < 1e-4);
-    assert_true(fabs(last[10] - f.ref.w) / f.ref.w < 1e-4);
+    /* Strong PD lets the plant follow almost any rate, so the phase lead hardly sees a
+     * frequency error: from 8 % to 1e-6 in 40 cycles needs the strong frequency adaptation
+     * (a loop whose slowest multiplier is 0.8 a cycle gets to 1e-4). */
+    assert_true(fabs(P - T) / T < 1e-6);
+    assert_true(fabs(last[10] - f.ref.w) / f.ref.w < 1e-6);
     assert_true(e < 1e-5);
     dyn_track_run_free(&run);
 }
