@@ -120,20 +120,22 @@ static void root_gradient(int n, int r, double *grad)
 /* Carries the sensitivities across an event: the modes switch, and for every contact root
  * found the field's jump enters through the saltation matrix (identity where the field is
  * continuous: the contact and saturation boundaries of (2)). */
-static int cross_event(sens_ctx *c, double t, double *x, const int *found, int saltation,
-                       N_Vector *yS)
+static void cross_event(sens_ctx *c, double t, double *x, const int *found, int saltation,
+                        N_Vector *yS)
 {
     int n = c->modes.n;
     double f_minus[DYN_SIM_NX], f_plus[DYN_SIM_NX], grad[DYN_SIM_NX];
     double S[DYN_SIM_NX * DYN_SIM_NX];
     dyn_sim_modes_field(&c->modes, t, x, f_minus, NULL);
-    /* A leg that sticks (SPEC 9.4) has its velocity reset: a different map, not handled
-     * here. */
-    if (dyn_sim_modes_update(&c->modes, t, x, found) > 0)
-        return -1;
+    /* A leg that sticks (SPEC 9.4) enters the Filippov field, which holds q_i' = 0: with it
+     * as f+ the saltation of q_i' = 0 leaves every sensitivity tangent to that surface (and
+     * its velocity reset moves x by the tolerance only). It leaves the mode where the
+     * share c reaches 0 or 1, where the Filippov field is the one it leaves into: no jump
+     * (q_i'' = 0 before, so the saltation below is skipped). */
+    dyn_sim_modes_update(&c->modes, t, x, found);
     dyn_sim_modes_field(&c->modes, t, x, f_plus, NULL);
     if (!saltation)
-        return 0;
+        return;
     /* Simultaneous roots are crossed one after the other through the same jump; only the
      * first takes it (the field has jumped once). */
     for (int r = 0; r < DYN_ROOT_GAIT; r++) {
@@ -149,7 +151,6 @@ static int cross_event(sens_ctx *c, double t, double *x, const int *found, int s
         apply(n, S, yS);
         memcpy(f_minus, f_plus, sizeof f_plus);
     }
-    return 0;
 }
 
 /* Multiplies every sensitivity by S. */
@@ -266,7 +267,7 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
     }
     if (!rc && n_bp && bp[0] < T)
         rc = check(CVodeSetStopTime(cv, bp[0]), "CVodeSetStopTime", err, errlen);
-    double t = 0.0;
+    double t = 0.0, stuck_since[2] = {0.0, 0.0};
     long steps = 0, rhs = 0, jac = 0;
     st->status = DYN_SIM_OK;
     while (!rc && t < T) {
@@ -303,10 +304,13 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
         double *x = N_VGetArrayPointer(y);
         if (found[DYN_ROOT_CTRL] && o->ctrl_root_jumps)
             cross_ctrl_event(&c, t, x, o->saltation, yS);
-        if (cross_event(&c, t, x, found, o->saltation, yS)) {
-            st->status = DYN_SIM_SLIDING;
-            snprintf(err, errlen, "a leg sticks at t = %g", t);
-            break;
+        const int was[2] = {c.modes.stuck[0], c.modes.stuck[1]};
+        cross_event(&c, t, x, found, o->saltation, yS);
+        for (int i = 0; i < 2; i++) {
+            if (!was[i] && c.modes.stuck[i])
+                stuck_since[i] = t;
+            else if (was[i] && !c.modes.stuck[i])
+                st->stuck_time[i] += t - stuck_since[i];
         }
         long s1 = 0, r1 = 0, j1 = 0;
         CVodeGetNumSteps(cv, &s1);
@@ -340,6 +344,9 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
         st->rhs_evals = rhs + r1;
         st->jac_evals = jac + j1;
         st->t_end = t;
+        for (int i = 0; i < 2; i++)
+            if (c.modes.stuck[i])
+                st->stuck_time[i] += t - stuck_since[i];
         memcpy(st->x_end, x, 4 * sizeof *x);
         memcpy(st->xc_end, x + 4, (size_t)s->n_ctrl * sizeof *x);
     }

@@ -28,9 +28,10 @@ dyn_monodromy_options dyn_monodromy_options_default(void);
  * states: plant then controller), by CVODES forward sensitivities. The ends of the
  * disturbance window are restarts (a field that jumps in time); on_ctrl_root is never
  * called (the loop must not change at its events); x_end receives the
- * state at T (may be NULL) and stats the counters. Returns 0 (stats->status says whether
- * the simulation ran through: a leg that sticks is DYN_SIM_SLIDING), or -1 with a message
- * when the solver cannot be set up. */
+ * state at T (may be NULL) and stats the counters and each leg's stuck time (a leg may stick:
+ * the saltation into the Filippov field, none out of it). Returns 0 (stats->status says
+ * whether the simulation ran through), or -1 with a message when the solver cannot be set
+ * up. */
 int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
                   const dyn_monodromy_options *o, double *M, double *x_end, dyn_sim_stats *stats,
                   char *err, size_t errlen);

@@ -27,7 +27,9 @@ typedef struct {
     dsg_floquet fl;
 } gait;
 
-static gait *gait_load(const char *yaml, int gi)
+/* Gait gi of yaml, solved; its plant's contact force scaled by force_scale (1: the design
+ * plant) for the orbits. */
+static gait *gait_load_on(const char *yaml, int gi, double force_scale)
 {
     gait *g = calloc(1, sizeof *g);
     if (g)
@@ -43,6 +45,10 @@ static gait *gait_load(const char *yaml, int gi)
         strcmp(g->opt.status_text, "ok") != 0)
         return NULL;
     dsg_natural_gait(&g->cfg, gi, &g->row);
+    dyn_contact *ct = &g->cfg.gaits[gi].contact;
+    if (force_scale != 1.0 && dyn_contact_walking(ct->alpha, force_scale * ct->F_max, ct->gamma,
+                                                  ct->leg_length, ct, err, sizeof err))
+        return NULL;
     if (dsg_floquet_gait(&g->cfg, gi, &g->opt, &g->row, &g->fl))
         return NULL;
     for (int k = 0; k < DSG_FLOQUET_CYCLES; k++) {
@@ -54,6 +60,11 @@ static gait *gait_load(const char *yaml, int gi)
         printf("\n");
     }
     return g;
+}
+
+static gait *gait_load(const char *yaml, int gi)
+{
+    return gait_load_on(yaml, gi, 1.0);
 }
 
 static void gait_free(gait *g)
@@ -82,6 +93,13 @@ static int setup_walk(void **state)
     return (*state = gait_load(walk_yaml, 0)) ? 0 : -1;
 }
 
+/* Walking on a plant whose contact force is 20 % above the design's (the mismatch
+ * scenario's): the orbits turn away from the contact boundary. */
+static int setup_walk_stronger(void **state)
+{
+    return (*state = gait_load_on(walk_yaml, 0, 1.2)) ? 0 : -1;
+}
+
 static int setup_jog(void **state)
 {
     return (*state = gait_load(jog_yaml, 1)) ? 0 : -1;
@@ -106,65 +124,135 @@ static double rel_diff(int n, const double *A, const double *B)
 
 enum { NX2 = DYN_SIM_NX * DYN_SIM_NX };
 static const double FD_STEP = 1e-5;
+static const double FD_AGREE = 1e-5; /* largest relative difference of the two monodromies */
 
-/* How close the orbit's turning points come to a contact or saturation boundary (rad):
- * where a central difference of that size straddles the kink, finite differences measure
- * neither side's derivative. Leg 1's turning points (the legs swap on the orbit). */
-static double grazing_margin(const gait *g, int k)
+/* One period from x: the state at its end, and on which side of the contact and saturation
+ * boundaries each turning point of leg 1 lies, as bits (the legs swap on the orbit: leg
+ * 2's turns are leg 1's half a period on). Returns the number of turns, or -1. */
+static int period_sides(const dyn_sim_setup *s, const double *x, double T, double *x_end,
+                        unsigned long *sides, double *margin)
 {
-    const dyn_floquet *c = &g->fl.cycle[k];
-    const dyn_contact *ct = &g->cfg.gaits[g->gi].contact;
-    dyn_sim_setup q = g->fl.setup[k];
-    memcpy(q.ctrl_x0, c->x0 + 4, (size_t)(c->n - 4) * sizeof(double));
+    dyn_sim_setup c = *s;
+    const dyn_contact *ct = s->contact;
+    int n = 4 + s->n_ctrl;
+    memcpy(c.ctrl_x0, x + 4, (size_t)s->n_ctrl * sizeof *x);
     dyn_sim_log log = {0};
     dyn_sim_stats st;
     char err[200];
-    double m = INFINITY;
-    if (ct->type != DYN_GAIT_FREE && dyn_simulate(&q, c->x0, c->T, &log, &st, err, sizeof err) == 0)
-        for (int j = 0; j < log.n_turns; j++) {
-            m = fmin(m, fabs(fabs(log.turn_q1[j]) - ct->x_contact));
-            if (ct->x_sat > 0.0)
-                m = fmin(m, fabs(fabs(log.turn_q1[j]) - ct->x_sat));
+    int turns = -1;
+    *sides = 0;
+    if (dyn_simulate(&c, x, T, &log, &st, err, sizeof err) == 0 && st.status == DYN_SIM_OK) {
+        memcpy(x_end, st.x_end, 4 * sizeof *x_end);
+        memcpy(x_end + 4, st.xc_end, (size_t)(n - 4) * sizeof *x_end);
+        turns = log.n_turns;
+        if (margin)
+            for (int j = 0; ct->type != DYN_GAIT_FREE && j < log.n_turns; j++) {
+                *margin = fmin(*margin, fabs(fabs(log.turn_q1[j]) - ct->x_contact));
+                if (ct->x_sat > 0.0)
+                    *margin = fmin(*margin, fabs(fabs(log.turn_q1[j]) - ct->x_sat));
+            }
+        for (int j = 0; ct->type != DYN_GAIT_FREE && j < log.n_turns && j < 16; j++) {
+            double a = fabs(log.turn_q1[j]);
+            *sides |= (unsigned long)(a < ct->x_contact) << (2 * j);
+            *sides |= (unsigned long)(ct->x_sat > 0.0 && a < ct->x_sat) << (2 * j + 1);
         }
+    }
     dyn_sim_log_free(&log);
-    return m;
+    return turns;
+}
+
+/* The point of cycle k where the comparison starts: an autonomous loop's orbit point is a
+ * turning point (q' = 0, psi = pi), where a perturbation decides whether the turn falls in
+ * the period; an eighth of the period on, no event is near. The open loop starts there
+ * already. */
+static void base_point(const gait *g, int k, double *x)
+{
+    const dyn_floquet *c = &g->fl.cycle[k];
+    memcpy(x, c->x0, (size_t)c->n * sizeof *x);
+    unsigned long sides;
+    if (k != DSG_FLOQUET_FF)
+        assert_true(period_sides(&g->fl.setup[k], c->x0, c->T / 8.0, x, &sides, NULL) >= 0);
 }
 
 /* The monodromy of cycle k by central differences of one period (the simulator at rtol
- * 1e-12), and by sensitivities with or without the saltation matrices. */
-static void monodromies(const gait *g, int k, double *M_fd, double *M_no)
+ * 1e-12), with the largest step 1e-5 / 10^j at which the 2 n perturbed periods all turn on
+ * the same sides of the kinks: a walking orbit turns within 1e-5 rad of the contact
+ * boundary (delta = 1 puts it at the swing's extreme), and a difference that straddles it
+ * (one side turning in contact, the other beyond the boundary) measures neither side's
+ * derivative. Returns the step (0: no step keeps the sides). */
+static double monodromy_fd(const gait *g, int k, double *M_fd)
 {
     const dyn_floquet *c = &g->fl.cycle[k];
-    char err[256];
+    double x0[DYN_SIM_NX];
+    base_point(g, k, x0);
     dyn_sim_setup fd = g->fl.setup[k];
-    fd.rtol = 1e-12;
-    fd.atol = 1e-14;
-    assert_int_equal(dyn_monodromy_fd(&fd, c->x0, c->T, FD_STEP, M_fd, err, sizeof err), 0);
-    dyn_monodromy_options o = dyn_monodromy_options_default();
-    o.saltation = 0;
-    o.ctrl_root_jumps = k == DSG_FLOQUET_TRACK;
-    dyn_sim_stats st;
-    assert_int_equal(
-        dyn_monodromy(&g->fl.setup[k], c->x0, c->T, &o, M_no, NULL, &st, err, sizeof err), 0);
+    fd.rtol = 1e-13;
+    fd.atol = 1e-15;
+    int n = c->n;
+    for (double h = FD_STEP; h > 1e-9; h *= 0.1) {
+        int same = 1, turns = 0;
+        unsigned long sides = 0;
+        for (int j = 0; j < n && same; j++) {
+            double xp[DYN_SIM_NX], xm[DYN_SIM_NX], ep[DYN_SIM_NX], em[DYN_SIM_NX];
+            memcpy(xp, x0, (size_t)n * sizeof *xp);
+            memcpy(xm, x0, (size_t)n * sizeof *xm);
+            double d = h * (1.0 + fabs(x0[j]));
+            xp[j] += d;
+            xm[j] -= d;
+            unsigned long sp, sm;
+            int tp = period_sides(&fd, xp, c->T, ep, &sp, NULL),
+                tm = period_sides(&fd, xm, c->T, em, &sm, NULL);
+            if (j == 0) {
+                turns = tp;
+                sides = sp;
+            }
+            same = tp >= 0 && tp == turns && tm == turns && sp == sides && sm == sides;
+            for (int r = 0; r < n; r++)
+                M_fd[r * n + j] = (ep[r] - em[r]) / (2.0 * d);
+        }
+        if (same)
+            return h;
+    }
+    return 0.0;
 }
 
-/* Sensitivities with saltation against central differences of the whole monodromy, on
- * every cycle that stays clear of a kink by ten steps; returns how many were compared. */
-static int sensitivities_match_fd(const gait *g)
+/* Sensitivities with or without the saltation matrices. */
+static void monodromy_sens(const gait *g, int k, int saltation, double *M)
+{
+    char err[256];
+    dyn_monodromy_options o = dyn_monodromy_options_default();
+    o.saltation = saltation;
+    o.ctrl_root_jumps = k == DSG_FLOQUET_TRACK;
+    dyn_sim_stats st;
+    double x0[DYN_SIM_NX];
+    base_point(g, k, x0);
+    assert_int_equal(
+        dyn_monodromy(&g->fl.setup[k], x0, g->fl.cycle[k].T, &o, M, NULL, &st, err, sizeof err), 0);
+}
+
+enum { ALL_CYCLES = 7u, FORCED_AND_TRACKED = 1u << DSG_FLOQUET_FF | 1u << DSG_FLOQUET_TRACK };
+
+/* Sensitivities with saltation against central differences of the whole monodromy, on the
+ * cycles in the bit set; returns how many were compared. */
+static int sensitivities_match_fd(const gait *g, unsigned cycles)
 {
     int compared = 0;
     for (int k = 0; k < DSG_FLOQUET_CYCLES; k++) {
-        const dyn_floquet *c = &g->fl.cycle[k];
-        double M_fd[NX2], M_no[NX2], margin = grazing_margin(g, k);
-        monodromies(g, k, M_fd, M_no);
-        double d = rel_diff(c->n, c->M, M_fd), d0 = rel_diff(c->n, M_no, M_fd);
-        int clear = margin > 10.0 * FD_STEP;
-        printf("           %-5s vs FD %.2e, without saltation %.2e (turning %.1e rad from a "
-               "kink%s)\n",
-               dsg_floquet_cycle_names[k], d, d0, margin, clear ? "" : ": not compared");
-        if (!clear)
+        if (!(cycles & 1u << k))
             continue;
-        assert_true(d < 1e-5);
+        const dyn_floquet *c = &g->fl.cycle[k];
+        double M_fd[NX2], M_no[NX2], M[NX2];
+        double h = monodromy_fd(g, k, M_fd), margin = INFINITY, x_end[DYN_SIM_NX];
+        unsigned long sides;
+        period_sides(&g->fl.setup[k], c->x0, c->T, x_end, &sides, &margin);
+        monodromy_sens(g, k, 1, M);
+        monodromy_sens(g, k, 0, M_no);
+        double d = rel_diff(c->n, M, M_fd), d0 = rel_diff(c->n, M_no, M_fd);
+        printf("           %-5s vs FD (step %.0e) %.2e, without saltation %.2e (turning %.1e rad "
+               "from a kink)\n",
+               dsg_floquet_cycle_names[k], h, d, d0, margin);
+        assert_true(h > 0.0);
+        assert_true(d < FD_AGREE);
         compared++;
     }
     return compared;
@@ -174,34 +262,43 @@ static int sensitivities_match_fd(const gait *g)
 static void saltation_needed(const gait *g, int k)
 {
     double M_fd[NX2], M_no[NX2];
-    monodromies(g, k, M_fd, M_no);
+    assert_true(monodromy_fd(g, k, M_fd) > 0.0);
+    monodromy_sens(g, k, 0, M_no);
     double d0 = rel_diff(g->fl.cycle[k].n, M_no, M_fd);
     printf("           %-5s without saltation: %.2e from FD\n", dsg_floquet_cycle_names[k], d0);
-    assert_true(d0 > 1e-3);
+    assert_true(d0 > 10.0 * FD_AGREE);
 }
 
 static void test_free_sensitivities_match_fd(void **state)
 {
-    assert_int_equal(sensitivities_match_fd(*state), 3);
+    assert_int_equal(sensitivities_match_fd(*state, ALL_CYCLES), 3);
 }
 
-/* Walking: the open-loop and tracked orbits turn within 1e-5 rad of the contact boundary
- * (delta = 1 puts it at the swing's extreme), so only the natural oscillation (0.03 rad
- * beyond it) is clear of the kink for finite differences; there the contact switch at
- * q_i' = 0 makes the field jump. */
 static void test_walking_sensitivities_match_fd(void **state)
 {
-    assert_true(sensitivities_match_fd(*state) >= 1);
+    assert_int_equal(sensitivities_match_fd(*state, ALL_CYCLES), 3);
 }
 
+/* Walking: the contact switch at q_i' = 0 makes the field jump (the natural oscillation
+ * turns 0.03 rad inside the contact boundary, the tracked gait just inside it). */
 static void test_walking_needs_saltation(void **state)
 {
     saltation_needed(*state, DSG_FLOQUET_NL);
+    saltation_needed(*state, DSG_FLOQUET_TRACK);
+}
+
+/* The same walking gait and controller on a plant whose contact force is 20 % stronger:
+ * the open-loop and tracked orbits turn 1e-3 to 1e-2 rad from the contact boundary, so the
+ * comparison holds at the full step too (the natural loop has no periodic orbit there). */
+static void test_stronger_contact_sensitivities_match_fd(void **state)
+{
+    assert_int_equal(sensitivities_match_fd(*state, FORCED_AND_TRACKED), 2);
+    saltation_needed(*state, DSG_FLOQUET_TRACK);
 }
 
 static void test_jogging_sensitivities_match_fd(void **state)
 {
-    assert_int_equal(sensitivities_match_fd(*state), 3);
+    assert_int_equal(sensitivities_match_fd(*state, ALL_CYCLES), 3);
 }
 
 /* Jogging turns in flight (no jump at q_i' = 0); the tracked gait's feed-forward jumps
@@ -274,21 +371,118 @@ static void test_free_open_loop_multipliers_are_exp_lambda_T(void **state)
     assert_true(worst < 1e-8);
 }
 
+/* The weak-spring robot (leg_stiffness 60, hip_stiffness 150, F_w 200, alpha 0.5) driven
+ * by the anti-phase torque 80 sin(6 t) N m from rest: leg 1 sticks at a forward turning
+ * point (SPEC 9.4, the Filippov mode held at q_1' = 0) and the drive releases it. */
+typedef struct {
+    double t_shift; /* s, the drive's time at the simulation's t = 0 */
+} sliding_drive;
+
+static void sliding_drive_u(void *ctx, double t, const double x[4], const double *xc, double u[2],
+                            double du[2][4], double *du_c)
+{
+    (void)x;
+    (void)xc;
+    (void)du_c;
+    const sliding_drive *d = ctx;
+    u[0] = 80.0 * sin(6.0 * (t + d->t_shift));
+    u[1] = -u[0];
+    memset(du, 0, 8 * sizeof(double));
+}
+
+typedef struct {
+    dyn_model m;
+    dyn_contact c;
+    sliding_drive drive;
+    dyn_sim_setup s;
+    double x0[4], T; /* from shortly before the first stuck interval to shortly after it */
+    double t_in, t_out;
+} sliding_case;
+
+static void sliding_setup(sliding_case *k)
+{
+    dyn_physical p = dyn_physical_nominal();
+    p.leg_stiffness = 60.0;
+    p.hip_stiffness = 150.0;
+    char err[200];
+    assert_int_equal(dyn_model_from_physical(&p, &k->m, err, sizeof err), 0);
+    assert_int_equal(dyn_contact_walking(0.5, 200.0, 20000.0, 1.0, &k->c, err, sizeof err), 0);
+    k->drive.t_shift = 0.0;
+    k->s = (dyn_sim_setup){.model = &k->m,
+                           .contact = &k->c,
+                           .feedback = sliding_drive_u,
+                           .feedback_ctx = &k->drive,
+                           .rtol = 1e-13,
+                           .atol = 1e-15,
+                           .max_events = 100000};
+    dyn_sim_log log = {0};
+    dyn_sim_stats st;
+    const double rest[4] = {0.0, 0.0, 0.0, 0.0};
+    assert_int_equal(dyn_simulate(&k->s, rest, 6.0, &log, &st, err, sizeof err), 0);
+    assert_int_equal(st.status, DYN_SIM_OK);
+    assert_true(log.n_stuck >= 3);
+    k->t_in = log.stuck[1];
+    k->t_out = log.stuck[2];
+    dyn_sim_log_free(&log);
+    /* From a twentieth of a second before the leg sticks (clear of its turning point) to as
+     * long after it leaves the mode. */
+    double t0 = k->t_in - 0.05;
+    assert_true(t0 > 0.0);
+    assert_int_equal(dyn_simulate(&k->s, rest, t0, NULL, &st, err, sizeof err), 0);
+    memcpy(k->x0, st.x_end, sizeof k->x0);
+    k->drive.t_shift = t0;
+    k->T = k->t_out + 0.05 - t0;
+}
+
+/* Across a stuck interval: entering the sliding mode the saltation matrix, with the
+ * Filippov field after the switch, zeroes the stuck leg's velocity sensitivity; leaving it
+ * at c = 0 or 1 the field is continuous. Sensitivities against central differences of the
+ * flow map (the perturbed runs stick and leave too, a little earlier or later). */
+static void test_sliding_sensitivities_match_fd(void **state)
+{
+    (void)state;
+    sliding_case k;
+    sliding_setup(&k);
+    double M[16], M_no[16], M_fd[16];
+    char err[256];
+    dyn_sim_stats st;
+    dyn_monodromy_options o = dyn_monodromy_options_default();
+    o.rtol = 1e-12;
+    o.atol = 1e-14;
+    assert_int_equal(dyn_monodromy(&k.s, k.x0, k.T, &o, M, NULL, &st, err, sizeof err), 0);
+    printf("           leg %s stuck from %.4f to %.4f s; monodromy status %s, stuck time %.4f s\n",
+           "1", k.t_in, k.t_out, dyn_sim_status_text(st.status), st.stuck_time[0]);
+    assert_int_equal(st.status, DYN_SIM_OK);
+    assert_true(fabs(st.stuck_time[0] - (k.t_out - k.t_in)) < 1e-6);
+    o.saltation = 0;
+    assert_int_equal(dyn_monodromy(&k.s, k.x0, k.T, &o, M_no, NULL, &st, err, sizeof err), 0);
+    assert_int_equal(dyn_monodromy_fd(&k.s, k.x0, k.T, FD_STEP, M_fd, err, sizeof err), 0);
+    double d = rel_diff(4, M, M_fd), d0 = rel_diff(4, M_no, M_fd);
+    printf("           through the stuck interval: vs FD %.2e, without saltation %.2e\n", d, d0);
+    assert_true(d < FD_AGREE);
+    assert_true(d0 > 10.0 * FD_AGREE);
+}
+
 int main(void)
 {
-    const struct CMUnitTest unit[] = {cmocka_unit_test(test_saltation_matrix_of_a_jump)};
+    const struct CMUnitTest unit[] = {cmocka_unit_test(test_saltation_matrix_of_a_jump),
+                                      cmocka_unit_test(test_sliding_sensitivities_match_fd)};
     const struct CMUnitTest free_tests[] = {
         cmocka_unit_test(test_free_open_loop_multipliers_are_exp_lambda_T),
         cmocka_unit_test(test_free_sensitivities_match_fd)};
     const struct CMUnitTest walk[] = {cmocka_unit_test(test_walking_sensitivities_match_fd),
                                       cmocka_unit_test(test_walking_needs_saltation),
                                       cmocka_unit_test(test_trivial_multiplier_is_one)};
+    const struct CMUnitTest walk_stronger[] = {
+        cmocka_unit_test(test_stronger_contact_sensitivities_match_fd)};
     const struct CMUnitTest jog[] = {cmocka_unit_test(test_jogging_sensitivities_match_fd),
                                      cmocka_unit_test(test_jogging_needs_saltation),
                                      cmocka_unit_test(test_trivial_multiplier_is_one)};
     int failed = cmocka_run_group_tests_name("saltation", unit, NULL, NULL);
     failed += cmocka_run_group_tests_name("free", free_tests, setup_free, teardown);
     failed += cmocka_run_group_tests_name("walking", walk, setup_walk, teardown);
+    failed += cmocka_run_group_tests_name("walking, stronger contact", walk_stronger,
+                                          setup_walk_stronger, teardown);
     failed += cmocka_run_group_tests_name("jogging", jog, setup_jog, teardown);
     return failed;
 }
