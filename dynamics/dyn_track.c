@@ -59,12 +59,26 @@ void dyn_tracker_defaults(dyn_tracker *tr, const dyn_model *design, const double
     tr->amp_floor = 0.05 * alpha;
 }
 
+/* The played-back gait at psi. Its torque jumps at psi = k pi (the step meets its mirror),
+ * and a restart there (the controller's root, dyn_track_ref_root) lands within the root
+ * finder's tolerance on either side: just below k pi the gait is taken from past the jump,
+ * so that the first step after the restart never straddles it (BDF's error test fails). */
+static void ref_at(const dyn_tracker *tr, double psi, double x_ref[4], double u_ff[2])
+{
+    const double band = 1e-10; /* rad, well above the root's tolerance, below the saltation's
+                                * 1e-9 offsets (dyn_monodromy.c) */
+    double k = ceil(psi / M_PI);
+    if (k * M_PI - psi < band)
+        psi = k * M_PI + band;
+    tr->ref(tr->ref_ctx, psi, x_ref, u_ff);
+}
+
 /* sin of the phase lead of the measured gait mode over the reference at psi: the cross
  * product of the two phase-plane points (eta, -eta'/omega), normalised. */
 static double phase_error(const dyn_tracker *tr, const double x[4], double psi, double omega_c)
 {
     double xr[4], uff[2], eta, deta, eta_r, deta_r;
-    tr->ref(tr->ref_ctx, psi, xr, uff);
+    ref_at(tr, psi, xr, uff);
     dyn_gait_coordinate(tr->design, tr->z, x, &eta, &deta);
     dyn_gait_coordinate(tr->design, tr->z, xr, &eta_r, &deta_r);
     double mx = eta, my = -deta / omega_c, rx = eta_r, ry = -deta_r / tr->omega_ref;
@@ -78,7 +92,7 @@ static void track_torque(const dyn_tracker *tr, const double x[4], double psi, d
                          double u[2])
 {
     double xr[4], uff[2];
-    tr->ref(tr->ref_ctx, psi, xr, uff);
+    ref_at(tr, psi, xr, uff);
     double rate = omega_c / tr->omega_ref;
     for (int i = 0; i < 2; i++)
         u[i] = uff[i] + tr->kp * (xr[i] - x[i]) + tr->kd * (rate * xr[2 + i] - x[2 + i]);
@@ -102,7 +116,7 @@ static void track_feedback(void *ctx, double t, const double x[4], const double 
     track_torque(tr, x, xc[XC_PSI] + h, xc[XC_OMEGA], up);
     track_torque(tr, x, xc[XC_PSI] - h, xc[XC_OMEGA], um);
     track_torque(tr, x, xc[XC_PSI], xc[XC_OMEGA], u0);
-    tr->ref(tr->ref_ctx, xc[XC_PSI], xr, uff);
+    ref_at(tr, xc[XC_PSI], xr, uff);
     for (int i = 0; i < 2; i++) {
         double fwd = (up[i] - u0[i]) / h, bwd = (u0[i] - um[i]) / h;
         int smooth = fabs(fwd - bwd) <= 1e-2 * (fabs(fwd) + fabs(bwd)) + 1e-3;
@@ -174,7 +188,7 @@ static void track_sample(void *ctx, double t, const double x[4], const double *x
     if (run->n_samples == run->cap_samples)
         return;
     double xr[4], uff[2];
-    c->tr->ref(c->tr->ref_ctx, xc[XC_PSI], xr, uff);
+    ref_at(c->tr, xc[XC_PSI], xr, uff);
     double *row = run->samples + (size_t)run->n_samples * DYN_TRACK_COLS;
     row[0] = t;
     memcpy(row + 1, x, 4 * sizeof *x);
