@@ -133,6 +133,23 @@ void dsg_put_column(FILE *f, const dsg_summary_column *c, const dsg_row *row)
         fputs(p, f);
 }
 
+void dsg_put_csv_line(FILE *f, int analysis_only, const dsg_row *row)
+{
+    const char *sep = "";
+    for (int k = 0; k < dsg_n_summary_columns; k++) {
+        const dsg_summary_column *c = &dsg_summary_columns[k];
+        if (analysis_only && !c->analysis)
+            continue;
+        fputs(sep, f);
+        if (!row)
+            fputs(c->name, f);
+        else
+            dsg_put_column(f, c, row);
+        sep = ",";
+    }
+    fputc('\n', f);
+}
+
 /* The columns with analysis set (analysis.csv), or all of them. */
 static int write_columns(const char *dir, const char *file, int analysis_only, const dsg_row *rows,
                          int n_rows, char *err, size_t errlen)
@@ -140,21 +157,8 @@ static int write_columns(const char *dir, const char *file, int analysis_only, c
     dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, file, err, errlen))
         return -1;
-    for (int i = -1; i < n_rows; i++) {
-        const char *sep = "";
-        for (int k = 0; k < dsg_n_summary_columns; k++) {
-            const dsg_summary_column *c = &dsg_summary_columns[k];
-            if (analysis_only && !c->analysis)
-                continue;
-            fputs(sep, af.f);
-            if (i < 0)
-                fputs(c->name, af.f);
-            else
-                dsg_put_column(af.f, c, &rows[i]);
-            sep = ",";
-        }
-        fputc('\n', af.f);
-    }
+    for (int i = -1; i < n_rows; i++)
+        dsg_put_csv_line(af.f, analysis_only, i < 0 ? NULL : &rows[i]);
     return dsg_afile_commit(&af, err, errlen);
 }
 
@@ -173,23 +177,24 @@ static double shift_percent(const dsg_row *r)
     return 100.0 * (r->omega_ql - r->omega_lin) / r->omega_lin;
 }
 
-void dsg_print_analysis(FILE *out, const dsg_config *cfg, const dsg_row *rows)
+void dsg_print_analysis_head(FILE *out, const dsg_config *cfg, const dsg_row *first)
 {
     fprintf(out, "library %s (%s): %d gaits\n", cfg->library, cfg->source, cfg->n_gaits);
-    if (cfg->n_gaits > 0)
+    if (first)
         fprintf(out, "linear modes: gait (anti-phase) %.6f rad/s, in-phase %.6f rad/s\n\n",
-                rows[0].omega_lin, rows[0].omega_inphase);
+                first->omega_lin, first->omega_inphase);
     fprintf(out, "%-22s %-8s %10s %12s %10s %6s %10s %10s %10s %10s %8s\n", "gait", "type",
             "F_max|F_j", "gamma", "eps", "delta", "area", "N_df", "omega_lin", "omega_ql",
             "shift%");
-    for (int i = 0; i < cfg->n_gaits; i++) {
-        const dsg_gait *g = &cfg->gaits[i];
-        const dsg_row *r = &rows[i];
-        fprintf(out, "%-22s %-8s %10.4g %12.6g %10.6f %6.3f %10.5f %10.5f %10.6f %10.6f %8.3f\n",
-                g->name, dyn_gait_type_name(g->contact.type), dyn_contact_peak_force(&g->contact),
-                g->contact.gamma, g->contact.eps, g->contact.delta, r->area, r->N_df, r->omega_lin,
-                r->omega_ql, shift_percent(r));
-    }
+}
+
+void dsg_print_analysis_row(FILE *out, const dsg_config *cfg, int gi, const dsg_row *r)
+{
+    const dsg_gait *g = &cfg->gaits[gi];
+    fprintf(out, "%-22s %-8s %10.4g %12.6g %10.6f %6.3f %10.5f %10.5f %10.6f %10.6f %8.3f\n",
+            g->name, dyn_gait_type_name(g->contact.type), dyn_contact_peak_force(&g->contact),
+            g->contact.gamma, g->contact.eps, g->contact.delta, r->area, r->N_df, r->omega_lin,
+            r->omega_ql, shift_percent(r));
 }
 
 const char *dsg_row_outcome(const dsg_row *row, char *buf, size_t len)

@@ -101,8 +101,16 @@ int dsg_write_summary(const char *dir, const dsg_row *rows, int n_rows, char *er
  * status, else "track:<track_status>" when tracking failed, else "ok". */
 const char *dsg_row_outcome(const dsg_row *row, char *buf, size_t len);
 
+/* One line of analysis.csv (analysis_only) or summary.csv: row's values, or the header
+ * when row is NULL. */
+void dsg_put_csv_line(FILE *f, int analysis_only, const dsg_row *row);
+
+/* The analysis table on a stream, line by line as its rows come: the head (the linear modes
+ * of the first gait's row, when there is one) and the row of gait gi. */
+void dsg_print_analysis_head(FILE *out, const dsg_config *cfg, const dsg_row *first);
+void dsg_print_analysis_row(FILE *out, const dsg_config *cfg, int gi, const dsg_row *row);
+
 /* Readable tables on a stream. */
-void dsg_print_analysis(FILE *out, const dsg_config *cfg, const dsg_row *rows);
 void dsg_print_summary(FILE *out, const dsg_row *rows, int n_rows);
 
 #endif

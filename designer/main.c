@@ -7,6 +7,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "dsg_analyze.h"
 #include "dsg_config.h"
 #include "dsg_design.h"
 #include "dsg_file_names.h"
@@ -182,12 +183,12 @@ static int record_run(const char *dir, const dsg_config *cfg, const dsg_run_reco
 
 /* Publishes a whole run's generation (SPEC 9.7) when every file was written, else nothing:
  * a failed write never replaces the previous results. Returns the exit status. */
-static int publish(dsg_generation *gen, const dsg_config *cfg, const dsg_row *rows,
+static int publish(dsg_generation *gen, const dsg_config *cfg, const dsg_row *rows, int n_rows,
                    const dsg_run_record *rec, int rc, int quiet)
 {
     char err[1400];
     int bad = rc == 2;
-    for (int i = 0; i < cfg->n_gaits; i++)
+    for (int i = 0; i < n_rows; i++)
         if (strncmp(rows[i].status, "io:", 3) == 0) {
             fprintf(stderr, "gaitdesign: %s: %s\n", rows[i].gait, rows[i].status + 3);
             bad = 1;
@@ -290,7 +291,9 @@ int main(int argc, char **argv)
     have_hard_stop = timer_create(CLOCK_MONOTONIC, &ev, &hard_stop) == 0;
     cfg.stop = &interrupted;
 
-    size_t n = (size_t)(cfg.n_gaits ? cfg.n_gaits : 1);
+    /* analyze streams its rows (dsg_analyze_library); a run keeps them. */
+    int analyze = strcmp(a.command, "analyze") == 0;
+    size_t n = (size_t)(cfg.n_gaits && !analyze ? cfg.n_gaits : 1);
     dsg_row *rows = calloc(n, sizeof *rows);
     int *done = calloc(n, sizeof *done), *gait_failed = calloc(n, sizeof *gait_failed);
     int *shard_of = a.n_shards ? calloc(n, sizeof *shard_of) : NULL;
@@ -312,17 +315,16 @@ int main(int argc, char **argv)
             rec.n_gaits += shard_of[i] == a.shard;
     }
     int failed = 0;
-    for (int i = 0; i < cfg.n_gaits; i++)
+    for (int i = 0; !analyze && i < cfg.n_gaits; i++)
         if (dsg_analyze_gait(&cfg, i, &rows[i]))
             failed = 1;
     int rc = 0;
-    if (strcmp(a.command, "analyze") == 0) {
-        dsg_print_analysis(stdout, &cfg, rows);
-        if (dsg_write_analysis(out, rows, cfg.n_gaits, err, sizeof err)) {
+    if (analyze) {
+        rc = dsg_analyze_library(&cfg, out, stdout, err, sizeof err);
+        if (rc < 0) {
             fprintf(stderr, "gaitdesign: %s\n", err);
             rc = 2;
         }
-        rc = rc ? rc : failed;
         rec.status = "finished";
     } else {
         /* A shared design couples its gaits: solved before they run (SPEC 9.1). */
@@ -402,7 +404,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n", dir);
         rc = 130;
     } else {
-        rc = publish(&gen, &cfg, rows, &rec, rc, a.quiet);
+        rc = publish(&gen, &cfg, rows, analyze ? 0 : cfg.n_gaits, &rec, rc, a.quiet);
     }
     free(rows);
     free(done);
