@@ -26,8 +26,17 @@ void dsg_gp_output(dsg_gp_script *s, const char *file)
     fputs("set output prefix.", s->f);
     dsg_gp_quoted(s->f, file);
     fputc('\n', s->f);
-    if (s->n < DSG_GP_MAX_FILES)
-        snprintf(s->files[s->n++], sizeof s->files[0], "%s", file);
+    if (s->n == s->cap) {
+        int cap = s->cap ? 2 * s->cap : 256;
+        void *p = realloc(s->files, (size_t)cap * sizeof s->files[0]);
+        if (!p) {
+            s->out_of_memory = 1;
+            return;
+        }
+        s->files = p;
+        s->cap = cap;
+    }
+    snprintf(s->files[s->n++], sizeof s->files[0], "%s", file);
 }
 
 void dsg_gp_multiplot(dsg_gp_script *s, const char *png, int rows, const char *title)
@@ -123,6 +132,10 @@ int dsg_gp_draw(const char *dir, const char *script, const dsg_gp_script *s, int
                 size_t errlen)
 {
     enum { MAX_PARTS = 64 };
+    if (s->out_of_memory) {
+        snprintf(err, errlen, "out of memory for the list of plots of %s/%s", dir, script);
+        return -1;
+    }
     parts = parts < 1 ? 1 : parts > MAX_PARTS ? MAX_PARTS : parts;
     char prefix[64], log[MAX_PARTS][128];
     pid_t pid[MAX_PARTS];

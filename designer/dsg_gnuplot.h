@@ -8,12 +8,11 @@
 
 #include "dsg_config.h"
 
-enum { DSG_GP_MAX_FILES = 4096 };
-
 typedef struct {
     FILE *f;                          /* the script being written */
-    char (*files)[DSG_NAME_MAX + 32]; /* what it draws, DSG_GP_MAX_FILES of them */
-    int n;
+    char (*files)[DSG_NAME_MAX + 32]; /* what it draws (n of cap; free() it) */
+    int n, cap;
+    int out_of_memory; /* the list could not grow: dsg_gp_draw refuses */
 } dsg_gp_script;
 
 /* A gnuplot single-quoted string (quotes doubled). */

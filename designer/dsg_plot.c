@@ -9,6 +9,30 @@
 #include "dsg_io.h"
 #include "dsg_outputs.h"
 
+/* Curves at most on a figure of the whole library: one gnuplot plot holds every point of its
+ * curves at once, so gnuplot's memory would grow with the library, and beyond a few dozen
+ * curves neither the key nor the curves can be read. A larger library draws every
+ * stride-th gait. */
+enum { MAX_CURVES = 24 };
+
+static int figure_stride(int curves)
+{
+    return curves > MAX_CURVES ? (curves + MAX_CURVES - 1) / MAX_CURVES : 1;
+}
+
+/* The title of a figure that draws every stride-th of n curves. */
+static void figure_title(FILE *f, const char *title, int stride, int n)
+{
+    fputs("set title ", f);
+    char t[256];
+    if (stride > 1)
+        snprintf(t, sizeof t, "%s (one gait in %d of %d)", title, stride, n);
+    else
+        snprintf(t, sizeof t, "%s", title);
+    dsg_gp_quoted(f, t);
+    fputc('\n', f);
+}
+
 /* Plotted: the gaits of this run whose cycle file it wrote (a failed solve has none). */
 static int solved(const dsg_row *r, const int *done, int i)
 {
@@ -155,12 +179,15 @@ static void script_figure1(dsg_gp_script *l, const dsg_config *cfg, const dsg_ro
               "(dashed): the walking cycles last longer\n",
               f);
         dsg_gp_output(l, "fig1a_angle.png");
-        fputs("set title 'Leg angle over one cycle of the optimal gait'\n"
-              "set xlabel 't (s)'\nset ylabel 'q1 (rad)'\nset key outside right\nplot ",
-              f);
+        int n_solved = 0;
+        for (int i = 0; i < cfg->n_gaits; i++)
+            n_solved += solved(rows, done, i);
+        int stride = figure_stride(n_solved);
+        figure_title(f, "Leg angle over one cycle of the optimal gait", stride, n_solved);
+        fputs("set xlabel 't (s)'\nset ylabel 'q1 (rad)'\nset key outside right\nplot ", f);
         int first = 1;
-        for (int i = 0; i < cfg->n_gaits; i++) {
-            if (!solved(rows, done, i))
+        for (int i = 0, j = 0; i < cfg->n_gaits; i++) {
+            if (!solved(rows, done, i) || j++ % stride != 0)
                 continue;
             char csv[DSG_NAME_MAX + 8];
             snprintf(csv, sizeof csv, "%s.csv", cfg->gaits[i].name);
@@ -179,13 +206,19 @@ static void script_figure1(dsg_gp_script *l, const dsg_config *cfg, const dsg_ro
           "(solid) with its equal-area jogging partner (dashed)\n",
           f);
     dsg_gp_output(l, "fig1b_force.png");
-    fputs("set title 'Normal contact force of the exact model (equal areas per colour)'\n"
-          "set xlabel 'q (rad)'\nset ylabel 'phi (N)'\nset key outside right\nplot ",
-          f);
+    /* Every gait with contact is a curve; a walking gait and its partners are drawn or not
+     * together, as are the unpaired jogging gaits one by one. */
+    int n_contact = 0, group = 0;
+    for (int i = 0; i < cfg->n_gaits; i++)
+        n_contact += cfg->gaits[i].contact.type != DYN_GAIT_FREE;
+    int stride = figure_stride(n_contact);
+    figure_title(f, "Normal contact force of the exact model (equal areas per colour)", stride,
+                 n_contact);
+    fputs("set xlabel 'q (rad)'\nset ylabel 'phi (N)'\nset key outside right\nplot ", f);
     int first = 1, colour = 0;
     for (int i = 0; i < cfg->n_gaits; i++) {
         const dsg_gait *g = &cfg->gaits[i];
-        if (g->contact.type != DYN_GAIT_WALKING)
+        if (g->contact.type != DYN_GAIT_WALKING || group++ % stride != 0)
             continue;
         colour++;
         for (int j = 0; j < cfg->n_gaits; j++) {
@@ -202,7 +235,7 @@ static void script_figure1(dsg_gp_script *l, const dsg_config *cfg, const dsg_ro
     for (int j = 0; j < cfg->n_gaits; j++) {
         /* Jogging gaits with their own gamma, not paired with a walking gait. */
         const dsg_gait *h = &cfg->gaits[j];
-        if (h->contact.type != DYN_GAIT_JOGGING || h->match[0])
+        if (h->contact.type != DYN_GAIT_JOGGING || h->match[0] || group++ % stride != 0)
             continue;
         fputs(first ? "" : ", \\\n     ", f);
         fprintf(f, "'contact_forces.csv' using 1:%d with lines lw 2 dt 3 title ", j + 2);
@@ -288,17 +321,21 @@ static void script_sweep(dsg_gp_script *l, const dsg_gait *g)
 static void script_resonance_library(dsg_gp_script *l, const dsg_row *rows, const int *done, int n)
 {
     FILE *f = l->f;
-    int k = dsg_output_index("_resonance.csv"), first = 1;
-    for (int i = 0; i < n; i++) {
-        if (!done[i] || !dsg_output_present(&rows[i], k, 0))
+    int k = dsg_output_index("_resonance.csv"), first = 1, n_curves = 0;
+    for (int i = 0; i < n; i++)
+        n_curves += done[i] && dsg_output_present(&rows[i], k, 0);
+    int stride = figure_stride(n_curves);
+    for (int i = 0, j = 0; i < n; i++) {
+        if (!done[i] || !dsg_output_present(&rows[i], k, 0) || j++ % stride != 0)
             continue;
         if (first) {
             fputs("\n# Resonance: every gait's curve, effort / effort_rms against "
                   "omega / omega_opt\n",
                   f);
             dsg_gp_output(l, "resonance.png");
-            fputs("set title 'Minimum effort at a fixed period, normalised by the optimum'\n"
-                  "set xlabel 'omega / omega_opt'\nset ylabel 'effort / effort_rms'\n"
+            figure_title(f, "Minimum effort at a fixed period, normalised by the optimum", stride,
+                         n_curves);
+            fputs("set xlabel 'omega / omega_opt'\nset ylabel 'effort / effort_rms'\n"
                   "set logscale y\nset key outside right\nplot ",
                   f);
         }
@@ -326,11 +363,7 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
             write_sweep(dir, cfg, rows, i, i + g->sweep_total - 1, err, errlen))
             return -1;
     }
-    dsg_gp_script l = {.files = calloc(DSG_GP_MAX_FILES, sizeof *l.files)};
-    if (!l.files) {
-        snprintf(err, errlen, "out of memory for the plot list");
-        return -1;
-    }
+    dsg_gp_script l = {0};
     dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, "plots.gp", err, errlen)) {
         free(l.files);
