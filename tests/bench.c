@@ -17,16 +17,21 @@
  * Monodromy: for the three cycles of the nominal walking and jogging gaits, the monodromy
  * by CVODES sensitivities (rtol 1e-10) against central differences of one period
  * (2 n simulations at rtol 1e-12): median CPU ms of 3 runs each and their difference.
- * Memory: peak RSS (of gaitdesign and its workers and plot processes, from wait4) of
- * `analyze` on 200 and 2,000 gaits and of `run` on 200 and 400 gaits, against 200. The run
- * library is a cheap one (10 intervals, one mesh, ERK simulations, no resonance curve).
- * `gd_bench memory` runs only these rows, `gd_bench sim` only the simulation rows. */
+ * Memory: peak RSS of `analyze` on 200 and 2,000 gaits and of `run` on 200 and 400 gaits,
+ * against 200: of the largest process of the run (wait4: gaitdesign, its workers and plot
+ * processes), of the gaitdesign process alone and of the largest gnuplot. The run library
+ * is a cheap one (10 intervals, one mesh, ERK simulations, no resonance curve or Floquet
+ * multipliers). `gd_bench memory` runs only these rows, `gd_bench sim` only the simulation
+ * rows. */
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <sys/ptrace.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -232,16 +237,67 @@ static int bench_sweeps(void)
     return st;
 }
 
-/* Runs gaitdesign COMMAND on a swept walking library of n gaits in a fresh directory.
- * Returns its peak RSS in KiB (its own, its workers' and its plot processes'), or -1. */
-static long peak_rss_kib(const char *command, int n, const char *extra, int plots, double *wall_s)
+/* gnuplot under `gd_bench rss-child LOG gnuplot ARGS...` (the PATH's gnuplot in the run
+ * with plots): runs it, appends its peak RSS in KiB to LOG and exits with its status. */
+static int rss_child(int argc, char **argv)
+{
+    if (argc < 4)
+        return 127;
+    pid_t pid = fork();
+    if (pid == 0) {
+        execv(argv[3], argv + 3);
+        _exit(127);
+    }
+    int status = 0;
+    struct rusage ru;
+    if (pid < 0 || wait4(pid, &status, 0, &ru) != pid)
+        return 127;
+    FILE *log = fopen(argv[2], "a");
+    if (log) {
+        fprintf(log, "%ld\n", ru.ru_maxrss);
+        fclose(log);
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/* VmHWM of a live (or exiting) process in KiB, or -1. */
+static long vm_hwm_kib(pid_t pid)
+{
+    char path[64], line[256];
+    snprintf(path, sizeof path, "/proc/%ld/status", (long)pid);
+    FILE *f = fopen(path, "r");
+    long kib = -1;
+    while (f && fgets(line, sizeof line, f))
+        if (strncmp(line, "VmHWM:", 6) == 0)
+            kib = strtol(line + 6, NULL, 10);
+    if (f)
+        fclose(f);
+    return kib;
+}
+
+typedef struct {
+    long all;      /* KiB, largest process of the run (wait4: gaitdesign and descendants) */
+    long parent;   /* KiB, the gaitdesign process itself (VmHWM at its exit) */
+    long gnuplot;  /* KiB, largest gnuplot process, -1 without */
+    double wall_s; /* s */
+} peak_rss;
+
+/* Runs gaitdesign COMMAND on a swept walking library of n gaits in a fresh directory and
+ * measures its peak RSS: of the whole run from wait4, of the gaitdesign process alone at its
+ * exit (traced with PTRACE_O_TRACEEXIT, its workers untraced), and of each gnuplot through
+ * a wrapper on the PATH. Returns 0, or -1. */
+static int peak_rss_kib(const char *self, const char *command, int n, const char *extra, int plots,
+                        peak_rss *out)
 {
     char dir[] = "/tmp/gd-bench-mem-XXXXXX";
     if (!mkdtemp(dir))
         return -1;
-    char cfg_path[128], out[128];
+    char cfg_path[128], out_dir[128], bin[128], log[128], wrapper[256];
     snprintf(cfg_path, sizeof cfg_path, "%s/lib.yaml", dir);
-    snprintf(out, sizeof out, "%s/out", dir);
+    snprintf(out_dir, sizeof out_dir, "%s/out", dir);
+    snprintf(bin, sizeof bin, "%s/bin", dir);
+    snprintf(log, sizeof log, "%s/gnuplot-rss.log", dir);
+    snprintf(wrapper, sizeof wrapper, "%s/gnuplot", bin);
     FILE *f = fopen(cfg_path, "w");
     if (!f)
         return -1;
@@ -253,6 +309,16 @@ static long peak_rss_kib(const char *command, int n, const char *extra, int plot
         fprintf(f, "%s%.2f", i ? ", " : "", 40.0 + 60.0 * i / n);
     fprintf(f, "]\n");
     fclose(f);
+    const char *real_gnuplot = "/usr/bin/gnuplot";
+    if (plots) {
+        FILE *w = mkdir(bin, 0755) == 0 ? fopen(wrapper, "w") : NULL;
+        if (!w)
+            return -1;
+        fprintf(w, "#!/bin/sh\nexec '%s' rss-child '%s' '%s' \"$@\"\n", self, log, real_gnuplot);
+        fclose(w);
+        if (chmod(wrapper, 0755) != 0)
+            return -1;
+    }
     struct timespec a, b;
     clock_gettime(CLOCK_MONOTONIC, &a);
     fflush(NULL);
@@ -260,37 +326,71 @@ static long peak_rss_kib(const char *command, int n, const char *extra, int plot
     if (pid == 0) {
         if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr))
             _exit(127);
-        /* Without gnuplot on the PATH the run writes the plot data and script only. */
-        if (!plots)
-            setenv("PATH", "/nonexistent", 1);
+        /* Without gnuplot on the PATH the run writes the plot data and script only; with
+         * it, the wrapper's directory comes first. */
+        char path[4096];
+        snprintf(path, sizeof path, "%s:%s", bin, getenv("PATH") ? getenv("PATH") : "/usr/bin");
+        setenv("PATH", plots ? path : "/nonexistent", 1);
+        if (ptrace(PTRACE_TRACEME, 0, NULL, NULL) != 0)
+            _exit(127);
         if (strcmp(command, "run") == 0)
-            execl(GD_GAITDESIGN, "gaitdesign", command, cfg_path, "--out", out, "--jobs", "2",
+            execl(GD_GAITDESIGN, "gaitdesign", command, cfg_path, "--out", out_dir, "--jobs", "2",
                   "--quiet", (char *)NULL);
         else
-            execl(GD_GAITDESIGN, "gaitdesign", command, cfg_path, "--out", out, "--quiet",
+            execl(GD_GAITDESIGN, "gaitdesign", command, cfg_path, "--out", out_dir, "--quiet",
                   (char *)NULL);
         _exit(127);
     }
-    int status = 0;
+    int status = 0, st = -1, started = 0;
     struct rusage ru;
-    long kib = -1;
-    if (pid > 0 && wait4(pid, &status, 0, &ru) == pid && WIFEXITED(status) &&
-        WEXITSTATUS(status) <= 1)
-        kib = ru.ru_maxrss;
+    *out = (peak_rss){-1, -1, -1, 0.0};
+    /* Stopped after exec, at its exit (VmHWM still readable), and at each signal it gets
+     * (passed on). */
+    while (pid > 0 && wait4(pid, &status, 0, &ru) == pid) {
+        if (WIFEXITED(status) || WIFSIGNALED(status)) {
+            st = WIFEXITED(status) && WEXITSTATUS(status) <= 1 ? 0 : -1;
+            out->all = ru.ru_maxrss;
+            break;
+        }
+        int sig = WSTOPSIG(status), pass = 0;
+        if (status >> 8 == (SIGTRAP | (PTRACE_EVENT_EXIT << 8)))
+            out->parent = vm_hwm_kib(pid);
+        else if (sig == SIGTRAP && !started)
+            started = ptrace(PTRACE_SETOPTIONS, pid, NULL, (void *)(long)PTRACE_O_TRACEEXIT) == 0;
+        else
+            pass = sig;
+        ptrace(PTRACE_CONT, pid, NULL, (void *)(long)pass);
+    }
     clock_gettime(CLOCK_MONOTONIC, &b);
-    *wall_s = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
+    out->wall_s = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
+    FILE *lf = plots ? fopen(log, "r") : NULL;
+    for (long kib; lf && fscanf(lf, "%ld", &kib) == 1;)
+        out->gnuplot = kib > out->gnuplot ? kib : out->gnuplot;
+    if (lf)
+        fclose(lf);
+    if (plots && out->gnuplot < 0)
+        st = -1;
     char rm[256];
     snprintf(rm, sizeof rm, "rm -rf '%s'", dir);
     if (system(rm) != 0)
         fprintf(stderr, "bench: could not remove %s\n", dir);
-    return kib;
+    return out->parent < 0 ? -1 : st;
 }
 
-static int bench_memory(void)
+static void print_mib(long kib, long base)
+{
+    if (kib < 0)
+        printf(" %8s | %5s |", "-", "");
+    else
+        printf(" %8.1f | %5.2f |", (double)kib / 1024.0,
+               base > 0 ? (double)kib / (double)base : NAN);
+}
+
+static int bench_memory(const char *self)
 {
     static const char cheap[] = "ocp: { intervals: 10, coarse_intervals: 0 }\n"
                                 "sim: { integrator: erk }\n"
-                                "analysis: { resonance: { points: 0 } }\n";
+                                "analysis: { resonance: { points: 0 }, floquet: false }\n";
     static const struct {
         const char *label, *command;
         const char *extra;
@@ -302,23 +402,28 @@ static int bench_memory(void)
                 {"run --jobs 2, no gnuplot", "run", cheap, 400, 0},
                 {"run --jobs 2, with gnuplot", "run", cheap, 200, 1},
                 {"run --jobs 2, with gnuplot", "run", cheap, 400, 1}};
-    printf("\n| memory: gaitdesign           | gaits | peak RSS MiB | vs 200 gaits | wall s |\n");
-    printf("|------------------------------|-------|--------------|--------------|--------|\n");
-    long base = 0;
+    printf("\n| memory: gaitdesign         | gaits | all, MiB | vs200 | parent   | vs200 |"
+           " gnuplot  | vs200 | wall s |\n");
+    printf("|----------------------------|-------|----------|-------|----------|-------|"
+           "----------|-------|--------|\n");
+    peak_rss base = {0, 0, 0, 0.0};
     int st = 0;
     for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
-        double wall = 0.0;
-        long kib = peak_rss_kib(rows[k].command, rows[k].n, rows[k].extra, rows[k].plots, &wall);
-        if (kib < 0) {
+        peak_rss m;
+        if (peak_rss_kib(self, rows[k].command, rows[k].n, rows[k].extra, rows[k].plots, &m)) {
             st = -1;
-            printf("| %-28s | %5d | failed       |              |        |\n", rows[k].label,
-                   rows[k].n);
+            printf("| %-26s | %5d | failed   |       |          |       |          |       |"
+                   "        |\n",
+                   rows[k].label, rows[k].n);
             continue;
         }
         if (rows[k].n == 200)
-            base = kib; /* the row before is the same command on 200 gaits */
-        printf("| %-28s | %5d | %12.1f | %12.2f | %6.1f |\n", rows[k].label, rows[k].n,
-               (double)kib / 1024.0, base ? (double)kib / (double)base : NAN, wall);
+            base = m; /* the row before is the same command on 200 gaits */
+        printf("| %-26s | %5d |", rows[k].label, rows[k].n);
+        print_mib(m.all, base.all);
+        print_mib(m.parent, base.parent);
+        print_mib(m.gnuplot, base.gnuplot);
+        printf(" %6.1f |\n", m.wall_s);
         fflush(stdout);
     }
     return st;
@@ -504,8 +609,16 @@ static int bench_monodromy(const dsg_config *cfg, int gi, dsg_row *row)
 
 int main(int argc, char **argv)
 {
+    if (argc > 1 && strcmp(argv[1], "rss-child") == 0)
+        return rss_child(argc, argv);
+    /* The wrapper runs in gnuplot's directory: this program by its absolute path. */
+    char self[4096];
+    ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (len <= 0)
+        return 2;
+    self[len] = '\0';
     if (argc > 1 && strcmp(argv[1], "memory") == 0)
-        return bench_memory() ? 1 : 0;
+        return bench_memory(self) ? 1 : 0;
     dsg_config cfg;
     char err[512];
     if (dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len, "built-in", &cfg,
@@ -564,7 +677,7 @@ sim:
     printf("|------------|-------|----|----------------------|-------------------|-----------|\n");
     for (int k = 0; k < 2; k++)
         st |= bench_monodromy(&cfg, gaits[k], &rows[k]);
-    st |= bench_memory();
+    st |= bench_memory(self);
     dsg_config_free(&cfg);
     return st ? 1 : 0;
 }
