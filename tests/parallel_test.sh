@@ -1,14 +1,33 @@
 #!/usr/bin/env bash
 # The library CONFIG as 4 shards under GNU parallel (cluster/run-parallel.sh), merged: the
-# summary must equal REF (the same library with --jobs 2; all columns but the timings).
+# summary must equal REF (the same library with --jobs 2; all columns but the timings);
+# nothing it started outlives it.
 # usage: parallel_test.sh GAITDESIGN CONFIG REF_DIR CLUSTER_DIR
 set -u
 gd=$1 cfgfile=$2 ref=$3 cluster=$4
 same=$(dirname "$0")/scale/same_summary.sh
 command -v parallel >/dev/null || { echo "SKIP: GNU parallel not installed"; exit 77; }
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-GAITDESIGN=$gd "$cluster/run-parallel.sh" "$cfgfile" "$tmp/lib" 4 2 >/dev/null 2>"$tmp/err"
+# Whatever this run starts (parallel, its shards, the merge) carries GD_PARALLEL_TEST=$tmp in
+# its environment; on any exit, and by the guard if this shell is killed outright (a ctest
+# timeout), what still runs with it is killed and $tmp removed.
+cat >"$tmp/cleanup.sh" <<'SH'
+tmp=$1 test_pid=$2
+for e in /proc/[0-9]*/environ; do
+  pid=${e#/proc/} pid=${pid%/environ}
+  [ "$pid" = "$$" ] || [ "$pid" = "$test_pid" ] && continue
+  grep -qxzF "GD_PARALLEL_TEST=$tmp" "$e" 2>/dev/null && kill -9 "$pid" 2>/dev/null
+done
+rm -rf "$tmp"
+SH
+cleanup() { [ -f "$tmp/cleanup.sh" ] && bash "$tmp/cleanup.sh" "$tmp" $$; }
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+setsid bash -c 'while kill -0 "$1" 2>/dev/null; do sleep 1; done
+  [ -f "$2/cleanup.sh" ] && bash "$2/cleanup.sh" "$2" "$1"' guard $$ "$tmp" </dev/null >/dev/null 2>&1 &
+GD_PARALLEL_TEST=$tmp GAITDESIGN=$gd "$cluster/run-parallel.sh" "$cfgfile" "$tmp/lib" 4 2 \
+  >/dev/null 2>"$tmp/err" &
+wait $!
 rc=$?
 [ $rc = 0 ] || cat "$tmp/err"
 echo "$([ $rc = 0 ] && echo ok || echo FAIL)   4 shards under GNU parallel and the merge exit 0 ($rc)"

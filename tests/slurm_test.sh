@@ -3,7 +3,7 @@
 # library CONFIG as a 4-task job array (cluster/submit-slurm.sh) with its dependent merge
 # job, whose summary must equal REF (the same library run with --jobs 2; all columns but
 # the timings). Own munge socket and free ports, so that nothing on the machine is shared;
-# every daemon started here is stopped by its pid file on any exit.
+# on any exit the jobs are cancelled and every daemon and job process started here ends.
 # usage: slurm_test.sh GAITDESIGN CONFIG REF_DIR CLUSTER_DIR
 set -u
 gd=$1 cfgfile=$2 ref=$3 cluster=$4
@@ -14,19 +14,41 @@ done
 [ "$(id -u)" = 0 ] || { echo "SKIP: the daemons run as root here"; exit 77; }
 
 s=$(mktemp -d /tmp/gd-slurm.XXXXXX)
-stop_daemons() {
-  local p pid
-  for p in slurmd slurmctld munged; do
-    [ -f "$s/$p.pid" ] || continue
-    pid=$(cat "$s/$p.pid")
-    kill "$pid" 2>/dev/null || continue
-    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    kill -9 "$pid" 2>/dev/null
+# Run on any exit, and by the guard below if this shell is killed outright (a ctest
+# timeout): the jobs cancelled, the daemons stopped by their pid files, then anything left
+# that carries this cluster's SLURM_CONF in its environment (job steps, their gaitdesign
+# processes, a daemon that did not stop) killed, and the scratch directory removed.
+cat >"$s/cleanup.sh" <<'SH'
+s=$1 test_pid=$2
+mark=SLURM_CONF=$s/slurm.conf
+if [ -f "$s/slurmctld.pid" ] && kill -0 "$(cat "$s/slurmctld.pid")" 2>/dev/null; then
+  ids=$(SLURM_CONF=$s/slurm.conf squeue -h -o %A 2>/dev/null)
+  [ -z "$ids" ] || SLURM_CONF=$s/slurm.conf scancel $ids 2>/dev/null
+  for _ in $(seq 50); do
+    [ -z "$(SLURM_CONF=$s/slurm.conf squeue -h 2>/dev/null)" ] && break
+    sleep 0.2
   done
-  rm -rf "$s"
-}
-trap stop_daemons EXIT
+fi
+for p in slurmd slurmctld munged; do
+  [ -f "$s/$p.pid" ] || continue
+  pid=$(cat "$s/$p.pid")
+  kill "$pid" 2>/dev/null || continue
+  for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+  kill -9 "$pid" 2>/dev/null
+done
+unset SLURM_CONF
+for e in /proc/[0-9]*/environ; do
+  pid=${e#/proc/} pid=${pid%/environ}
+  [ "$pid" = "$$" ] || [ "$pid" = "$test_pid" ] && continue
+  grep -qxzF "$mark" "$e" 2>/dev/null && kill -9 "$pid" 2>/dev/null
+done
+rm -rf "$s"
+SH
+cleanup() { [ -f "$s/cleanup.sh" ] && bash "$s/cleanup.sh" "$s" $$; }
+trap cleanup EXIT
 trap 'exit 1' INT TERM
+setsid bash -c 'while kill -0 "$1" 2>/dev/null; do sleep 1; done
+  [ -f "$2/cleanup.sh" ] && bash "$2/cleanup.sh" "$2" "$1"' guard $$ "$s" </dev/null >/dev/null 2>&1 &
 fails=0
 check() { # description, condition result
   if [ "$2" = 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fails=$((fails + 1)); fi
@@ -83,7 +105,10 @@ for _ in $(seq 100); do sinfo -h -o %T 2>/dev/null | grep -q idle && break; slee
 sinfo -h -o %T | grep -q idle
 check "the node is idle" $?
 
-ids=$(GAITDESIGN=$gd "$cluster/submit-slurm.sh" "$cfgfile" "$s/lib" 4 --output="$s/job-%A_%a.out")
+# A failed task cancels the merge at once (its dependency can no longer be met), so that a
+# failure empties the queue instead of waiting out the loop below.
+ids=$(GAITDESIGN=$gd "$cluster/submit-slurm.sh" "$cfgfile" "$s/lib" 4 --output="$s/job-%A_%a.out" \
+  --kill-on-invalid-dep=yes)
 check "the array and the merge job are submitted ($ids)" $?
 array=$(echo "$ids" | awk '{print $2}') merge=$(echo "$ids" | awk '{print $4}')
 for _ in $(seq 600); do [ -z "$(squeue -h 2>/dev/null)" ] && break; sleep 0.25; done
