@@ -20,9 +20,9 @@
  * Memory: peak RSS of `analyze` on 200 and 2,000 gaits and of `run` on 200 and 400 gaits,
  * against 200: of the largest process of the run (wait4: gaitdesign, its workers and plot
  * processes), of the gaitdesign process alone and of the largest gnuplot. The run library
- * is a cheap one (10 intervals, one mesh, ERK simulations, no resonance curve or Floquet
- * multipliers). `gd_bench memory` runs only these rows, `gd_bench sim` only the simulation
- * rows. */
+ * is a cheap one (10 intervals, one mesh, ERK simulations, no resonance curve, Floquet
+ * multipliers or animations). `gd_bench memory` runs only these rows, `gd_bench sim` only
+ * the simulation rows. */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -390,7 +390,8 @@ static int bench_memory(const char *self)
 {
     static const char cheap[] = "ocp: { intervals: 10, coarse_intervals: 0 }\n"
                                 "sim: { integrator: erk }\n"
-                                "analysis: { resonance: { points: 0 }, floquet: false }\n";
+                                "analysis: { resonance: { points: 0 }, floquet: false }\n"
+                                "animation: { cycles: 0 }\n";
     static const struct {
         const char *label, *command;
         const char *extra;
