@@ -352,14 +352,15 @@ static int peak_rss_kib(const char *self, const char *command, int n, const char
             out->all = ru.ru_maxrss;
             break;
         }
-        int sig = WSTOPSIG(status), pass = 0;
+        int sig = WSTOPSIG(status);
+        long pass = 0, options = PTRACE_O_TRACEEXIT;
         if (status >> 8 == (SIGTRAP | (PTRACE_EVENT_EXIT << 8)))
             out->parent = vm_hwm_kib(pid);
         else if (sig == SIGTRAP && !started)
-            started = ptrace(PTRACE_SETOPTIONS, pid, NULL, (void *)(long)PTRACE_O_TRACEEXIT) == 0;
+            started = ptrace(PTRACE_SETOPTIONS, pid, NULL, options) == 0;
         else
             pass = sig;
-        ptrace(PTRACE_CONT, pid, NULL, (void *)(long)pass);
+        ptrace(PTRACE_CONT, pid, NULL, pass);
     }
     clock_gettime(CLOCK_MONOTONIC, &b);
     out->wall_s = (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec);
