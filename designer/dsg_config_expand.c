@@ -11,7 +11,7 @@
 
 /* The keys a gait may give and its sweep: may vary, in the order names list them. */
 const dsg_cfg_sweep_key dsg_cfg_sweep_keys[] = {
-    {"alpha", SLOT(alpha), 0.0, M_PI / 2, 1, 1, "(0, pi/2)", DSG_CFG_REQUIRED},
+    {"alpha", SLOT(alpha), 1e-6, M_PI / 2, 0, 1, "[1e-6, pi/2)", DSG_CFG_REQUIRED},
     {"F_w", SLOT(F_w), 0.0, 1e9, 1, 0, NULL, DSG_CFG_PAIRED},
     {"delta", SLOT(delta), 0.0, 1.0, 1, 0, NULL, 0},
     {"gamma", SLOT(gamma), 0.0, 1e12, 1, 0, NULL, DSG_CFG_PAIRED},

@@ -268,6 +268,41 @@ static Bool cb_iter(Index alg_mod, Index iter_count, Number obj_value, Number in
     return E->halted ? FALSE : TRUE;
 }
 
+/* The NLP in units of the gait: each gait's angles divided by its alpha, velocities by
+ * alpha omega (omega_ql), torques by the torque alpha j omega^2 that moves the legs at that
+ * amplitude (j the mean of J's diagonal), each defect by the scale of the state it constrains,
+ * the objective by alpha^2 (its weighted mean over the gaits). Without contact the problem is
+ * then the same at every amplitude, and Ipopt's tolerances are relative to the gait; the
+ * parameter block has its own scale (ocp_param). */
+static int gait_scaling(const ocp_nlp *L, IpoptProblem ip)
+{
+    double *xs = malloc((size_t)L->n * sizeof *xs), *gs = malloc((size_t)L->m * sizeof *gs);
+    int st = -1;
+    if (xs && gs) {
+        double wa2 = 0.0, w = 0.0;
+        for (int s = 0; s < L->n_seg; s++) {
+            const ocp_seg *S = &L->seg[s];
+            const dyn_model *md = S->prob->model;
+            double a = S->prob->contact->alpha, om = S->prob->omega_guess;
+            double j = 0.5 * (md->J[0][0] + md->J[1][1]);
+            const double sc[OCP_NZ] = {a, a, a * om, a * om, a * j * om * om, a * j * om * om};
+            for (int p = 0; p < S->P; p++)
+                for (int i = 0; i < OCP_NZ; i++)
+                    xs[S->x0 + OCP_NZ * p + i] = 1.0 / sc[i];
+            for (int i = 0; i < 4 * S->n_blocks; i++)
+                gs[S->g0 + i] = 1.0 / sc[i % 4];
+            wa2 += S->weight * a * a;
+            w += S->weight;
+        }
+        for (int j = 0; j < L->n_par; j++)
+            xs[L->ip0 + j] = 1.0;
+        st = SetIpoptProblemScaling(ip, w / wa2, xs, gs) ? 0 : -1;
+    }
+    free(xs);
+    free(gs);
+    return st;
+}
+
 void *ocp_ipopt_create(const ocp_nlp *L, double u_max)
 {
     double *xl = malloc((size_t)L->n * sizeof *xl), *xu = malloc((size_t)L->n * sizeof *xu);
@@ -305,6 +340,10 @@ void *ocp_ipopt_create(const ocp_nlp *L, double u_max)
     free(xu);
     free(gl);
     free(gu);
+    if (ip && gait_scaling(L, ip)) {
+        FreeIpoptProblem(ip);
+        ip = NULL;
+    }
     if (ip)
         SetIntermediateCallback(ip, cb_iter);
     return ip;
@@ -318,6 +357,10 @@ void ocp_ipopt_options(void *ipv, const ocp_options *o, int stage, int max_iter)
     AddIpoptIntOption(ip, "print_level", o->print_level);
     AddIpoptStrOption(ip, "sb", "yes");
     AddIpoptStrOption(ip, "mu_strategy", "adaptive");
+    /* gait_scaling: tol and acceptable_tol then hold on the problem in units of the gait;
+     * the absolute checks on the unscaled one (constr_viol_tol 1e-4, dual_inf_tol 1,
+     * compl_inf_tol 1e-4) are looser than those at every amplitude the config allows. */
+    AddIpoptStrOption(ip, "nlp_scaling_method", "user-scaling");
     /* The least-squares multiplier estimate costs a factorization as large as an
      * iteration's and did not reduce the iteration count on any gait measured. */
     AddIpoptNumOption(ip, "constr_mult_init_max", 0.0);

@@ -77,6 +77,17 @@ for key in leg_mass leg_length gravity leg_stiffness hip_stiffness damping walki
 done
 check "$n bad numbers: each exit 2 naming file, line and key, nothing written ($bad wrong)" $bad
 
+# An amplitude below the smallest one the tool resolves (1e-6 rad) is refused; 1e-6 is not.
+sed 's/alpha: 0.4/alpha: 1e-7/' base.yaml >tiny.yaml
+"$gd" analyze tiny.yaml --out tiny_out --quiet >/dev/null 2>e.txt
+rc=$?
+line=$(grep -n 'alpha: 1e-7' tiny.yaml | head -1 | cut -d: -f1)
+check "alpha 1e-7: exit 2 ($rc) naming file, line and key" \
+  $([ $rc = 2 ] && grep -q "^gaitdesign: tiny.yaml:$line: key 'gaits\[0\].alpha': must lie in \[1e-6" e.txt && [ ! -e tiny_out ] && echo 0 || echo 1)
+sed 's/alpha: 0.4/alpha: 1e-6/' base.yaml >small.yaml
+"$gd" analyze small.yaml --out small_out --quiet >/dev/null 2>&1
+check "alpha 1e-6 is accepted ($?)" $?
+
 # Configs that cannot be read.
 "$gd" analyze nothere.yaml --quiet 2>e.txt
 rc=$?

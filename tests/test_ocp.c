@@ -106,6 +106,34 @@ static void test_free_gait_analytic(void **state)
     dsg_config_free(&fx.cfg);
 }
 
+/* The free gait's NLP is homogeneous in the amplitude (states and torques scale with alpha,
+ * the objective with alpha^2): its optimal period must not depend on alpha at all. */
+static void test_free_gait_amplitude_independent(void **state)
+{
+    (void)state;
+    static const double alphas[] = {1e-6, 1e-5, 1e-4, 1e-2, 0.1, 0.4, 1.0, 1.5};
+    double ref = NAN, worst = 0.0;
+    for (size_t i = 0; i < sizeof alphas / sizeof alphas[0]; i++) {
+        char yaml[128];
+        snprintf(yaml, sizeof yaml, "library: t\ngaits:\n  - { name: f, type: free, alpha: %g }\n",
+                 alphas[i]);
+        fixture fx;
+        assert_int_equal(load(&fx, yaml), 0);
+        ocp_result res;
+        assert_int_equal(solve(&fx, 0, fx.cfg.ocp, &res), 0);
+        if (isnan(ref))
+            ref = res.omega_opt;
+        printf("alpha %-6g omega_opt %.12f (rel %+.2e) effort/alpha %.12f %s, %d iterations\n",
+               alphas[i], res.omega_opt, (res.omega_opt - ref) / ref, res.effort_rms / alphas[i],
+               res.status_text, res.iterations);
+        assert_string_equal(res.status_text, "ok");
+        worst = fmax(worst, fabs(res.omega_opt - ref) / ref);
+        ocp_result_free(&res);
+        dsg_config_free(&fx.cfg);
+    }
+    assert_true(worst <= 1e-8);
+}
+
 static void test_mesh_convergence(void **state)
 {
     (void)state;
@@ -298,6 +326,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_free_gait_analytic),
+        cmocka_unit_test(test_free_gait_amplitude_independent),
         cmocka_unit_test(test_mesh_convergence),
         cmocka_unit_test(test_derivative_checker_walking),
         cmocka_unit_test(test_derivative_checker_jogging),
