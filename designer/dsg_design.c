@@ -204,12 +204,14 @@ int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row
     return strcmp(res->status_text, "ok") != 0;
 }
 
+const char *const dsg_design_files[] = {"design.csv", "design_gaits.csv", NULL};
+
 /* DIR/design.csv: key,value,lower,upper,at_bound per free key. */
 static int write_design_csv(const char *dir, const dsg_shared_design *s, const ocp_result *r,
                             char *err, size_t errlen)
 {
     dsg_afile af = {0};
-    if (dsg_afile_open(&af, dir, "design.csv", err, errlen))
+    if (dsg_afile_open(&af, dir, dsg_design_files[0], err, errlen))
         return -1;
     fputs("key,value,lower,upper,at_bound\n", af.f);
     for (int k = 0; k < s->n_free; k++) {
@@ -231,7 +233,7 @@ static int write_design_gaits_csv(const char *dir, const dsg_config *cfg, const 
 {
     const dsg_shared_design *s = &cfg->shared_design;
     dsg_afile af = {0};
-    if (dsg_afile_open(&af, dir, "design_gaits.csv", err, errlen))
+    if (dsg_afile_open(&af, dir, dsg_design_files[1], err, errlen))
         return -1;
     fputs("gait,period,weight,effort_design,effort_config,omega_ql_design\n", af.f);
     for (int k = 0; k < s->n_gaits; k++) {

@@ -35,4 +35,7 @@ int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row
  * be written. */
 int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, char *err, size_t errlen);
 
+/* The files a shared design writes: design.csv, design_gaits.csv (NULL-terminated). */
+extern const char *const dsg_design_files[];
+
 #endif

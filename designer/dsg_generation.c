@@ -33,8 +33,10 @@ static long lock_holder(int fd)
     return strtol(buf, NULL, 10);
 }
 
-int dsg_lock_dir(const char *dir, const char *name, int wait, const volatile sig_atomic_t *stop,
-                 char *err, size_t errlen)
+/* The lock in either mode: exclusive (a whole run, a merge: the holder's pid written in
+ * the file) or shared (the shards of one library, side by side). */
+static int lock_dir(const char *dir, const char *name, int shared, int wait,
+                    const volatile sig_atomic_t *stop, char *err, size_t errlen)
 {
     if (dsg_prepare_dir(dir, err, errlen))
         return -1;
@@ -46,7 +48,7 @@ int dsg_lock_dir(const char *dir, const char *name, int wait, const volatile sig
         return -1;
     }
     for (;;) {
-        if (flock(fd, LOCK_EX | LOCK_NB) == 0)
+        if (flock(fd, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) == 0)
             break;
         if (errno != EWOULDBLOCK && errno != EINTR) {
             snprintf(err, errlen, "cannot lock %s: %s", path, strerror(errno));
@@ -54,17 +56,25 @@ int dsg_lock_dir(const char *dir, const char *name, int wait, const volatile sig
             return -1;
         }
         if (!wait || (stop && *stop)) {
-            long pid = lock_holder(fd);
-            snprintf(err, errlen,
-                     "%s is in use by another run (pid %ld, lock %s); wait for it to end, or "
-                     "give --wait",
-                     dir, pid, path);
+            /* Held shared (it can be taken so): shards are running, no pid to name. */
+            if (!shared && flock(fd, LOCK_SH | LOCK_NB) == 0)
+                snprintf(err, errlen,
+                         "%s is in use by the shards running there (lock %s); wait for them to "
+                         "end, or give --wait",
+                         dir, path);
+            else
+                snprintf(err, errlen,
+                         "%s is in use by another run (pid %ld, lock %s); wait for it to end, "
+                         "or give --wait",
+                         dir, lock_holder(fd), path);
             close(fd);
             return -2;
         }
         struct timespec ts = {.tv_sec = 0, .tv_nsec = 100000000L};
         nanosleep(&ts, NULL);
     }
+    if (shared)
+        return fd;
     char pid[32];
     int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
     if (ftruncate(fd, 0) != 0 || pwrite(fd, pid, (size_t)n, 0) != n) {
@@ -73,6 +83,18 @@ int dsg_lock_dir(const char *dir, const char *name, int wait, const volatile sig
         return -1;
     }
     return fd;
+}
+
+int dsg_lock_dir(const char *dir, const char *name, int wait, const volatile sig_atomic_t *stop,
+                 char *err, size_t errlen)
+{
+    return lock_dir(dir, name, 0, wait, stop, err, errlen);
+}
+
+int dsg_lock_dir_shared(const char *dir, const char *name, int wait,
+                        const volatile sig_atomic_t *stop, char *err, size_t errlen)
+{
+    return lock_dir(dir, name, 1, wait, stop, err, errlen);
 }
 
 static int remove_entry(const char *path, const struct stat *sb, int type, struct FTW *ftw)

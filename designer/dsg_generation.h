@@ -24,6 +24,11 @@
 int dsg_lock_dir(const char *dir, const char *name, int wait, const volatile sig_atomic_t *stop,
                  char *err, size_t errlen);
 
+/* The same lock taken shared: the shards of a library hold DIR's lock so while they run
+ * (side by side), so that a merge or a whole run (exclusive) never runs beside one. */
+int dsg_lock_dir_shared(const char *dir, const char *name, int wait,
+                        const volatile sig_atomic_t *stop, char *err, size_t errlen);
+
 typedef struct {
     char dir[1024];   /* the output directory */
     char stage[1100]; /* where this run writes: DIR/.stage-<pid> */

@@ -1,10 +1,12 @@
 #include "dsg_merge.h"
 
+#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "dsg_design.h"
 #include "dsg_finish.h"
 #include "dsg_freq.h"
 #include "dsg_generation.h"
@@ -71,6 +73,27 @@ static int parts_idle(const char *dir, int n_shards, char *err, size_t errlen)
     return 0;
 }
 
+/* A library-level shared design's files (dsg_design_files), which every part solved and
+ * wrote alike: those of the first part that has them. */
+static int gather_design(const char *dir, int n_shards, const char *stage, char *err, size_t errlen)
+{
+    for (int f = 0; dsg_design_files[f]; f++)
+        for (int k = 0; k < n_shards; k++) {
+            char src[1400], dst[1400];
+            dsg_shard_dir(src, sizeof src, dir, k, n_shards);
+            snprintf(src + strlen(src), sizeof src - strlen(src), "/%s", dsg_design_files[f]);
+            snprintf(dst, sizeof dst, "%s/%s", stage, dsg_design_files[f]);
+            if (access(src, F_OK) != 0)
+                continue;
+            if (link(src, dst) != 0) {
+                snprintf(err, errlen, "cannot link %s to %s: %s", src, dst, strerror(errno));
+                return -1;
+            }
+            break;
+        }
+    return 0;
+}
+
 /* The per-gait files of every joined gait, from its part into the generation. */
 static int gather_files(const char *dir, const dsg_config *cfg, int n_shards, const merge_state *s,
                         const char *stage, char *err, size_t errlen)
@@ -84,8 +107,8 @@ static int gather_files(const char *dir, const dsg_config *cfg, int n_shards, co
     return 0;
 }
 
-static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg, int argc,
-                 char *const *argv)
+static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg, int wait,
+                 int argc, char *const *argv)
 {
     time_t start = time(NULL);
     int n = cfg->n_gaits ? cfg->n_gaits : 1;
@@ -103,7 +126,9 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
     }
     char err[1400];
     dsg_generation gen;
-    int lock = dsg_lock_dir(dir, DSG_LOCK_FILE, 0, NULL, err, sizeof err);
+    /* Exclusive for the whole merge: a shard (which holds DIR's lock shared) cannot start
+     * or write while the parts are joined and published. */
+    int lock = dsg_lock_dir(dir, DSG_LOCK_FILE, wait, NULL, err, sizeof err);
     if (lock < 0 || parts_idle(dir, n_shards, err, sizeof err) ||
         dsg_generation_begin(&gen, dir, err, sizeof err)) {
         fprintf(stderr, "gaitdesign: %s\n", err);
@@ -117,11 +142,12 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
     for (int i = 0; i < cfg->n_gaits; i++)
         n_failed += s.failed[i] || !s.done[i];
     dsg_print_summary(stdout, s.rows, cfg->n_gaits);
-    int rc = n_failed || n_missing ? 1 : 0;
+    int rc = n_failed || n_missing ? 1 : 0, bad = 0;
     if (gather_files(dir, cfg, n_shards, &s, gen.stage, err, sizeof err) ||
+        gather_design(dir, n_shards, gen.stage, err, sizeof err) ||
         dsg_finish_library(gen.stage, cfg, s.rows, s.done, 1, msg, err, sizeof err)) {
         fprintf(stderr, "gaitdesign: %s\n", err);
-        rc = 2;
+        bad = 1;
     }
     dsg_run_record rec = {.argc = argc,
                           .argv = argv,
@@ -134,13 +160,15 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
                           .status = n_missing ? "incomplete" : "finished",
                           .n_gaits = cfg->n_gaits,
                           .n_failed = n_failed};
-    if (rc != 2 && (dsg_write_config_copy(gen.stage, cfg, err, sizeof err) ||
-                    dsg_write_run_record(gen.stage, cfg, &rec, err, sizeof err) ||
-                    dsg_generation_publish(&gen, err, sizeof err))) {
+    if (!bad && (dsg_write_config_copy(gen.stage, cfg, err, sizeof err) ||
+                 dsg_write_run_record(gen.stage, cfg, &rec, err, sizeof err) ||
+                 dsg_generation_publish(&gen, err, sizeof err))) {
         fprintf(stderr, "gaitdesign: %s\n", err);
-        rc = 2;
+        bad = 1;
     }
-    if (rc == 2) {
+    /* A merge that could not write its results failed (1), its input was good. */
+    if (bad) {
+        rc = 1;
         dsg_generation_abandon(&gen);
         fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n", dir);
     } else if (msg) {
@@ -154,7 +182,7 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
     return rc;
 }
 
-int dsg_merge_library(const char *dir, const dsg_config *cfg, FILE *msg, int argc,
+int dsg_merge_library(const char *dir, const dsg_config *cfg, FILE *msg, int wait, int argc,
                       char *const *argv)
 {
     int n_shards;
@@ -171,7 +199,7 @@ int dsg_merge_library(const char *dir, const dsg_config *cfg, FILE *msg, int arg
                     path);
             rc = 2;
         } else {
-            rc = merge(dir, cfg, n_shards, msg, argc, argv);
+            rc = merge(dir, cfg, n_shards, msg, wait, argc, argv);
         }
     } else {
         dsg_config own;
@@ -179,7 +207,7 @@ int dsg_merge_library(const char *dir, const dsg_config *cfg, FILE *msg, int arg
             fprintf(stderr, "gaitdesign: %s\n", err);
             rc = 2;
         } else {
-            rc = merge(dir, &own, n_shards, msg, argc, argv);
+            rc = merge(dir, &own, n_shards, msg, wait, argc, argv);
             dsg_config_free(&own);
         }
     }

@@ -11,9 +11,10 @@
  * (DIR/shards/K-of-N/config.yaml). The gaits of a missing or unfinished part keep their
  * analysis and the status "shard:missing"; each such part is named on stderr. Progress
  * notes go to msg (may be NULL), the summary table to stdout. Returns the exit status of
- * SPEC 6: 0 every gait done, 1 a gait failed or a part is missing, 2 parts that cannot be
- * merged (message on stderr). argv: the command line for DIR/run.yaml. */
-int dsg_merge_library(const char *dir, const dsg_config *cfg, FILE *msg, int argc,
+ * SPEC 6: 0 every gait done, 1 a gait failed, a part is missing or the results could not be
+ * written (nothing published), 2 parts that cannot be merged or DIR in use (message on
+ * stderr). wait: for DIR's lock (--wait). argv: the command line for DIR/run.yaml. */
+int dsg_merge_library(const char *dir, const dsg_config *cfg, FILE *msg, int wait, int argc,
                       char *const *argv);
 
 #endif

@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "dsg_generation.h"
 #include "dsg_io.h"
 #include "dsg_provenance.h"
 
@@ -55,6 +56,22 @@ int dsg_shard_parse(const char *text, int *k, int *n)
 void dsg_shard_dir(char *buf, size_t len, const char *dir, int k, int n)
 {
     snprintf(buf, len, "%s/shards/%d-of-%d", dir, k, n);
+}
+
+int dsg_shard_lock(const char *dir, int k, int n, int wait, const volatile sig_atomic_t *stop,
+                   int *dir_fd, char *err, size_t errlen)
+{
+    char part[1024];
+    dsg_shard_dir(part, sizeof part, dir, k, n);
+    *dir_fd = dsg_lock_dir_shared(dir, DSG_LOCK_FILE, wait, stop, err, errlen);
+    if (*dir_fd < 0)
+        return *dir_fd;
+    int fd = dsg_lock_dir(part, DSG_LOCK_FILE, wait, stop, err, errlen);
+    if (fd < 0) {
+        close(*dir_fd);
+        *dir_fd = -1;
+    }
+    return fd;
 }
 
 int dsg_shard_begin(const char *dir, int k, int n, char *err, size_t errlen)

@@ -181,13 +181,15 @@ static int record_run(const char *dir, const dsg_config *cfg, const dsg_run_reco
     return 0;
 }
 
-/* Publishes a whole run's generation (SPEC 9.7) when every file was written, else nothing:
- * a failed write never replaces the previous results. Returns the exit status. */
+/* Publishes a whole run's generation (SPEC 9.7) when every file was written (unwritten: a
+ * file of the library was not), else nothing: a failed write never replaces the previous
+ * results, and the run failed (exit 1: SPEC 6 keeps 2 for bad input). Returns the exit
+ * status. */
 static int publish(dsg_generation *gen, const dsg_config *cfg, const dsg_row *rows, int n_rows,
-                   const dsg_run_record *rec, int rc, int quiet)
+                   const dsg_run_record *rec, int rc, int unwritten, int quiet)
 {
     char err[1400];
-    int bad = rc == 2;
+    int bad = unwritten;
     for (int i = 0; i < n_rows; i++)
         if (strncmp(rows[i].status, "io:", 3) == 0) {
             fprintf(stderr, "gaitdesign: %s: %s\n", rows[i].gait, rows[i].status + 3);
@@ -203,7 +205,7 @@ static int publish(dsg_generation *gen, const dsg_config *cfg, const dsg_row *ro
         dsg_generation_abandon(gen);
         fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n",
                 gen->dir);
-        return 2;
+        return 1;
     }
     if (!quiet)
         fprintf(stderr, "published %s (generation %ld)\n", gen->dir, gen->number);
@@ -222,7 +224,7 @@ int main(int argc, char **argv)
         return 2;
     }
     if (strcmp(a.command, "merge") == 0)
-        return dsg_merge_library(a.config, NULL, a.quiet ? NULL : stderr, argc, argv);
+        return dsg_merge_library(a.config, NULL, a.quiet ? NULL : stderr, a.wait, argc, argv);
     dsg_run_record rec = {.argc = argc,
                           .argv = argv,
                           .shard = a.shard,
@@ -257,7 +259,7 @@ int main(int argc, char **argv)
         return 2;
     }
     if (a.merge) {
-        int rc = dsg_merge_library(dir, &cfg, a.quiet ? NULL : stderr, argc, argv);
+        int rc = dsg_merge_library(dir, &cfg, a.quiet ? NULL : stderr, a.wait, argc, argv);
         dsg_config_free(&cfg);
         return rc;
     }
@@ -265,13 +267,17 @@ int main(int argc, char **argv)
     signal(SIGTERM, on_signal);
     /* A worker that has ended is an EPIPE on its pipe, handled there, not a fatal signal. */
     signal(SIGPIPE, SIG_IGN);
-    /* One run per directory: a whole run or analysis locks DIR, a shard its part (the
-     * parts of one library run side by side). */
+    /* One run per directory: a whole run or analysis locks DIR, a shard its part and DIR
+     * shared (the parts of one library run side by side, never beside a merge). */
     char rec_dir[1100];
     snprintf(rec_dir, sizeof rec_dir, "%s", dir);
     if (a.n_shards)
         dsg_shard_dir(rec_dir, sizeof rec_dir, dir, a.shard, a.n_shards);
-    int lock = dsg_lock_dir(rec_dir, DSG_LOCK_FILE, a.wait, &interrupted, err, sizeof err);
+    int dir_lock = -1;
+    int lock = a.n_shards
+                   ? dsg_shard_lock(dir, a.shard, a.n_shards, a.wait, &interrupted, &dir_lock, err,
+                                    sizeof err)
+                   : dsg_lock_dir(rec_dir, DSG_LOCK_FILE, a.wait, &interrupted, err, sizeof err);
     if (lock < 0) {
         fprintf(stderr, "gaitdesign: %s\n", interrupted ? "interrupted while waiting" : err);
         dsg_config_free(&cfg);
@@ -315,6 +321,7 @@ int main(int argc, char **argv)
             rec.n_gaits += shard_of[i] == a.shard;
     }
     int failed = 0;
+    int unwritten = 0; /* a file could not be written: nothing is published, exit 1 */
     for (int i = 0; !analyze && i < cfg.n_gaits; i++)
         if (dsg_analyze_gait(&cfg, i, &rows[i]))
             failed = 1;
@@ -323,7 +330,8 @@ int main(int argc, char **argv)
         rc = dsg_analyze_library(&cfg, out, stdout, err, sizeof err);
         if (rc < 0) {
             fprintf(stderr, "gaitdesign: %s\n", err);
-            rc = 2;
+            unwritten = 1;
+            rc = 1;
         }
         rec.status = "finished";
     } else {
@@ -337,7 +345,7 @@ int main(int argc, char **argv)
             free(gait_failed);
             free(shard_of);
             dsg_config_free(&cfg);
-            return 2;
+            return 1;
         }
         failed |= ds;
         ro.jobs = a.jobs;
@@ -360,7 +368,7 @@ int main(int argc, char **argv)
             free(gait_failed);
             free(shard_of);
             dsg_config_free(&cfg);
-            return 2;
+            return 1;
         }
         failed |= nf > 0;
         for (int i = 0; i < cfg.n_gaits; i++)
@@ -374,37 +382,37 @@ int main(int argc, char **argv)
             if (dsg_shard_save(dir, a.shard, a.n_shards, &cfg, rows, done, gait_failed, err,
                                sizeof err)) {
                 fprintf(stderr, "gaitdesign: %s\n", err);
-                rc = 2;
+                unwritten = 1;
+                rc = 1;
             } else {
                 if (!a.quiet)
                     fprintf(stderr, "wrote the rows of shard %d/%d to %s\n", a.shard, a.n_shards,
                             rec_dir);
                 rc = failed;
             }
-            rec.status = rc == 2 ? "incomplete" : "finished";
+            rec.status = unwritten ? "incomplete" : "finished";
         } else {
             dsg_print_summary(stdout, rows, cfg.n_gaits);
             int fs = dsg_finish_library(out, &cfg, rows, done, a.jobs, a.quiet ? NULL : stderr, err,
                                         sizeof err);
             if (fs) {
                 fprintf(stderr, "gaitdesign: %s\n", err);
-                rc = 2;
-            } else {
-                rc = failed;
+                unwritten = 1;
             }
-            rec.status = rc == 2 ? "incomplete" : "finished";
+            rc = failed;
+            rec.status = unwritten ? "incomplete" : "finished";
         }
     }
     rec.end = time(NULL);
     if (a.n_shards) {
         if (record_run(rec_dir, &cfg, &rec) && rc != 130)
-            rc = 2;
+            rc = 1;
     } else if (rc == 130 || interrupted) {
         dsg_generation_abandon(&gen);
         fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n", dir);
         rc = 130;
     } else {
-        rc = publish(&gen, &cfg, rows, analyze ? 0 : cfg.n_gaits, &rec, rc, a.quiet);
+        rc = publish(&gen, &cfg, rows, analyze ? 0 : cfg.n_gaits, &rec, rc, unwritten, a.quiet);
     }
     free(rows);
     free(done);
