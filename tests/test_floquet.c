@@ -189,11 +189,12 @@ static double monodromy_fd(const gait *g, int k, double *M_fd)
     fd.rtol = 1e-13;
     fd.atol = 1e-15;
     int n = c->n;
-    for (double h = FD_STEP; h > 1e-9; h *= 0.1) {
+    double h = FD_STEP;
+    for (int shrink = 0; shrink < 5; shrink++, h *= 0.1) {
         int same = 1, turns = 0;
         unsigned long sides = 0;
         for (int j = 0; j < n && same; j++) {
-            double xp[DYN_SIM_NX], xm[DYN_SIM_NX], ep[DYN_SIM_NX], em[DYN_SIM_NX];
+            double xp[DYN_SIM_NX], xm[DYN_SIM_NX], ep[DYN_SIM_NX] = {0}, em[DYN_SIM_NX] = {0};
             memcpy(xp, x0, (size_t)n * sizeof *xp);
             memcpy(xm, x0, (size_t)n * sizeof *xm);
             double d = h * (1.0 + fabs(x0[j]));
