@@ -124,6 +124,9 @@ static double rel_diff(int n, const double *A, const double *B)
 
 enum { NX2 = DYN_SIM_NX * DYN_SIM_NX };
 static const double FD_STEP = 1e-5;
+/* rad: an orbit turning closer than this to a kink grazes it, and is compared to
+ * FD_AGREE_GRAZING (still a hundred times below the error without saltation). */
+static const double GRAZING_MARGIN = 1e-4, FD_AGREE_GRAZING = 1e-4;
 static const double FD_AGREE = 1e-5; /* largest relative difference of the two monodromies */
 
 /* One period from x: the state at its end, and on which side of the contact and saturation
@@ -253,7 +256,10 @@ static int sensitivities_match_fd(const gait *g, unsigned cycles)
                "from a kink)\n",
                dsg_floquet_cycle_names[k], h, d, d0, margin);
         assert_true(h > 0.0);
-        assert_true(d < FD_AGREE);
+        /* An orbit that grazes a kink has an event time with unbounded second derivative
+         * there: central differences are only good to about h / margin. Its clear-margin
+         * twin is test_stronger_contact_sensitivities_match_fd. */
+        assert_true(d < (margin >= GRAZING_MARGIN ? FD_AGREE : FD_AGREE_GRAZING));
         compared++;
     }
     return compared;
