@@ -1,14 +1,7 @@
 #!/usr/bin/env bash
 # Command-line contract (SPEC 6, 7): exit status 2 with file, line and key for every bad
 # config; the built-in library from any directory; the paper's finding in analysis.csv.
-set -u
-gd=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-check() { # description, condition result
-  if [ "$2" = 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fails=$((fails + 1)); fi
-}
+. "$(dirname "$0")/lib.sh"
 bad() { # name, key expected in the message, yaml
   printf '%b' "$3" >"$tmp/$1.yaml"
   (cd "$tmp" && "$gd" analyze "$1.yaml" --out "$tmp/out_$1" --quiet) >"$tmp/$1.log" 2>&1
@@ -137,5 +130,4 @@ check "SIGINT: exit 130 ($rc), summary.csv intact, no temporaries ($left)" \
 grep -q "not finished:" "$tmp/int.err"
 check "SIGINT: says which gaits it did not finish" $?
 
-echo "cli: $fails failed"
-exit $((fails > 0))
+finish cli

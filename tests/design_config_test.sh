@@ -1,13 +1,6 @@
 #!/usr/bin/env bash
 # Bad design: blocks (SPEC 9.1) exit 2 with the file, the line and the key of the fault.
-set -u
-gd=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-check() { # description, condition result
-  if [ "$2" = 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fails=$((fails + 1)); fi
-}
+. "$(dirname "$0")/lib.sh"
 walk='library: x\ngaits:\n  - name: w\n    type: walking\n    alpha: 0.4\n    F_w: 100\n'
 bad() { # name, line, key path expected in the message, yaml
   printf '%b' "$4" >"$tmp/$1.yaml"
@@ -39,4 +32,4 @@ bad shared_missing_gait 7 'design.gaits\[1\].gait' \
   'library: x\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100 }\ndesign:\n  free: { leg_stiffness: [50, 200] }\n  gaits: [ { gait: w, period: 0.6 },\n           { gait: ghost, period: 0.6 } ]\n'
 bad shared_contact_key 5 'design.free.gamma' \
   'library: x\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100 }\ndesign:\n  free: { gamma: [5000, 50000] }\n  gaits: [ { gait: w, period: 0.6 } ]\n'
-exit $((fails > 0))
+finish design_config

@@ -3,17 +3,11 @@
 # single run (all columns but the timings) and to the same analysis, per-gait and plot
 # data files; a killed shard is named by the merge, which exits 1 with the rows it has; re-
 # running that shard replaces only its part and completes the library.
-set -u
-gd=$1
+. "$(dirname "$0")/lib.sh"
 cfgfile=$2
-same=$(dirname "$0")/scale/same_summary.sh
-tmp=$(mktemp -d)
-trap 'kill $bg 2>/dev/null; rm -rf "$tmp"' EXIT
+same=$tests_dir/scale/same_summary.sh
 bg=
-fails=0
-check() { # description, condition result
-  if [ "$2" = 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fails=$((fails + 1)); fi
-}
+at_exit '[ -z "$bg" ] || kill $bg 2>/dev/null'
 # The data files a merge writes besides summary.csv, compared byte for byte.
 same_data() {
   local a=$1 b=$2 f
@@ -77,4 +71,4 @@ check "merge of a directory without shards exits 2" $([ $? = 2 ] && echo 0 || ec
 "$gd" run "$cfgfile" --shard 3/3 --out "$tmp/x" >/dev/null 2>&1
 check "--shard 3/3 is bad usage (exit 2)" $([ $? = 2 ] && echo 0 || echo 1)
 
-[ $fails = 0 ] && echo "all shard checks passed" || { echo "$fails shard checks failed"; exit 1; }
+finish shard

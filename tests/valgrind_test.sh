@@ -2,11 +2,8 @@
 # valgrind memcheck on a whole `gaitdesign run` of a small library (optimiser, both
 # simulations, the controller scenarios, CSV files, plots): no memory error, no definite
 # leak. Exit 99 is valgrind's own error status.
-set -u
-gd=$1
+. "$(dirname "$0")/lib.sh"
 supp=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 cat >"$tmp/small.yaml" <<'YAML'
 library: small
 ocp: { intervals: 20 }
@@ -20,5 +17,7 @@ valgrind --quiet --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=d
   "$gd" run "$tmp/small.yaml" --out "$tmp/out" --quiet >"$tmp/stdout" 2>"$tmp/valgrind.log"
 rc=$?
 cat "$tmp/valgrind.log"
-echo "gaitdesign under valgrind: exit $rc"
-[ $rc = 0 ] && [ -s "$tmp/out/summary.csv" ] && grep -q '^walk,.*,ok,' "$tmp/out/summary.csv"
+check "gaitdesign under valgrind: no memory error, no definite leak (exit $rc)" $rc
+grep -q '^walk,.*,ok,' "$tmp/out/summary.csv"
+check "the walking gait's row is ok" $?
+finish valgrind
