@@ -56,8 +56,13 @@ check "analyze: config.yaml is the built-in configs/paper.yaml" $?
 left=$(ls -a "$tmp/elsewhere/outputs/paper-fig1c" | grep -c gd-tmp)
 check "no temporary files left ($left)" $([ "$left" = 0 ] && echo 0 || echo 1)
 
+# The runs below check the command line, not the analyses: without the stages they do not
+# look at (Floquet multipliers, animations; the resonance curve short or off), which cost
+# most of a run.
+light='analysis: { resonance: { points: 0 }, floquet: false }\nanimation: { cycles: 0 }\n'
+
 # A failed solve is a row with its status, the other gaits still run, exit status 1.
-printf 'library: f\ngaits:\n  - { name: short, type: walking, alpha: 0.4, F_w: 100, max_iter: 1 }\n  - { name: free, type: free, alpha: 0.4 }\n' >"$tmp/fail.yaml"
+printf "library: f\n$light"'gaits:\n  - { name: short, type: walking, alpha: 0.4, F_w: 100, max_iter: 1 }\n  - { name: free, type: free, alpha: 0.4 }\n' >"$tmp/fail.yaml"
 (cd "$tmp" && "$gd" run fail.yaml --out "$tmp/fail" --quiet) >"$tmp/fail.log" 2>&1
 check "a failed gait makes run exit 1" $([ $? = 1 ] && echo 0 || echo 1)
 grep -q '^short,.*,ipopt:Maximum_Iterations_Exceeded,' "$tmp/fail/summary.csv"
@@ -66,7 +71,7 @@ grep -q '^free,.*,ok,' "$tmp/fail/summary.csv"
 check "the other gait still ran" $?
 
 # Weak springs: the exact model slides; the run must finish and say so, not hang.
-printf 'library: weak\nmodel: { leg_stiffness: 0, hip_stiffness: 10 }\ngaits:\n  - { name: weak, type: walking, alpha: 0.4, F_w: 150 }\n' >"$tmp/weak.yaml"
+printf "library: weak\n$light"'model: { leg_stiffness: 0, hip_stiffness: 10 }\ngaits:\n  - { name: weak, type: walking, alpha: 0.4, F_w: 150 }\n' >"$tmp/weak.yaml"
 (cd "$tmp" && timeout 120 "$gd" run weak.yaml --out "$tmp/weak" --quiet) >"$tmp/weak.log" 2>&1
 rc=$?
 check "a sliding gait's run finishes with exit 0 or 1 ($rc)" $([ $rc = 0 ] || [ $rc = 1 ] && echo 0 || echo 1)
@@ -75,8 +80,10 @@ grep -Eq '^weak,.*,(sliding|ocp:period_at_bound),' "$tmp/weak/summary.csv"
 check "its row says why it failed" $?
 
 # --jobs 2 gives the same rows as --jobs 1, in the config's order (solve_ms, column 19,
-# is a wall time and differs from run to run).
-printf 'library: par\ngaits:\n  - { name: walk, type: walking, alpha: 0.4, F_w: 100, sweep: { F_w: [90, 110, 130] } }\n  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, match_area: walk }\n  - { name: free, type: free, alpha: 0.4 }\n' >"$tmp/par.yaml"
+# is a wall time and differs from run to run). The resonance curve is short (5 points), so
+# that its plot and its columns are there.
+par_gaits='gaits:\n  - { name: walk, type: walking, alpha: 0.4, F_w: 100, sweep: { F_w: [90, 110, 130] } }\n  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, match_area: walk }\n  - { name: free, type: free, alpha: 0.4 }\n'
+printf 'library: par\nanalysis: { resonance: { points: 5 }, floquet: false }\nanimation: { cycles: 0 }\n'"$par_gaits" >"$tmp/par.yaml"
 (cd "$tmp" && "$gd" run par.yaml --out "$tmp/j1" --jobs 1 --quiet >/dev/null 2>&1)
 r1=$?
 (cd "$tmp" && "$gd" run par.yaml --out "$tmp/j2" --jobs 2 --quiet >/dev/null 2>&1)
@@ -115,9 +122,11 @@ check "without gnuplot: exit $rc, said once ($n), data and script written" \
   $([ $rc = 0 ] && [ "$n" = 1 ] && [ -s "$tmp/ng/plots.gp" ] && [ -s "$tmp/ng/contact_forces.csv" ] && [ -s "$tmp/ng/frequencies.csv" ] && [ -s "$tmp/ng/sweep_walk.csv" ] && ! ls "$tmp/ng"/*.png >/dev/null 2>&1 && echo 0 || echo 1)
 
 # Ctrl-C: a second run interrupted by SIGINT leaves the first run's summary whole, says
-# what it did not finish, exits 130, and leaves no temporary file.
+# what it did not finish, exits 130, and leaves no temporary file. It runs the library with
+# every stage (seconds of work per gait), so that it is still at work when the signal comes.
+printf 'library: par\n'"$par_gaits" >"$tmp/par_full.yaml"
 before=$(md5sum <"$tmp/j1/summary.csv")
-(cd "$tmp" && exec "$gd" run par.yaml --out "$tmp/j1" --jobs 2 >/dev/null 2>"$tmp/int.err") &
+(cd "$tmp" && exec "$gd" run par_full.yaml --out "$tmp/j1" --jobs 2 >/dev/null 2>"$tmp/int.err") &
 pid=$!
 sleep 0.7
 kill -INT $pid

@@ -31,6 +31,9 @@ static void test_builtin_targets(void **state)
     assert_int_equal(dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
                                           "<built-in>", &cfg, err, sizeof err),
                      0);
+    /* The resonance curves are not looked at here; test_resonance and test_report check
+     * them on this library. */
+    cfg.resonance.points = 0;
     printf("%-10s %9s %9s %7s %8s %8s %8s %6s %7s %9s %s\n", "gait", "omega_nl", "omega_opt",
            "amp%", "period%", "err/a%", "effort%", "settle", "push", "mis_T", "track");
     for (int i = 0; i < cfg.n_gaits; i++) {

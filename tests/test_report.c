@@ -398,7 +398,10 @@ static void test_gifs_valid(void **state)
     }
 }
 
+/* The run in which the gait fails: a short resonance curve, no Floquet multipliers (neither
+ * is looked at here; the multipliers cost most of a run). */
 static const char two_gaits[] = "library: report-test\n"
+                                "analysis: { resonance: { points: 5 }, floquet: false }\n"
                                 "animation: { cycles: 2 }\n"
                                 "gaits:\n"
                                 "  - { name: free, type: free, alpha: 0.4 }\n"
@@ -427,7 +430,8 @@ static void test_failed_gait_marked(void **state)
     snprintf(cfg_ok, sizeof cfg_ok, "%s/failing_ok.yaml", GD_TEST_DIR);
     FILE *f = fopen(cfg_ok, "w");
     assert_non_null(f);
-    fputs("library: report-test\ngaits:\n  - { name: free, type: free, alpha: 0.4 }\n"
+    fputs("library: report-test\nanalysis: { resonance: { points: 5 } }\ngaits:\n"
+          "  - { name: free, type: free, alpha: 0.4 }\n"
           "  - { name: short, type: walking, alpha: 0.4, F_w: 100 }\n",
           f);
     fclose(f);
@@ -483,7 +487,9 @@ static void test_without_gnuplot(void **state)
     snprintf(empty, sizeof empty, "%s/empty-bin", GD_TEST_DIR);
     FILE *f = fopen(cfg, "w");
     assert_non_null(f);
-    fputs("library: report-test\ngaits:\n  - { name: free, type: free, alpha: 0.4 }\n", f);
+    fputs("library: report-test\nanalysis: { resonance: { points: 0 }, floquet: false }\n"
+          "gaits:\n  - { name: free, type: free, alpha: 0.4 }\n",
+          f);
     fclose(f);
     assert_int_equal(sh("mkdir -p '%s'", empty), 0);
     assert_int_equal(run_gaitdesign(cfg, dir, empty), 0);
