@@ -241,6 +241,11 @@ int main(int argc, char **argv)
         fprintf(stderr, "gaitdesign: %s\n", err);
         return 2;
     }
+    /* From here on every exit goes through `cleanup`, which releases what the run holds. */
+    int rc = 2;
+    dsg_row *rows = NULL;
+    int *done = NULL, *gait_failed = NULL, *shard_of = NULL;
+    dsg_generation gen = {0};
     rec.n_gaits = cfg.n_gaits;
     char dir[1024];
     if (a.out)
@@ -255,13 +260,11 @@ int main(int argc, char **argv)
                 "gaitdesign: the output directory is too long for the files of this run "
                 "(%zu characters with its longest file name; at most %zu): %.60s...\n",
                 need, sizeof((dsg_afile *)0)->tmp - 1, dir);
-        dsg_config_free(&cfg);
-        return 2;
+        goto cleanup;
     }
     if (a.merge) {
-        int rc = dsg_merge_library(dir, &cfg, a.quiet ? NULL : stderr, a.wait, argc, argv);
-        dsg_config_free(&cfg);
-        return rc;
+        rc = dsg_merge_library(dir, &cfg, a.quiet ? NULL : stderr, a.wait, argc, argv);
+        goto cleanup;
     }
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
@@ -280,16 +283,14 @@ int main(int argc, char **argv)
                    : dsg_lock_dir(rec_dir, DSG_LOCK_FILE, a.wait, &interrupted, err, sizeof err);
     if (lock < 0) {
         fprintf(stderr, "gaitdesign: %s\n", interrupted ? "interrupted while waiting" : err);
-        dsg_config_free(&cfg);
-        return interrupted ? 130 : 2;
+        rc = interrupted ? 130 : 2;
+        goto cleanup;
     }
     /* A shard writes into its part, the merge publishes; a whole run builds a generation. */
-    dsg_generation gen = {0};
     if (a.n_shards ? dsg_shard_begin(dir, a.shard, a.n_shards, err, sizeof err)
                    : dsg_generation_begin(&gen, dir, err, sizeof err)) {
         fprintf(stderr, "gaitdesign: %s\n", err);
-        dsg_config_free(&cfg);
-        return 2;
+        goto cleanup;
     }
     const char *out = a.n_shards ? rec_dir : gen.stage;
     struct sigevent ev = {.sigev_notify = SIGEV_SIGNAL, .sigev_signo = SIGALRM};
@@ -300,20 +301,16 @@ int main(int argc, char **argv)
     /* analyze streams its rows (dsg_analyze_library); a run keeps them. */
     int analyze = strcmp(a.command, "analyze") == 0;
     size_t n = (size_t)(cfg.n_gaits && !analyze ? cfg.n_gaits : 1);
-    dsg_row *rows = calloc(n, sizeof *rows);
-    int *done = calloc(n, sizeof *done), *gait_failed = calloc(n, sizeof *gait_failed);
-    int *shard_of = a.n_shards ? calloc(n, sizeof *shard_of) : NULL;
+    rows = calloc(n, sizeof *rows);
+    done = calloc(n, sizeof *done);
+    gait_failed = calloc(n, sizeof *gait_failed);
+    shard_of = a.n_shards ? calloc(n, sizeof *shard_of) : NULL;
     dsg_run_options ro = dsg_run_options_default();
     if (!rows || !done || !gait_failed || (a.n_shards && !shard_of) ||
         (shard_of && dsg_shard_of_gaits(&cfg, &ro, a.n_shards, shard_of))) {
         fprintf(stderr, "gaitdesign: out of memory\n");
         dsg_generation_abandon(&gen);
-        free(rows);
-        free(done);
-        free(gait_failed);
-        free(shard_of);
-        dsg_config_free(&cfg);
-        return 2;
+        goto cleanup;
     }
     if (shard_of) {
         rec.n_gaits = 0;
@@ -325,7 +322,7 @@ int main(int argc, char **argv)
     for (int i = 0; !analyze && i < cfg.n_gaits; i++)
         if (dsg_analyze_gait(&cfg, i, &rows[i]))
             failed = 1;
-    int rc = 0;
+    rc = 0;
     if (analyze) {
         rc = dsg_analyze_library(&cfg, out, stdout, err, sizeof err);
         if (rc < 0) {
@@ -340,12 +337,8 @@ int main(int argc, char **argv)
         if (ds < 0) {
             fprintf(stderr, "gaitdesign: %s\n", err);
             dsg_generation_abandon(&gen);
-            free(rows);
-            free(done);
-            free(gait_failed);
-            free(shard_of);
-            dsg_config_free(&cfg);
-            return 1;
+            rc = 1;
+            goto cleanup;
         }
         failed |= ds;
         ro.jobs = a.jobs;
@@ -363,12 +356,8 @@ int main(int argc, char **argv)
             if (nf == -1)
                 fprintf(stderr, "gaitdesign: %s\n", err);
             dsg_generation_abandon(&gen);
-            free(rows);
-            free(done);
-            free(gait_failed);
-            free(shard_of);
-            dsg_config_free(&cfg);
-            return 1;
+            rc = 1;
+            goto cleanup;
         }
         failed |= nf > 0;
         for (int i = 0; i < cfg.n_gaits; i++)
@@ -414,6 +403,7 @@ int main(int argc, char **argv)
     } else {
         rc = publish(&gen, &cfg, rows, analyze ? 0 : cfg.n_gaits, &rec, rc, unwritten, a.quiet);
     }
+cleanup:
     free(rows);
     free(done);
     free(gait_failed);
