@@ -81,17 +81,43 @@ void dsg_put_num(FILE *f, double v)
         fprintf(f, "%.10g", v);
 }
 
-int dsg_write_table(const char *dir, const char *file, const char *header, const double *rows,
-                    int n_rows, int n_cols, char *err, size_t errlen)
+void dsg_put_nums(FILE *f, const double *v, int n)
+{
+    for (int j = 0; j < n; j++) {
+        if (j)
+            fputc(',', f);
+        dsg_put_num(f, v[j]);
+    }
+}
+
+int dsg_write_rows(const char *dir, const char *file, const char *header, int n_rows,
+                   dsg_put_row *put_row, const void *data, char *err, size_t errlen)
 {
     dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, file, err, errlen))
         return -1;
     fprintf(af.f, "%s\n", header);
-    for (int k = 0; k < n_rows; k++)
-        for (int j = 0; j < n_cols; j++) {
-            dsg_put_num(af.f, rows[(size_t)k * n_cols + j]);
-            fputc(j + 1 < n_cols ? ',' : '\n', af.f);
-        }
+    for (int k = 0; k < n_rows; k++) {
+        put_row(af.f, k, data);
+        fputc('\n', af.f);
+    }
     return dsg_afile_commit(&af, err, errlen);
+}
+
+typedef struct {
+    const double *rows; /* row-major */
+    int n_cols;
+} number_table;
+
+static void put_number_row(FILE *f, int k, const void *data)
+{
+    const number_table *t = data;
+    dsg_put_nums(f, t->rows + (size_t)k * t->n_cols, t->n_cols);
+}
+
+int dsg_write_table(const char *dir, const char *file, const char *header, const double *rows,
+                    int n_rows, int n_cols, char *err, size_t errlen)
+{
+    const number_table t = {rows, n_cols};
+    return dsg_write_rows(dir, file, header, n_rows, put_number_row, &t, err, errlen);
 }

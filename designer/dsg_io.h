@@ -24,6 +24,17 @@ void dsg_afile_abort(dsg_afile *af);
 /* A number in a CSV file: full precision, "nan", "inf" and "-inf" spelled out. */
 void dsg_put_num(FILE *f, double v);
 
+/* n numbers (dsg_put_num) separated by commas, with no line end. */
+void dsg_put_nums(FILE *f, const double *v, int n);
+
+/* Writes row k of a table (its cells, without the line end) from the writer's data. */
+typedef void dsg_put_row(FILE *f, int k, const void *data);
+
+/* Writes DIR/FILE atomically: the header line, then n_rows rows, each by put_row and a line
+ * end. Returns 0, or -1 with a message. */
+int dsg_write_rows(const char *dir, const char *file, const char *header, int n_rows,
+                   dsg_put_row *put_row, const void *data, char *err, size_t errlen);
+
 /* Writes DIR/FILE atomically: the header line, then n_rows rows of n_cols numbers
  * (row-major). Returns 0, or -1 with a message. */
 int dsg_write_table(const char *dir, const char *file, const char *header, const double *rows,

@@ -23,12 +23,9 @@ static int write_floquet(const dsg_gait_result *r, const char *dir, const char *
         /* The nontrivial multipliers; an autonomous loop's trivial one (along the flow)
          * last, with index -1. */
         for (int j = 0; j < c->n; j++) {
+            const double v[3] = {c->re[j], c->im[j], hypot(c->re[j], c->im[j])};
             fprintf(af.f, "%s,%d,", dsg_floquet_cycle_names[k], j == c->trivial ? -1 : j);
-            dsg_put_num(af.f, c->re[j]);
-            fputc(',', af.f);
-            dsg_put_num(af.f, c->im[j]);
-            fputc(',', af.f);
-            dsg_put_num(af.f, hypot(c->re[j], c->im[j]));
+            dsg_put_nums(af.f, v, 3);
             fputc('\n', af.f);
         }
     }

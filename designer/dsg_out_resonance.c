@@ -7,26 +7,22 @@
 #include "dsg_outputs.h"
 #include "dsg_resonance.h"
 
+static void put_point(FILE *f, int k, const void *curve)
+{
+    const dsg_resonance_point *p = &((const dsg_resonance_curve *)curve)->pts[k];
+    const double v[3] = {p->omega, p->T, p->effort_rms};
+    dsg_put_nums(f, v, 3);
+    fprintf(f, ",%s,%d", p->status_text, p->iterations);
+}
+
 static int write_resonance(const dsg_gait_result *r, const char *dir, const char *file, char *err,
                            size_t errlen)
 {
     const dsg_resonance_curve *c = r->resonance;
     if (!c || c->n == 0)
         return 1;
-    dsg_afile af = {0};
-    if (dsg_afile_open(&af, dir, file, err, errlen))
-        return -1;
-    fputs("omega,T,effort_rms,status,iterations\n", af.f);
-    for (int k = 0; k < c->n; k++) {
-        const dsg_resonance_point *p = &c->pts[k];
-        dsg_put_num(af.f, p->omega);
-        fputc(',', af.f);
-        dsg_put_num(af.f, p->T);
-        fputc(',', af.f);
-        dsg_put_num(af.f, p->effort_rms);
-        fprintf(af.f, ",%s,%d\n", p->status_text, p->iterations);
-    }
-    return dsg_afile_commit(&af, err, errlen);
+    return dsg_write_rows(dir, file, "omega,T,effort_rms,status,iterations", c->n, put_point, c,
+                          err, errlen);
 }
 
 const dsg_gait_output dsg_output_resonance_csv = {

@@ -1,8 +1,6 @@
 /* The controller's start scenario: DIR/<gait>_track.csv (the samples),
  * <gait>_track_cycles.csv (cycle by cycle) and the settling plot <gait>_track.png. */
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 
 #include "dsg_io.h"
 #include "dsg_outputs.h"
@@ -22,26 +20,22 @@ const dsg_gait_output dsg_output_track_csv = {
     .caption = "the controller's start scenario, 100 samples per cycle",
     .write = write_track};
 
+static void put_cycle(FILE *f, int k, const void *track_run)
+{
+    const dyn_track_run *run = track_run;
+    const double v[5] = {k, run->cycle_start[k], run->period[k], run->err_rms[k],
+                         run->effort_rms[k]};
+    dsg_put_nums(f, v, 5);
+}
+
 static int write_cycles(const dsg_gait_result *r, const char *dir, const char *file, char *err,
                         size_t errlen)
 {
     const dyn_track_run *run = r->track;
     if (!run || run->n_cycles == 0)
         return 1;
-    double *t = malloc((size_t)run->n_cycles * 5 * sizeof *t);
-    if (!t) {
-        snprintf(err, errlen, "out of memory for %s", file);
-        return -1;
-    }
-    for (int k = 0; k < run->n_cycles; k++) {
-        const double row[5] = {k, run->cycle_start[k], run->period[k], run->err_rms[k],
-                               run->effort_rms[k]};
-        memcpy(t + 5 * k, row, sizeof row);
-    }
-    int st = dsg_write_table(dir, file, "cycle,t_start,period,err_rms,effort_rms", t, run->n_cycles,
-                             5, err, errlen);
-    free(t);
-    return st;
+    return dsg_write_rows(dir, file, "cycle,t_start,period,err_rms,effort_rms", run->n_cycles,
+                          put_cycle, run, err, errlen);
 }
 
 const dsg_gait_output dsg_output_track_cycles_csv = {
