@@ -61,8 +61,9 @@ check "no temporary files left ($left)" $([ "$left" = 0 ] && echo 0 || echo 1)
 # most of a run.
 light='analysis: { resonance: { points: 0 }, floquet: false }\nanimation: { cycles: 0 }\n'
 
-# A failed solve is a row with its status, the other gaits still run, exit status 1.
-printf "library: f\n$light"'gaits:\n  - { name: short, type: walking, alpha: 0.4, F_w: 100, max_iter: 1 }\n  - { name: free, type: free, alpha: 0.4 }\n' >"$tmp/fail.yaml"
+# A failed solve is a row with its status, the other gaits still run, exit status 1. (The
+# other gait's Floquet multipliers are kept: this is the sanitizer pass's run of them.)
+printf 'library: f\nanalysis: { resonance: { points: 0 } }\nanimation: { cycles: 0 }\ngaits:\n  - { name: short, type: walking, alpha: 0.4, F_w: 100, max_iter: 1 }\n  - { name: free, type: free, alpha: 0.4 }\n' >"$tmp/fail.yaml"
 (cd "$tmp" && "$gd" run fail.yaml --out "$tmp/fail" --quiet) >"$tmp/fail.log" 2>&1
 check "a failed gait makes run exit 1" $([ $? = 1 ] && echo 0 || echo 1)
 grep -q '^short,.*,ipopt:Maximum_Iterations_Exceeded,' "$tmp/fail/summary.csv"
