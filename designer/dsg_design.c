@@ -215,12 +215,9 @@ static int write_design_csv(const char *dir, const dsg_shared_design *s, const o
         return -1;
     fputs("key,value,lower,upper,at_bound\n", af.f);
     for (int k = 0; k < s->n_free; k++) {
+        const double v[3] = {r->free_value[k], s->free[k].lo, s->free[k].hi};
         fprintf(af.f, "%s,", ocp_key_name(s->free[k].key));
-        dsg_put_num(af.f, r->free_value[k]);
-        fputc(',', af.f);
-        dsg_put_num(af.f, s->free[k].lo);
-        fputc(',', af.f);
-        dsg_put_num(af.f, s->free[k].hi);
+        dsg_put_nums(af.f, v, 3);
         fprintf(af.f, ",%d\n", r->free_at_bound[k]);
     }
     return dsg_afile_commit(&af, err, errlen);
@@ -239,11 +236,8 @@ static int write_design_gaits_csv(const char *dir, const dsg_config *cfg, const 
     for (int k = 0; k < s->n_gaits; k++) {
         const double v[5] = {s->period[k], s->weight[k], res[k].effort_rms, effort_config[k],
                              omega_ql[k]};
-        fputs(cfg->gaits[s->gait[k]].name, af.f);
-        for (int j = 0; j < 5; j++) {
-            fputc(',', af.f);
-            dsg_put_num(af.f, v[j]);
-        }
+        fprintf(af.f, "%s,", cfg->gaits[s->gait[k]].name);
+        dsg_put_nums(af.f, v, 5);
         fputc('\n', af.f);
     }
     return dsg_afile_commit(&af, err, errlen);
