@@ -100,6 +100,10 @@ static int period_map(const dyn_sim_setup *s, const double *x0, double T, const 
     return 0;
 }
 
+/* Residual (state units) below which the period map is accurate only to its integration
+ * tolerance. */
+#define NOISE_FLOOR_RES 1e-6
+
 int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, int autonomous,
                       const double *shift, const dyn_monodromy_options *o, dyn_floquet *out,
                       char *err, size_t errlen)
@@ -142,8 +146,8 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
         }
         if (solve(m, A, d))
             break;
-        int accepted = 0;
-        for (double lam = 1.0; lam > 1e-3 && !accepted; lam *= 0.5) {
+        int accepted = 0, at_floor = 0;
+        for (double lam = 1.0; lam > 1e-3 && !accepted && !at_floor; lam *= 0.5) {
             double x1[DYN_SIM_NX], T1 = autonomous ? out->T + lam * d[n] : out->T;
             double M1[DYN_SIM_NX * DYN_SIM_NX], xe1[DYN_SIM_NX], r1[DYN_SIM_NX];
             double res1;
@@ -152,6 +156,9 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
             dyn_sim_status keep = out->status;
             if (period_map(s, x1, T1, shift, o, out, M1, xe1, r1, &res1, err, errlen))
                 return -1;
+            /* Near the orbit a full step that no longer gains a factor 4 is at the
+             * integration's noise floor: halving it would only chase that noise. */
+            at_floor = lam == 1.0 && res < NOISE_FLOOR_RES && !(res1 < 0.25 * res);
             if (out->status == DYN_SIM_OK && res1 < res) {
                 memcpy(out->x0, x1, sizeof x1);
                 out->T = T1;
@@ -163,7 +170,7 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
             }
             out->status = keep;
         }
-        if (!accepted)
+        if (!accepted || at_floor)
             break;
     }
     out->residual = res;
