@@ -12,19 +12,10 @@ tmp=$(mktemp -d)
 # its environment; on any exit, and by the guard if this shell is killed outright (a ctest
 # timeout), what still runs with it is killed and $tmp removed.
 cat >"$tmp/cleanup.sh" <<'SH'
-tmp=$1 test_pid=$2
-for e in /proc/[0-9]*/environ; do
-  pid=${e#/proc/} pid=${pid%/environ}
-  [ "$pid" = "$$" ] || [ "$pid" = "$test_pid" ] && continue
-  grep -qxzF "GD_PARALLEL_TEST=$tmp" "$e" 2>/dev/null && kill -9 "$pid" 2>/dev/null
-done
-rm -rf "$tmp"
+bash "$GD_KILL_MARKED" "GD_PARALLEL_TEST=$1" "$1" "$2"
 SH
-cleanup() { [ -f "$tmp/cleanup.sh" ] && bash "$tmp/cleanup.sh" "$tmp" $$; }
-trap cleanup EXIT
-trap 'exit 1' INT TERM
-setsid bash -c 'while kill -0 "$1" 2>/dev/null; do sleep 1; done
-  [ -f "$2/cleanup.sh" ] && bash "$2/cleanup.sh" "$2" "$1"' guard $$ "$tmp" </dev/null >/dev/null 2>&1 &
+. "$(dirname "$0")/guard.sh"
+gd_guard "$tmp"
 GD_PARALLEL_TEST=$tmp GAITDESIGN=$gd "$cluster/run-parallel.sh" "$cfgfile" "$tmp/lib" 4 2 \
   >/dev/null 2>"$tmp/err" &
 wait $!

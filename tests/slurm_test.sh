@@ -37,18 +37,10 @@ for p in slurmd slurmctld munged; do
   kill -9 "$pid" 2>/dev/null
 done
 unset SLURM_CONF
-for e in /proc/[0-9]*/environ; do
-  pid=${e#/proc/} pid=${pid%/environ}
-  [ "$pid" = "$$" ] || [ "$pid" = "$test_pid" ] && continue
-  grep -qxzF "$mark" "$e" 2>/dev/null && kill -9 "$pid" 2>/dev/null
-done
-rm -rf "$s"
+bash "$GD_KILL_MARKED" "$mark" "$s" "$test_pid"
 SH
-cleanup() { [ -f "$s/cleanup.sh" ] && bash "$s/cleanup.sh" "$s" $$; }
-trap cleanup EXIT
-trap 'exit 1' INT TERM
-setsid bash -c 'while kill -0 "$1" 2>/dev/null; do sleep 1; done
-  [ -f "$2/cleanup.sh" ] && bash "$2/cleanup.sh" "$2" "$1"' guard $$ "$s" </dev/null >/dev/null 2>&1 &
+. "$(dirname "$0")/guard.sh"
+gd_guard "$s"
 fails=0
 check() { # description, condition result
   if [ "$2" = 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fails=$((fails + 1)); fi
