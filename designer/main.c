@@ -322,7 +322,6 @@ int main(int argc, char **argv)
     for (int i = 0; !analyze && i < cfg.n_gaits; i++)
         if (dsg_analyze_gait(&cfg, i, &rows[i]))
             failed = 1;
-    rc = 0;
     if (analyze) {
         rc = dsg_analyze_library(&cfg, out, stdout, err, sizeof err);
         if (rc < 0) {
