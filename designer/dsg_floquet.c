@@ -57,7 +57,8 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
                                                 .integrator = ORBIT_INTEGRATOR,
                                                 .rtol = o.rtol,
                                                 .atol = o.atol,
-                                                .max_events = 100000};
+                                                .max_events = 100000,
+                                                .stop = cfg->stop};
     double x[DYN_SIM_NX] = {0}, u[2];
     ocp_sample(res, fl->t0, x, u);
     int st = dyn_floquet_orbit(&fl->setup[DSG_FLOQUET_FF], x, T, 0, NULL, &o,
@@ -75,7 +76,8 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
                                                     .integrator = ORBIT_INTEGRATOR,
                                                     .rtol = o.rtol,
                                                     .atol = o.atol,
-                                                    .max_events = 100000};
+                                                    .max_events = 100000,
+                                                    .stop = cfg->stop};
         st |= dyn_floquet_orbit(&fl->setup[DSG_FLOQUET_NL], x, 2.0 * M_PI / row->omega_nl, 1, NULL,
                                 &o, &fl->cycle[DSG_FLOQUET_NL], err, sizeof err);
         fl->ran[DSG_FLOQUET_NL] = 1;
@@ -90,6 +92,7 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
     dyn_sim_setup *ts = &fl->setup[DSG_FLOQUET_TRACK];
     dyn_track_setup(&fl->tracker, &g->model, &g->contact, &fl->loop, ts);
     ts->integrator = ORBIT_INTEGRATOR;
+    ts->stop = cfg->stop;
     ts->rtol = o.rtol;
     ts->atol = o.atol;
     ts->ctrl_root = dyn_track_ref_root;

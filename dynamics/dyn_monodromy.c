@@ -271,6 +271,10 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
     long steps = 0, rhs = 0, jac = 0;
     st->status = DYN_SIM_OK;
     while (!rc && t < T) {
+        if (s->stop && *s->stop) { /* a signal: checked at every event, tens of ms apart */
+            st->status = DYN_SIM_STOPPED;
+            break;
+        }
         int flag = CVode(cv, T, y, &t, CV_NORMAL);
         if (flag < 0) {
             st->status = DYN_SIM_SOLVER_ERROR;
