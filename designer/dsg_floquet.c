@@ -10,6 +10,8 @@ const char *const dsg_floquet_cycle_names[DSG_FLOQUET_CYCLES] = {"ff", "nl", "tr
 
 /* A multiplier this close to the unit circle counts as on it. */
 static const double UNIT_CIRCLE_TOL = 1e-6;
+/* Largest residual |x(T) - x0| of a found orbit, relative to its largest plant state. */
+static const double ORBIT_RESIDUAL_MAX = 1e-6;
 
 /* The optimal gait's torque as a function of time, from t0 on: no feedback. */
 static void feed_forward(void *ctx, double t, const double x[4], const double *xc, double u[2],
@@ -121,11 +123,21 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
     double *col[DSG_FLOQUET_CYCLES] = {&row->floquet_ff_max, &row->floquet_nl_max,
                                        &row->floquet_track_max};
     row->floquet_unstable[0] = '\0';
+    row->floquet_no_orbit[0] = '\0';
     for (int k = 0; k < DSG_FLOQUET_CYCLES; k++) {
         const dyn_floquet *c = &fl->cycle[k];
         if (!fl->ran[k] || c->status != DYN_SIM_OK)
             continue;
         *col[k] = c->max_modulus;
+        /* An orbit Newton did not close: said in the row, its multipliers kept. */
+        double size = 0.0;
+        for (int j = 0; j < 4; j++)
+            size = fmax(size, fabs(c->x0[j]));
+        if (!(c->residual <= ORBIT_RESIDUAL_MAX * size)) {
+            size_t len = strlen(row->floquet_no_orbit);
+            snprintf(row->floquet_no_orbit + len, sizeof row->floquet_no_orbit - len, "%s%s",
+                     len ? ";" : "", dsg_floquet_cycle_names[k]);
+        }
         /* On or outside the unit circle: said in the row, never hidden. */
         if (c->max_modulus >= 1.0 - UNIT_CIRCLE_TOL) {
             size_t len = strlen(row->floquet_unstable);

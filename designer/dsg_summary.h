@@ -59,10 +59,12 @@ typedef struct {
     double design_value[OCP_N_KEYS];
     char design_at_bound[80];
     double effort_config, design_saving;
-    /* Largest modulus of the nontrivial Floquet multipliers of each cycle (SPEC 9.3), and
-     * the cycles with one on or outside the unit circle ("ff;nl", "" when none). */
+    /* Largest modulus of the nontrivial Floquet multipliers of each cycle (SPEC 9.3), the
+     * cycles with one on or outside the unit circle ("ff;nl", "" when none), and the cycles
+     * whose orbit Newton did not close (their multipliers are those of the near-orbit). */
     double floquet_ff_max, floquet_nl_max, floquet_track_max;
     char floquet_unstable[32];
+    char floquet_no_orbit[32];
     double wall_ms;   /* wall time of the whole gait (optimiser and simulations) */
     char status[192]; /* "ok" or a short reason */
 } dsg_row;

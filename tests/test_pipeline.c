@@ -88,6 +88,26 @@ static void test_builtin_targets(void **state)
                cfg.gaits[i].name, r.floquet_track_max, late + 9, worst);
         assert_true(late >= 20);
         assert_true(worst <= 0.002);
+        /* An orbit the row claims found is periodic: its trivial multiplier (index -1 of
+         * an autonomous cycle) is 1. */
+        snprintf(path, sizeof path, "%s/%s_floquet.csv", dir, cfg.gaits[i].name);
+        f = fopen(path, "r");
+        assert_non_null(f);
+        assert_non_null(fgets(line, sizeof line, f));
+        char name[16];
+        int index, trivial = 0;
+        double re, im;
+        while (fscanf(f, "%15[^,],%d,%lf,%lf,%*f\n", name, &index, &re, &im) == 4)
+            if (index == -1) {
+                int claimed = strstr(r.floquet_no_orbit, name) == NULL;
+                printf("%-10s %-5s trivial multiplier %.9f%s\n", cfg.gaits[i].name, name, re,
+                       claimed ? "" : " (orbit not closed: said in floquet_no_orbit)");
+                if (claimed)
+                    assert_true(hypot(re - 1.0, im) < 1e-6);
+                trivial++;
+            }
+        fclose(f);
+        assert_int_equal(trivial, 2);
         dsg_remove_gait_outputs(dir, cfg.gaits[i].name);
     }
     dsg_config_free(&cfg);
