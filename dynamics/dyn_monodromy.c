@@ -13,6 +13,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "dyn_sim_modes.h"
+#include "dyn_sim_sundials.h"
 
 void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda,
             double *wr, double *wi, double *vl, const int *ldvl, double *vr, const int *ldvr,
@@ -40,14 +41,6 @@ typedef struct {
     double J[DYN_SIM_NX * DYN_SIM_NX];
 } sens_ctx;
 
-static int check(int flag, const char *what, char *err, size_t errlen)
-{
-    if (flag >= 0)
-        return 0;
-    snprintf(err, errlen, "%s failed with flag %d", what, flag);
-    return -1;
-}
-
 static int cb_rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
 {
     sens_ctx *c = ud;
@@ -66,9 +59,7 @@ static int cb_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *ud, N
     int n = c->modes.n;
     double f[DYN_SIM_NX];
     dyn_sim_modes_field(&c->modes, t, N_VGetArrayPointer(y), f, c->J);
-    for (int i = 0; i < n; i++)
-        for (int k = 0; k < n; k++)
-            SM_ELEMENT_D(Jm, i, k) = c->J[i * n + k];
+    dyn_sun_dense_set(Jm, n, c->J);
     return 0;
 }
 
@@ -222,7 +213,7 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
     dyn_sim_modes_init(&c.modes, s);
     int n = c.modes.n;
     SUNContext ctx = NULL;
-    if (check(SUNContext_Create(NULL, &ctx), "SUNContext_Create", err, errlen))
+    if (dyn_sun_check(SUNContext_Create(NULL, &ctx), "SUNContext_Create", err, errlen))
         return -1;
     N_Vector y = N_VNew_Serial(n, ctx);
     N_Vector *yS = y ? N_VCloneVectorArray(n, y) : NULL;
@@ -241,18 +232,22 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
             N_VConst(0.0, yS[k]);
             N_VGetArrayPointer(yS[k])[k] = 1.0;
         }
-        rc = check(CVodeInit(cv, cb_rhs, 0.0, y), "CVodeInit", err, errlen) ||
-             check(CVodeSStolerances(cv, o->rtol, o->atol), "CVodeSStolerances", err, errlen) ||
-             check(CVodeSetUserData(cv, &c), "CVodeSetUserData", err, errlen) ||
-             check(CVodeSetLinearSolver(cv, LS, A), "CVodeSetLinearSolver", err, errlen) ||
-             check(CVodeSetJacFn(cv, cb_jac), "CVodeSetJacFn", err, errlen) ||
-             check(CVodeRootInit(cv, DYN_N_ROOTS, cb_roots), "CVodeRootInit", err, errlen) ||
-             check(CVodeSetNoInactiveRootWarn(cv), "CVodeSetNoInactiveRootWarn", err, errlen) ||
-             check(CVodeSetStopTime(cv, T), "CVodeSetStopTime", err, errlen) ||
-             check(CVodeSetMaxNumSteps(cv, 100000), "CVodeSetMaxNumSteps", err, errlen) ||
-             check(CVodeSensInit(cv, n, CV_STAGGERED, cb_sens, yS), "CVodeSensInit", err, errlen) ||
-             check(CVodeSensEEtolerances(cv), "CVodeSensEEtolerances", err, errlen) ||
-             check(CVodeSetSensErrCon(cv, SUNTRUE), "CVodeSetSensErrCon", err, errlen);
+        rc =
+            dyn_sun_check(CVodeInit(cv, cb_rhs, 0.0, y), "CVodeInit", err, errlen) ||
+            dyn_sun_check(CVodeSStolerances(cv, o->rtol, o->atol), "CVodeSStolerances", err,
+                          errlen) ||
+            dyn_sun_check(CVodeSetUserData(cv, &c), "CVodeSetUserData", err, errlen) ||
+            dyn_sun_check(CVodeSetLinearSolver(cv, LS, A), "CVodeSetLinearSolver", err, errlen) ||
+            dyn_sun_check(CVodeSetJacFn(cv, cb_jac), "CVodeSetJacFn", err, errlen) ||
+            dyn_sun_check(CVodeRootInit(cv, DYN_N_ROOTS, cb_roots), "CVodeRootInit", err, errlen) ||
+            dyn_sun_check(CVodeSetNoInactiveRootWarn(cv), "CVodeSetNoInactiveRootWarn", err,
+                          errlen) ||
+            dyn_sun_check(CVodeSetStopTime(cv, T), "CVodeSetStopTime", err, errlen) ||
+            dyn_sun_check(CVodeSetMaxNumSteps(cv, 100000), "CVodeSetMaxNumSteps", err, errlen) ||
+            dyn_sun_check(CVodeSensInit(cv, n, CV_STAGGERED, cb_sens, yS), "CVodeSensInit", err,
+                          errlen) ||
+            dyn_sun_check(CVodeSensEEtolerances(cv), "CVodeSensEEtolerances", err, errlen) ||
+            dyn_sun_check(CVodeSetSensErrCon(cv, SUNTRUE), "CVodeSetSensErrCon", err, errlen);
     }
     /* The disturbance window's ends: the field jumps in time there (no saltation, the
      * surface t = const does not depend on the state). */
@@ -266,7 +261,7 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
         bp[n_bp++] = s->dist_t1;
     }
     if (!rc && n_bp && bp[0] < T)
-        rc = check(CVodeSetStopTime(cv, bp[0]), "CVodeSetStopTime", err, errlen);
+        rc = dyn_sun_check(CVodeSetStopTime(cv, bp[0]), "CVodeSetStopTime", err, errlen);
     double t = 0.0, stuck_since[2] = {0.0, 0.0};
     long steps = 0, rhs = 0, jac = 0;
     st->status = DYN_SIM_OK;
@@ -286,7 +281,7 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
             c.modes.dist_on = !c.modes.dist_on;
             next_bp++;
             double t_stop = next_bp < n_bp && bp[next_bp] < T ? bp[next_bp] : T;
-            if (check(CVodeSetStopTime(cv, t_stop), "CVodeSetStopTime", err, errlen)) {
+            if (dyn_sun_check(CVodeSetStopTime(cv, t_stop), "CVodeSetStopTime", err, errlen)) {
                 st->status = DYN_SIM_SOLVER_ERROR;
                 break;
             }
@@ -323,8 +318,8 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
         steps += s1;
         rhs += r1;
         jac += j1;
-        if (check(CVodeReInit(cv, t, y), "CVodeReInit", err, errlen) ||
-            check(CVodeSensReInit(cv, CV_STAGGERED, yS), "CVodeSensReInit", err, errlen)) {
+        if (dyn_sun_check(CVodeReInit(cv, t, y), "CVodeReInit", err, errlen) ||
+            dyn_sun_check(CVodeSensReInit(cv, CV_STAGGERED, yS), "CVodeSensReInit", err, errlen)) {
             st->status = DYN_SIM_SOLVER_ERROR;
             break;
         }

@@ -29,9 +29,7 @@ static int cb_jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix Jm, void *ud, N
     const bdf_mem *b = ud;
     int n = b->c.sys.n;
     b->c.sys.jac(b->c.sys.ctx, t, NV_DATA_S(y), b->jbuf);
-    for (int i = 0; i < n; i++)
-        for (int k = 0; k < n; k++)
-            SM_ELEMENT_D(Jm, i, k) = b->jbuf[i * n + k];
+    dyn_sun_dense_set(Jm, n, b->jbuf);
     return 0;
 }
 

@@ -2,6 +2,7 @@
 
 #include <stdio.h>
 #include <string.h>
+#include <sunmatrix/sunmatrix_dense.h>
 
 int dyn_sun_check(int flag, const char *what, char *err, size_t errlen)
 {
@@ -69,4 +70,11 @@ void dyn_sun_totals(const dyn_sun_common *c, long steps, long fails, long rhs, l
     *t_fails = c->fails + fails;
     *t_rhs = c->rhs + rhs;
     *t_jac = c->jac + jac;
+}
+
+void dyn_sun_dense_set(SUNMatrix A, int n, const double *J)
+{
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < n; k++)
+            SM_ELEMENT_D(A, i, k) = J[i * n + k];
 }

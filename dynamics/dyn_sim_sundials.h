@@ -7,6 +7,7 @@
 
 #include <nvector/nvector_serial.h>
 #include <stddef.h>
+#include <sundials/sundials_matrix.h>
 
 #include "dyn_sim_integrator.h"
 
@@ -52,6 +53,9 @@ static inline void dyn_sun_get(const dyn_sun_common *c, N_Vector v, double *x)
     for (int i = 0; i < c->sys.n; i++)
         x[i] = d[i];
 }
+
+/* A (dense, n x n) = J (row-major): the Jacobian callbacks' copy into SUNDIALS' matrix. */
+void dyn_sun_dense_set(SUNMatrix A, int n, const double *J);
 
 /* Totals: the solver's counters since its last re-initialisation added to those before. */
 void dyn_sun_totals(const dyn_sun_common *c, long steps, long fails, long rhs, long jac,
