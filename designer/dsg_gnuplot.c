@@ -96,21 +96,32 @@ static int wait_ok(pid_t pid)
     return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : -1;
 }
 
-/* 1 when the image at path is whole: a PNG ends with its IEND chunk (gnuplot does not
- * report a write that failed, on a full disk say), any other file is not empty. */
+/* 1 when the image at path is whole: a PNG ends with its IEND chunk, a GIF with its
+ * trailer byte (gnuplot does not report a write that failed, on a full disk say), any
+ * other file is not empty. */
 static int image_whole(const char *path)
 {
     static const unsigned char iend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+    static const unsigned char trailer[1] = {0x3b};
     struct stat sb;
     if (stat(path, &sb) != 0 || sb.st_size <= 0)
         return 0;
     size_t n = strlen(path);
-    if (n < 4 || strcmp(path + n - 4, ".png") != 0)
+    const unsigned char *end = NULL;
+    long len = 0;
+    if (n >= 4 && strcmp(path + n - 4, ".png") == 0) {
+        end = iend;
+        len = (long)sizeof iend;
+    } else if (n >= 4 && strcmp(path + n - 4, ".gif") == 0) {
+        end = trailer;
+        len = (long)sizeof trailer;
+    }
+    if (!end)
         return 1;
     unsigned char tail[12];
     FILE *f = fopen(path, "rb");
-    int ok = f && sb.st_size >= 12 && fseek(f, -12L, SEEK_END) == 0 &&
-             fread(tail, 1, sizeof tail, f) == sizeof tail && memcmp(tail, iend, sizeof iend) == 0;
+    int ok = f && sb.st_size >= len && fseek(f, -len, SEEK_END) == 0 &&
+             fread(tail, 1, (size_t)len, f) == (size_t)len && memcmp(tail, end, (size_t)len) == 0;
     if (f)
         fclose(f);
     return ok;

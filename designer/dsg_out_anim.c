@@ -181,8 +181,11 @@ static void plot_anim(dsg_gp_script *s, const char *gif, const char *csv, const 
             track ? "animation of the controller's start scenario"
                   : "animation of the optimal gait",
             DSG_ANIM_FPS);
+    /* butt: thick lines as gd polygons; the default round ends stamp a brush per pixel,
+     * each stamp a search of the palette (most of a frame's time). */
     fprintf(f,
-            "set terminal gif animate delay %d loop 0 size %d,%d noenhanced font 'DejaVuSans,9'\n",
+            "set terminal gif animate delay %d loop 0 size %d,%d butt noenhanced "
+            "font 'DejaVuSans,9'\n",
             100 / DSG_ANIM_FPS, DSG_ANIM_WIDTH, DSG_ANIM_HEIGHT);
     dsg_gp_output(s, gif);
     fputs("f = ", f);
@@ -213,7 +216,9 @@ static void plot_anim(dsg_gp_script *s, const char *gif, const char *csv, const 
                                 "$22 + 1, $3)"
                               : "sprintf('t = %5.2f s   phase %.2f of the cycle', $2, $3)";
     /* Legs (rigid part; spring loaded on the ground, or free and dashed; foot), hip, force
-     * arrows from the ground to the foot, torque bars from x = 0. */
+     * arrows from the ground to the foot, torque bars from x = 0. gd draws a point symbol
+     * with the last line's thickness: a 1-pixel line under the hip comes first, so that a
+     * free foot stays an open circle. */
     fprintf(
         f,
         "do for [i=1:n_frames] {\n"
@@ -227,6 +232,8 @@ static void plot_anim(dsg_gp_script *s, const char *gif, const char *csv, const 
         "nohead lw 2 dt 2 lc rgb '#777777', \\\n"
         "    '' every ::i::i using 14:15:($9 > 0 ? NaN : $16 - $14):($17 - $15) with vectors "
         "nohead lw 2 dt 2 lc rgb '#777777', \\\n"
+        "    '' every ::i::i using (0):(0):(%.6g):(0) with vectors nohead lw 1 lc rgb 'black', "
+        "\\\n"
         "    '' every ::i::i using 12:13:($8 > 0 ? 7 : 6) with points pt variable ps 1 lc rgb "
         "'#1f5fa8', \\\n"
         "    '' every ::i::i using 16:17:($9 > 0 ? 7 : 6) with points pt variable ps 1 lc rgb "
@@ -254,8 +261,8 @@ static void plot_anim(dsg_gp_script *s, const char *gif, const char *csv, const 
         "labels left tc rgb '#c0392b', \\\n"
         "    '' every ::i::i using (%.6g):(%.6g):(%s) with labels left\n"
         "}\n",
-        0.04 * l, 0.04 * l, 0.04 * l, 0.04 * l, 0.20 * l, 0.11 * l, tx, 0.20 * l, tx, 0.11 * l, tx,
-        0.30 * l, clock);
+        0.01 * l, 0.04 * l, 0.04 * l, 0.04 * l, 0.04 * l, 0.20 * l, 0.11 * l, tx, 0.20 * l, tx,
+        0.11 * l, tx, 0.30 * l, clock);
     fputs("set output\nreset\n@png_terminal\n@defaults\n", f);
 }
 
