@@ -51,10 +51,11 @@ typedef struct {
 
 /* Gains of the entrainment controller (SPEC 5.2); NaN: the controller's default. */
 typedef struct {
-    double kp;      /* N m/rad */
-    double kd;      /* N m s/rad */
-    double k_phase; /* 1/s */
-    double k_freq;  /* 1/s^2 */
+    double kp;       /* N m/rad */
+    double kd;       /* N m s/rad */
+    double k_phase;  /* 1/s */
+    double k_freq;   /* 1/s^2 */
+    double k_effort; /* share of the effort's Gauss-Newton frequency step per cycle */
 } dsg_control;
 
 /* The band of the resonance curve (SPEC 9.2): fractions of omega_opt; 0 points: off. */

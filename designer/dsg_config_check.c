@@ -70,11 +70,11 @@ int dsg_cfg_check_file_names(const dsg_cfg_ctx *c, const dsg_config *cfg)
 
 /* The numeric keys besides the sweepable ones (dsg_cfg_sweep_keys). */
 static const char *const numeric_keys[] = {
-    "leg_mass", "leg_length", "gravity", "leg_stiffness", "hip_stiffness", "damping",
-    "J",        "K",          "G",       "walking_gamma", "intervals",     "coarse_intervals",
-    "u_max",    "max_iter",   "tol",     "period_min",    "period_max",    "sigma_v",
-    "sigma_f",  "kp",         "kd",      "k_phase",       "k_freq",        "time_budget",
-    "period",   "omega",      "weight"};
+    "leg_mass",    "leg_length", "gravity", "leg_stiffness", "hip_stiffness", "damping",
+    "J",           "K",          "G",       "walking_gamma", "intervals",     "coarse_intervals",
+    "u_max",       "max_iter",   "tol",     "period_min",    "period_max",    "sigma_v",
+    "sigma_f",     "kp",         "kd",      "k_phase",       "k_freq",        "k_effort",
+    "time_budget", "period",     "omega",   "weight"};
 
 static int is_numeric_key(const char *name)
 {
@@ -187,7 +187,7 @@ int dsg_cfg_build_contact(const dsg_cfg_ctx *c, const raw_contact *rc, dsg_confi
 /* Controller gains: NaN keeps the controller's default. */
 int dsg_cfg_build_control(const dsg_cfg_ctx *c, const raw_control *rc, dsg_control *o)
 {
-    *o = (dsg_control){.kp = NAN, .kd = NAN, .k_phase = NAN, .k_freq = NAN};
+    *o = (dsg_control){.kp = NAN, .kd = NAN, .k_phase = NAN, .k_freq = NAN, .k_effort = NAN};
     if (!rc)
         return 0;
     const struct {
@@ -197,7 +197,8 @@ int dsg_cfg_build_control(const dsg_cfg_ctx *c, const raw_control *rc, dsg_contr
     } f[] = {{"control.kp", rc->kp, &o->kp},
              {"control.kd", rc->kd, &o->kd},
              {"control.k_phase", rc->k_phase, &o->k_phase},
-             {"control.k_freq", rc->k_freq, &o->k_freq}};
+             {"control.k_freq", rc->k_freq, &o->k_freq},
+             {"control.k_effort", rc->k_effort, &o->k_effort}};
     for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) {
         if (!f[k].v)
             continue;

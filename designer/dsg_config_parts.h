@@ -92,7 +92,7 @@ typedef struct {
 } raw_ocp;
 
 typedef struct {
-    double *kp, *kd, *k_phase, *k_freq;
+    double *kp, *kd, *k_phase, *k_freq, *k_effort;
 } raw_control;
 
 typedef struct {

@@ -29,7 +29,9 @@ static const cyaml_schema_field_t control_fields[] = {
     CYAML_FIELD_FLOAT_PTR("kp", OPT, raw_control, kp),
     CYAML_FIELD_FLOAT_PTR("kd", OPT, raw_control, kd),
     CYAML_FIELD_FLOAT_PTR("k_phase", OPT, raw_control, k_phase),
-    CYAML_FIELD_FLOAT_PTR("k_freq", OPT, raw_control, k_freq), CYAML_FIELD_END};
+    CYAML_FIELD_FLOAT_PTR("k_freq", OPT, raw_control, k_freq),
+    CYAML_FIELD_FLOAT_PTR("k_effort", OPT, raw_control, k_effort),
+    CYAML_FIELD_END};
 
 static const cyaml_schema_field_t sim_fields[] = {
     CYAML_FIELD_STRING_PTR("integrator", OPT, raw_sim, integrator, 1, 15),

@@ -111,7 +111,8 @@ void dsg_reference_free(dsg_reference *ref)
 
 /* Half cycle k at phase psi: the step's spline (its first or last interval continued
  * beyond the ends), legs swapped on the odd half cycles. */
-static void eval_half(const dsg_reference *ref, double psi, long k, double x[4], double u[2])
+static void eval_half(const dsg_reference *ref, double psi, long k, double x[4], double u[2],
+                      double acc[2])
 {
     int n = ref->n;
     double tau = (psi * (1.0 / M_PI) - (double)k) * n;
@@ -129,22 +130,41 @@ static void eval_half(const dsg_reference *ref, double psi, long k, double x[4],
     x[3] = y[2 + b];
     u[0] = y[4 + a];
     u[1] = y[4 + b];
+    if (!acc)
+        return;
+    /* The velocity splines' slope: d/dt = omega_opt d/dpsi = omega_opt (n / pi) d/dw. */
+    double s = ref->gait->omega_opt * n * (1.0 / M_PI), dv[2];
+    for (int i = 0; i < 2; i++) {
+        const double *c = cf[2 + i];
+        dv[i] = s * (c[1] + w * (2.0 * c[2] + 3.0 * w * c[3]));
+    }
+    acc[0] = dv[a];
+    acc[1] = dv[b];
 }
 
-void dsg_reference_at(void *ctx, double psi, double x[4], double u[2])
+void dsg_reference_at(void *ctx, double psi, double x[4], double u[2], double a[2])
 {
-    eval_half(ctx, psi, (long)floor(psi * (1.0 / M_PI)), x, u);
+    eval_half(ctx, psi, (long)floor(psi * (1.0 / M_PI)), x, u, a);
 }
 
-void dsg_reference_half_at(void *ctx, double psi, long k, double x[4], double u[2])
+void dsg_reference_half_at(void *ctx, double psi, long k, double x[4], double u[2], double a[2])
 {
-    eval_half(ctx, psi, k, x, u);
+    eval_half(ctx, psi, k, x, u, a);
 }
 
-void dsg_reference_collocation_at(void *ctx, double psi, double x[4], double u[2])
+void dsg_reference_collocation_at(void *ctx, double psi, double x[4], double u[2], double a[2])
 {
     const dsg_reference *ref = ctx;
     const ocp_result *res = ref->gait;
     double c = psi / (2.0 * M_PI), s = c - floor(c); /* = fmod(c, 1) wrapped, at less cost */
     ocp_sample(res, s * res->T_opt, x, u);
+    if (!a)
+        return;
+    /* The interpolant's velocity slope, by central differences (a comparison only). */
+    double h = 1e-7 * res->T_opt, xp[4], xm[4], up[2], um[2];
+    double tp = s * res->T_opt + h, tm = s * res->T_opt - h;
+    ocp_sample(res, tp >= res->T_opt ? tp - res->T_opt : tp, xp, up);
+    ocp_sample(res, tm < 0.0 ? tm + res->T_opt : tm, xm, um);
+    for (int i = 0; i < 2; i++)
+        a[i] = (xp[2 + i] - xm[2 + i]) / (2.0 * h);
 }

@@ -31,13 +31,14 @@ int dsg_reference_init(dsg_reference *ref, const ocp_result *res, char *err, siz
 void dsg_reference_free(dsg_reference *ref);
 
 /* The gait at phase psi (rad, any real; period 2 pi, psi = 0 at the gait's start): state
- * (q1, q2, q1', q2') and feed-forward torque (N m). A dyn_ref_fn with ctx the reference. */
-void dsg_reference_at(void *ctx, double psi, double x[4], double u[2]);
+ * (q1, q2, q1', q2'), feed-forward torque (N m) and, unless a is NULL, the accelerations
+ * (q1'', q2'', the velocity splines' slope). A dyn_ref_fn with ctx the reference. */
+void dsg_reference_at(void *ctx, double psi, double x[4], double u[2], double a[2]);
 
 /* The same on half cycle k (psi in [k pi, (k + 1) pi], continued beyond): a dyn_ref_half_fn. */
-void dsg_reference_half_at(void *ctx, double psi, long k, double x[4], double u[2]);
+void dsg_reference_half_at(void *ctx, double psi, long k, double x[4], double u[2], double a[2]);
 
 /* The same from the collocation method's own interpolant (ocp_sample), for comparison. */
-void dsg_reference_collocation_at(void *ctx, double psi, double x[4], double u[2]);
+void dsg_reference_collocation_at(void *ctx, double psi, double x[4], double u[2], double a[2]);
 
 #endif

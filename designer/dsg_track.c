@@ -29,6 +29,7 @@ void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const dsg_re
     tr->kd = isnan(k->kd) ? tr->kd : k->kd;
     tr->k_phase = isnan(k->k_phase) ? tr->k_phase : k->k_phase;
     tr->k_freq = isnan(k->k_freq) ? tr->k_freq : k->k_freq;
+    tr->k_effort = isnan(k->k_effort) ? tr->k_effort : k->k_effort;
     tr->ref = dsg_reference_at;
     tr->ref_half = dsg_reference_half_at;
     tr->ref_ctx = (void *)ref;

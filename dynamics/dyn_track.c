@@ -9,32 +9,34 @@ enum { XC_PSI, XC_OMEGA, N_XC };
 
 typedef dyn_track_loop track_ctx;
 
-/* The reference at the last phase asked for: one field evaluation asks for it twice (the
- * torque and the oscillator's phase error), and an interpolant lookup costs as much as the
- * rest of the field. */
+/* The reference at the last phase asked for: one field evaluation asks for it several times
+ * (the torque, the oscillator's phase error and effort slope), and an interpolant lookup
+ * costs as much as the rest of the field. */
 typedef struct {
     dyn_ref_fn ref;
     dyn_ref_half_fn ref_half; /* NULL: ref */
     void *ctx;
     int valid;
     long half, half_at; /* held half cycle, and the one the cached values are on */
-    double psi, x[4], u[2];
+    double psi, x[4], u[2], a[2];
 } ref_cache;
 
-static void cached_ref(void *ctx, double psi, double x_ref[4], double u_ff[2])
+static void cached_ref(void *ctx, double psi, double x_ref[4], double u_ff[2], double a_ref[2])
 {
     ref_cache *rc = ctx;
     if (!rc->valid || psi != rc->psi || rc->half != rc->half_at) {
         if (rc->ref_half)
-            rc->ref_half(rc->ctx, psi, rc->half, rc->x, rc->u);
+            rc->ref_half(rc->ctx, psi, rc->half, rc->x, rc->u, rc->a);
         else
-            rc->ref(rc->ctx, psi, rc->x, rc->u);
+            rc->ref(rc->ctx, psi, rc->x, rc->u, rc->a);
         rc->psi = psi;
         rc->half_at = rc->half;
         rc->valid = 1;
     }
     memcpy(x_ref, rc->x, sizeof rc->x);
     memcpy(u_ff, rc->u, sizeof rc->u);
+    if (a_ref)
+        memcpy(a_ref, rc->a, sizeof rc->a);
 }
 
 void dyn_tracker_defaults(dyn_tracker *tr, const dyn_model *design, const double z[2],
@@ -45,16 +47,18 @@ void dyn_tracker_defaults(dyn_tracker *tr, const dyn_model *design, const double
     tr->z[0] = z[0];
     tr->z[1] = z[1];
     tr->omega_ref = omega_ref;
-    /* The PD holds the plant on the reference, so near the gait the phase lead sees a
-     * frequency error only through the plant's small lag, e = -l (psi' - omega), and the slow
-     * (frequency) multiplier is exp(-T k_freq l / (1 + k_phase l)): a phase coupling only
-     * dilutes it, the integral gain sets it. Far from the gait e reaches 1, where that gain
-     * would swing omega_c to zero within a cycle: hence the bound on its rate. A weaker PD
-     * lets a walking gait drift into an asymmetric orbit or a leg stick (delta = 1). */
+    /* The PD holds the plant on the reference, so the phase lead sees a frequency error only
+     * through the plant's small lag: adapting by the lead alone is slow, and on a plant that
+     * differs from the design it settles where the lag vanishes, not where the torque is
+     * least. So the frequency mostly follows the effort's slope (the gait is optimal where
+     * that slope is zero), a weak lead term kept. Far from the gait either drive is large:
+     * hence the bound on the rate. A weaker PD lets a walking gait drift into an asymmetric
+     * orbit or a leg stick (delta = 1). */
     tr->kp = 400.0;
-    tr->kd = 60.0;
+    tr->kd = 55.0;
     tr->k_phase = 2.0;
-    tr->k_freq = 60.0;
+    tr->k_freq = 5.0;
+    tr->k_effort = 2.0;
     tr->freq_rate_max = 0.05 * omega_ref * omega_ref;
     tr->amp_floor = 0.05 * alpha;
 }
@@ -63,14 +67,15 @@ void dyn_tracker_defaults(dyn_tracker *tr, const dyn_model *design, const double
  * and a restart there (the controller's root, dyn_track_ref_root) lands within the root
  * finder's tolerance on either side: just below k pi the gait is taken from past the jump,
  * so that the first step after the restart never straddles it (BDF's error test fails). */
-static void ref_at(const dyn_tracker *tr, double psi, double x_ref[4], double u_ff[2])
+static void ref_at(const dyn_tracker *tr, double psi, double x_ref[4], double u_ff[2],
+                   double a_ref[2])
 {
     const double band = 1e-10; /* rad, well above the root's tolerance, below the saltation's
                                 * 1e-9 offsets (dyn_monodromy.c) */
     double k = ceil(psi / M_PI);
     if (k * M_PI - psi < band)
         psi = k * M_PI + band;
-    tr->ref(tr->ref_ctx, psi, x_ref, u_ff);
+    tr->ref(tr->ref_ctx, psi, x_ref, u_ff, a_ref);
 }
 
 /* sin of the phase lead of the measured gait mode over the reference at psi: the cross
@@ -78,7 +83,7 @@ static void ref_at(const dyn_tracker *tr, double psi, double x_ref[4], double u_
 static double phase_error(const dyn_tracker *tr, const double x[4], double psi, double omega_c)
 {
     double xr[4], uff[2], eta, deta, eta_r, deta_r;
-    ref_at(tr, psi, xr, uff);
+    ref_at(tr, psi, xr, uff, NULL);
     dyn_gait_coordinate(tr->design, tr->z, x, &eta, &deta);
     dyn_gait_coordinate(tr->design, tr->z, xr, &eta_r, &deta_r);
     double mx = eta, my = -deta / omega_c, rx = eta_r, ry = -deta_r / tr->omega_ref;
@@ -92,10 +97,61 @@ static void track_torque(const dyn_tracker *tr, const double x[4], double psi, d
                          double u[2])
 {
     double xr[4], uff[2];
-    ref_at(tr, psi, xr, uff);
+    ref_at(tr, psi, xr, uff, NULL);
     double rate = omega_c / tr->omega_ref;
     for (int i = 0; i < 2; i++)
         u[i] = uff[i] + tr->kp * (xr[i] - x[i]) + tr->kd * (rate * xr[2 + i] - x[2 + i]);
+}
+
+/* d u / d omega_c of the torque that holds the design model on the reference played at
+ * omega_c, J q'' + mu J q' + (K + G) q - Tc along q(omega_c t / omega_ref) (the contact
+ * torque depends on the velocity's sign only): the way the frequency moves the effort. */
+static void effort_direction(const dyn_tracker *tr, double psi, double omega_c, double g[2])
+{
+    double xr[4], uff[2], ar[2], d[2], w = tr->omega_ref;
+    ref_at(tr, psi, xr, uff, ar);
+    for (int i = 0; i < 2; i++)
+        d[i] = 2.0 * omega_c * ar[i] / (w * w) + tr->design->mu * xr[2 + i] / w;
+    for (int i = 0; i < 2; i++)
+        g[i] = tr->design->J[i][0] * d[0] + tr->design->J[i][1] * d[1];
+}
+
+/* Mean |du/d omega|^2 over the reference at its own frequency: the effort's Gauss-Newton
+ * curvature in omega_c (over two). */
+static double effort_norm(const dyn_tracker *tr)
+{
+    enum { N = 256 };
+    double s = 0.0, g[2];
+    for (int k = 0; k < N; k++) {
+        effort_direction(tr, 2.0 * M_PI * (k + 0.5) / N, tr->omega_ref, g);
+        s += g[0] * g[0] + g[1] * g[1];
+    }
+    return s / N;
+}
+
+/* The frequency step that would null the effort's slope, from this instant's torque: u .
+ * du/d omega over effort_norm, less the same of the reference itself (zero on average, the
+ * gait being optimal in its period), so that on the gait the drive is zero at every
+ * instant, not only on average over a cycle. */
+static double effort_step(const track_ctx *c, const double x[4], double psi, double omega_c)
+{
+    const dyn_tracker *tr = c->tr;
+    double u[2], g[2], g_ref[2], xr[4], uff[2];
+    track_torque(tr, x, psi, omega_c, u);
+    effort_direction(tr, psi, omega_c, g);
+    effort_direction(tr, psi, tr->omega_ref, g_ref);
+    ref_at(tr, psi, xr, uff, NULL);
+    return (u[0] * g[0] + u[1] * g[1] - uff[0] * g_ref[0] - uff[1] * g_ref[1]) / c->effort_norm;
+}
+
+/* What drives omega_c: the phase lead e (entrainment) and, against it, the effort step. */
+static double freq_drive(const track_ctx *c, const double x[4], double psi, double omega_c)
+{
+    const dyn_tracker *tr = c->tr;
+    double d = tr->k_freq * phase_error(tr, x, psi, omega_c);
+    if (tr->k_effort > 0.0)
+        d -= tr->k_effort * tr->omega_ref / (2.0 * M_PI) * effort_step(c, x, psi, omega_c);
+    return d;
 }
 
 static void track_feedback(void *ctx, double t, const double x[4], const double *xc, double u[2],
@@ -116,7 +172,7 @@ static void track_feedback(void *ctx, double t, const double x[4], const double 
     track_torque(tr, x, xc[XC_PSI] + h, xc[XC_OMEGA], up);
     track_torque(tr, x, xc[XC_PSI] - h, xc[XC_OMEGA], um);
     track_torque(tr, x, xc[XC_PSI], xc[XC_OMEGA], u0);
-    ref_at(tr, xc[XC_PSI], xr, uff);
+    ref_at(tr, xc[XC_PSI], xr, uff, NULL);
     for (int i = 0; i < 2; i++) {
         double fwd = (up[i] - u0[i]) / h, bwd = (u0[i] - um[i]) / h;
         int smooth = fabs(fwd - bwd) <= 1e-2 * (fabs(fwd) + fabs(bwd)) + 1e-3;
@@ -125,36 +181,39 @@ static void track_feedback(void *ctx, double t, const double x[4], const double 
     }
 }
 
-/* omega_c' = k_freq e, bounded smoothly by freq_rate_max (slope k_freq at e = 0), and its
- * slope in e. */
-static double freq_rate(const dyn_tracker *tr, double e, double *slope)
+/* omega_c' = drive, bounded smoothly by freq_rate_max (slope 1 at zero drive), and its
+ * slope in the drive. */
+static double freq_rate(const dyn_tracker *tr, double drive, double *slope)
 {
     double w = tr->freq_rate_max;
     if (!(w > 0.0)) {
-        *slope = tr->k_freq;
-        return tr->k_freq * e;
+        *slope = 1.0;
+        return drive;
     }
-    double th = tanh(tr->k_freq * e / w);
-    *slope = tr->k_freq * (1.0 - th * th);
+    double th = tanh(drive / w);
+    *slope = 1.0 - th * th;
     return w * th;
 }
 
-/* Adaptive-frequency oscillator: psi' = omega_c + k_phase e, omega_c' = k_freq e (rate
- * bounded). */
+/* Adaptive-frequency oscillator: psi' = omega_c + k_phase e, omega_c' = k_freq e - k_effort
+ * (omega_ref / 2 pi) (effort step), rate bounded. */
 static void track_oscillator(void *ctx, double t, const double x[4], const double *xc, double *dxc,
                              double *jac)
 {
     (void)t;
-    const dyn_tracker *tr = ((const track_ctx *)ctx)->tr;
+    const track_ctx *c = ctx;
+    const dyn_tracker *tr = c->tr;
     double e = phase_error(tr, x, xc[XC_PSI], xc[XC_OMEGA]);
     double slope;
     dxc[XC_PSI] = xc[XC_OMEGA] + tr->k_phase * e;
-    dxc[XC_OMEGA] = freq_rate(tr, e, &slope);
+    dxc[XC_OMEGA] = freq_rate(tr, freq_drive(c, x, xc[XC_PSI], xc[XC_OMEGA]), &slope);
     if (!jac)
         return;
-    /* Rows over (x, psi, omega_c): central differences of e, exact in omega_c' own term. */
+    /* Rows over (x, psi, omega_c): central differences of e and of the drive; the drive
+     * jumps with the feed-forward at psi = k pi, where its phase slope is the one-sided
+     * difference that does not straddle the jump (as in track_feedback). */
     enum { NCOL = 4 + N_XC };
-    double de[NCOL];
+    double de[NCOL], dd[NCOL];
     for (int k = 0; k < NCOL; k++) {
         double xp[4], xm[4], pp = xc[XC_PSI], pm = pp, wp = xc[XC_OMEGA], wm = wp;
         memcpy(xp, x, sizeof xp);
@@ -173,10 +232,18 @@ static void track_oscillator(void *ctx, double t, const double x[4], const doubl
             wm -= h;
         }
         de[k] = (phase_error(tr, xp, pp, wp) - phase_error(tr, xm, pm, wm)) / (2.0 * h);
+        double dp = freq_drive(c, xp, pp, wp), dm = freq_drive(c, xm, pm, wm);
+        dd[k] = (dp - dm) / (2.0 * h);
+        if (k == 4 + XC_PSI) {
+            double d0 = freq_drive(c, x, xc[XC_PSI], xc[XC_OMEGA]);
+            double fwd = (dp - d0) / h, bwd = (d0 - dm) / h;
+            if (!(fabs(fwd - bwd) <= 1e-2 * (fabs(fwd) + fabs(bwd)) + 1e-3))
+                dd[k] = fabs(fwd) < fabs(bwd) ? fwd : bwd;
+        }
     }
     for (int k = 0; k < NCOL; k++) {
         jac[XC_PSI * NCOL + k] = tr->k_phase * de[k] + (k == 4 + XC_OMEGA ? 1.0 : 0.0);
-        jac[XC_OMEGA * NCOL + k] = slope * de[k];
+        jac[XC_OMEGA * NCOL + k] = slope * dd[k];
     }
 }
 
@@ -188,7 +255,7 @@ static void track_sample(void *ctx, double t, const double x[4], const double *x
     if (run->n_samples == run->cap_samples)
         return;
     double xr[4], uff[2];
-    ref_at(c->tr, xc[XC_PSI], xr, uff);
+    ref_at(c->tr, xc[XC_PSI], xr, uff, NULL);
     double *row = run->samples + (size_t)run->n_samples * DYN_TRACK_COLS;
     row[0] = t;
     memcpy(row + 1, x, 4 * sizeof *x);
@@ -242,7 +309,7 @@ void dyn_track_ref_restart(void *ctx, double t, const double x[4], const double 
 void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_contact *contact,
                      dyn_track_loop *loop, dyn_sim_setup *s)
 {
-    *loop = (dyn_track_loop){.tr = tr, .contact = contact};
+    *loop = (dyn_track_loop){.tr = tr, .contact = contact, .effort_norm = effort_norm(tr)};
     *s = (dyn_sim_setup){.model = plant,
                          .contact = contact,
                          .feedback = track_feedback,
@@ -282,7 +349,8 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
     track_ctx c = {.tr = &trc,
                    .contact = sc->contact,
                    .run = run,
-                   .ref_half = tr->ref_half ? &cache.half : NULL};
+                   .ref_half = tr->ref_half ? &cache.half : NULL,
+                   .effort_norm = effort_norm(tr)};
     dyn_sim_setup s = {.model = sc->plant,
                        .contact = sc->contact,
                        .feedback = track_feedback,

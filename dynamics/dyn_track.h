@@ -10,16 +10,18 @@
 #include "dyn_sim.h"
 
 /* The gait to play back at phase psi (rad, any real; the gait has period 2 pi in psi and
- * starts at psi = 0): reference state (q1, q2, q1', q2') at the design frequency and
- * feed-forward torque (N m). */
-typedef void (*dyn_ref_fn)(void *ctx, double psi, double x_ref[4], double u_ff[2]);
+ * starts at psi = 0): reference state (q1, q2, q1', q2') at the design frequency,
+ * feed-forward torque (N m) and, unless a_ref is NULL, the reference accelerations
+ * (q1'', q2'') at the design frequency. */
+typedef void (*dyn_ref_fn)(void *ctx, double psi, double x_ref[4], double u_ff[2], double a_ref[2]);
 
 /* The same on one half cycle: a gait whose torque jumps where its step meets the mirror
  * (psi a multiple of pi) is smooth on each half cycle [k pi, (k + 1) pi]; this evaluates the
  * branch of half cycle k, continued smoothly beyond its ends. A closed-loop simulation holds
  * k between its events at the multiples of pi, so that no integrator step straddles the
  * jump. */
-typedef void (*dyn_ref_half_fn)(void *ctx, double psi, long k, double x_ref[4], double u_ff[2]);
+typedef void (*dyn_ref_half_fn)(void *ctx, double psi, long k, double x_ref[4], double u_ff[2],
+                                double a_ref[2]);
 
 typedef struct {
     const dyn_model *design; /* model the gait was designed for: sets the gait coordinate */
@@ -31,15 +33,18 @@ typedef struct {
     double kp;                /* N m/rad, PD stiffness on q - q_ref */
     double kd;                /* N m s/rad, PD damping on q' - q_ref' */
     double k_phase;           /* 1/s, phase coupling of the oscillator */
-    double k_freq;            /* 1/s^2, frequency adaptation (its slope at the gait) */
+    double k_freq;            /* 1/s^2, frequency adaptation by the phase lead (its slope) */
+    double k_effort;          /* frequency adaptation down the effort's slope: the share of
+                               * the Gauss-Newton step taken per cycle */
     double freq_rate_max;     /* rad/s^2, bound of the adaptation rate |omega_c'| (0: none) */
     double amp_floor;         /* rad, floor of the measured phase radius (near rest) */
 } dyn_tracker;
 
 /* Default gains: PD about as stiff as the gait mode itself (J omega^2 = 349 N m/rad on the
  * nominal model; at steady state it carries almost no torque, the feed-forward does), a
- * weak phase coupling and a strong frequency adaptation whose rate is bounded by
- * 0.05 omega_ref^2 (see dyn_track.c for why). */
+ * weak phase coupling, and a frequency adaptation mostly down the effort's slope (k_effort
+ * 2: the Gauss-Newton step about halved each cycle), its rate bounded by 0.05 omega_ref^2
+ * (see dyn_track.c for why). */
 void dyn_tracker_defaults(dyn_tracker *tr, const dyn_model *design, const double z[2],
                           double omega_ref, double alpha);
 
@@ -85,6 +90,7 @@ typedef struct {
     const dyn_contact *contact; /* plant's, for the exported contact force */
     dyn_track_run *run;         /* samples go there (NULL: none recorded) */
     long *ref_half;             /* the half cycle the reference holds (NULL: none held) */
+    double effort_norm;         /* (N m s/rad)^2, mean |du/d omega|^2 over the reference */
 } dyn_track_loop;
 
 /* The closed loop of tr on plant and contact as a simulation setup: controller states

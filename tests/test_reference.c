@@ -93,9 +93,9 @@ static void test_reproduces_polynomials(void **state)
         for (long kk = k - 1; kk <= k + 1; kk++) {
             double x[4], u[2];
             if (kk == k)
-                dsg_reference_at(&ref, psi, x, u);
+                dsg_reference_at(&ref, psi, x, u, NULL);
             else
-                dsg_reference_half_at(&ref, psi, kk, x, u);
+                dsg_reference_half_at(&ref, psi, kk, x, u, NULL);
             double t = local_time(psi, kk, T);
             if (fabs(t) > 0.6 * T)
                 continue; /* continued by a tenth of a step at most */
@@ -138,7 +138,7 @@ static double wave_error(int N, double T)
     double worst = 0.0;
     for (int j = 0; j <= 2000; j++) {
         double psi = M_PI * j / 2000.0 * (1.0 - 1e-12), x[4], u[2];
-        dsg_reference_at(&ref, psi, x, u);
+        dsg_reference_at(&ref, psi, x, u, NULL);
         double t = local_time(psi, 0, T);
         for (int r = 0; r < 4; r++)
             worst = fmax(worst, fabs(x[r] - wave(r, t)) / (r < 2 ? 0.4 : 4.0));
@@ -204,8 +204,8 @@ static void test_faithful_to_collocation(void **state)
     double amp[6] = {0}, dev[6] = {0};
     for (int j = 0; j < M; j++) {
         double psi = 2.0 * M_PI * (j + 0.5) / M, x[4], u[2], xc[4], uc[2];
-        dsg_reference_at(&ref, psi, x, u);
-        dsg_reference_collocation_at(&ref, psi, xc, uc);
+        dsg_reference_at(&ref, psi, x, u, NULL);
+        dsg_reference_collocation_at(&ref, psi, xc, uc, NULL);
         double a[6] = {x[0], x[1], x[2], x[3], u[0], u[1]};
         double b[6] = {xc[0], xc[1], xc[2], xc[3], uc[0], uc[1]};
         for (int r = 0; r < 6; r++) {

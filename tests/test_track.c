@@ -3,11 +3,13 @@
  * its own start, the loop must stay on it; started elsewhere and at the wrong frequency,
  * the oscillator must find w, the only frequency at which the reference is a motion of the
  * plant. */
+#include <complex.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <string.h>
 
 #include <cmocka.h>
 
@@ -20,7 +22,7 @@ typedef struct {
 } free_ref;
 
 /* The closed-form optimum and its inverse-dynamics torque at phase psi. */
-static void free_reference(void *ctx, double psi, double x[4], double u[2])
+static void free_reference(void *ctx, double psi, double x[4], double u[2], double acc[2])
 {
     const free_ref *r = ctx;
     double z[2] = {1.0, -1.0}, a[2];
@@ -31,6 +33,8 @@ static void free_reference(void *ctx, double psi, double x[4], double u[2])
     }
     double tau[2] = {0.0, 0.0};
     dyn_model_inverse(r->m, x, x + 2, a, tau, u);
+    if (acc)
+        memcpy(acc, a, sizeof a);
 }
 
 typedef struct {
@@ -160,12 +164,86 @@ static void test_push_recovery(void **state)
     dyn_track_run_free(&run);
 }
 
+/* Mean over a cycle of the effort drive u . du/d omega on the linear plant at frequency
+ * omega, from the closed loop's harmonic steady state (complex amplitudes, cos psi <-> 1,
+ * -sin psi <-> i): the plant (K' + G' - omega^2 J + i omega mu' J) Q = U under
+ * U = U_ff + (kp + i omega kd) (Q_r - Q), with Q_r = alpha z and the reference's torque U_ff
+ * = (K + G - w^2 J) Q_r + i w mu J Q_r; du/d omega = (-2 omega J + i mu J) Q_r. */
+static double harmonic_drive(const fixture *f, const dyn_model *plant, double omega)
+{
+    const dyn_model *m = &f->m;
+    double complex A[2][2], b[2], Qr[2] = {0.4, -0.4}, C = f->tr.kp + I * omega * f->tr.kd;
+    double w = f->ref.w;
+    double complex Uff[2], G[2];
+    for (int i = 0; i < 2; i++) {
+        Uff[i] = G[i] = 0.0;
+        for (int k = 0; k < 2; k++) {
+            double kg = m->K[i][k] + m->G[i][k], kgp = plant->K[i][k] + plant->G[i][k];
+            Uff[i] += (kg - w * w * m->J[i][k] + I * w * m->mu * m->J[i][k]) * Qr[k];
+            G[i] += (-2.0 * omega * m->J[i][k] + I * m->mu * m->J[i][k]) * Qr[k];
+            A[i][k] = kgp - omega * omega * plant->J[i][k] +
+                      I * omega * plant->mu * plant->J[i][k] + (i == k ? C : 0.0);
+        }
+        b[i] = Uff[i] + C * Qr[i];
+    }
+    double complex det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
+    double complex Q[2] = {(b[0] * A[1][1] - A[0][1] * b[1]) / det,
+                           (A[0][0] * b[1] - A[1][0] * b[0]) / det};
+    double d = 0.0;
+    for (int i = 0; i < 2; i++)
+        d += 0.5 * creal((Uff[i] + C * (Qr[i] - Q[i])) * conj(G[i]));
+    return d;
+}
+
+/* On a plant with a 10 % stiffer hip spring and twice the damping, with the frequency
+ * adapted by the effort drive alone and no phase coupling (the loop is then linear and
+ * harmonic): omega_c settles where the drive's cycle mean vanishes in the closed form. */
+static void test_effort_adaptation_settles_where_the_drive_vanishes(void **state)
+{
+    (void)state;
+    fixture f;
+    setup_free(&f);
+    dyn_model plant;
+    dyn_model_stiffen(&f.m, 0.0, 10.0, &plant);
+    plant.mu = 2.0 * f.m.mu;
+    f.tr.k_phase = 0.0;
+    f.tr.k_freq = 0.0;
+    /* The root of the closed form's drive near w, by bisection. */
+    double lo = 0.9 * f.ref.w, hi = 1.1 * f.ref.w, d_lo = harmonic_drive(&f, &plant, lo);
+    assert_true(d_lo * harmonic_drive(&f, &plant, hi) < 0.0);
+    for (int it = 0; it < 200 && hi - lo > 1e-13 * f.ref.w; it++) {
+        double mid = 0.5 * (lo + hi), d = harmonic_drive(&f, &plant, mid);
+        if ((d < 0.0) == (d_lo < 0.0)) {
+            lo = mid;
+            d_lo = d;
+        } else {
+            hi = mid;
+        }
+    }
+    double omega_star = 0.5 * (lo + hi);
+    dyn_track_scenario sc = free_scenario(&f, 0.4, f.ref.w, 60.0);
+    sc.plant = &plant;
+    dyn_track_run run;
+    simulate_ok(&f, &sc, &run);
+    double P, e, u;
+    dyn_track_tail(&run, 10, &P, &e, &u);
+    double omega = 2.0 * M_PI / P;
+    printf("stiffer plant: omega %.9f, closed form %.9f (w %.9f): %.1e relative\n", omega,
+           omega_star, f.ref.w, fabs(omega - omega_star) / omega_star);
+    /* The drive ripples at twice the gait frequency and so does omega_c: the mean frequency
+     * is the harmonic one to second order in that ripple. */
+    assert_true(fabs(omega_star - f.ref.w) / f.ref.w > 1e-2);
+    assert_true(fabs(omega - omega_star) / omega_star < 2e-6);
+    dyn_track_run_free(&run);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_stays_on_exact_gait),
         cmocka_unit_test(test_finds_the_frequency),
         cmocka_unit_test(test_push_recovery),
+        cmocka_unit_test(test_effort_adaptation_settles_where_the_drive_vanishes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
