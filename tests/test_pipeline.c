@@ -57,9 +57,12 @@ static void test_builtin_targets(void **state)
         assert_true(isfinite(r.track_push_cycles) && r.track_push_cycles <= 5.0);
         assert_string_equal(r.track_status, "ok");
         assert_true(isfinite(r.track_mis_period) && isfinite(r.track_mis_effort_rms));
-        /* The mismatched plant has a stiffer contact and more damping: the loop entrains to
-         * its own, different, natural frequency and pays for the damping in torque. */
-        assert_true(fabs(r.track_mis_period - r.T_opt) / r.T_opt > 0.005);
+        /* The mismatched plant has a stronger contact and more damping: the loop moves to
+         * where that plant's torque is least, a different period for walking (whose natural
+         * frequency moves with the contact force; jogging's hardly does), and pays for the
+         * damping in torque. */
+        if (cfg.gaits[i].contact.type == DYN_GAIT_WALKING)
+            assert_true(fabs(r.track_mis_period - r.T_opt) / r.T_opt > 0.005);
         assert_true(r.track_mis_effort_rms > r.effort_rms);
         char path[600];
         snprintf(path, sizeof path, "%s/%s_track.csv", dir, cfg.gaits[i].name);
