@@ -3,12 +3,7 @@
 # of a config; unreadable configs; unusable output directories; a sweep in which one gait
 # fails among good ones. Each must give a clear message, the right exit status, and no
 # partial file.
-set -u
-gd=$1
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
-check() { if [ "$2" = 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fails=$((fails + 1)); fi; }
+. "$(dirname "$0")/lib.sh"
 cd "$tmp"
 cat >base.yaml <<'YAML'
 library: f
@@ -134,5 +129,4 @@ check "the good ones have theirs" $([ -s s_out/w_u_max500.csv ] && [ -s s_out/w_
 left=$(ls -a s_out | grep -c gd-tmp)
 check "no temporary file left ($left)" $([ "$left" = 0 ] && echo 0 || echo 1)
 
-echo "failure paths: $fails failed"
-exit $((fails > 0))
+finish "failure-path"

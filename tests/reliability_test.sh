@@ -2,15 +2,10 @@
 # Reliability (issue 16): the outcome of each gait said where it is seen, time budgets and
 # stop signals inside long work, one locked run per output directory, results published
 # as one generation.
-set -u
-gd=$1
-here=$(cd "$(dirname "$0")" && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fails=0
+. "$(dirname "$0")/lib.sh"
+here=$tests_dir
 t_start=$(date +%s%N)
 lap() { echo "     ($1 done at $((($(date +%s%N) - t_start) / 1000000)) ms)"; }
-check() { if [ "$2" = 0 ]; then echo "ok   $1"; else echo "FAIL $1"; fails=$((fails + 1)); fi; }
 cd "$tmp"
 
 # ---- Say what happened ----
@@ -278,7 +273,7 @@ wait $pid
 lap "shards and merge"
 # A full disk: a run that cannot write publishes nothing and says why.
 if mkdir -p disk && mount -t tmpfs -o size=6m tmpfs disk 2>/dev/null; then
-  trap 'umount "$tmp/disk" 2>/dev/null; rm -rf "$tmp"' EXIT
+  at_exit 'umount "$tmp/disk" 2>/dev/null'
   "$gd" run g100.yaml --out disk/o --quiet >/dev/null 2>&1
   before=$(gen_sums disk/o)
   head -c 8M /dev/zero >disk/fill 2>/dev/null
@@ -301,5 +296,4 @@ else
 fi
 
 lap "full disk"
-echo "reliability: $fails failed"
-exit $((fails > 0))
+finish "reliability"
