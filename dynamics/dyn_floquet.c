@@ -32,6 +32,26 @@ static void field_at(const dyn_sim_setup *s, double t, const double *x, double *
     dyn_sim_modes_field(&c, t, xs, f, NULL);
 }
 
+/* Orders n multipliers by decreasing modulus (a conjugate pair's positive imaginary part
+ * first): LAPACK's order follows the matrix, and rows that move with it cannot be compared
+ * from one run to the next. */
+static void sort_multipliers(int n, double *re, double *im)
+{
+    for (int i = 1; i < n; i++) {
+        double r = re[i], m = im[i], a = hypot(r, m);
+        int j = i;
+        for (; j > 0; j--) {
+            double b = hypot(re[j - 1], im[j - 1]);
+            if (b > a || (b == a && (re[j - 1] > r || (re[j - 1] == r && im[j - 1] >= m))))
+                break;
+            re[j] = re[j - 1];
+            im[j] = im[j - 1];
+        }
+        re[j] = r;
+        im[j] = m;
+    }
+}
+
 /* An autonomous orbit's monodromy maps the flow direction u = f(x0) / |f(x0)| to itself:
  * in an orthonormal basis (u, Q) it is block triangular, [[u'Mu, u'MQ], [0, Q'MQ]]. The
  * trivial multiplier is u'Mu (1 when the sensitivities and the orbit are right), the
@@ -73,6 +93,7 @@ static int trivial_split(int n, const dyn_sim_setup *s, dyn_floquet *out)
         }
     if (dyn_eigenvalues(m, B, out->re, out->im))
         return -1;
+    sort_multipliers(m, out->re, out->im);
     out->re[m] = lt;
     out->im[m] = 0.0;
     out->trivial = m;
@@ -180,6 +201,7 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
     if (!autonomous) {
         if (dyn_eigenvalues(n, out->M, out->re, out->im))
             return 0;
+        sort_multipliers(n, out->re, out->im);
     } else if (trivial_split(n, s, out)) {
         return 0;
     }

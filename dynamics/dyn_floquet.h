@@ -18,7 +18,8 @@ typedef struct {
     double x0[DYN_SIM_NX];                 /* a point of the orbit */
     double T;                              /* s, its period */
     double M[DYN_SIM_NX * DYN_SIM_NX];     /* monodromy over T from x0 */
-    double re[DYN_SIM_NX], im[DYN_SIM_NX]; /* multipliers */
+    double re[DYN_SIM_NX], im[DYN_SIM_NX]; /* multipliers, by decreasing modulus (the trivial one
+                                            * last) */
     int trivial;        /* index of the trivial multiplier, -1 for a forced loop */
     double max_modulus; /* largest modulus of the nontrivial multipliers */
     double residual;    /* |x(T) - x0 - shift|, max norm, on return */
