@@ -101,24 +101,69 @@ static int trivial_split(int n, const dyn_sim_setup *s, dyn_floquet *out)
 }
 
 /* The period map's residual r = x(T; x0) - x0 - shift (max norm in *res) and monodromy M
- * at (x0, T); xe the state at T. Returns 0, or -1 when the solver cannot be set up. */
-static int period_map(const dyn_sim_setup *s, const double *x0, double T, const double *shift,
-                      const dyn_monodromy_options *o, dyn_floquet *out, double *M, double *xe,
-                      double *r, double *res, char *err, size_t errlen)
+ * at x0; xe the state at the end. A forced loop runs for T; an autonomous one (section 1)
+ * until it returns to the section q1 = q2, near T, and *T receives that return time.
+ * Returns 0, or -1 when the solver cannot be set up. */
+static int period_map(const dyn_sim_setup *s, const double *x0, double *T, int section,
+                      const double *shift, const dyn_monodromy_options *o, dyn_floquet *out,
+                      double *M, double *xe, double *r, double *res, char *err, size_t errlen)
 {
     int n = 4 + s->n_ctrl;
-    if (dyn_monodromy(s, x0, T, o, M, xe, &out->stats, err, errlen))
+    dyn_monodromy_options os = *o;
+    os.section = section;
+    if (dyn_monodromy(s, x0, *T, &os, M, xe, &out->stats, err, errlen))
         return -1;
     out->status = out->stats.status;
     *res = INFINITY;
     if (out->status != DYN_SIM_OK)
         return 0;
+    if (section)
+        *T = out->stats.t_end;
     *res = 0.0;
     for (int k = 0; k < n; k++) {
         r[k] = xe[k] - x0[k] - (shift ? shift[k] : 0.0);
         *res = fmax(*res, fabs(r[k]));
     }
     return 0;
+}
+
+/* Puts x exactly on the section q1 = q2: CVODES then leaves the crossing's root function
+ * inactive at the start, where one within rounding of t = 0 would be found twice (an
+ * error). */
+static void onto_section_exactly(double *x)
+{
+    x[1] = x[0];
+}
+
+/* Moves x (plant and controller states) along its trajectory to the first rising crossing
+ * of the section q1 = q2 within 1.5 T. Returns 0 (out->status says whether it got there),
+ * or -1 when the simulation cannot be set up. */
+static int onto_section(const dyn_sim_setup *s, double *x, double T, dyn_floquet *out, char *err,
+                        size_t errlen)
+{
+    dyn_sim_setup c = *s;
+    memcpy(c.ctrl_x0, x + 4, (size_t)s->n_ctrl * sizeof *x);
+    dyn_sim_log log = {0};
+    dyn_sim_stats st;
+    int rc = dyn_simulate(&c, x, 1.5 * T, &log, &st, err, errlen);
+    out->status = st.status;
+    if (!rc && st.status == DYN_SIM_OK && log.n_crossings == 0)
+        out->status = DYN_SIM_LIMIT;
+    else if (!rc && st.status == DYN_SIM_OK) {
+        memcpy(x, log.crossing_x, (size_t)(4 + s->n_ctrl) * sizeof *x);
+        onto_section_exactly(x);
+    }
+    dyn_sim_log_free(&log);
+    return rc;
+}
+
+/* Largest |v_k| of n components. */
+static double max_norm(int n, const double *v)
+{
+    double w = 0.0;
+    for (int k = 0; k < n; k++)
+        w = fmax(w, fabs(v[k]));
+    return w;
 }
 
 /* Residual (state units) below which the period map is accurate only to its integration
@@ -137,16 +182,22 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
     out->max_modulus = NAN;
     memcpy(out->x0, x_guess, (size_t)n * sizeof *x_guess);
     out->T = T;
-    double f0[DYN_SIM_NX] = {0}, xe[DYN_SIM_NX] = {0}, r[DYN_SIM_NX + 1] = {0}, res = 0.0;
-    field_at(s, 0.0, x_guess, f0);
-    if (period_map(s, out->x0, out->T, shift, o, out, out->M, xe, r, &res, err, errlen))
+    /* An autonomous orbit is sought on the section q1 = q2 (a Poincare map): its return
+     * time comes from the event, exactly. Fixing the period by a linearised unknown and a
+     * phase condition instead mixes the phase error, quadratically, into the amplitude
+     * residual, which a nearly neutral amplitude (the natural loop's held gain) divides by
+     * 1 - 0.996: there full Newton steps overshoot from 1e-3 away (README). */
+    if (autonomous && onto_section(s, out->x0, T, out, err, errlen))
         return -1;
-    /* Damped Newton on x(T; x0) - x0 - shift = 0, with f(x_guess) . (x0 - x_guess) = 0
-     * fixing the phase of an autonomous orbit: a nearly neutral direction (an amplitude
-     * the loop hardly restores) makes full steps overshoot. */
+    double xe[DYN_SIM_NX] = {0}, r[DYN_SIM_NX + 1] = {0}, res = INFINITY;
+    if (out->status == DYN_SIM_OK && period_map(s, out->x0, &out->T, autonomous, shift, o, out,
+                                                out->M, xe, r, &res, err, errlen))
+        return -1;
+    /* Damped Newton on x(T; x0) - x0 - shift = 0, x0 held on the section for an autonomous
+     * orbit (the bordered column f(x(T)) takes up the change of the return time). */
     int it = 0;
     for (; it < 12 && out->status == DYN_SIM_OK && res > 1e-11; it++) {
-        double A[(DYN_SIM_NX + 1) * (DYN_SIM_NX + 1)] = {0}, d[DYN_SIM_NX + 1];
+        double A[(DYN_SIM_NX + 1) * (DYN_SIM_NX + 1)] = {0}, d[DYN_SIM_NX + 1] = {0};
         double fe[DYN_SIM_NX] = {0};
         if (autonomous)
             field_at(s, out->T, xe, fe);
@@ -158,29 +209,42 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
             d[a] = -r[a];
         }
         if (autonomous) {
-            double ph = 0.0;
-            for (int b = 0; b < n; b++) {
-                A[n * m + b] = f0[b];
-                ph += f0[b] * (out->x0[b] - x_guess[b]);
-            }
-            d[n] = -ph;
+            A[n * m + 0] = 1.0;
+            A[n * m + 1] = -1.0;
         }
         if (solve(m, A, d))
             break;
+        double step = max_norm(n, d);
         int accepted = 0, at_floor = 0;
         for (double lam = 1.0; lam > 1e-3 && !accepted && !at_floor; lam *= 0.5) {
-            double x1[DYN_SIM_NX], T1 = autonomous ? out->T + lam * d[n] : out->T;
+            double x1[DYN_SIM_NX] = {0}, T1 = autonomous ? out->T + lam * d[n] : out->T;
             double M1[DYN_SIM_NX * DYN_SIM_NX], xe1[DYN_SIM_NX], r1[DYN_SIM_NX];
-            double res1;
+            double res1, d1[DYN_SIM_NX + 1] = {0};
             for (int k = 0; k < n; k++)
                 x1[k] = out->x0[k] + lam * d[k];
+            if (autonomous)
+                onto_section_exactly(x1);
             dyn_sim_status keep = out->status;
-            if (period_map(s, x1, T1, shift, o, out, M1, xe1, r1, &res1, err, errlen))
+            if (period_map(s, x1, &T1, autonomous, shift, o, out, M1, xe1, r1, &res1, err, errlen))
                 return -1;
-            /* Near the orbit a full step that no longer gains a factor 4 is at the
-             * integration's noise floor: halving it would only chase that noise. */
-            at_floor = lam == 1.0 && res < NOISE_FLOOR_RES && !(res1 < 0.25 * res);
-            if (out->status == DYN_SIM_OK && res1 < res) {
+            dyn_sim_status got = out->status;
+            out->status = keep;
+            if (got != DYN_SIM_OK)
+                continue;
+            /* Deuflhard's natural monotonicity test: the simplified Newton correction at the
+             * trial point (the old Jacobian's) must be shorter than the step. Not the
+             * residual: near a nearly neutral direction a good step leaves a residual in
+             * the well-restored directions, from the orbits' curvature, that is larger than
+             * the small one along the neutral direction it removed. */
+            for (int k = 0; k < n; k++)
+                d1[k] = -r1[k];
+            double theta = solve(m, A, d1) ? INFINITY : max_norm(n, d1) / step;
+            /* Near the orbit a full step that gains neither a factor 4 in the residual nor in
+             * the correction is at the integration's noise floor: halving it would only
+             * chase that noise. */
+            at_floor =
+                lam == 1.0 && res < NOISE_FLOOR_RES && !(res1 < 0.25 * res) && !(theta < 0.25);
+            if (at_floor ? res1 < res : theta <= 1.0 - 0.25 * lam) {
                 memcpy(out->x0, x1, sizeof x1);
                 out->T = T1;
                 memcpy(out->M, M1, sizeof M1);
@@ -189,7 +253,6 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
                 res = res1;
                 accepted = 1;
             }
-            out->status = keep;
         }
         if (!accepted || at_floor)
             break;

@@ -1,8 +1,8 @@
 /* Floquet multipliers of a periodic orbit of the exact model (SPEC 9.3): the orbit by
  * Newton's method on the period map (its Jacobian is the monodromy matrix), then the
  * eigenvalues of the monodromy. A forced loop (feed-forward torque in time) has a fixed
- * period; an autonomous loop has the period as an unknown, fixed by a phase condition,
- * and one trivial multiplier 1 along the flow. */
+ * period; an autonomous loop is sought on the section q1 = q2 (its Poincare map: the
+ * return time from the event), and has one trivial multiplier 1 along the flow. */
 #ifndef DYN_FLOQUET_H
 #define DYN_FLOQUET_H
 
@@ -29,7 +29,8 @@ typedef struct {
 } dyn_floquet;
 
 /* The periodic orbit through (near) x_guess of setup s and its multipliers. A forced loop
- * (autonomous 0) has period T; an autonomous loop starts from T as a guess, and returns
+ * (autonomous 0) has period T; an autonomous loop starts from T as a guess, its x0 on the
+ * section q1 = q2 where the trajectory from x_guess first crosses it rising, and returns
  * to x0 + shift (shift, n entries, may be NULL: zero; a phase coordinate returns 2 pi
  * further). Returns 0 (out->status and out->residual say how it went), or -1 with a
  * message when a solver cannot be set up. */

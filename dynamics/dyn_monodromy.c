@@ -33,7 +33,7 @@ void dyn_saltation(int n, const double *f_minus, const double *f_plus, const dou
 dyn_monodromy_options dyn_monodromy_options_default(void)
 {
     return (dyn_monodromy_options){
-        .saltation = 1, .rtol = 1e-10, .atol = 1e-12, .ctrl_root_jumps = 0};
+        .saltation = 1, .rtol = 1e-10, .atol = 1e-12, .ctrl_root_jumps = 0, .section = 0};
 }
 
 typedef struct {
@@ -212,6 +212,7 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
     memcpy(xs, x0, (size_t)(4 + s->n_ctrl) * sizeof *x0);
     dyn_sim_modes_init(&c.modes, s);
     int n = c.modes.n;
+    double t_final = o->section ? 1.5 * T : T;
     SUNContext ctx = NULL;
     if (dyn_sun_check(SUNContext_Create(NULL, &ctx), "SUNContext_Create", err, errlen))
         return -1;
@@ -242,7 +243,7 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
             dyn_sun_check(CVodeRootInit(cv, DYN_N_ROOTS, cb_roots), "CVodeRootInit", err, errlen) ||
             dyn_sun_check(CVodeSetNoInactiveRootWarn(cv), "CVodeSetNoInactiveRootWarn", err,
                           errlen) ||
-            dyn_sun_check(CVodeSetStopTime(cv, T), "CVodeSetStopTime", err, errlen) ||
+            dyn_sun_check(CVodeSetStopTime(cv, t_final), "CVodeSetStopTime", err, errlen) ||
             dyn_sun_check(CVodeSetMaxNumSteps(cv, 100000), "CVodeSetMaxNumSteps", err, errlen) ||
             dyn_sun_check(CVodeSensInit(cv, n, CV_STAGGERED, cb_sens, yS), "CVodeSensInit", err,
                           errlen) ||
@@ -260,27 +261,28 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
             c.modes.dist_on = 1;
         bp[n_bp++] = s->dist_t1;
     }
-    if (!rc && n_bp && bp[0] < T)
+    if (!rc && n_bp && bp[0] < t_final)
         rc = dyn_sun_check(CVodeSetStopTime(cv, bp[0]), "CVodeSetStopTime", err, errlen);
     double t = 0.0, stuck_since[2] = {0.0, 0.0};
     long steps = 0, rhs = 0, jac = 0;
     st->status = DYN_SIM_OK;
-    while (!rc && t < T) {
+    int on_section = 0, sens_read = 0;
+    while (!rc && t < t_final && !on_section) {
         if (s->stop && *s->stop) { /* a signal: checked at every event, tens of ms apart */
             st->status = DYN_SIM_STOPPED;
             break;
         }
-        int flag = CVode(cv, T, y, &t, CV_NORMAL);
+        int flag = CVode(cv, t_final, y, &t, CV_NORMAL);
         if (flag < 0) {
             st->status = DYN_SIM_SOLVER_ERROR;
             snprintf(err, errlen, "CVODES failed with flag %d at t = %g", flag, t);
             break;
         }
         int found[DYN_N_ROOTS] = {0}, jump = 0;
-        if (flag == CV_TSTOP_RETURN && next_bp < n_bp && t >= bp[next_bp] && t < T) {
+        if (flag == CV_TSTOP_RETURN && next_bp < n_bp && t >= bp[next_bp] && t < t_final) {
             c.modes.dist_on = !c.modes.dist_on;
             next_bp++;
-            double t_stop = next_bp < n_bp && bp[next_bp] < T ? bp[next_bp] : T;
+            double t_stop = next_bp < n_bp && bp[next_bp] < t_final ? bp[next_bp] : t_final;
             if (dyn_sun_check(CVodeSetStopTime(cv, t_stop), "CVodeSetStopTime", err, errlen)) {
                 st->status = DYN_SIM_SOLVER_ERROR;
                 break;
@@ -293,6 +295,7 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
             st->events++;
             jump = dyn_sim_modes_contact_event(&c.modes, found) ||
                    (found[DYN_ROOT_CTRL] && o->ctrl_root_jumps);
+            on_section = o->section && found[DYN_ROOT_GAIT] > 0 && t > 0.5 * T;
         }
         if (!jump)
             continue; /* the gait crossing: nothing jumps */
@@ -300,6 +303,7 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
             st->status = DYN_SIM_SOLVER_ERROR;
             break;
         }
+        sens_read = on_section; /* the jump below is the last change */
         double *x = N_VGetArrayPointer(y);
         if (found[DYN_ROOT_CTRL] && o->ctrl_root_jumps)
             cross_ctrl_event(&c, t, x, o->saltation, yS);
@@ -311,6 +315,8 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
             else if (was[i] && !c.modes.stuck[i])
                 st->stuck_time[i] += t - stuck_since[i];
         }
+        if (on_section)
+            break;
         long s1 = 0, r1 = 0, j1 = 0;
         CVodeGetNumSteps(cv, &s1);
         CVodeGetNumRhsEvals(cv, &r1);
@@ -324,7 +330,9 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
             break;
         }
     }
-    if (!rc && st->status == DYN_SIM_OK && CVodeGetSens(cv, &t, yS) < 0)
+    if (!rc && st->status == DYN_SIM_OK && o->section && !on_section)
+        st->status = DYN_SIM_LIMIT; /* no return to the section by 1.5 T */
+    if (!rc && st->status == DYN_SIM_OK && !sens_read && CVodeGetSens(cv, &t, yS) < 0)
         st->status = DYN_SIM_SOLVER_ERROR;
     if (!rc) {
         const double *x = N_VGetArrayPointer(y);

@@ -19,16 +19,18 @@ typedef struct {
     int saltation; /* 1: apply the saltation matrices (0 leaves them out, to show they matter) */
     double rtol, atol;
     int ctrl_root_jumps; /* 1: the field jumps where the controller's root crosses zero */
+    int section; /* 1: end on the section q1 = q2 (the first rising gait crossing after T / 2,
+                  * at the latest 1.5 T) instead of at T; stats->t_end says when */
 } dyn_monodromy_options;
 
-/* Defaults: saltation on, rtol 1e-10, atol 1e-12. */
+/* Defaults: saltation on, rtol 1e-10, atol 1e-12, end at T. */
 dyn_monodromy_options dyn_monodromy_options_default(void);
 
 /* Monodromy M (n x n, n = 4 + s->n_ctrl, row-major) of setup s over [0, T] from x0 (n
  * states: plant then controller), by CVODES forward sensitivities. The ends of the
  * disturbance window are restarts (a field that jumps in time); on_ctrl_root is never
  * called (the loop must not change at its events); x_end receives the
- * state at T (may be NULL) and stats the counters and each leg's stuck time (a leg may stick:
+ * state at the end (may be NULL) and stats the counters and each leg's stuck time (a leg may stick:
  * the saltation into the Filippov field, none out of it). Returns 0 (stats->status says
  * whether the simulation ran through), or -1 with a message when the solver cannot be set
  * up. */

@@ -78,6 +78,8 @@ static void gait_free(gait *g)
 static const char free_yaml[] = "library: t\ngaits:\n  - { name: free, type: free, alpha: 0.4 }\n";
 static const char walk_yaml[] =
     "library: t\ngaits:\n  - { name: walk, type: walking, alpha: 0.4, F_w: 100 }\n";
+static const char walk_weak_yaml[] =
+    "library: t\ngaits:\n  - { name: walk, type: walking, alpha: 0.4, F_w: 45 }\n";
 static const char jog_yaml[] = "library: t\ngaits:\n"
                                "  - { name: walk, type: walking, alpha: 0.4, F_w: 100 }\n"
                                "  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, "
@@ -98,6 +100,11 @@ static int setup_walk(void **state)
 static int setup_walk_stronger(void **state)
 {
     return (*state = gait_load_on(walk_yaml, 0, 1.2)) ? 0 : -1;
+}
+
+static int setup_walk_weak(void **state)
+{
+    return (*state = gait_load(walk_weak_yaml, 0)) ? 0 : -1;
 }
 
 static int setup_jog(void **state)
@@ -164,10 +171,10 @@ static int period_sides(const dyn_sim_setup *s, const double *x, double T, doubl
     return turns;
 }
 
-/* The point of cycle k where the comparison starts: an autonomous loop's orbit point is a
- * turning point (q' = 0, psi = pi), where a perturbation decides whether the turn falls in
- * the period; an eighth of the period on, no event is near. The open loop starts there
- * already. */
+/* The point of cycle k where the comparison starts: an autonomous loop's orbit point is on
+ * the section q1 = q2, which the perturbed runs cross right at their start and end, one
+ * side or the other (the differences agree only to 1e-6 there); an eighth of the period
+ * on, no root function is near zero. The open loop starts there already. */
 static void base_point(const gait *g, int k, double *x)
 {
     const dyn_floquet *c = &g->fl.cycle[k];
@@ -295,12 +302,44 @@ static void test_walking_needs_saltation(void **state)
 }
 
 /* The same walking gait and controller on a plant whose contact force is 20 % stronger:
- * the open-loop and tracked orbits turn 1e-3 to 1e-2 rad from the contact boundary, so the
- * comparison holds at the full step too (the natural loop has no periodic orbit there). */
+ * the orbits turn 1e-3 to 1e-2 rad from the contact boundary, so the comparison holds at
+ * the full step too. */
 static void test_stronger_contact_sensitivities_match_fd(void **state)
 {
-    assert_int_equal(sensitivities_match_fd(*state, FORCED_AND_TRACKED), 2);
+    assert_int_equal(sensitivities_match_fd(*state, ALL_CYCLES), 3);
     saltation_needed(*state, DSG_FLOQUET_TRACK);
+}
+
+/* The natural loop's orbit closes to 1e-9 of its largest state, its trivial multiplier 1. */
+static void natural_orbit_closes(const gait *g)
+{
+    const dyn_floquet *c = &g->fl.cycle[DSG_FLOQUET_NL];
+    double size = 0.0;
+    for (int j = 0; j < 4; j++)
+        size = fmax(size, fabs(c->x0[j]));
+    printf("           nl    residual %.1e of its largest state after %d Newton steps, trivial "
+           "multiplier %.10f\n",
+           c->residual / size, c->newton_iterations, c->re[c->trivial]);
+    assert_int_equal(c->status, DYN_SIM_OK);
+    assert_true(c->residual < 1e-9 * size);
+    assert_true(hypot(c->re[c->trivial] - 1.0, c->im[c->trivial]) < 1e-6);
+}
+
+/* There the natural loop's amplitude is hardly restored (0.997 a cycle) and its orbit lies
+ * far from where the adaptive loop leaves it, as on the built-in walk_F150: Newton on the
+ * Poincare map closes it (on the period map with a phase condition it stalled at 2.5e-3). */
+static void test_stronger_contact_natural_orbit_closes(void **state)
+{
+    natural_orbit_closes(*state);
+}
+
+/* With a weak walking force (F_w 45 N) the amplitude is restored by only 0.9994 a cycle:
+ * a good Newton step raises the residual 35-fold (in the well-restored directions, from
+ * the orbits' curvature) while it removes the error along the neutral one, and only a
+ * test on the Newton correction instead of the residual accepts it. */
+static void test_weak_force_natural_orbit_closes(void **state)
+{
+    natural_orbit_closes(*state);
 }
 
 static void test_jogging_sensitivities_match_fd(void **state)
@@ -481,7 +520,9 @@ int main(void)
                                       cmocka_unit_test(test_walking_needs_saltation),
                                       cmocka_unit_test(test_trivial_multiplier_is_one)};
     const struct CMUnitTest walk_stronger[] = {
-        cmocka_unit_test(test_stronger_contact_sensitivities_match_fd)};
+        cmocka_unit_test(test_stronger_contact_sensitivities_match_fd),
+        cmocka_unit_test(test_stronger_contact_natural_orbit_closes)};
+    const struct CMUnitTest walk_weak[] = {cmocka_unit_test(test_weak_force_natural_orbit_closes)};
     const struct CMUnitTest jog[] = {cmocka_unit_test(test_jogging_sensitivities_match_fd),
                                      cmocka_unit_test(test_jogging_needs_saltation),
                                      cmocka_unit_test(test_trivial_multiplier_is_one)};
@@ -490,6 +531,8 @@ int main(void)
     failed += cmocka_run_group_tests_name("walking", walk, setup_walk, teardown);
     failed += cmocka_run_group_tests_name("walking, stronger contact", walk_stronger,
                                           setup_walk_stronger, teardown);
+    failed +=
+        cmocka_run_group_tests_name("walking, weak force", walk_weak, setup_walk_weak, teardown);
     failed += cmocka_run_group_tests_name("jogging", jog, setup_jog, teardown);
     return failed;
 }

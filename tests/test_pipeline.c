@@ -111,6 +111,8 @@ static void test_builtin_targets(void **state)
             }
         fclose(f);
         assert_int_equal(trivial, 2);
+        /* Issue 12: every orbit of the built-in library closes (walk_F150's nl did not). */
+        assert_string_equal(r.floquet_no_orbit, "");
         dsg_remove_gait_outputs(dir, cfg.gaits[i].name);
     }
     dsg_config_free(&cfg);
