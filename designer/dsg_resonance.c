@@ -13,34 +13,104 @@ void dsg_resonance_grid(double omega_opt, double from, double to, int n, double 
         omega[k] = omega_opt * (n > 1 ? from + (to - from) * k / (n - 1) : 0.5 * (from + to));
 }
 
-/* One fixed-period solve at omega from `warm` (NULL: cold). The warm start that a solved
- * point hands on is kept in `out` (left as it was when the solve failed). */
+/* A continuation's last solved points, the latest first, at their periods, with the
+ * iterations each took. */
+enum { CHAIN_MAX = DSG_RESONANCE_MAX_ORDER + 1 };
+typedef struct {
+    int n;
+    const ocp_warm *w[CHAIN_MAX];
+    double T[CHAIN_MAX];
+    int it[CHAIN_MAX];
+} chain;
+
+static void chain_push(chain *ch, const ocp_warm *w, double T, int it)
+{
+    for (int j = (ch->n < CHAIN_MAX ? ch->n : CHAIN_MAX - 1); j > 0; j--) {
+        ch->w[j] = ch->w[j - 1];
+        ch->T[j] = ch->T[j - 1];
+        ch->it[j] = ch->it[j - 1];
+    }
+    ch->w[0] = w;
+    ch->T[0] = T;
+    ch->it[0] = it;
+    if (ch->n < CHAIN_MAX)
+        ch->n++;
+}
+
+/* A solve from a neighbour on a smooth stretch of the curve takes at most this many
+ * iterations; one that took more was reached across a kink (the gait's contact changing
+ * shape), which no polynomial through it and the points before spans: extrapolating over
+ * it can land in another local optimum than the neighbour's (jogging near 0.7 omega_opt). */
+enum { SMOOTH_ITERATIONS = 2 };
+
+/* The start of the solve at period T: the polynomial of degree `order` or less in T through
+ * the chain's latest points (Lagrange form), else its latest point. The points are those
+ * reached smoothly (all but the oldest in at most SMOOTH_ITERATIONS), none closer to
+ * another than a quarter of T - T_0 (their difference would amplify solver noise).
+ * *start is then buf or ch->w[0]. Returns 0 or -1 without memory. */
+static int predict(const chain *ch, double T, int order, ocp_warm *buf, const ocp_warm **start)
+{
+    *start = ch->n ? ch->w[0] : NULL;
+    int k = 1;
+    double gap = 0.25 * fabs(T - ch->T[0]);
+    for (; k < ch->n && k <= order; k++) {
+        if (ch->it[k - 1] > SMOOTH_ITERATIONS)
+            break;
+        int ok = 1;
+        for (int j = 0; j < k; j++)
+            ok &= fabs(ch->T[k] - ch->T[j]) >= gap;
+        if (!ok)
+            break;
+    }
+    if (k < 2)
+        return 0;
+    double c[CHAIN_MAX];
+    for (int j = 0; j < k; j++) {
+        c[j] = 1.0;
+        for (int i = 0; i < k; i++)
+            if (i != j)
+                c[j] *= (T - ch->T[i]) / (ch->T[j] - ch->T[i]);
+    }
+    if (ocp_warm_combine(buf, k, ch->w, c))
+        return -1;
+    *start = buf;
+    return 0;
+}
+
+/* One fixed-period solve at omega from `warm` (NULL: cold); if that fails, from
+ * `fallback` (unless NULL or the same), then cold. The warm start that a solved point
+ * hands on is kept in `out` (left as it was when the solve failed). */
 static int solve_at(const ocp_problem *prob, const ocp_options *opt, double omega,
-                    const ocp_warm *warm, dsg_resonance_point *pt, ocp_warm *out, char *err,
-                    size_t errlen)
+                    const ocp_warm *warm, const ocp_warm *fallback, dsg_resonance_point *pt,
+                    ocp_warm *out, char *err, size_t errlen)
 {
     ocp_options o = *opt;
     o.fixed_period = 2.0 * M_PI / omega;
-    /* As along a sweep: a neighbour one grid step away converges in a handful of
-     * iterations, and one that does not is restarted cold rather than left to wander. */
-    if (warm && o.max_iter > 100)
-        o.max_iter = 100;
     *pt = (dsg_resonance_point){.omega = omega, .T = o.fixed_period, .effort_rms = NAN};
     const char *halt = ocp_halted(opt);
     if (halt) {
         snprintf(pt->status_text, sizeof pt->status_text, "%s", halt);
         return 0;
     }
-    ocp_result res;
-    if (ocp_solve(prob, &o, warm, &res, err, errlen))
-        return -1;
-    pt->iterations = res.iterations;
-    pt->solve_ms = res.solve_ms;
-    int ok = strcmp(res.status_text, "ok") == 0;
-    if (!ok && warm && !ocp_halted(opt)) {
-        ocp_result_free(&res);
-        o.max_iter = opt->max_iter;
-        if (ocp_solve(prob, &o, NULL, &res, err, errlen))
+    const ocp_warm *tries[3];
+    int n_tries = 0;
+    tries[n_tries++] = warm;
+    if (warm && fallback && fallback != warm)
+        tries[n_tries++] = fallback;
+    if (warm)
+        tries[n_tries++] = NULL;
+    ocp_result res = {0};
+    int ok = 0;
+    for (int t = 0; t < n_tries && !ok; t++) {
+        if (t > 0) {
+            if (ocp_halted(opt))
+                break;
+            ocp_result_free(&res);
+        }
+        /* As along a sweep: a neighbour one grid step away converges in a handful of
+         * iterations, and one that does not is restarted rather than left to wander. */
+        o.max_iter = tries[t] && opt->max_iter > 100 ? 100 : opt->max_iter;
+        if (ocp_solve(prob, &o, tries[t], &res, err, errlen))
             return -1;
         pt->iterations += res.iterations;
         pt->solve_ms += res.solve_ms;
@@ -59,34 +129,90 @@ static int solve_at(const ocp_problem *prob, const ocp_options *opt, double omeg
     return 0;
 }
 
-/* Continues from warm start w (at omega_from) to omega in steps of at most `step`; w ends
- * at the last solved point. */
-static int walk_to(const ocp_problem *prob, const ocp_options *opt, ocp_warm *w, double omega_from,
-                   double omega, double step, dsg_resonance_point *pt, char *err, size_t errlen)
+/* One solve at omega from the chain's prediction (falling back to its latest point); the
+ * solved point, if any, is kept in `out`. */
+static int solve_next(const ocp_problem *prob, const ocp_options *opt, int order, const chain *ch,
+                      double omega, ocp_warm *pred, dsg_resonance_point *pt, ocp_warm *out,
+                      char *err, size_t errlen)
+{
+    const ocp_warm *start;
+    if (predict(ch, 2.0 * M_PI / omega, order, pred, &start)) {
+        snprintf(err, errlen, "out of memory for a warm start");
+        return -1;
+    }
+    return solve_at(prob, opt, omega, start, ch->n ? ch->w[0] : NULL, pt, out, err, errlen);
+}
+
+/* Continues the chain from omega_from (its latest point's frequency) to omega in steps of
+ * at most `step`; pt is the last point, its iterations and time those of all steps. */
+static int walk_to(const ocp_problem *prob, const ocp_options *opt, int order, chain ch,
+                   double omega_from, double omega, double step, dsg_resonance_point *pt, char *err,
+                   size_t errlen)
 {
     int steps = step > 0.0 ? (int)ceil(fabs(omega - omega_from) / step - 1e-9) : 1;
     if (steps < 1)
         steps = 1;
-    int it = 0;
+    int it = 0, st = 0;
     double ms = 0.0;
-    for (int s = 1; s <= steps; s++) {
+    /* Buffers for the chain's points and the one being solved. */
+    ocp_warm buf[CHAIN_MAX + 1] = {{0}}, pred = {0};
+    for (int s = 1; s <= steps && !st; s++) {
         double om = s == steps ? omega : omega_from + (omega - omega_from) * s / steps;
-        if (solve_at(prob, opt, om, w->n ? w : NULL, pt, w, err, errlen))
-            return -1;
+        ocp_warm *out = &buf[0];
+        for (int k = 0; k <= CHAIN_MAX; k++) {
+            int used = 0;
+            for (int j = 0; j < ch.n; j++)
+                used |= ch.w[j] == &buf[k];
+            if (!used)
+                out = &buf[k];
+        }
+        st = solve_next(prob, opt, order, &ch, om, &pred, pt, out, err, errlen);
         it += pt->iterations;
         ms += pt->solve_ms;
+        if (!st && strcmp(pt->status_text, "ok") == 0)
+            chain_push(&ch, out, pt->T, pt->iterations);
     }
     pt->iterations = it;
     pt->solve_ms = ms;
-    return 0;
+    for (int k = 0; k <= CHAIN_MAX; k++)
+        ocp_warm_free(&buf[k]);
+    ocp_warm_free(&pred);
+    return st;
 }
 
-int dsg_resonance_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_result *optimum,
-                        int n, const double *omega, dsg_resonance_point *pts, int n_extra,
-                        const double *extra, dsg_resonance_point *extra_pts, char *err,
-                        size_t errlen)
+/* The up to `order` + 1 solved grid points nearest om, the nearest latest (none: an empty
+ * chain). */
+static chain nearest_chain(int n, const double *omega, const ocp_warm *w,
+                           const dsg_resonance_point *pts, double om, int order)
 {
-    ocp_warm *w = calloc((size_t)(n > 0 ? n : 1), sizeof *w);
+    int near[CHAIN_MAX], k_near = 0;
+    while (k_near < CHAIN_MAX && k_near <= order) {
+        int best = -1;
+        for (int k = 0; k < n; k++) {
+            int free = w[k].n > 0;
+            for (int j = 0; j < k_near; j++)
+                free &= near[j] != k;
+            if (free && (best < 0 || fabs(omega[k] - om) < fabs(omega[best] - om)))
+                best = k;
+        }
+        if (best < 0)
+            break;
+        near[k_near++] = best;
+    }
+    chain ch = {0};
+    for (int j = k_near - 1; j >= 0; j--)
+        chain_push(&ch, &w[near[j]], pts[near[j]].T, pts[near[j]].iterations);
+    return ch;
+}
+
+int dsg_resonance_solve_with(int order, const ocp_problem *prob, const ocp_options *opt,
+                             const ocp_result *optimum, int n, const double *omega,
+                             dsg_resonance_point *pts, int n_extra, const double *extra,
+                             dsg_resonance_point *extra_pts, char *err, size_t errlen)
+{
+    ocp_warm *w = calloc((size_t)(n > 0 ? n : 1), sizeof *w), pred = {0};
+    if (order > DSG_RESONANCE_MAX_ORDER)
+        order = DSG_RESONANCE_MAX_ORDER;
     if (!w) {
         snprintf(err, errlen, "out of memory for %d warm starts", n);
         return -1;
@@ -95,42 +221,52 @@ int dsg_resonance_solve(const ocp_problem *prob, const ocp_options *opt, const o
     for (int k = 1; k < n; k++)
         if (fabs(omega[k] - optimum->omega_opt) < fabs(omega[c] - optimum->omega_opt))
             c = k;
+    const chain from_optimum = {.n = 1, .w = {&optimum->warm}, .T = {optimum->T_opt}};
     if (n > 0)
-        st = solve_at(prob, opt, omega[c], &optimum->warm, &pts[c], &w[c], err, errlen);
-    /* Outward in both directions, each point from the last solved one on its side. */
-    for (int dir = -1; dir <= 1 && !st && n > 0; dir += 2) {
-        const ocp_warm *from = w[c].n ? &w[c] : &optimum->warm;
-        for (int k = c + dir; k >= 0 && k < n && !st; k += dir) {
-            st = solve_at(prob, opt, omega[k], from, &pts[k], &w[k], err, errlen);
-            if (w[k].n)
-                from = &w[k];
+        st = solve_next(prob, opt, order, &from_optimum, omega[c], &pred, &pts[c], &w[c], err,
+                        errlen);
+    /* Outward, one step on each side in turn: each point from the solved ones nearest it,
+     * so that the first steps on one side use the other's too. */
+    for (int j = 1; j < n && !st; j++)
+        for (int side = -1; side <= 1 && !st; side += 2) {
+            int k = c + side * j;
+            if (k < 0 || k >= n)
+                continue;
+            chain ch = nearest_chain(n, omega, w, pts, omega[k], order);
+            st = solve_next(prob, opt, order, ch.n ? &ch : &from_optimum, omega[k], &pred, &pts[k],
+                            &w[k], err, errlen);
         }
-    }
     /* Without a grid, the steps of the default band (1 % of omega_opt). */
     double step = n > 1 ? fabs(omega[n - 1] - omega[0]) / (n - 1) : 0.01 * optimum->omega_opt;
     for (int e = 0; e < n_extra && !st; e++) {
-        int near = -1;
-        for (int k = 0; k < n; k++)
-            if (w[k].n && (near < 0 || fabs(omega[k] - extra[e]) < fabs(omega[near] - extra[e])))
-                near = k;
         if (!isfinite(extra[e])) {
             extra_pts[e] = (dsg_resonance_point){.omega = extra[e], .T = NAN, .effort_rms = NAN};
             snprintf(extra_pts[e].status_text, sizeof extra_pts[e].status_text, "no_frequency");
             continue;
         }
-        ocp_warm walk = {0};
-        double om0 = near >= 0 ? omega[near] : optimum->omega_opt;
-        st = ocp_warm_copy(&walk, near >= 0 ? &w[near] : &optimum->warm);
-        if (st)
-            snprintf(err, errlen, "out of memory for a warm start");
+        /* Inside the band the nearest points bracket extra[e]. */
+        chain ch = nearest_chain(n, omega, w, pts, extra[e], order);
+        double om0 = optimum->omega_opt;
+        if (ch.n)
+            om0 = 2.0 * M_PI / ch.T[0];
         else
-            st = walk_to(prob, opt, &walk, om0, extra[e], step, &extra_pts[e], err, errlen);
-        ocp_warm_free(&walk);
+            ch = from_optimum;
+        st = walk_to(prob, opt, order, ch, om0, extra[e], step, &extra_pts[e], err, errlen);
     }
     for (int k = 0; k < n; k++)
         ocp_warm_free(&w[k]);
     free(w);
+    ocp_warm_free(&pred);
     return st;
+}
+
+int dsg_resonance_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_result *optimum,
+                        int n, const double *omega, dsg_resonance_point *pts, int n_extra,
+                        const double *extra, dsg_resonance_point *extra_pts, char *err,
+                        size_t errlen)
+{
+    return dsg_resonance_solve_with(DSG_RESONANCE_ORDER, prob, opt, optimum, n, omega, pts, n_extra,
+                                    extra, extra_pts, err, errlen);
 }
 
 int dsg_resonance_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,

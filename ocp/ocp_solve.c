@@ -102,6 +102,39 @@ int ocp_warm_copy(ocp_warm *dst, const ocp_warm *src)
     return 0;
 }
 
+int ocp_warm_combine(ocp_warm *dst, int k, const ocp_warm *const *w, const double *c)
+{
+    for (int j = 1; j < k; j++)
+        if (w[j]->n != w[0]->n || w[j]->m != w[0]->m)
+            return ocp_warm_copy(dst, w[0]);
+    if (dst->n != w[0]->n || dst->m != w[0]->m || !dst->x) {
+        warm_free(dst);
+        if (warm_alloc(dst, w[0]->n, w[0]->m)) {
+            warm_free(dst);
+            return -1;
+        }
+    }
+    for (int i = 0; i < dst->n; i++) {
+        double x = 0.0, zl = 0.0, zu = 0.0;
+        for (int j = 0; j < k; j++) {
+            x += c[j] * w[j]->x[i];
+            zl += c[j] * w[j]->z_L[i];
+            zu += c[j] * w[j]->z_U[i];
+        }
+        dst->x[i] = x;
+        /* A bound multiplier is not negative; Ipopt's warm start pushes a zero off. */
+        dst->z_L[i] = fmax(zl, 0.0);
+        dst->z_U[i] = fmax(zu, 0.0);
+    }
+    for (int i = 0; i < dst->m; i++) {
+        double l = 0.0;
+        for (int j = 0; j < k; j++)
+            l += c[j] * w[j]->lambda[i];
+        dst->lambda[i] = l;
+    }
+    return 0;
+}
+
 void ocp_result_free(ocp_result *res)
 {
     free(res->t);

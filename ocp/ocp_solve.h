@@ -137,6 +137,11 @@ void ocp_result_free(ocp_result *res);
 int ocp_warm_copy(ocp_warm *dst, const ocp_warm *src);
 void ocp_warm_free(ocp_warm *w);
 
+/* dst = sum_j c[j] w[j] over k warm starts of one size, primal and dual (the bound
+ * multipliers kept >= 0): a continuation's predictor (dst is reused when of their size;
+ * warm starts of different sizes give a copy of w[0]). Returns 0 or -1 without memory. */
+int ocp_warm_combine(ocp_warm *dst, int k, const ocp_warm *const *w, const double *c);
+
 /* Samples the full cycle (the step and its mirror) of a solved gait at time t in [0, T]:
  * state (q1, q2, q1', q2') and torque from the collocation method's own interpolant. */
 void ocp_sample(const ocp_result *res, double t, double x[4], double u[2]);

@@ -22,7 +22,7 @@
  * processes), of the gaitdesign process alone and of the largest gnuplot. The run library
  * is a cheap one (10 intervals, one mesh, ERK simulations, no resonance curve, Floquet
  * multipliers or animations). `gd_bench memory` runs only these rows, `gd_bench sim` only
- * the simulation rows. */
+ * the simulation rows, `gd_bench resonance` only the resonance rows. */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -91,6 +91,11 @@ static double cpu_ms(void)
     struct timespec ts;
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
+}
+
+static double median3(double a, double b, double c)
+{
+    return fmax(fmin(a, b), fmin(fmax(a, b), c));
 }
 
 /* One row of the simulation table; base_rate is the first row's cycles/s of this kind. */
@@ -431,10 +436,12 @@ static int bench_memory(const char *self)
     return st;
 }
 
-/* The resonance curve of gait gi by continuation, then each point solved cold. */
+/* The resonance curve of gait gi by continuation with each degree of predictor (0: each
+ * point from the last, the path before the predictor), the median CPU time of RUNS runs,
+ * then each point solved cold; every row's efforts against the cold ones. */
 static int bench_resonance(const dsg_config *cfg, int gi, const dsg_row *row)
 {
-    enum { P = 61 };
+    enum { P = 61, ROWS = DSG_RESONANCE_MAX_ORDER + 1 };
     ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
     ocp_result opt;
     char err[256];
@@ -442,46 +449,72 @@ static int bench_resonance(const dsg_config *cfg, int gi, const dsg_row *row)
         fprintf(stderr, "bench: %s\n", err);
         return -1;
     }
-    double omega[P];
-    dsg_resonance_point warm[P];
+    double omega[P], cold[P], ms_c = 0.0;
+    dsg_resonance_point pts[ROWS][P];
+    double ms[ROWS];
     dsg_resonance_grid(opt.omega_opt, 0.7, 1.3, P, omega);
-    int st =
-        dsg_resonance_solve(&prob, &cfg->ocp, &opt, P, omega, warm, 0, NULL, NULL, err, sizeof err);
-    int it_w = 0, it_c = 0, ok_w = 0, ok_c = 0;
-    double ms_w = 0.0, ms_c = 0.0, diff = 0.0;
+    int st = 0, it_c = 0, ok_c = 0;
+    /* The rows' runs interleaved, so that a load on the shared machine hits them alike. */
+    double run[ROWS][RUNS];
+    for (int k = 0; k < RUNS && !st; k++)
+        for (int r = 0; r < ROWS && !st; r++) {
+            double t0 = cpu_ms();
+            st = dsg_resonance_solve_with(r, &prob, &cfg->ocp, &opt, P, omega, pts[r], 0, NULL,
+                                          NULL, err, sizeof err);
+            run[r][k] = cpu_ms() - t0;
+        }
+    for (int r = 0; r < ROWS && !st; r++) {
+        qsort(run[r], RUNS, sizeof run[r][0], cmp);
+        ms[r] = run[r][RUNS / 2];
+    }
     for (int k = 0; k < P && !st; k++) {
-        it_w += warm[k].iterations;
-        ms_w += warm[k].solve_ms;
-        ok_w += strcmp(warm[k].status_text, "ok") == 0;
         ocp_options o = cfg->ocp;
         o.fixed_period = 2.0 * M_PI / omega[k];
         ocp_result res;
+        double t0 = cpu_ms();
         if (ocp_solve(&prob, &o, NULL, &res, err, sizeof err)) {
             st = -1;
             break;
         }
+        ms_c += cpu_ms() - t0;
         it_c += res.iterations;
-        ms_c += res.solve_ms;
-        if (strcmp(res.status_text, "ok") == 0) {
-            ok_c++;
-            diff = fmax(diff, fabs(res.effort_rms - warm[k].effort_rms) / res.effort_rms);
-        }
+        ok_c += strcmp(res.status_text, "ok") == 0;
+        cold[k] = strcmp(res.status_text, "ok") == 0 ? res.effort_rms : NAN;
         ocp_result_free(&res);
     }
     ocp_result_free(&opt);
-    if (st)
+    if (st) {
+        fprintf(stderr, "bench: %s\n", err);
         return -1;
+    }
     char title[64];
     snprintf(title, sizeof title, "resonance curve of %s, %d points", cfg->gaits[gi].name, P);
-    printf("\n| %-39s | solved | it / point | ms / point | total ms | max |d effort| / effort |\n",
+    printf("\n| %-46s | solved | it / point | CPU ms / point | ratio | max |d effort| / effort "
+           "|\n",
            title);
-    printf(
-        "|-----------------------------------------|--------|------------|------------|----------|"
-        "------------------------|\n");
-    printf("| %-39s | %6d | %10.2f | %10.2f | %8.1f | %22s |\n",
-           "continuation in T from the optimum", ok_w, (double)it_w / P, ms_w / P, ms_w, "");
-    printf("| %-39s | %6d | %10.2f | %10.2f | %8.1f | %22.2e |\n", "cold fixed-period solve", ok_c,
-           (double)it_c / P, ms_c / P, ms_c, diff);
+    printf("|------------------------------------------------|--------|------------|---------------"
+           "-|--"
+           "-----|------------------------|\n");
+    for (int r = 0; r < ROWS; r++) {
+        int it = 0, ok = 0;
+        double diff = 0.0;
+        for (int k = 0; k < P; k++) {
+            it += pts[r][k].iterations;
+            ok += strcmp(pts[r][k].status_text, "ok") == 0;
+            if (isfinite(cold[k]))
+                diff = fmax(diff, fabs(pts[r][k].effort_rms - cold[k]) / cold[k]);
+        }
+        char label[64];
+        if (r == 0)
+            snprintf(label, sizeof label, "continuation, each from the last point");
+        else
+            snprintf(label, sizeof label, "continuation, predictor of degree %d%s", r,
+                     r == DSG_RESONANCE_ORDER ? " (default)" : "");
+        printf("| %-46s | %6d | %10.2f | %14.2f | %5.2f | %22.2e |\n", label, ok, (double)it / P,
+               ms[r] / P, ms[r] / ms[0], diff);
+    }
+    printf("| %-46s | %6d | %10.2f | %14.2f | %5.2f | %22s |\n", "cold fixed-period solve", ok_c,
+           (double)it_c / P, ms_c / P, ms_c / ms[0], "");
     return 0;
 }
 
@@ -559,11 +592,6 @@ static int bench_design(const dsg_config *cfg, const int *gaits, const dsg_row *
     return 0;
 }
 
-static double median3(double a, double b, double c)
-{
-    return fmax(fmin(a, b), fmin(fmax(a, b), c));
-}
-
 /* The monodromy of each cycle of gait gi by sensitivities and by finite differences. */
 static int bench_monodromy(const dsg_config *cfg, int gi, dsg_row *row)
 {
@@ -633,6 +661,11 @@ int main(int argc, char **argv)
     for (int k = 0; k < 2; k++)
         dsg_analyze_gait(&cfg, gaits[k], &rows[k]);
     int st = 0, only_sim = argc > 1 && strcmp(argv[1], "sim") == 0;
+    if (argc > 1 && strcmp(argv[1], "resonance") == 0) {
+        st = bench_resonance(&cfg, gaits[0], &rows[0]);
+        dsg_config_free(&cfg);
+        return st ? 1 : 0;
+    }
     if (only_sim)
         goto sim;
     printf("| gait       | hessian        |     N | it per stage |  it   | median ms | ms / it |"

@@ -134,6 +134,32 @@ static void test_curve_vertex_at_omega_opt(void **state)
     assert_true(fabs(vertex - c->opt.omega_opt) < 1e-3);
 }
 
+/* The predictor only changes where each solve starts: the curve from the last point alone
+ * (degree 0) has the same efforts to solver tolerance, and takes a fifth more iterations. */
+static void test_predictor_same_curve_fewer_iterations(void **state)
+{
+    const curve *c = *state;
+    dsg_resonance_point plain[POINTS];
+    char err[512];
+    ocp_problem prob = dsg_ocp_problem(&c->cfg, 0, &c->row);
+    assert_int_equal(dsg_resonance_solve_with(0, &prob, &c->cfg.ocp, &c->opt, POINTS, c->omega,
+                                              plain, 0, NULL, NULL, err, sizeof err),
+                     0);
+    int it_plain = 0, it_pred = 0;
+    double worst = 0.0;
+    for (int k = 0; k < POINTS; k++) {
+        assert_string_equal(plain[k].status_text, "ok");
+        it_plain += plain[k].iterations;
+        it_pred += c->pts[k].iterations;
+        worst = fmax(worst, fabs(c->pts[k].effort_rms - plain[k].effort_rms) / plain[k].effort_rms);
+    }
+    printf("           iterations %d from the last point, %d predicted (degree %d); largest "
+           "relative effort difference %.1e\n",
+           it_plain, it_pred, DSG_RESONANCE_ORDER, worst);
+    assert_true(worst < 1e-8);
+    assert_true(it_pred < 0.8 * it_plain);
+}
+
 /* The cosine q = alpha (1, -1) cos(w t) is feasible at every period, so the optimum costs
  * no more than it: RMS torque J alpha sqrt((omega_lin^2 - w^2)^2 + mu^2 w^2), which it
  * reaches at the free-period optimum (SPEC 4). */
@@ -222,6 +248,7 @@ int main(void)
     const struct CMUnitTest walk[] = {
         cmocka_unit_test(test_curve_minimum_not_below_free_optimum),
         cmocka_unit_test(test_curve_vertex_at_omega_opt),
+        cmocka_unit_test(test_predictor_same_curve_fewer_iterations),
     };
     const struct CMUnitTest free_gait[] = {
         cmocka_unit_test(test_curve_minimum_not_below_free_optimum),
