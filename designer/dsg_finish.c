@@ -4,11 +4,14 @@
 #include "dsg_report.h"
 
 int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
-                       int jobs, FILE *msg, char *err, size_t errlen)
+                       dsg_plotter *live, int jobs, FILE *msg, char *err, size_t errlen)
 {
     if (dsg_write_analysis(dir, rows, cfg->n_gaits, err, errlen) ||
-        dsg_write_summary(dir, rows, cfg->n_gaits, err, errlen))
+        dsg_write_summary(dir, rows, cfg->n_gaits, err, errlen)) {
+        if (live)
+            dsg_plot_abort(live);
         return -1;
+    }
     int n_files = 0;
     for (int i = 0; i < cfg->n_gaits; i++)
         n_files += (rows[i].outputs & 1u) != 0;
@@ -16,7 +19,7 @@ int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *ro
         fprintf(msg, "wrote summary.csv and the files of %d gaits\n", n_files);
     /* Plots are a view of the results: a failure is reported, not fatal. */
     char perr[1024] = "";
-    int ps = dsg_plot_library(dir, cfg, rows, done, jobs, msg, perr, sizeof perr);
+    int ps = dsg_plot_library(dir, cfg, rows, done, live, jobs, msg, perr, sizeof perr);
     if (ps < 0)
         fprintf(stderr, "gaitdesign: plots not drawn: %s\n", perr);
     else if (ps == 0 && msg)

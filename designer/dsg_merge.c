@@ -145,7 +145,7 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
     int rc = n_failed || n_missing ? 1 : 0, bad = 0;
     if (gather_files(dir, cfg, n_shards, &s, gen.stage, err, sizeof err) ||
         gather_design(dir, n_shards, gen.stage, err, sizeof err) ||
-        dsg_finish_library(gen.stage, cfg, s.rows, s.done, 1, msg, err, sizeof err)) {
+        dsg_finish_library(gen.stage, cfg, s.rows, s.done, NULL, 1, msg, err, sizeof err)) {
         fprintf(stderr, "gaitdesign: %s\n", err);
         bad = 1;
     }

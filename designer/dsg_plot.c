@@ -282,19 +282,30 @@ static void script_figure1(dsg_gp_script *l, const dsg_config *cfg, const dsg_ro
           f);
 }
 
-/* The images of gait i named in the outputs table, each drawn from its data file. */
+/* 1 when output k is an image this gait has the data for. */
+static int has_image(const dsg_row *r, int k)
+{
+    const dsg_gait_output *o = dsg_gait_outputs[k];
+    int from = o->plot ? dsg_output_index(o->from) : -1;
+    return from >= 0 && dsg_output_present(r, from, 0);
+}
+
+/* Image k of the gait (has_image), drawn from its data file. */
+static void script_image(dsg_gp_script *l, const dsg_row *r, int k)
+{
+    const dsg_gait_output *o = dsg_gait_outputs[k];
+    char file[DSG_NAME_MAX + 64], from_file[DSG_NAME_MAX + 64];
+    dsg_output_file(file, sizeof file, r->gait, k);
+    dsg_output_file(from_file, sizeof from_file, r->gait, dsg_output_index(o->from));
+    o->plot(l, file, from_file, r);
+}
+
+/* The images of a gait named in the outputs table, each drawn from its data file. */
 static void script_gait(dsg_gp_script *l, const dsg_row *r)
 {
-    for (int k = 0; k < dsg_n_gait_outputs; k++) {
-        const dsg_gait_output *o = dsg_gait_outputs[k];
-        int from = o->plot ? dsg_output_index(o->from) : -1;
-        if (from < 0 || !dsg_output_present(r, from, 0))
-            continue;
-        char file[DSG_NAME_MAX + 64], from_file[DSG_NAME_MAX + 64];
-        dsg_output_file(file, sizeof file, r->gait, k);
-        dsg_output_file(from_file, sizeof from_file, r->gait, from);
-        o->plot(l, file, from_file, r);
-    }
+    for (int k = 0; k < dsg_n_gait_outputs; k++)
+        if (has_image(r, k))
+            script_image(l, r, k);
 }
 
 static void script_sweep(dsg_gp_script *l, const dsg_gait *g)
@@ -352,41 +363,131 @@ static void script_resonance_library(dsg_gp_script *l, const dsg_row *rows, cons
         fputs("\nunset title\nunset logscale y\n", f);
 }
 
-int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
-                     int jobs, FILE *msg, char *err, size_t errlen)
+/* The terminals and defaults every drawing starts from. */
+static void script_terminals(FILE *f)
 {
-    if (write_forces(dir, cfg, err, errlen) || write_frequencies(dir, cfg, rows, err, errlen))
+    fputs("png_terminal = \"set terminal pngcairo size 1000,650 noenhanced font 'sans,11'\"\n"
+          "defaults = \"set datafile separator ','; set grid; set style data lines\"\n"
+          "@png_terminal\n@defaults\n",
+          f);
+}
+
+/* The library's own figures. */
+static void script_library(dsg_gp_script *l, const dsg_config *cfg, const dsg_row *rows,
+                           const int *done)
+{
+    script_figure1(l, cfg, rows, done);
+    for (int i = 0; i < cfg->n_gaits; i++)
+        if (cfg->gaits[i].sweep_total > 1 && cfg->gaits[i].sweep_index == 0)
+            script_sweep(l, &cfg->gaits[i]);
+    script_resonance_library(l, rows, done, cfg->n_gaits);
+}
+
+/* A gait whose images are drawn: solved, with its cycle file. */
+static int row_solved(const dsg_row *r)
+{
+    return isfinite(r->T_opt) && dsg_output_present(r, dsg_output_index(".csv"), 0);
+}
+
+int dsg_plot_begin(dsg_plotter *p, const char *dir, const dsg_config *cfg)
+{
+    memset(p, 0, sizeof *p);
+    p->cfg = cfg;
+    if (!dsg_gp_available())
+        return 0;
+    char *header = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&header, &len);
+    if (f) {
+        script_terminals(f);
+        fclose(f);
+    }
+    p->queued = calloc((size_t)(cfg->n_gaits ? cfg->n_gaits : 1), sizeof *p->queued);
+    int st = !f || !header || !p->queued || dsg_gp_live_begin(&p->live, dir, header) ? -1 : 0;
+    free(header);
+    if (st) {
+        dsg_gp_live_abort(&p->live);
+        free(p->queued);
+        p->queued = NULL;
         return -1;
+    }
+    p->on = 1;
+    return 0;
+}
+
+/* Queues the images of gait i, each a block of its own (the last gait's spread over the
+ * processes at the end). */
+static void queue_gait(dsg_plotter *p, int i, const dsg_row *row, int max_procs, int depth)
+{
+    for (int k = 0; k < dsg_n_gait_outputs; k++) {
+        if (!has_image(row, k))
+            continue;
+        dsg_gp_script *l = dsg_gp_live_block(&p->live);
+        if (!l)
+            return;
+        script_image(l, row, k);
+        dsg_gp_live_send(&p->live, max_procs, depth);
+    }
+    p->queued[i] = 1;
+}
+
+void dsg_plot_on_gait(void *ctx, int gait, const dsg_row *row)
+{
+    dsg_plotter *p = ctx;
+    if (!p->on || gait < 0 || gait >= p->cfg->n_gaits || p->queued[gait])
+        return;
+    /* One process beside the run (the run has the other core), with a gait's images in hand:
+     * busy until the next gait ends unless drawing is faster than computing. After the
+     * last gait the cores are free: its images spread over two. */
+    int last = ++p->reported == p->cfg->n_gaits;
+    if (row_solved(row))
+        queue_gait(p, gait, row, last ? 2 : 1, last ? 1 : dsg_n_gait_outputs);
+}
+
+void dsg_plot_abort(dsg_plotter *p)
+{
+    dsg_gp_live_abort(&p->live);
+    free(p->queued);
+    p->queued = NULL;
+    p->on = 0;
+}
+
+int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
+                     dsg_plotter *live, int jobs, FILE *msg, char *err, size_t errlen)
+{
+    dsg_plotter local = {0};
+    dsg_plotter *p = live && live->on ? live : &local;
+    if (write_forces(dir, cfg, err, errlen) || write_frequencies(dir, cfg, rows, err, errlen)) {
+        dsg_plot_abort(p);
+        return -1;
+    }
     for (int i = 0; i < cfg->n_gaits; i++) {
         const dsg_gait *g = &cfg->gaits[i];
         if (g->sweep_total > 1 && g->sweep_index == 0 && i + g->sweep_total <= cfg->n_gaits &&
-            write_sweep(dir, cfg, rows, i, i + g->sweep_total - 1, err, errlen))
+            write_sweep(dir, cfg, rows, i, i + g->sweep_total - 1, err, errlen)) {
+            dsg_plot_abort(p);
             return -1;
+        }
     }
+    /* The script draws what the processes drew, from the same commands. */
     dsg_gp_script l = {0};
     dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, "plots.gp", err, errlen)) {
-        free(l.files);
+        dsg_plot_abort(p);
         return -1;
     }
     l.f = af.f;
     fprintf(l.f,
             "# Plots of the gait library '%s', written by gaitdesign: run `gnuplot plots.gp`\n"
             "# in this directory to redraw them (it reads the CSV files next to it).\n"
-            "# gaitdesign runs `parts` copies at once, copy `part` drawing every parts-th gait.\n"
+            "# Copy `part` of `parts` copies run at once draws every parts-th gait.\n"
             "if (!exists('prefix')) prefix = ''\n"
             "if (!exists('part')) part = 0\n"
-            "if (!exists('parts')) parts = 1\n"
-            "png_terminal = \"set terminal pngcairo size 1000,650 noenhanced font 'sans,11'\"\n"
-            "defaults = \"set datafile separator ','; set grid; set style data lines\"\n"
-            "@png_terminal\n@defaults\n",
+            "if (!exists('parts')) parts = 1\n",
             cfg->library);
+    script_terminals(l.f);
     fputs("if (part == 0) {\n", l.f);
-    script_figure1(&l, cfg, rows, done);
-    for (int i = 0; i < cfg->n_gaits; i++)
-        if (cfg->gaits[i].sweep_total > 1 && cfg->gaits[i].sweep_index == 0)
-            script_sweep(&l, &cfg->gaits[i]);
-    script_resonance_library(&l, rows, done, cfg->n_gaits);
+    script_library(&l, cfg, rows, done);
     fputs("}\n", l.f);
     for (int i = 0, n = 0; i < cfg->n_gaits; i++)
         if (solved(rows, done, i)) {
@@ -395,6 +496,7 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
             fputs("}\n", l.f);
         }
     fputs("set output\n", l.f);
+    free(l.files);
     /* A figure this run does not draw would be an earlier run's. */
     dsg_plot_figure fig[4];
     int n_fig = dsg_plot_figures(cfg, rows, done, fig, 4);
@@ -404,25 +506,45 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
         int drawn = 0;
         for (int j = 0; j < n_fig; j++)
             drawn |= strcmp(fig[j].file, library_figures[k]) == 0;
-        char p[2048];
-        snprintf(p, sizeof p, "%s/%s", dir, library_figures[k]);
+        char path[2048];
+        snprintf(path, sizeof path, "%s/%s", dir, library_figures[k]);
         if (!drawn)
-            unlink(p);
+            unlink(path);
     }
-    if (dsg_afile_commit(&af, err, errlen)) {
-        free(l.files);
+    if (dsg_afile_commit(&af, err, errlen) || l.out_of_memory) {
+        if (l.out_of_memory)
+            snprintf(err, errlen, "out of memory for the list of plots of %s/plots.gp", dir);
+        dsg_plot_abort(p);
         return -1;
     }
     if (!dsg_gp_available()) {
+        dsg_plot_abort(p);
         if (msg)
             fprintf(msg,
                     "gaitdesign: gnuplot is not installed: wrote the plot and animation data and "
                     "%s/plots.gp (run `gnuplot plots.gp` there to draw them)\n",
                     dir);
-        free(l.files);
         return 1;
     }
-    int st = dsg_gp_draw(dir, "plots.gp", &l, jobs, err, errlen);
-    free(l.files);
+    if (p == &local && dsg_plot_begin(p, dir, cfg) != 0) {
+        snprintf(err, errlen, "out of memory for the plots of %s", dir);
+        return -1;
+    }
+    /* Now the run's cores are free: the rest (a merge: every gait), then the library. */
+    int procs = jobs > 2 ? jobs : 2;
+    for (int i = 0; i < cfg->n_gaits; i++)
+        if (solved(rows, done, i) && !p->queued[i])
+            queue_gait(p, i, &rows[i], procs, 1);
+    dsg_gp_script *lib = dsg_gp_live_block(&p->live);
+    if (lib) {
+        script_library(lib, cfg, rows, done);
+        dsg_gp_live_send(&p->live, procs, 1);
+    }
+    int st = dsg_gp_live_finish(&p->live, procs, cfg->stop, err, errlen);
+    if (!lib && st == 0) {
+        snprintf(err, errlen, "out of memory for the plots of %s", dir);
+        st = -1;
+    }
+    dsg_plot_abort(p);
     return st;
 }

@@ -8,12 +8,9 @@
 #include <stdio.h>
 
 #include "dsg_config.h"
+#include "dsg_gnuplot.h"
 #include "dsg_summary.h"
 
-/* The plots of a finished run in dir (rows[i] for every gait, done[i] set when it ran),
- * drawn by `jobs` gnuplot processes.
- * Returns 0 when the PNG files were drawn, 1 when gnuplot is not installed (the data and
- * script are there; a note goes to msg), -1 with a message in err. */
 typedef struct {
     const char *file;    /* in DIR */
     const char *caption; /* what the report says about it */
@@ -24,7 +21,34 @@ typedef struct {
 int dsg_plot_figures(const dsg_config *cfg, const dsg_row *rows, const int *done,
                      dsg_plot_figure *out, int max);
 
+/* A run's drawing: each gait's images drawn by a gnuplot process beside the run as soon as
+ * the gait has finished, the library's figures at the end. */
+typedef struct {
+    const dsg_config *cfg;
+    int *queued;  /* per gait: its images are being drawn */
+    int reported; /* gaits finished so far */
+    int on;       /* gnuplot is installed and the drawing has begun */
+    dsg_gp_live live;
+} dsg_plotter;
+
+/* Begins the drawing of a run into dir (p stays off without gnuplot). Returns 0, or -1
+ * when out of memory (p off). */
+int dsg_plot_begin(dsg_plotter *p, const char *dir, const dsg_config *cfg);
+
+/* A dsg_run_options.on_gait (ctx: a dsg_plotter): a finished gait's images, drawn now when
+ * it was solved. */
+void dsg_plot_on_gait(void *ctx, int gait, const dsg_row *row);
+
+/* Ends the drawing at once and removes its images (a run that publishes nothing). Harmless
+ * on a plotter that is off or finished. */
+void dsg_plot_abort(dsg_plotter *p);
+
+/* The plots of a finished run in dir (rows[i] for every gait, done[i] set when it ran):
+ * the data and script, and the images (those of live, when it is on, already begun; the
+ * rest drawn now by up to max(2, jobs) gnuplot processes). Finishes live.
+ * Returns 0 when the images were drawn, 1 when gnuplot is not installed (the data and
+ * script are there; a note goes to msg), -1 with a message in err. */
 int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
-                     int jobs, FILE *msg, char *err, size_t errlen);
+                     dsg_plotter *live, int jobs, FILE *msg, char *err, size_t errlen);
 
 #endif

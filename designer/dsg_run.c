@@ -167,6 +167,8 @@ static void local_report(void *ctx, int gait, const dsg_row *row, int failed)
     c->failed += failed;
     note_failed(c->o, gait, failed);
     progress_line(c->o, c->cfg, gait, ++c->n_done, c->total, row);
+    if (c->o->on_gait && c->done[gait])
+        c->o->on_gait(c->o->on_gait_ctx, gait, row);
 }
 
 /* ---- Worker processes: the parent hands out chains, a worker sends back each row. ---- */
@@ -329,6 +331,8 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
                 failed += m.failed;
                 note_failed(o, m.gait, m.failed);
                 progress_line(o, cfg, m.gait, ++n_done, total, &m.row);
+                if (o->on_gait && done[m.gait])
+                    o->on_gait(o->on_gait_ctx, m.gait, &rows[m.gait]);
                 if (--w[k].remaining > 0)
                     continue;
                 int cmd = -1;

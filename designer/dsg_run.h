@@ -19,6 +19,9 @@ typedef struct {
     int *gait_failed;    /* NULL, or per gait: set to 1 for every gait that failed */
     FILE *progress;      /* one line per finished gait, or NULL */
     volatile sig_atomic_t *interrupted; /* set by a signal handler: stop between gaits */
+    /* NULL, or called in this process with each gait's row as soon as the gait finished */
+    void (*on_gait)(void *ctx, int gait, const dsg_row *row);
+    void *on_gait_ctx;
 } dsg_run_options;
 
 /* Defaults: one job, warm sweeps in chains of 5, no progress. */

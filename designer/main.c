@@ -246,6 +246,7 @@ int main(int argc, char **argv)
     dsg_row *rows = NULL;
     int *done = NULL, *gait_failed = NULL, *shard_of = NULL;
     dsg_generation gen = {0};
+    dsg_plotter plotter = {0};
     rec.n_gaits = cfg.n_gaits;
     char dir[1024];
     if (a.out)
@@ -346,6 +347,11 @@ int main(int argc, char **argv)
         ro.gait_failed = gait_failed;
         ro.progress = a.quiet ? NULL : stderr;
         ro.interrupted = &interrupted;
+        /* A whole run draws each gait's images as soon as the gait has finished. */
+        if (!a.n_shards && dsg_plot_begin(&plotter, out, &cfg) == 0) {
+            ro.on_gait = dsg_plot_on_gait;
+            ro.on_gait_ctx = &plotter;
+        }
         /* A shard says at once that it started (the merge names a part that never ends); a
          * whole run records itself with its results. */
         int nf = a.n_shards && record_run(rec_dir, &cfg, &rec)
@@ -354,6 +360,7 @@ int main(int argc, char **argv)
         if (nf < 0) {
             if (nf == -1)
                 fprintf(stderr, "gaitdesign: %s\n", err);
+            dsg_plot_abort(&plotter);
             dsg_generation_abandon(&gen);
             rc = 1;
             goto cleanup;
@@ -381,8 +388,8 @@ int main(int argc, char **argv)
             rec.status = unwritten ? "incomplete" : "finished";
         } else {
             dsg_print_summary(stdout, rows, cfg.n_gaits);
-            int fs = dsg_finish_library(out, &cfg, rows, done, a.jobs, a.quiet ? NULL : stderr, err,
-                                        sizeof err);
+            int fs = dsg_finish_library(out, &cfg, rows, done, &plotter, a.jobs,
+                                        a.quiet ? NULL : stderr, err, sizeof err);
             if (fs) {
                 fprintf(stderr, "gaitdesign: %s\n", err);
                 unwritten = 1;
@@ -396,6 +403,7 @@ int main(int argc, char **argv)
         if (record_run(rec_dir, &cfg, &rec) && rc != 130)
             rc = 1;
     } else if (rc == 130 || interrupted) {
+        dsg_plot_abort(&plotter);
         dsg_generation_abandon(&gen);
         fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n", dir);
         rc = 130;
@@ -403,6 +411,7 @@ int main(int argc, char **argv)
         rc = publish(&gen, &cfg, rows, analyze ? 0 : cfg.n_gaits, &rec, rc, unwritten, a.quiet);
     }
 cleanup:
+    dsg_plot_abort(&plotter);
     free(rows);
     free(done);
     free(gait_failed);
