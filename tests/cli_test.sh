@@ -113,6 +113,17 @@ if command -v gnuplot >/dev/null; then
     [ -s "$tmp/j2/$f.png" ] || { echo "missing $f.png"; badpng=1; }
   done
   check "Figure 1(a-c), per-gait and sweep plots present" $badpng
+  # The run draws beside its gaits what plots.gp draws: the script redraws every image
+  # byte for byte.
+  mkdir "$tmp/redraw" && cp "$tmp/j2/current"/* "$tmp/redraw"/
+  (cd "$tmp/redraw" && gnuplot -e "prefix='re_'" plots.gp >/dev/null 2>&1)
+  same=0; differ=0
+  for f in "$tmp/redraw"/*.png; do
+    case ${f##*/} in re_*) continue ;; esac
+    if cmp -s "$f" "$tmp/redraw/re_${f##*/}"; then same=$((same + 1)); else differ=$((differ + 1)); fi
+  done
+  check "plots.gp redraws the run's images byte for byte ($same the same, $differ not)" \
+    $([ $same -ge 15 ] && [ $differ = 0 ] && echo 0 || echo 1)
 fi
 mkdir -p "$tmp/nognu"
 for t in cat cut head; do ln -sf "$(command -v $t)" "$tmp/nognu/$t"; done
