@@ -22,7 +22,12 @@
  * processes), of the gaitdesign process alone and of the largest gnuplot. The run library
  * is a cheap one (10 intervals, one mesh, ERK simulations, no resonance curve, Floquet
  * multipliers or animations). `gd_bench memory` runs only these rows, `gd_bench sim` only
- * the simulation rows, `gd_bench resonance` only the resonance rows. */
+ * the simulation rows, `gd_bench resonance` only the resonance rows.
+ * Plots: the built-in library run as `gaitdesign run --jobs 1` runs it (into a plain
+ * directory), its images drawn after the last gait or each gait's as soon as it has
+ * finished, with every stage and without the animations: wall time, the part of it after
+ * the last gait, and CPU time (this process and its gnuplot processes). `gd_bench plots`
+ * runs only these rows. */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -37,6 +42,7 @@
 #include <unistd.h>
 
 #include "dsg_config.h"
+#include "dsg_finish.h"
 #include "dsg_floquet.h"
 #include "dsg_freq.h"
 #include "dsg_gait.h"
@@ -637,6 +643,112 @@ static int bench_monodromy(const dsg_config *cfg, int gi, dsg_row *row)
     return st ? -1 : 0;
 }
 
+static double plots_wall_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* CPU time of this process and of its children waited for (the gnuplot processes). */
+static double plots_cpu_s(void)
+{
+    double s = 0.0;
+    const int who[2] = {RUSAGE_SELF, RUSAGE_CHILDREN};
+    for (int k = 0; k < 2; k++) {
+        struct rusage ru;
+        getrusage(who[k], &ru);
+        s += (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+             (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
+    }
+    return s;
+}
+
+/* One run of the built-in library with extra config text; live: images drawn as each gait
+ * finishes. Returns the images drawn, or -1. */
+static int plots_run(const char *extra, int live, double *wall, double *tail, double *cpu)
+{
+    size_t n_extra = strlen(extra), n = dsg_builtin_paper_yaml_len;
+    char *text = malloc(n + n_extra + 1);
+    dsg_config cfg;
+    char err[1024], dir[] = "/tmp/gd-bench-plots-XXXXXX";
+    if (!text)
+        return -1;
+    memcpy(text, dsg_builtin_paper_yaml, n);
+    memcpy(text + n, extra, n_extra + 1);
+    int st = dsg_config_load_data(text, n + n_extra, "bench", &cfg, err, sizeof err);
+    free(text);
+    if (st || !mkdtemp(dir)) {
+        fprintf(stderr, "bench: %s\n", st ? err : "no temporary directory");
+        if (!st)
+            dsg_config_free(&cfg);
+        return -1;
+    }
+    dsg_row *rows = calloc((size_t)cfg.n_gaits, sizeof *rows);
+    int *done = calloc((size_t)cfg.n_gaits, sizeof *done);
+    double t0 = plots_wall_s(), c0 = plots_cpu_s();
+    for (int i = 0; rows && done && i < cfg.n_gaits; i++)
+        dsg_analyze_gait(&cfg, i, &rows[i]);
+    dsg_run_options ro = dsg_run_options_default();
+    dsg_plotter p = {0};
+    if (live && dsg_plot_begin(&p, dir, &cfg) == 0) {
+        ro.on_gait = dsg_plot_on_gait;
+        ro.on_gait_ctx = &p;
+    }
+    int images = -1;
+    if (rows && done && dsg_run_library(&cfg, dir, &ro, rows, done, err, sizeof err) >= 0) {
+        double t1 = plots_wall_s();
+        if (dsg_finish_library(dir, &cfg, rows, done, live ? &p : NULL, 1, NULL, err, sizeof err) ==
+            0) {
+            *wall = plots_wall_s() - t0;
+            *tail = plots_wall_s() - t1;
+            *cpu = plots_cpu_s() - c0;
+            images = 0;
+            for (int i = 0; i < cfg.n_gaits; i++)
+                for (int k = 0; k < dsg_n_gait_outputs; k++)
+                    images += !dsg_gait_outputs[k]->write && dsg_output_present(&rows[i], k, 1);
+        }
+    }
+    if (images < 0)
+        fprintf(stderr, "bench: %s\n", err);
+    dsg_plot_abort(&p);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    if (system(cmd) != 0)
+        fprintf(stderr, "bench: could not remove %s\n", dir);
+    free(rows);
+    free(done);
+    dsg_config_free(&cfg);
+    return images;
+}
+
+static int bench_plots(void)
+{
+    printf("\n| plots: built-in library, --jobs 1         | gait images | wall s | after last "
+           "gait s | CPU s |\n");
+    printf("|-------------------------------------------|-------------|--------|------------"
+           "-------|-------|\n");
+    static const struct {
+        const char *label, *extra;
+        int live;
+    } runs[] = {{"every stage, drawn after the last gait", "", 0},
+                {"every stage, each gait's as it finishes", "", 1},
+                {"no animations, drawn after the last gait", "animation: { cycles: 0 }\n", 0},
+                {"no animations, each gait's as it finishes", "animation: { cycles: 0 }\n", 1}};
+    int st = 0;
+    for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
+        double wall = 0, tail = 0, cpu = 0;
+        int images = plots_run(runs[k].extra, runs[k].live, &wall, &tail, &cpu);
+        if (images < 0) {
+            st = -1;
+            continue;
+        }
+        printf("| %-41s | %11d | %6.2f | %17.2f | %5.2f |\n", runs[k].label, images, wall, tail,
+               cpu);
+    }
+    return st;
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 1 && strcmp(argv[1], "rss-child") == 0)
@@ -649,6 +761,8 @@ int main(int argc, char **argv)
     self[len] = '\0';
     if (argc > 1 && strcmp(argv[1], "memory") == 0)
         return bench_memory(self) ? 1 : 0;
+    if (argc > 1 && strcmp(argv[1], "plots") == 0)
+        return bench_plots() ? 1 : 0;
     dsg_config cfg;
     char err[512];
     if (dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len, "built-in", &cfg,
@@ -713,6 +827,7 @@ sim:
     for (int k = 0; k < 2; k++)
         st |= bench_monodromy(&cfg, gaits[k], &rows[k]);
     st |= bench_memory(self);
+    st |= bench_plots();
     dsg_config_free(&cfg);
     return st ? 1 : 0;
 }
