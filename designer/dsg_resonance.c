@@ -13,31 +13,31 @@ void dsg_resonance_grid(double omega_opt, double from, double to, int n, double 
         omega[k] = omega_opt * (n > 1 ? from + (to - from) * k / (n - 1) : 0.5 * (from + to));
 }
 
-/* A continuation's last solved points, the latest first, at their periods, with the
- * iterations each took. */
+/* A continuation's last solved points, the latest first, at their periods, each marked
+ * when it was reached across a kink (below). */
 enum { CHAIN_MAX = DSG_RESONANCE_MAX_ORDER + 1 };
 typedef struct {
     int n;
     const ocp_warm *w[CHAIN_MAX];
     double T[CHAIN_MAX];
-    int it[CHAIN_MAX];
+    int rough[CHAIN_MAX];
 } chain;
 
-static void chain_push(chain *ch, const ocp_warm *w, double T, int it)
+static void chain_push(chain *ch, const ocp_warm *w, double T, int rough)
 {
     for (int j = (ch->n < CHAIN_MAX ? ch->n : CHAIN_MAX - 1); j > 0; j--) {
         ch->w[j] = ch->w[j - 1];
         ch->T[j] = ch->T[j - 1];
-        ch->it[j] = ch->it[j - 1];
+        ch->rough[j] = ch->rough[j - 1];
     }
     ch->w[0] = w;
     ch->T[0] = T;
-    ch->it[0] = it;
+    ch->rough[0] = rough;
     if (ch->n < CHAIN_MAX)
         ch->n++;
 }
 
-/* A solve from a neighbour on a smooth stretch of the curve takes at most this many
+/* A solve from a polynomial start on a smooth stretch of the curve takes at most this many
  * iterations; one that took more was reached across a kink (the gait's contact changing
  * shape), which no polynomial through it and the points before spans: extrapolating over
  * it can land in another local optimum than the neighbour's (jogging near 0.7 omega_opt). */
@@ -45,16 +45,19 @@ enum { SMOOTH_ITERATIONS = 2 };
 
 /* The start of the solve at period T: the polynomial of degree `order` or less in T through
  * the chain's latest points (Lagrange form), else its latest point. The points are those
- * reached smoothly (all but the oldest in at most SMOOTH_ITERATIONS), none closer to
- * another than a quarter of T - T_0 (their difference would amplify solver noise).
- * *start is then buf or ch->w[0]. Returns 0 or -1 without memory. */
-static int predict(const chain *ch, double T, int order, ocp_warm *buf, const ocp_warm **start)
+ * reached smoothly (all but the oldest not marked rough), none closer to another than a
+ * quarter of T - T_0 (their difference would amplify solver noise). *start is then buf or
+ * ch->w[0], *degree the polynomial's (0: the latest point). Returns 0 or -1 without
+ * memory. */
+static int predict(const chain *ch, double T, int order, ocp_warm *buf, const ocp_warm **start,
+                   int *degree)
 {
     *start = ch->n ? ch->w[0] : NULL;
+    *degree = 0;
     int k = 1;
     double gap = 0.25 * fabs(T - ch->T[0]);
     for (; k < ch->n && k <= order; k++) {
-        if (ch->it[k - 1] > SMOOTH_ITERATIONS)
+        if (ch->rough[k - 1])
             break;
         int ok = 1;
         for (int j = 0; j < k; j++)
@@ -73,6 +76,7 @@ static int predict(const chain *ch, double T, int order, ocp_warm *buf, const oc
     }
     if (ocp_warm_combine(buf, k, ch->w, c))
         return -1;
+    *degree = k - 1;
     *start = buf;
     return 0;
 }
@@ -130,17 +134,23 @@ static int solve_at(const ocp_problem *prob, const ocp_options *opt, double omeg
 }
 
 /* One solve at omega from the chain's prediction (falling back to its latest point); the
- * solved point, if any, is kept in `out`. */
+ * solved point, if any, is kept in `out`, *rough says whether it was reached across a
+ * kink. */
 static int solve_next(const ocp_problem *prob, const ocp_options *opt, int order, const chain *ch,
                       double omega, ocp_warm *pred, dsg_resonance_point *pt, ocp_warm *out,
-                      char *err, size_t errlen)
+                      int *rough, char *err, size_t errlen)
 {
     const ocp_warm *start;
-    if (predict(ch, 2.0 * M_PI / omega, order, pred, &start)) {
+    int degree;
+    if (predict(ch, 2.0 * M_PI / omega, order, pred, &start, &degree)) {
         snprintf(err, errlen, "out of memory for a warm start");
         return -1;
     }
-    return solve_at(prob, opt, omega, start, ch->n ? ch->w[0] : NULL, pt, out, err, errlen);
+    int st = solve_at(prob, opt, omega, start, ch->n ? ch->w[0] : NULL, pt, out, err, errlen);
+    /* From the last point alone a steep stretch takes 3 iterations too: only a polynomial's
+     * miss tells a kink. */
+    *rough = pt->iterations > SMOOTH_ITERATIONS && degree >= 1;
+    return st;
 }
 
 /* Continues the chain from omega_from (its latest point's frequency) to omega in steps of
@@ -166,11 +176,12 @@ static int walk_to(const ocp_problem *prob, const ocp_options *opt, int order, c
             if (!used)
                 out = &buf[k];
         }
-        st = solve_next(prob, opt, order, &ch, om, &pred, pt, out, err, errlen);
+        int rough;
+        st = solve_next(prob, opt, order, &ch, om, &pred, pt, out, &rough, err, errlen);
         it += pt->iterations;
         ms += pt->solve_ms;
         if (!st && strcmp(pt->status_text, "ok") == 0)
-            chain_push(&ch, out, pt->T, pt->iterations);
+            chain_push(&ch, out, pt->T, rough);
     }
     pt->iterations = it;
     pt->solve_ms = ms;
@@ -183,7 +194,7 @@ static int walk_to(const ocp_problem *prob, const ocp_options *opt, int order, c
 /* The up to `order` + 1 solved grid points nearest om, the nearest latest (none: an empty
  * chain). */
 static chain nearest_chain(int n, const double *omega, const ocp_warm *w,
-                           const dsg_resonance_point *pts, double om, int order)
+                           const dsg_resonance_point *pts, const int *rough, double om, int order)
 {
     int near[CHAIN_MAX], k_near = 0;
     while (k_near < CHAIN_MAX && k_near <= order) {
@@ -201,7 +212,7 @@ static chain nearest_chain(int n, const double *omega, const ocp_warm *w,
     }
     chain ch = {0};
     for (int j = k_near - 1; j >= 0; j--)
-        chain_push(&ch, &w[near[j]], pts[near[j]].T, pts[near[j]].iterations);
+        chain_push(&ch, &w[near[j]], pts[near[j]].T, rough[near[j]]);
     return ch;
 }
 
@@ -211,9 +222,12 @@ int dsg_resonance_solve_with(int order, const ocp_problem *prob, const ocp_optio
                              dsg_resonance_point *extra_pts, char *err, size_t errlen)
 {
     ocp_warm *w = calloc((size_t)(n > 0 ? n : 1), sizeof *w), pred = {0};
+    int *rough = calloc((size_t)(n > 0 ? n : 1), sizeof *rough);
     if (order > DSG_RESONANCE_MAX_ORDER)
         order = DSG_RESONANCE_MAX_ORDER;
-    if (!w) {
+    if (!w || !rough) {
+        free(w);
+        free(rough);
         snprintf(err, errlen, "out of memory for %d warm starts", n);
         return -1;
     }
@@ -223,8 +237,8 @@ int dsg_resonance_solve_with(int order, const ocp_problem *prob, const ocp_optio
             c = k;
     const chain from_optimum = {.n = 1, .w = {&optimum->warm}, .T = {optimum->T_opt}};
     if (n > 0)
-        st = solve_next(prob, opt, order, &from_optimum, omega[c], &pred, &pts[c], &w[c], err,
-                        errlen);
+        st = solve_next(prob, opt, order, &from_optimum, omega[c], &pred, &pts[c], &w[c], &rough[c],
+                        err, errlen);
     /* Outward, one step on each side in turn: each point from the solved ones nearest it,
      * so that the first steps on one side use the other's too. */
     for (int j = 1; j < n && !st; j++)
@@ -232,9 +246,9 @@ int dsg_resonance_solve_with(int order, const ocp_problem *prob, const ocp_optio
             int k = c + side * j;
             if (k < 0 || k >= n)
                 continue;
-            chain ch = nearest_chain(n, omega, w, pts, omega[k], order);
+            chain ch = nearest_chain(n, omega, w, pts, rough, omega[k], order);
             st = solve_next(prob, opt, order, ch.n ? &ch : &from_optimum, omega[k], &pred, &pts[k],
-                            &w[k], err, errlen);
+                            &w[k], &rough[k], err, errlen);
         }
     /* Without a grid, the steps of the default band (1 % of omega_opt). */
     double step = n > 1 ? fabs(omega[n - 1] - omega[0]) / (n - 1) : 0.01 * optimum->omega_opt;
@@ -245,7 +259,7 @@ int dsg_resonance_solve_with(int order, const ocp_problem *prob, const ocp_optio
             continue;
         }
         /* Inside the band the nearest points bracket extra[e]. */
-        chain ch = nearest_chain(n, omega, w, pts, extra[e], order);
+        chain ch = nearest_chain(n, omega, w, pts, rough, extra[e], order);
         double om0 = optimum->omega_opt;
         if (ch.n)
             om0 = 2.0 * M_PI / ch.T[0];
@@ -256,6 +270,7 @@ int dsg_resonance_solve_with(int order, const ocp_problem *prob, const ocp_optio
     for (int k = 0; k < n; k++)
         ocp_warm_free(&w[k]);
     free(w);
+    free(rough);
     ocp_warm_free(&pred);
     return st;
 }
