@@ -110,6 +110,7 @@ static void first_complaint(const char *path, char *line, size_t len)
 
 /* The line a process prints when it has drawn a block. */
 static const char ACK[] = "gd-block-drawn";
+
 int dsg_gp_live_begin(dsg_gp_live *g, const char *dir, const char *header)
 {
     memset(g, 0, sizeof *g);
@@ -143,6 +144,8 @@ dsg_gp_script *dsg_gp_live_block(dsg_gp_live *g)
 
 static int append(dsg_gp_proc *p, const char *text, size_t n)
 {
+    if (n == 0)
+        return 0;
     if (p->out_off == p->out_len)
         p->out_off = p->out_len = 0;
     if (p->out_len + n > p->out_cap) {
