@@ -33,6 +33,9 @@ static void feed_forward(void *ctx, double t, const double x[4], const double *x
  * README). */
 static const dyn_sim_integrator *const ORBIT_INTEGRATOR = &dyn_sim_bdf;
 
+/* The tracked loop's sensitivities over the state's tolerance (dyn_monodromy_options). */
+static const double TRACK_SENS_TOL = 100.0;
+
 /* Monodromy tolerances: tight enough that finite differences of one period agree. */
 static dyn_monodromy_options options(void)
 {
@@ -63,8 +66,10 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
                                                 .stop = cfg->stop};
     double x[DYN_SIM_NX] = {0}, u[2];
     ocp_sample(res, fl->t0, x, u);
-    int st = dyn_floquet_orbit(&fl->setup[DSG_FLOQUET_FF], x, T, 0, NULL, &o,
-                               &fl->cycle[DSG_FLOQUET_FF], err, sizeof err);
+    fl->options[DSG_FLOQUET_FF] = fl->options[DSG_FLOQUET_NL] = o;
+    int st =
+        dyn_floquet_orbit(&fl->setup[DSG_FLOQUET_FF], x, T, 0, NULL, &fl->options[DSG_FLOQUET_FF],
+                          &fl->cycle[DSG_FLOQUET_FF], err, sizeof err);
     fl->ran[DSG_FLOQUET_FF] = st == 0;
 
     /* The natural oscillation, its gain held where the amplitude loop left it. */
@@ -81,7 +86,8 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
                                                     .max_events = 100000,
                                                     .stop = cfg->stop};
         st |= dyn_floquet_orbit(&fl->setup[DSG_FLOQUET_NL], x, 2.0 * M_PI / row->omega_nl, 1, NULL,
-                                &o, &fl->cycle[DSG_FLOQUET_NL], err, sizeof err);
+                                &fl->options[DSG_FLOQUET_NL], &fl->cycle[DSG_FLOQUET_NL], err,
+                                sizeof err);
         fl->ran[DSG_FLOQUET_NL] = 1;
     }
 
@@ -102,17 +108,26 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
     ocp_sample(res, 0.0, x, u);
     ts->ctrl_x0[0] = 0.0;
     ts->ctrl_x0[1] = res->omega_opt;
+    /* Settled by the explicit one-step method (a fifth of BDF's cost on the played-back
+     * gait's kinks): the start only has to lie within Newton's tolerance of the orbit. */
+    dyn_sim_setup settle = *ts;
+    settle.integrator = dyn_sim_default_integrator();
     dyn_sim_stats sst;
-    if (dyn_simulate(ts, x, 20.5 * T, NULL, &sst, err, sizeof err) == 0 &&
+    if (dyn_simulate(&settle, x, 20.5 * T, NULL, &sst, err, sizeof err) == 0 &&
         sst.status == DYN_SIM_OK) {
         memcpy(x, sst.x_end, 4 * sizeof *x);
         memcpy(x + 4, sst.xc_end, 2 * sizeof *x);
         /* The phase within its cycle: finite differences in it stay small. */
         x[4] = fmod(x[4], 2.0 * M_PI);
         fl->shift[DSG_FLOQUET_TRACK][4] = 2.0 * M_PI;
-        dyn_monodromy_options ot = o;
-        ot.ctrl_root_jumps = 1;
-        st |= dyn_floquet_orbit(ts, x, T, 1, fl->shift[DSG_FLOQUET_TRACK], &ot,
+        dyn_monodromy_options *ot = &fl->options[DSG_FLOQUET_TRACK];
+        *ot = o;
+        ot->ctrl_root_jumps = 1;
+        /* Its sensitivities at the state's tolerance take three times the steps of the state
+         * alone; a hundred times looser, 1.5 times, and the monodromy is still good to 2e-7
+         * (test_floquet: 1e-5 against central differences, the trivial multiplier 1e-6). */
+        ot->sens_tol = TRACK_SENS_TOL;
+        st |= dyn_floquet_orbit(ts, x, T, 1, fl->shift[DSG_FLOQUET_TRACK], ot,
                                 &fl->cycle[DSG_FLOQUET_TRACK], err, sizeof err);
         fl->ran[DSG_FLOQUET_TRACK] = 1;
     }

@@ -27,8 +27,9 @@ typedef struct dsg_floquet {
     dyn_tracker tracker;
     dyn_track_loop loop;
     dyn_sim_setup setup[DSG_FLOQUET_CYCLES];
-    double shift[DSG_FLOQUET_CYCLES][DYN_SIM_NX]; /* x(T) - x0 on the orbit */
-    int ran[DSG_FLOQUET_CYCLES];                  /* 1: cycle[k] holds an orbit */
+    dyn_monodromy_options options[DSG_FLOQUET_CYCLES]; /* each cycle's monodromy */
+    double shift[DSG_FLOQUET_CYCLES][DYN_SIM_NX];      /* x(T) - x0 on the orbit */
+    int ran[DSG_FLOQUET_CYCLES];                       /* 1: cycle[k] holds an orbit */
     dyn_floquet cycle[DSG_FLOQUET_CYCLES];
 } dsg_floquet;
 

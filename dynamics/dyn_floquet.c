@@ -113,6 +113,8 @@ static int period_map(const dyn_sim_setup *s, const double *x0, double *T, int s
     os.section = section;
     if (dyn_monodromy(s, x0, *T, &os, M, xe, &out->stats, err, errlen))
         return -1;
+    out->monodromies++;
+    out->steps += out->stats.steps;
     out->status = out->stats.status;
     *res = INFINITY;
     if (out->status != DYN_SIM_OK)
@@ -166,6 +168,10 @@ static double max_norm(int n, const double *v)
     return w;
 }
 
+/* Newton stops when its correction of the orbit point is below ORBIT_XTOL (1 + |x0|), max
+ * norm: there the multipliers are as accurate as the monodromy itself. */
+#define ORBIT_XTOL 1e-8
+
 /* Residual (state units) below which the period map is accurate only to its integration
  * tolerance. */
 #define NOISE_FLOOR_RES 1e-6
@@ -214,8 +220,10 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
         }
         if (solve(m, A, d))
             break;
-        double step = max_norm(n, d);
-        int accepted = 0, at_floor = 0;
+        double step = max_norm(n, d), xtol = ORBIT_XTOL * (1.0 + max_norm(n, out->x0));
+        if (step <= xtol)
+            break; /* the orbit point is known to xtol: a step would cost a monodromy */
+        int accepted = 0, at_floor = 0, converged = 0;
         for (double lam = 1.0; lam > 1e-3 && !accepted && !at_floor; lam *= 0.5) {
             double x1[DYN_SIM_NX] = {0}, T1 = autonomous ? out->T + lam * d[n] : out->T;
             double M1[DYN_SIM_NX * DYN_SIM_NX], xe1[DYN_SIM_NX], r1[DYN_SIM_NX];
@@ -252,9 +260,11 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
                 memcpy(r, r1, sizeof r1);
                 res = res1;
                 accepted = 1;
+                /* The simplified correction from there, below xtol: converged. */
+                converged = theta * step <= xtol;
             }
         }
-        if (!accepted || at_floor)
+        if (!accepted || at_floor || converged)
             break;
     }
     out->residual = res;

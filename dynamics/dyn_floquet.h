@@ -24,6 +24,8 @@ typedef struct {
     double max_modulus; /* largest modulus of the nontrivial multipliers */
     double residual;    /* |x(T) - x0 - shift|, max norm, on return */
     int newton_iterations;
+    int monodromies;       /* evaluated (the starting point's and the trial steps') */
+    long steps;            /* integrator steps of all of them */
     dyn_sim_status status; /* of the last simulation */
     dyn_sim_stats stats;   /* of the last monodromy */
 } dyn_floquet;

@@ -32,8 +32,12 @@ void dyn_saltation(int n, const double *f_minus, const double *f_plus, const dou
 
 dyn_monodromy_options dyn_monodromy_options_default(void)
 {
-    return (dyn_monodromy_options){
-        .saltation = 1, .rtol = 1e-10, .atol = 1e-12, .ctrl_root_jumps = 0, .section = 0};
+    return (dyn_monodromy_options){.saltation = 1,
+                                   .rtol = 1e-10,
+                                   .atol = 1e-12,
+                                   .sens_tol = 1.0,
+                                   .ctrl_root_jumps = 0,
+                                   .section = 0};
 }
 
 typedef struct {
@@ -222,6 +226,12 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
     SUNLinearSolver LS = y && A ? SUNLinSol_Dense(y, A, ctx) : NULL;
     void *cv = CVodeCreate(CV_BDF, ctx);
     int rc = 0;
+    /* The sensitivities (unit initial states, so of size one) may take a looser tolerance
+     * than the state: the state's error sets the orbit's residual, theirs only the
+     * monodromy. */
+    double tol_s = o->sens_tol > 0.0 ? o->sens_tol : 1.0, atol_s[DYN_SIM_NX];
+    for (int k = 0; k < n; k++)
+        atol_s[k] = tol_s * o->atol;
     if (!y || !yS || !A || !LS || !cv) {
         snprintf(err, errlen, "cannot allocate the CVODES solver");
         rc = -1;
@@ -247,7 +257,8 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
             dyn_sun_check(CVodeSetMaxNumSteps(cv, 100000), "CVodeSetMaxNumSteps", err, errlen) ||
             dyn_sun_check(CVodeSensInit(cv, n, CV_STAGGERED, cb_sens, yS), "CVodeSensInit", err,
                           errlen) ||
-            dyn_sun_check(CVodeSensEEtolerances(cv), "CVodeSensEEtolerances", err, errlen) ||
+            dyn_sun_check(CVodeSensSStolerances(cv, tol_s * o->rtol, atol_s),
+                          "CVodeSensSStolerances", err, errlen) ||
             dyn_sun_check(CVodeSetSensErrCon(cv, SUNTRUE), "CVodeSetSensErrCon", err, errlen);
     }
     /* The disturbance window's ends: the field jumps in time there (no saltation, the

@@ -18,12 +18,13 @@ void dyn_saltation(int n, const double *f_minus, const double *f_plus, const dou
 typedef struct {
     int saltation; /* 1: apply the saltation matrices (0 leaves them out, to show they matter) */
     double rtol, atol;
+    double sens_tol;     /* the sensitivities' tolerances over the state's (rtol and atol; 0: 1) */
     int ctrl_root_jumps; /* 1: the field jumps where the controller's root crosses zero */
     int section; /* 1: end on the section q1 = q2 (the first rising gait crossing after T / 2,
                   * at the latest 1.5 T) instead of at T; stats->t_end says when */
 } dyn_monodromy_options;
 
-/* Defaults: saltation on, rtol 1e-10, atol 1e-12, end at T. */
+/* Defaults: saltation on, rtol 1e-10, atol 1e-12 (the sensitivities too), end at T. */
 dyn_monodromy_options dyn_monodromy_options_default(void);
 
 /* Monodromy M (n x n, n = 4 + s->n_ctrl, row-major) of setup s over [0, T] from x0 (n

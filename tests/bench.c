@@ -27,7 +27,10 @@
  * directory), its images drawn after the last gait or each gait's as soon as it has
  * finished, with every stage and without the animations: wall time, the part of it after
  * the last gait, and CPU time (this process and its gnuplot processes). `gd_bench plots`
- * runs only these rows. */
+ * runs only these rows.
+ * Floquet stage: dsg_floquet_gait on every gait of the built-in library, median CPU ms of 3
+ * runs, and per cycle the monodromies Newton evaluated, their steps and its iterations;
+ * `gd_bench floquet` runs only these rows and the monodromy rows. */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -615,8 +618,7 @@ static int bench_monodromy(const dsg_config *cfg, int gi, dsg_row *row)
             continue;
         double M[DYN_SIM_NX * DYN_SIM_NX], F[DYN_SIM_NX * DYN_SIM_NX];
         double ms_s[3] = {0}, ms_f[3] = {0};
-        dyn_monodromy_options o = dyn_monodromy_options_default();
-        o.ctrl_root_jumps = k == DSG_FLOQUET_TRACK;
+        dyn_monodromy_options o = fl.options[k];
         dyn_sim_setup fd = fl.setup[k];
         fd.rtol = 1e-12;
         fd.atol = 1e-14;
@@ -749,6 +751,52 @@ static int bench_plots(void)
     return st;
 }
 
+/* The Floquet stage of every gait of cfg (dsg_floquet_gait: its three orbits by Newton and
+ * their monodromies): median CPU ms of 3 runs, and per cycle the monodromies evaluated,
+ * their CVODES steps and the Newton iterations. */
+static int bench_floquet_stage(const dsg_config *cfg)
+{
+    printf("\n| gait       | Floquet stage CPU ms | ff: monodromies, steps, it | nl | track |\n");
+    printf("|------------|----------------------|----------------------------|----|-------|\n");
+    double total = 0.0;
+    for (int gi = 0; gi < cfg->n_gaits; gi++) {
+        dsg_row row;
+        ocp_result opt;
+        char err[256];
+        if (dsg_analyze_gait(cfg, gi, &row))
+            return -1;
+        ocp_problem prob = dsg_ocp_problem(cfg, gi, &row);
+        if (ocp_solve(&prob, &cfg->ocp, NULL, &opt, err, sizeof err))
+            return -1;
+        dsg_natural_gait(cfg, gi, &row);
+        double ms[3];
+        dsg_floquet fl;
+        for (int r = 0; r < 3; r++) {
+            double t0 = cpu_ms();
+            int st = dsg_floquet_gait(cfg, gi, &opt, &row, &fl);
+            ms[r] = cpu_ms() - t0;
+            if (r < 2)
+                dsg_floquet_free(&fl);
+            if (st) {
+                ocp_result_free(&opt);
+                return -1;
+            }
+        }
+        double m = median3(ms[0], ms[1], ms[2]);
+        total += m;
+        printf("| %-10s | %20.1f |", cfg->gaits[gi].name, m);
+        for (int k = 0; k < DSG_FLOQUET_CYCLES; k++) {
+            const dyn_floquet *c = &fl.cycle[k];
+            printf(" %d, %ld, %d |", c->monodromies, c->steps, c->newton_iterations);
+        }
+        printf("\n");
+        dsg_floquet_free(&fl);
+        ocp_result_free(&opt);
+    }
+    printf("| all        | %20.1f |\n", total);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 1 && strcmp(argv[1], "rss-child") == 0)
@@ -775,6 +823,10 @@ int main(int argc, char **argv)
     for (int k = 0; k < 2; k++)
         dsg_analyze_gait(&cfg, gaits[k], &rows[k]);
     int st = 0, only_sim = argc > 1 && strcmp(argv[1], "sim") == 0;
+    if (argc > 1 && strcmp(argv[1], "floquet") == 0) {
+        st |= bench_floquet_stage(&cfg);
+        goto monodromy;
+    }
     if (argc > 1 && strcmp(argv[1], "resonance") == 0) {
         st = bench_resonance(&cfg, gaits[0], &rows[0]);
         dsg_config_free(&cfg);
@@ -821,11 +873,17 @@ sim:
     st |= bench_sweeps();
     st |= bench_resonance(&cfg, gaits[0], &rows[0]);
     st |= bench_design(&cfg, gaits, rows);
+    st |= bench_floquet_stage(&cfg);
+monodromy:
     printf("\n| gait       | cycle |  n | sensitivities CPU ms | central FD CPU ms | max |dM|/|M| "
            "|\n");
     printf("|------------|-------|----|----------------------|-------------------|-----------|\n");
     for (int k = 0; k < 2; k++)
         st |= bench_monodromy(&cfg, gaits[k], &rows[k]);
+    if (argc > 1 && strcmp(argv[1], "floquet") == 0) {
+        dsg_config_free(&cfg);
+        return st ? 1 : 0;
+    }
     st |= bench_memory(self);
     st |= bench_plots();
     dsg_config_free(&cfg);

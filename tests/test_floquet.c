@@ -231,9 +231,8 @@ static double monodromy_fd(const gait *g, int k, double *M_fd)
 static void monodromy_sens(const gait *g, int k, int saltation, double *M)
 {
     char err[256];
-    dyn_monodromy_options o = dyn_monodromy_options_default();
+    dyn_monodromy_options o = g->fl.options[k]; /* the run's own */
     o.saltation = saltation;
-    o.ctrl_root_jumps = k == DSG_FLOQUET_TRACK;
     dyn_sim_stats st;
     double x0[DYN_SIM_NX];
     base_point(g, k, x0);
