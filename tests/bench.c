@@ -11,7 +11,10 @@
  * Sweep: a 20-value F_w walking sweep solved cold, and warm-started from each solved
  * neighbour (chains of 5, the default, and one chain of 20): iterations and ms per gait.
  * Resonance: the nominal walking gait's curve (61 points), by continuation in T from the
- * optimum against a cold fixed-period solve at every point: iterations and ms per point.
+ * optimum with each degree of predictor (0: each point from the last, the path before the
+ * predictor) against a cold fixed-period solve at every point: iterations and CPU ms per
+ * point; then the built-in library's six curves and effort_at_* as the run solves them,
+ * from the last point against the predictor: iterations and CPU s.
  * Co-design: the walking gait with both stiffnesses free against its fixed-parameter solve,
  * the two-gait shared design against its two fixed-parameter solves (SPEC 9.1).
  * Monodromy: for the three cycles of the nominal walking and jogging gaits, the monodromy
@@ -527,6 +530,88 @@ static int bench_resonance(const dsg_config *cfg, int gi, const dsg_row *row)
     return 0;
 }
 
+/* The optimiser options of gait gi as the run sets them (dsg_resonance_gait). */
+static ocp_options gait_options(const dsg_config *cfg, int gi)
+{
+    ocp_options o = cfg->ocp;
+    o.u_max = cfg->gaits[gi].u_max;
+    o.max_iter = cfg->gaits[gi].max_iter;
+    return o;
+}
+
+/* The resonance curves of the whole library as the run solves them (each gait's band and
+ * its effort_at_lin, _ql, _nl), each point from the last one against the predictor: total
+ * iterations and the median CPU time of 3 runs (interleaved), efforts against the first. */
+static int bench_resonance_library(const dsg_config *cfg)
+{
+    enum { RUNS_LIB = 3, MAX_GAITS = 16, MAX_PTS = 64 };
+    const int orders[2] = {0, DSG_RESONANCE_ORDER};
+    int ng = cfg->n_gaits < MAX_GAITS ? cfg->n_gaits : MAX_GAITS;
+    int np = cfg->resonance.points < MAX_PTS - 3 ? cfg->resonance.points : MAX_PTS - 3;
+    static dsg_resonance_point pts[2][MAX_GAITS][MAX_PTS];
+    static ocp_result opt[MAX_GAITS];
+    static double omega[MAX_GAITS][MAX_PTS], extra[MAX_GAITS][3];
+    ocp_problem prob[MAX_GAITS];
+    char err[256];
+    int st = 0;
+    for (int g = 0; g < ng && !st; g++) {
+        dsg_row row;
+        st = dsg_analyze_gait(cfg, g, &row) || dsg_natural_gait(cfg, g, &row);
+        ocp_options o = gait_options(cfg, g);
+        prob[g] = dsg_ocp_problem(cfg, g, &row);
+        st = st || ocp_solve(&prob[g], &o, NULL, &opt[g], err, sizeof err);
+        dsg_resonance_grid(opt[g].omega_opt, cfg->resonance.from, cfg->resonance.to, np, omega[g]);
+        extra[g][0] = row.omega_lin;
+        extra[g][1] = row.omega_ql;
+        extra[g][2] = row.omega_nl;
+    }
+    double run[2][RUNS_LIB];
+    for (int k = 0; k < RUNS_LIB && !st; k++)
+        for (int r = 0; r < 2 && !st; r++) {
+            double t0 = cpu_ms();
+            for (int g = 0; g < ng && !st; g++) {
+                ocp_options o = gait_options(cfg, g);
+                st = dsg_resonance_solve_with(orders[r], &prob[g], &o, &opt[g], np, omega[g],
+                                              pts[r][g], 3, extra[g], pts[r][g] + np, err,
+                                              sizeof err);
+            }
+            run[r][k] = cpu_ms() - t0;
+        }
+    for (int g = 0; g < ng; g++)
+        ocp_result_free(&opt[g]);
+    if (st) {
+        fprintf(stderr, "bench: resonance of the library failed\n");
+        return -1;
+    }
+    printf("\n| %-46s | solves | iterations | CPU s | ratio | max |d effort| / effort |\n",
+           "resonance curves of the built-in library");
+    printf(
+        "|------------------------------------------------|--------|------------|-------|-------|"
+        "------------------------|\n");
+    double base = 0.0;
+    for (int r = 0; r < 2; r++) {
+        qsort(run[r], RUNS_LIB, sizeof run[r][0], cmp);
+        int it = 0;
+        double diff = 0.0;
+        for (int g = 0; g < ng; g++)
+            for (int k = 0; k < np + 3; k++) {
+                it += pts[r][g][k].iterations;
+                double a = pts[0][g][k].effort_rms, b = pts[r][g][k].effort_rms;
+                if (isfinite(a) && isfinite(b))
+                    diff = fmax(diff, fabs(b - a) / a);
+            }
+        double s = 1e-3 * run[r][RUNS_LIB / 2];
+        if (r == 0)
+            base = s;
+        char label[64];
+        snprintf(label, sizeof label,
+                 r == 0 ? "each from the last point" : "predictor of degree %d", orders[r]);
+        printf("| %-46s | %6d | %10d | %5.2f | %5.2f | %22.2e |\n", label, ng * (np + 3), it, s,
+               s / base, diff);
+    }
+    return 0;
+}
+
 /* Median solve time (ms) of RUNS solves of n gaits (one: ocp_solve; several: the shared
  * design over `shared`); iterations and effort of the last run into *it and effort[]. */
 static double median_solve(const ocp_problem *p, int n, const ocp_free *shared, int n_shared,
@@ -828,7 +913,7 @@ int main(int argc, char **argv)
         goto monodromy;
     }
     if (argc > 1 && strcmp(argv[1], "resonance") == 0) {
-        st = bench_resonance(&cfg, gaits[0], &rows[0]);
+        st = bench_resonance(&cfg, gaits[0], &rows[0]) | bench_resonance_library(&cfg);
         dsg_config_free(&cfg);
         return st ? 1 : 0;
     }
@@ -872,6 +957,7 @@ sim:
     }
     st |= bench_sweeps();
     st |= bench_resonance(&cfg, gaits[0], &rows[0]);
+    st |= bench_resonance_library(&cfg);
     st |= bench_design(&cfg, gaits, rows);
     st |= bench_floquet_stage(&cfg);
 monodromy:
