@@ -197,14 +197,16 @@ check "the next run completes and leaves no staging or temporaries ($left)" \
   $([ "$left" = 0 ] && [ "$(ls -d gk/gen-* | wc -l)" = 1 ] && grep -q '^g1,walking,[^,]*,[^,]*,[^,]*,[^,]*,150,' gk/summary.csv && echo 0 || echo 1)
 
 lap "kill -9"
-# Interrupted while plotting (every gait done): nothing is published, the previous
-# generation stays whole with its own plots, and gnuplot ends with the run. SIGINT to the
-# parent alone, then SIGTERM to the run's process group (gnuplot gets it too).
+# Interrupted while plotting: nothing is published, the previous generation stays whole
+# with its own plots, and gnuplot ends with the run. SIGINT to the parent alone while
+# gnuplot draws beside the gaits, then SIGTERM to the run's process group (gnuplot gets it
+# too) once every gait is done and the last images are drawn.
 "$gd" run g100.yaml --out gp --quiet >/dev/null 2>&1
 before=$(gen_sums gp)
 for how in parent group; do
   setsid "$gd" run g150.yaml --out gp >/dev/null 2>gp.err &
   pid=$!
+  [ $how = parent ] || poll grep -q '^wrote summary' gp.err
   poll plotting
   gps=$(pgrep -P $pid -x gnuplot | tr '\n' ' ')
   if [ $how = parent ]; then kill -INT $pid; else kill -TERM -- -$pid; fi
