@@ -310,20 +310,27 @@ dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, cons
     dyn_sim_stats st = {0};
     char err[200];
     int rc = 0;
+    /* Held at its integral part over the last cycle: on an orbit whose two half-swings
+     * differ the turning points' errors alternate in sign, +-e, and with them the integral
+     * part by gain_i e (and the proportional part by gain_p e). Its mean over the two is the
+     * mean applied gain; the value after the last turn would hold one of two loops,
+     * chosen by the parity of the turns simulated. */
+    double held = fb->kappa_i;
     for (int k = 0; k < 10 && !rc; k++) {
-        double kappa = fb->kappa_i;
+        double before = held;
         rc = dyn_simulate(&s, x0, k ? 20.0 : 40.0 + 12.0 * T0, NULL, &st, err, sizeof err);
         memcpy(x0, st.x_end, sizeof x0);
+        held = fb->kappa_i;
+        if (fb->n_turn_eta > 0)
+            held -= 0.5 * fb->gain_i * (fb->alpha - fb->turn_eta[fb->n_turn_eta - 1]) / fb->alpha;
         fb->n_turn_eta = 0;
-        if (rc || st.status != DYN_SIM_OK || fabs(fb->kappa_i - kappa) < 1e-10)
+        if (rc || st.status != DYN_SIM_OK || fabs(held - before) < 1e-10)
             break;
     }
     free(fb->turn_eta);
     fb->turn_eta = NULL;
     fb->n_turn_eta = fb->cap_turn_eta = 0;
-    /* Held at its integral part: the proportional part follows the error of the last
-     * turning point, which alternates in sign on an orbit whose two half-swings differ. */
-    fb->kappa = fb->kappa_i;
+    fb->kappa_i = fb->kappa = held;
     if (rc)
         return DYN_SIM_SOLVER_ERROR;
     memcpy(x_end, st.x_end, 4 * sizeof *x_end);

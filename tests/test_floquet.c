@@ -78,8 +78,8 @@ static void gait_free(gait *g)
 static const char free_yaml[] = "library: t\ngaits:\n  - { name: free, type: free, alpha: 0.4 }\n";
 static const char walk_yaml[] =
     "library: t\ngaits:\n  - { name: walk, type: walking, alpha: 0.4, F_w: 100 }\n";
-static const char walk_weak_yaml[] =
-    "library: t\ngaits:\n  - { name: walk, type: walking, alpha: 0.4, F_w: 45 }\n";
+static const char walk_heavy_yaml[] =
+    "library: t\ngaits:\n  - { name: walk, type: walking, alpha: 0.4, F_w: 150 }\n";
 static const char jog_yaml[] = "library: t\ngaits:\n"
                                "  - { name: walk, type: walking, alpha: 0.4, F_w: 100 }\n"
                                "  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, "
@@ -102,9 +102,9 @@ static int setup_walk_stronger(void **state)
     return (*state = gait_load_on(walk_yaml, 0, 1.2)) ? 0 : -1;
 }
 
-static int setup_walk_weak(void **state)
+static int setup_walk_heavy(void **state)
 {
-    return (*state = gait_load(walk_weak_yaml, 0)) ? 0 : -1;
+    return (*state = gait_load(walk_heavy_yaml, 0)) ? 0 : -1;
 }
 
 static int setup_jog(void **state)
@@ -309,10 +309,10 @@ static void test_stronger_contact_sensitivities_match_fd(void **state)
     saltation_needed(*state, DSG_FLOQUET_TRACK);
 }
 
-/* The natural loop's orbit closes to 1e-9 of its largest state, its trivial multiplier 1. */
-static void natural_orbit_closes(const gait *g)
+/* A natural loop's orbit closes as a row requires (to 1e-6 of its largest state), its
+ * trivial multiplier 1. */
+static void natural_orbit_closes(const dyn_floquet *c)
 {
-    const dyn_floquet *c = &g->fl.cycle[DSG_FLOQUET_NL];
     double size = 0.0;
     for (int j = 0; j < 4; j++)
         size = fmax(size, fabs(c->x0[j]));
@@ -320,25 +320,100 @@ static void natural_orbit_closes(const gait *g)
            "multiplier %.10f\n",
            c->residual / size, c->newton_iterations, c->re[c->trivial]);
     assert_int_equal(c->status, DYN_SIM_OK);
-    assert_true(c->residual < 1e-9 * size);
+    assert_true(c->residual < 1e-6 * size);
     assert_true(hypot(c->re[c->trivial] - 1.0, c->im[c->trivial]) < 1e-6);
 }
 
-/* There the natural loop's amplitude is hardly restored (0.997 a cycle) and its orbit lies
- * far from where the adaptive loop leaves it, as on the built-in walk_F150: Newton on the
- * Poincare map closes it (on the period map with a phase condition it stalled at 2.5e-3). */
 static void test_stronger_contact_natural_orbit_closes(void **state)
 {
-    natural_orbit_closes(*state);
+    const gait *g = *state;
+    natural_orbit_closes(&g->fl.cycle[DSG_FLOQUET_NL]);
 }
 
-/* With a weak walking force (F_w 45 N) the amplitude is restored by only 0.9994 a cycle:
- * a good Newton step raises the residual 35-fold (in the well-restored directions, from
- * the orbits' curvature) while it removes the error along the neutral one, and only a
- * test on the Newton correction instead of the residual accepts it. */
-static void test_weak_force_natural_orbit_closes(void **state)
+/* The natural loop of walking with F_w 150 N held at a gain 10 % below its own: the orbit
+ * lies far from where the adaptive loop leaves it along the nearly neutral amplitude
+ * (0.995 a cycle). Newton on the Poincare map, its steps accepted by the natural
+ * monotonicity test, closes it; on the period map with a phase condition, or accepting
+ * only steps that lower the residual, it stalls at 1e-4. */
+static void test_natural_orbit_closes_far_from_its_start(void **state)
 {
-    natural_orbit_closes(*state);
+    const gait *g = *state;
+    const dsg_gait *gg = &g->cfg.gaits[g->gi];
+    dyn_natural_fb fb;
+    double x[DYN_SIM_NX] = {0};
+    assert_int_equal(
+        dyn_natural_steady(&gg->model, &gg->contact, g->row.mode_ql, g->row.omega_ql, &fb, x),
+        DYN_SIM_OK);
+    fb.kappa = fb.kappa_i = 0.9 * fb.kappa;
+    dyn_sim_setup s = g->fl.setup[DSG_FLOQUET_NL];
+    s.feedback_ctx = &fb;
+    dyn_floquet c;
+    char err[256];
+    assert_int_equal(dyn_floquet_orbit(&s, x, g->fl.cycle[DSG_FLOQUET_NL].T, 1, NULL,
+                                       &g->fl.options[DSG_FLOQUET_NL], &c, err, sizeof err),
+                     0);
+    natural_orbit_closes(&c);
+}
+
+/* The natural loop adapting, its integral part after each turning point recorded. */
+typedef struct {
+    dyn_natural_fb fb;
+    double kappa_i[2]; /* after the last two turns */
+    int turns;
+} adapting;
+
+static void adapting_u(void *ctx, double t, const double x[4], const double *xc, double u[2],
+                       double du[2][4], double *du_c)
+{
+    dyn_natural_feedback(&((adapting *)ctx)->fb, t, x, xc, u, du, du_c);
+}
+
+static double adapting_root(void *ctx, const double x[4], const double *xc)
+{
+    return dyn_natural_root(&((adapting *)ctx)->fb, x, xc);
+}
+
+static void adapting_turn(void *ctx, double t, const double x[4], const double *xc, int dir)
+{
+    adapting *a = ctx;
+    dyn_natural_turn(&a->fb, t, x, xc, dir);
+    a->kappa_i[a->turns++ % 2] = a->fb.kappa_i;
+}
+
+/* The natural loop's gain is held at the mean its adaptive loop applies over a cycle: a
+ * walking orbit's two half-swings differ, the turning points' errors alternate in sign and
+ * the integral part with them. Adapting again from the steady state for 16 s, the integral
+ * part averages the held gain over its last two turns (to 1e-3 of it; the value after the
+ * last turn, held before, is 2 % off on walk_F100). */
+static void test_natural_gain_held_at_its_cycle_mean(void **state)
+{
+    const gait *g = *state;
+    const dsg_gait *gg = &g->cfg.gaits[g->gi];
+    adapting a = {0};
+    double x[DYN_SIM_NX] = {0};
+    assert_int_equal(
+        dyn_natural_steady(&gg->model, &gg->contact, g->row.mode_ql, g->row.omega_ql, &a.fb, x),
+        DYN_SIM_OK);
+    double held = a.fb.kappa;
+    dyn_sim_setup s = {.model = &gg->model,
+                       .contact = &gg->contact,
+                       .feedback = adapting_u,
+                       .feedback_ctx = &a,
+                       .ctrl_root = adapting_root,
+                       .on_ctrl_root = adapting_turn,
+                       .rtol = 1e-10,
+                       .atol = 1e-12,
+                       .max_events = 100000};
+    dyn_sim_stats st;
+    char err[200];
+    assert_int_equal(dyn_simulate(&s, x, 16.0, NULL, &st, err, sizeof err), 0);
+    free(a.fb.turn_eta);
+    assert_int_equal(st.status, DYN_SIM_OK);
+    double mean = 0.5 * (a.kappa_i[0] + a.kappa_i[1]);
+    printf("           held gain %.6e, adapting: %.6e and %.6e after the last two turns\n", held,
+           a.kappa_i[0], a.kappa_i[1]);
+    assert_true(a.turns > 40);
+    assert_true(fabs(mean - held) < 1e-3 * held);
 }
 
 static void test_jogging_sensitivities_match_fd(void **state)
@@ -517,11 +592,13 @@ int main(void)
         cmocka_unit_test(test_free_sensitivities_match_fd)};
     const struct CMUnitTest walk[] = {cmocka_unit_test(test_walking_sensitivities_match_fd),
                                       cmocka_unit_test(test_walking_needs_saltation),
-                                      cmocka_unit_test(test_trivial_multiplier_is_one)};
+                                      cmocka_unit_test(test_trivial_multiplier_is_one),
+                                      cmocka_unit_test(test_natural_gain_held_at_its_cycle_mean)};
     const struct CMUnitTest walk_stronger[] = {
         cmocka_unit_test(test_stronger_contact_sensitivities_match_fd),
         cmocka_unit_test(test_stronger_contact_natural_orbit_closes)};
-    const struct CMUnitTest walk_weak[] = {cmocka_unit_test(test_weak_force_natural_orbit_closes)};
+    const struct CMUnitTest walk_heavy[] = {
+        cmocka_unit_test(test_natural_orbit_closes_far_from_its_start)};
     const struct CMUnitTest jog[] = {cmocka_unit_test(test_jogging_sensitivities_match_fd),
                                      cmocka_unit_test(test_jogging_needs_saltation),
                                      cmocka_unit_test(test_trivial_multiplier_is_one)};
@@ -531,7 +608,7 @@ int main(void)
     failed += cmocka_run_group_tests_name("walking, stronger contact", walk_stronger,
                                           setup_walk_stronger, teardown);
     failed +=
-        cmocka_run_group_tests_name("walking, weak force", walk_weak, setup_walk_weak, teardown);
+        cmocka_run_group_tests_name("walking, F_w 150", walk_heavy, setup_walk_heavy, teardown);
     failed += cmocka_run_group_tests_name("jogging", jog, setup_jog, teardown);
     return failed;
 }
