@@ -225,7 +225,9 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
             break; /* the orbit point is known to xtol: a step would cost a monodromy */
         int accepted = 0, at_floor = 0, converged = 0;
         for (double lam = 1.0; lam > 1e-3 && !accepted && !at_floor; lam *= 0.5) {
-            double x1[DYN_SIM_NX] = {0}, T1 = autonomous ? out->T + lam * d[n] : out->T;
+            /* An autonomous trial returns to the section when it does: the last return time
+             * only bounds the search (a far step may predict any, even a negative, one). */
+            double x1[DYN_SIM_NX] = {0}, T1 = out->T;
             double M1[DYN_SIM_NX * DYN_SIM_NX], xe1[DYN_SIM_NX], r1[DYN_SIM_NX];
             double res1, d1[DYN_SIM_NX + 1] = {0};
             for (int k = 0; k < n; k++)
