@@ -123,9 +123,10 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
         dyn_monodromy_options *ot = &fl->options[DSG_FLOQUET_TRACK];
         *ot = o;
         ot->ctrl_root_jumps = 1;
-        /* Its sensitivities at the state's tolerance take three times the steps of the state
-         * alone; a hundred times looser, 1.5 times, and the monodromy is still good to 2e-7
-         * (test_floquet: 1e-5 against central differences, the trivial multiplier 1e-6). */
+        /* At the state's tolerance its sensitivities would set three times the steps the
+         * state needs; at a hundred times it 1.5 times, and the monodromy is still good to
+         * 2e-7 (test_floquet wants 1e-5 against central differences, the trivial
+         * multiplier 1 to 1e-6). */
         ot->sens_tol = TRACK_SENS_TOL;
         st |= dyn_floquet_orbit(ts, x, T, 1, fl->shift[DSG_FLOQUET_TRACK], ot,
                                 &fl->cycle[DSG_FLOQUET_TRACK], err, sizeof err);
