@@ -258,7 +258,9 @@ rc=$?
 wait $pid
 check "a shard started during a merge: exit 2 ($rc) naming the merge's pid ($pid)" \
   $([ $rc = 2 ] && grep -q "pid $pid" shard.err && echo 0 || echo 1)
-printf 'library: ss\nocp: { time_budget: 1 }\nanalysis: { resonance: { points: 0 }, floquet: false }\nanimation: { cycles: 0 }\ngaits:\n  - { name: j, type: jogging, alpha: 0.4, delta: 0.3, gamma: 1e7 }\n  - { name: w, type: walking, alpha: 0.4, F_w: 100 }\n' >ss.yaml
+# The shard solves its stiff jogging gait for its whole time budget: long enough for the merge
+# to start beside it on a loaded machine.
+printf 'library: ss\nocp: { time_budget: 4 }\nanalysis: { resonance: { points: 0 }, floquet: false }\nanimation: { cycles: 0 }\ngaits:\n  - { name: j, type: jogging, alpha: 0.4, delta: 0.3, gamma: 1e7 }\n  - { name: w, type: walking, alpha: 0.4, F_w: 100 }\n' >ss.yaml
 "$gd" run ss.yaml --out ss --shard 0/2 --quiet >/dev/null 2>&1 &
 pid=$!
 poll eval '[ "$(cat ss/shards/0-of-2/.gaitdesign.lock 2>/dev/null)" = $pid ]'
