@@ -12,8 +12,8 @@
 
 /* Writes DIR/analysis.csv and DIR/summary.csv from rows (one per gait of cfg; done[i]
  * set for every gait that ran), then the plots (finishing live, the drawing begun during
- * the run, or NULL; up to max(2, jobs) gnuplot processes) and the report page (with the
- * config text cfg->text). A plot that cannot be drawn is a note on msg (may be NULL), not
+ * the run, or NULL; up to max(2, jobs) gnuplot processes, at most 16) and the report page
+ * (with the config text cfg->text). A plot that cannot be drawn is a note on msg (may be NULL), not
  * an error. Returns 0, or -1 with a message when the summary or the report could not be
  * written. */
 int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,

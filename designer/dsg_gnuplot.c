@@ -284,6 +284,7 @@ static void drop_queue(dsg_gp_live *g)
 
 void dsg_gp_live_pump(dsg_gp_live *g, int max_procs, int depth)
 {
+    max_procs = max_procs > DSG_GP_MAX_PROCS ? DSG_GP_MAX_PROCS : max_procs;
     for (int k = 0; k < g->n_proc; k++) {
         proc_read(g, k);
         proc_write(g, k);

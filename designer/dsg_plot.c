@@ -33,11 +33,16 @@ static void figure_title(FILE *f, const char *title, int stride, int n)
     fputc('\n', f);
 }
 
-/* Plotted: the gaits of this run whose cycle file it wrote (a failed solve has none). */
+/* A gait whose images are drawn: solved, with its cycle file (a failed solve has none). */
+static int row_solved(const dsg_row *r)
+{
+    return isfinite(r->T_opt) && dsg_output_present(r, dsg_output_index(".csv"), 0);
+}
+
+/* Plotted: the gaits of this run whose images are drawn. */
 static int solved(const dsg_row *r, const int *done, int i)
 {
-    return done[i] && isfinite(r[i].T_opt) &&
-           dsg_output_present(&r[i], dsg_output_index(".csv"), 0);
+    return done[i] && row_solved(&r[i]);
 }
 
 /* Figure 1(b) data: the exact normal force phi(q) of every gait with contact. */
@@ -383,12 +388,6 @@ static void script_library(dsg_gp_script *l, const dsg_config *cfg, const dsg_ro
     script_resonance_library(l, rows, done, cfg->n_gaits);
 }
 
-/* A gait whose images are drawn: solved, with its cycle file. */
-static int row_solved(const dsg_row *r)
-{
-    return isfinite(r->T_opt) && dsg_output_present(r, dsg_output_index(".csv"), 0);
-}
-
 int dsg_plot_begin(dsg_plotter *p, const char *dir, const dsg_config *cfg)
 {
     memset(p, 0, sizeof *p);
@@ -517,7 +516,11 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
         dsg_plot_abort(p);
         return -1;
     }
-    if (!dsg_gp_available()) {
+    if (p == &local && dsg_plot_begin(p, dir, cfg) != 0) {
+        snprintf(err, errlen, "out of memory for the plots of %s", dir);
+        return -1;
+    }
+    if (!p->on) { /* no gnuplot on the PATH (dsg_plot_begin looked) */
         dsg_plot_abort(p);
         if (msg)
             fprintf(msg,
@@ -525,10 +528,6 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
                     "%s/plots.gp (run `gnuplot plots.gp` there to draw them)\n",
                     dir);
         return 1;
-    }
-    if (p == &local && dsg_plot_begin(p, dir, cfg) != 0) {
-        snprintf(err, errlen, "out of memory for the plots of %s", dir);
-        return -1;
     }
     /* Now the run's cores are free: the rest (a merge: every gait), then the library. */
     int procs = jobs > 2 ? jobs : 2;

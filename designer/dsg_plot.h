@@ -45,7 +45,7 @@ void dsg_plot_abort(dsg_plotter *p);
 
 /* The plots of a finished run in dir (rows[i] for every gait, done[i] set when it ran):
  * the data and script, and the images (those of live, when it is on, already begun; the
- * rest drawn now by up to max(2, jobs) gnuplot processes). Finishes live.
+ * rest drawn now by up to max(2, jobs) gnuplot processes, at most 16). Finishes live.
  * Returns 0 when the images were drawn, 1 when gnuplot is not installed (the data and
  * script are there; a note goes to msg), -1 with a message in err. */
 int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,

@@ -124,6 +124,16 @@ if command -v gnuplot >/dev/null; then
   done
   check "plots.gp redraws the run's images byte for byte ($same the same, $differ not)" \
     $([ $same -ge 15 ] && [ $differ = 0 ] && echo 0 || echo 1)
+  # More jobs than gnuplot processes (at most 16), with more images than that left to draw
+  # after the last gait (one-cycle animations), draws the same images as --jobs 2.
+  sed 's/cycles: 0/cycles: 1/' "$tmp/par.yaml" >"$tmp/par_anim.yaml"
+  for j in 2 20; do
+    (cd "$tmp" && "$gd" run par_anim.yaml --out "$tmp/a$j" --jobs $j --quiet >/dev/null 2>&1)
+  done
+  n2=$(ls "$tmp/a2/current"/*.png "$tmp/a2/current"/*.gif 2>/dev/null | wc -l)
+  n20=$(ls "$tmp/a20/current"/*.png "$tmp/a20/current"/*.gif 2>/dev/null | wc -l)
+  check "--jobs 20 draws the images --jobs 2 does ($n20 of $n2 PNG and GIF files)" \
+    $([ "$n2" -ge 20 ] && [ "$n20" = "$n2" ] && echo 0 || echo 1)
 fi
 mkdir -p "$tmp/nognu"
 for t in cat cut head; do ln -sf "$(command -v $t)" "$tmp/nognu/$t"; done
