@@ -108,8 +108,8 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
     ocp_sample(res, 0.0, x, u);
     ts->ctrl_x0[0] = 0.0;
     ts->ctrl_x0[1] = res->omega_opt;
-    /* Settled by the explicit one-step method (a fifth of BDF's cost on the played-back
-     * gait's kinks): the start only has to lie within Newton's tolerance of the orbit. */
+    /* Settled by the cheaper explicit one-step method: the start only has to lie within
+     * Newton's reach of the orbit. */
     dyn_sim_setup settle = *ts;
     settle.integrator = dyn_sim_default_integrator();
     dyn_sim_stats sst;
@@ -123,10 +123,8 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
         dyn_monodromy_options *ot = &fl->options[DSG_FLOQUET_TRACK];
         *ot = o;
         ot->ctrl_root_jumps = 1;
-        /* At the state's tolerance its sensitivities would set three times the steps the
-         * state needs; at a hundred times it 1.5 times, and the monodromy is still good to
-         * 2e-7 (test_floquet wants 1e-5 against central differences, the trivial
-         * multiplier 1 to 1e-6). */
+        /* Held to the state's tolerance the sensitivities, not the state, would set the
+         * steps; looser, the monodromy stays within what test_floquet asks (README). */
         ot->sens_tol = TRACK_SENS_TOL;
         st |= dyn_floquet_orbit(ts, x, T, 1, fl->shift[DSG_FLOQUET_TRACK], ot,
                                 &fl->cycle[DSG_FLOQUET_TRACK], err, sizeof err);

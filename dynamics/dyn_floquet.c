@@ -189,10 +189,9 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
     memcpy(out->x0, x_guess, (size_t)n * sizeof *x_guess);
     out->T = T;
     /* An autonomous orbit is sought on the section q1 = q2 (a Poincare map): its return
-     * time comes from the event, exactly. Fixing the period by a linearised unknown and a
-     * phase condition instead mixes the phase error, quadratically, into the amplitude
-     * residual, which a nearly neutral amplitude (the natural loop's held gain) divides by
-     * 1 - 0.996: there full Newton steps overshoot from 1e-3 away (README). */
+     * time comes from the event, exactly. A linearised period with a phase condition would
+     * mix the phase error into the amplitude residual, which a nearly neutral amplitude
+     * magnifies (README). */
     if (autonomous && onto_section(s, out->x0, T, out, err, errlen))
         return -1;
     double xe[DYN_SIM_NX] = {0}, r[DYN_SIM_NX + 1] = {0}, res = INFINITY;

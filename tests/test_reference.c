@@ -91,23 +91,26 @@ static void test_reproduces_polynomials(void **state)
         double psi = 0.0123 + j * (6.0 * M_PI / 400.0);
         long k = (long)floor(psi / M_PI);
         for (long kk = k - 1; kk <= k + 1; kk++) {
-            double x[4], u[2];
+            double x[4], u[2], acc[2];
             if (kk == k)
-                dsg_reference_at(&ref, psi, x, u, NULL);
+                dsg_reference_at(&ref, psi, x, u, acc);
             else
-                dsg_reference_half_at(&ref, psi, kk, x, u, NULL);
+                dsg_reference_half_at(&ref, psi, kk, x, u, acc);
             double t = local_time(psi, kk, T);
             if (fabs(t) > 0.6 * T)
                 continue; /* continued by a tenth of a step at most */
             int a = (int)(kk & 1), b = !a;
-            double want[6] = {cubic(a, t),     cubic(b, t),     cubic(2 + a, t),
-                              cubic(2 + b, t), quadratic(a, t), quadratic(b, t)};
-            double got[6] = {x[0], x[1], x[2], x[3], u[0], u[1]};
-            for (int r = 0; r < 6; r++)
+            /* The accelerations are the velocity channels' slopes in time. */
+            double want[8] = {cubic(a, t),           cubic(b, t),          cubic(2 + a, t),
+                              cubic(2 + b, t),       quadratic(a, t),      quadratic(b, t),
+                              cubic_slope(2 + a, t), cubic_slope(2 + b, t)};
+            double got[8] = {x[0], x[1], x[2], x[3], u[0], u[1], acc[0], acc[1]};
+            for (int r = 0; r < 8; r++)
                 worst = fmax(worst, fabs(got[r] - want[r]) / (1.0 + fabs(want[r])));
         }
     }
-    printf("cubic state, quadratic torque: largest relative error %.2e\n", worst);
+    printf("cubic state, quadratic torque, their accelerations: largest relative error %.2e\n",
+           worst);
     assert_true(worst < 1e-12);
     dsg_reference_free(&ref);
 }
