@@ -8,7 +8,7 @@
 #include <stdio.h>
 
 #include "dsg_config.h"
-#include "dsg_gnuplot.h"
+#include "dsg_gp_live.h"
 #include "dsg_summary.h"
 
 typedef struct {
