@@ -154,8 +154,8 @@ moment() {
     5) poll said '^\[' && sleep "$solve" && sleep 0.1 ;; # and its simulation
     6) poll said '^\[' 3 ;;                     # every gait done: the library's files
     7) poll said '^wrote summary' ;;           # the plot data and script
-    8) poll plotting ;;                        # gnuplot drawing
-    9) poll plotting && sleep 0.3 ;;           # an image half written
+    8) poll plotting ;;                        # gnuplot drawing beside the gaits
+    9) poll said '^wrote summary' && poll plotting ;; # the last images being drawn
     10) poll said '^drew the plots' ;;         # the report, the publishing
   esac
 }
