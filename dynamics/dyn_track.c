@@ -106,10 +106,10 @@ static void track_torque(const dyn_tracker *tr, const double x[4], double psi, d
 /* d u / d omega_c of the torque that holds the design model on the reference played at
  * omega_c, J q'' + mu J q' + (K + G) q - Tc along q(omega_c t / omega_ref) (the contact
  * torque depends on the velocity's sign only): the way the frequency moves the effort. */
-static void effort_direction(const dyn_tracker *tr, double psi, double omega_c, double g[2])
+static void effort_direction(const dyn_tracker *tr, const double xr[4], const double ar[2],
+                             double omega_c, double g[2])
 {
-    double xr[4], uff[2], ar[2], d[2], w = tr->omega_ref;
-    ref_at(tr, psi, xr, uff, ar);
+    double d[2], w = tr->omega_ref;
     for (int i = 0; i < 2; i++)
         d[i] = 2.0 * omega_c * ar[i] / (w * w) + tr->design->mu * xr[2 + i] / w;
     for (int i = 0; i < 2; i++)
@@ -121,9 +121,10 @@ static void effort_direction(const dyn_tracker *tr, double psi, double omega_c, 
 static double effort_norm(const dyn_tracker *tr)
 {
     enum { N = 256 };
-    double s = 0.0, g[2];
+    double s = 0.0, g[2], xr[4], uff[2], ar[2];
     for (int k = 0; k < N; k++) {
-        effort_direction(tr, 2.0 * M_PI * (k + 0.5) / N, tr->omega_ref, g);
+        ref_at(tr, 2.0 * M_PI * (k + 0.5) / N, xr, uff, ar);
+        effort_direction(tr, xr, ar, tr->omega_ref, g);
         s += g[0] * g[0] + g[1] * g[1];
     }
     return s / N;
@@ -136,22 +137,35 @@ static double effort_norm(const dyn_tracker *tr)
 static double effort_step(const track_ctx *c, const double x[4], double psi, double omega_c)
 {
     const dyn_tracker *tr = c->tr;
-    double u[2], g[2], g_ref[2], xr[4], uff[2];
+    double u[2], g[2], g_ref[2], xr[4], uff[2], ar[2];
     track_torque(tr, x, psi, omega_c, u);
-    effort_direction(tr, psi, omega_c, g);
-    effort_direction(tr, psi, tr->omega_ref, g_ref);
-    ref_at(tr, psi, xr, uff, NULL);
+    ref_at(tr, psi, xr, uff, ar);
+    effort_direction(tr, xr, ar, omega_c, g);
+    effort_direction(tr, xr, ar, tr->omega_ref, g_ref);
     return (u[0] * g[0] + u[1] * g[1] - uff[0] * g_ref[0] - uff[1] * g_ref[1]) / c->effort_norm;
 }
 
-/* What drives omega_c: the phase lead e (entrainment) and, against it, the effort step. */
-static double freq_drive(const track_ctx *c, const double x[4], double psi, double omega_c)
+/* What drives omega_c: the phase lead e there (entrainment) and, against it, the effort
+ * step. */
+static double freq_drive(const track_ctx *c, double e, const double x[4], double psi,
+                         double omega_c)
 {
     const dyn_tracker *tr = c->tr;
-    double d = tr->k_freq * phase_error(tr, x, psi, omega_c);
+    double d = tr->k_freq * e;
     if (tr->k_effort > 0.0)
         d -= tr->k_effort * tr->omega_ref / (2.0 * M_PI) * effort_step(c, x, psi, omega_c);
     return d;
+}
+
+/* Phase slope from values at psi - h, psi and psi + h: central, or, where they straddle a
+ * jump of the played-back feed-forward (psi a multiple of pi), the one-sided difference
+ * that does not. */
+static double phase_slope(double f_m, double f_0, double f_p, double h)
+{
+    double fwd = (f_p - f_0) / h, bwd = (f_0 - f_m) / h;
+    if (fabs(fwd - bwd) <= 1e-2 * (fabs(fwd) + fabs(bwd)) + 1e-3)
+        return 0.5 * (fwd + bwd);
+    return fabs(fwd) < fabs(bwd) ? fwd : bwd;
 }
 
 static void track_feedback(void *ctx, double t, const double x[4], const double *xc, double u[2],
@@ -165,18 +179,14 @@ static void track_feedback(void *ctx, double t, const double x[4], const double 
             du_dx[i][k] = (k == i) ? -tr->kp : (k == 2 + i) ? -tr->kd : 0.0;
     if (!du_dxc)
         return;
-    /* The reference is the collocation interpolant, smooth by pieces, and its torque jumps
-     * where the step meets its mirror (psi a multiple of pi): the phase slope by central
-     * differences, or the one-sided one that does not straddle a jump. */
-    double h = 1e-6, up[2], um[2], u0[2], xr[4], uff[2];
+    /* The reference is smooth by pieces, and its torque jumps where the step meets its
+     * mirror. */
+    double h = 1e-6, up[2], um[2], xr[4], uff[2];
     track_torque(tr, x, xc[XC_PSI] + h, xc[XC_OMEGA], up);
     track_torque(tr, x, xc[XC_PSI] - h, xc[XC_OMEGA], um);
-    track_torque(tr, x, xc[XC_PSI], xc[XC_OMEGA], u0);
     ref_at(tr, xc[XC_PSI], xr, uff, NULL);
     for (int i = 0; i < 2; i++) {
-        double fwd = (up[i] - u0[i]) / h, bwd = (u0[i] - um[i]) / h;
-        int smooth = fabs(fwd - bwd) <= 1e-2 * (fabs(fwd) + fabs(bwd)) + 1e-3;
-        du_dxc[i * N_XC + XC_PSI] = smooth ? 0.5 * (fwd + bwd) : fabs(fwd) < fabs(bwd) ? fwd : bwd;
+        du_dxc[i * N_XC + XC_PSI] = phase_slope(um[i], u[i], up[i], h);
         du_dxc[i * N_XC + XC_OMEGA] = tr->kd * xr[2 + i] / tr->omega_ref;
     }
 }
@@ -204,14 +214,13 @@ static void track_oscillator(void *ctx, double t, const double x[4], const doubl
     const track_ctx *c = ctx;
     const dyn_tracker *tr = c->tr;
     double e = phase_error(tr, x, xc[XC_PSI], xc[XC_OMEGA]);
-    double slope;
+    double slope, d0 = freq_drive(c, e, x, xc[XC_PSI], xc[XC_OMEGA]);
     dxc[XC_PSI] = xc[XC_OMEGA] + tr->k_phase * e;
-    dxc[XC_OMEGA] = freq_rate(tr, freq_drive(c, x, xc[XC_PSI], xc[XC_OMEGA]), &slope);
+    dxc[XC_OMEGA] = freq_rate(tr, d0, &slope);
     if (!jac)
         return;
-    /* Rows over (x, psi, omega_c): central differences of e and of the drive; the drive
-     * jumps with the feed-forward at psi = k pi, where its phase slope is the one-sided
-     * difference that does not straddle the jump (as in track_feedback). */
+    /* Rows over (x, psi, omega_c): central differences of e and of the drive, which jumps
+     * with the feed-forward (phase_slope). */
     enum { NCOL = 4 + N_XC };
     double de[NCOL], dd[NCOL];
     for (int k = 0; k < NCOL; k++) {
@@ -231,15 +240,10 @@ static void track_oscillator(void *ctx, double t, const double x[4], const doubl
             wp += h;
             wm -= h;
         }
-        de[k] = (phase_error(tr, xp, pp, wp) - phase_error(tr, xm, pm, wm)) / (2.0 * h);
-        double dp = freq_drive(c, xp, pp, wp), dm = freq_drive(c, xm, pm, wm);
-        dd[k] = (dp - dm) / (2.0 * h);
-        if (k == 4 + XC_PSI) {
-            double d0 = freq_drive(c, x, xc[XC_PSI], xc[XC_OMEGA]);
-            double fwd = (dp - d0) / h, bwd = (d0 - dm) / h;
-            if (!(fabs(fwd - bwd) <= 1e-2 * (fabs(fwd) + fabs(bwd)) + 1e-3))
-                dd[k] = fabs(fwd) < fabs(bwd) ? fwd : bwd;
-        }
+        double ep = phase_error(tr, xp, pp, wp), em = phase_error(tr, xm, pm, wm);
+        double dp = freq_drive(c, ep, xp, pp, wp), dm = freq_drive(c, em, xm, pm, wm);
+        de[k] = (ep - em) / (2.0 * h);
+        dd[k] = k == 4 + XC_PSI ? phase_slope(dm, d0, dp, h) : (dp - dm) / (2.0 * h);
     }
     for (int k = 0; k < NCOL; k++) {
         jac[XC_PSI * NCOL + k] = tr->k_phase * de[k] + (k == 4 + XC_OMEGA ? 1.0 : 0.0);
