@@ -1,7 +1,23 @@
-add_library(gd_dynamics STATIC dyn_model.c dyn_contact.c dyn_freq.c dyn_sim.c dyn_sim_modes.c
-            dyn_sim_bdf.c dyn_sim_erk.c dyn_sim_sundials.c dyn_natural.c dyn_track.c dyn_monodromy.c
-            dyn_floquet.c)
-target_include_directories(gd_dynamics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gd_dynamics PUBLIC SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial
-                      SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense ${LAPACK_LIBRARIES}
-                      ${MATH_LIBRARY})
+# One static library per room; a room links only the rooms below it (README, Layout):
+# model <- sim <- control <- stability.
+function(gd_room name dir)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${dir})
+endfunction()
+
+gd_room(gd_dyn_model model model/dyn_model.c model/dyn_contact.c model/dyn_freq.c)
+target_link_libraries(gd_dyn_model PUBLIC ${LAPACK_LIBRARIES} ${MATH_LIBRARY})
+
+gd_room(gd_dyn_sim sim sim/dyn_sim.c sim/dyn_sim_modes.c sim/dyn_sim_bdf.c sim/dyn_sim_erk.c
+        sim/dyn_sim_sundials.c)
+target_link_libraries(gd_dyn_sim PUBLIC gd_dyn_model SUNDIALS::cvodes SUNDIALS::arkode
+                      SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+
+gd_room(gd_dyn_control control control/dyn_natural.c control/dyn_track.c)
+target_link_libraries(gd_dyn_control PUBLIC gd_dyn_sim)
+
+gd_room(gd_dyn_stability stability stability/dyn_monodromy.c stability/dyn_floquet.c)
+target_link_libraries(gd_dyn_stability PUBLIC gd_dyn_control)
+
+add_library(gd_dynamics INTERFACE)
+target_link_libraries(gd_dynamics INTERFACE gd_dyn_stability)

@@ -1,4 +1,4 @@
-add_library(gd_ocp STATIC ocp_solve.c ocp_problem.c ocp_layout.c ocp_ipopt.c
+add_library(gd_ocp STATIC ocp_clock.c ocp_solve.c ocp_problem.c ocp_layout.c ocp_ipopt.c
             ocp_hermite_simpson.c ocp_trapezoidal.c)
 target_include_directories(gd_ocp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gd_ocp PUBLIC gd_dynamics PkgConfig::IPOPT)
+target_link_libraries(gd_ocp PUBLIC gd_dyn_model PkgConfig::IPOPT)

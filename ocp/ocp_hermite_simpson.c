@@ -2,7 +2,7 @@
  * Simpson block, Simpson quadrature, a cubic state and a quadratic control. */
 #include <math.h>
 
-#include "ocp_method.h"
+#include "ocp_method_impl.h"
 
 static int hs_points(int N)
 {

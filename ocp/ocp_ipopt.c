@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ocp_nlp.h"
+#include "ocp_nlp_impl.h"
 
 /* Ipopt evaluates g, its Jacobian and the Hessian at the same x: evaluate the points once
  * per new x. */
@@ -261,10 +261,9 @@ static Bool cb_iter(Index alg_mod, Index iter_count, Number obj_value, Number in
     (void)ls_trials;
     ocp_eval *E = ud;
     E->last_iter = iter_count;
-    if (E->stop && *E->stop)
-        E->halted = 1;
-    else if (E->deadline_ms > 0.0 && ocp_clock_ms() > E->deadline_ms)
-        E->halted = 2;
+    int halt = ocp_halt_code(E->stop, E->deadline_ms);
+    if (halt)
+        E->halted = halt;
     return E->halted ? FALSE : TRUE;
 }
 

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ocp_nlp.h"
+#include "ocp_nlp_impl.h"
 
 const ocp_method_type *ocp_method_get(ocp_method m)
 {

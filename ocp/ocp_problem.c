@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "ocp_nlp.h"
+#include "ocp_nlp_impl.h"
 
 int ocp_eval_alloc(ocp_nlp *nlp)
 {

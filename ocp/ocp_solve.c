@@ -7,12 +7,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #ifdef __GLIBC__
 #include <malloc.h>
 #endif
 
-#include "ocp_nlp.h"
+#include "ocp_nlp_impl.h"
 
 ocp_options ocp_options_default(void)
 {
@@ -49,18 +48,8 @@ const char *ocp_key_name(ocp_key k)
 
 const char *ocp_halted(const ocp_options *o)
 {
-    if (o->stop && *o->stop)
-        return "ocp:stopped";
-    if (o->deadline_ms > 0.0 && ocp_clock_ms() > o->deadline_ms)
-        return "ocp:time_budget";
-    return NULL;
-}
-
-double ocp_clock_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return 1e3 * (double)ts.tv_sec + 1e-6 * (double)ts.tv_nsec;
+    static const char *const why[] = {NULL, "ocp:stopped", "ocp:time_budget"};
+    return why[ocp_halt_code(o->stop, o->deadline_ms)];
 }
 
 static int warm_alloc(ocp_warm *w, int n, int m)

@@ -9,6 +9,7 @@
 
 #include "dyn_contact.h"
 #include "dyn_model.h"
+#include "ocp_clock.h"
 
 enum { OCP_MAX_STAGES = 8 };
 
@@ -99,9 +100,6 @@ typedef struct {
     double *t, (*x)[4], (*u)[2], (*f)[4];
     ocp_warm warm;
 } ocp_result;
-
-/* Now on the clock of ocp_options.deadline_ms (CLOCK_MONOTONIC, ms). */
-double ocp_clock_ms(void);
 
 /* "ocp:stopped" when o's stop flag is set, "ocp:time_budget" past its deadline, else NULL:
  * a caller with many solves to do skips the rest. */

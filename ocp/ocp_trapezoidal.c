@@ -2,7 +2,7 @@
  * (its derivative linear between the knots) and a linear control. */
 #include <stddef.h>
 
-#include "ocp_method.h"
+#include "ocp_method_impl.h"
 
 static int trap_points(int N)
 {

@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include "dsg_config.h"
+#include "dsg_library_load.h"
 #include "dyn_freq.h"
 
 /* Two models are the same robot: every matrix entry, the damping and the leg length. */
@@ -28,8 +29,8 @@ static void test_builtin_library(void **state)
     (void)state;
     dsg_config cfg;
     char err[512];
-    assert_int_equal(dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
-                                          "built-in", &cfg, err, sizeof err),
+    assert_int_equal(dsg_library_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
+                                           "built-in", &cfg, err, sizeof err),
                      0);
     assert_string_equal(cfg.library, "paper-fig1c");
     assert_int_equal(cfg.n_gaits, 6);
@@ -80,7 +81,7 @@ static void test_sweep_expansion(void **state)
      * own copy of the sweep is accepted when identical. */
     dsg_config cfg;
     char err[512];
-    assert_int_equal(dsg_config_load_data(y, strlen(y), "sw.yaml", &cfg, err, sizeof err), 0);
+    assert_int_equal(dsg_library_load_data(y, strlen(y), "sw.yaml", &cfg, err, sizeof err), 0);
     assert_int_equal(cfg.n_gaits, 8);
     for (int i = 0; i < 4; i++) {
         const dsg_gait *w = &cfg.gaits[i], *j = &cfg.gaits[4 + i];
@@ -103,7 +104,7 @@ static void test_sweep_expansion(void **state)
         "  - { name: walk, type: walking, alpha: 0.4, F_w: 100,\n"
         "      sweep: { F_w: [80, 100, 120] } }\n"
         "  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, match_area: walk }\n";
-    assert_int_equal(dsg_config_load_data(inh, strlen(inh), "inh.yaml", &cfg, err, sizeof err), 0);
+    assert_int_equal(dsg_library_load_data(inh, strlen(inh), "inh.yaml", &cfg, err, sizeof err), 0);
     assert_int_equal(cfg.n_gaits, 6);
     assert_string_equal(cfg.gaits[4].name, "jog_F_w100");
     assert_string_equal(cfg.gaits[4].match, "walk_F_w100");
@@ -116,14 +117,15 @@ static void test_sweep_expansion(void **state)
                       "      sweep: { F_w: [80, 100, 120] } }\n"
                       "  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, match_area: walk,\n"
                       "      sweep: { alpha: [0.3, 0.4] } }\n";
-    assert_int_equal(dsg_config_load_data(bad, strlen(bad), "bad.yaml", &cfg, err, sizeof err), -1);
+    assert_int_equal(dsg_library_load_data(bad, strlen(bad), "bad.yaml", &cfg, err, sizeof err),
+                     -1);
     printf("%s\n", err);
     assert_non_null(strstr(err, "bad.yaml:6: key 'gaits[1].sweep'"));
     const char *ok = "library: sw\n"
                      "gaits:\n"
                      "  - { name: walk, type: walking, alpha: 0.4, F_w: 100,\n"
                      "      sweep: { alpha: [0.3, 0.4], F_w: [100, 125, 150] } }\n";
-    assert_int_equal(dsg_config_load_data(ok, strlen(ok), "ok.yaml", &cfg, err, sizeof err), 0);
+    assert_int_equal(dsg_library_load_data(ok, strlen(ok), "ok.yaml", &cfg, err, sizeof err), 0);
     assert_int_equal(cfg.n_gaits, 6);
     assert_string_equal(cfg.gaits[0].name, "walk_alpha0.3_F_w100");
     assert_string_equal(cfg.gaits[5].name, "walk_alpha0.4_F_w150");
@@ -146,7 +148,7 @@ static void test_robot_sweep_models(void **state)
         "  - { name: free, type: free, alpha: 0.4 }\n";
     dsg_config cfg;
     char err[512];
-    assert_int_equal(dsg_config_load_data(y, strlen(y), "robot.yaml", &cfg, err, sizeof err), 0);
+    assert_int_equal(dsg_library_load_data(y, strlen(y), "robot.yaml", &cfg, err, sizeof err), 0);
     assert_int_equal(cfg.n_gaits, 5);
     const double kl[4] = {80, 80, 120, 120}, kh[4] = {50, 150, 50, 150};
     for (int i = 0; i < 4; i++) {
@@ -176,7 +178,7 @@ static void test_robot_sweep_pairing(void **state)
                     "  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, match_area: walk }\n";
     dsg_config cfg;
     char err[512];
-    assert_int_equal(dsg_config_load_data(y, strlen(y), "pair.yaml", &cfg, err, sizeof err), 0);
+    assert_int_equal(dsg_library_load_data(y, strlen(y), "pair.yaml", &cfg, err, sizeof err), 0);
     assert_int_equal(cfg.n_gaits, 8);
     const double len[4] = {0.8, 0.8, 1.2, 1.2}, wg[4] = {1e4, 3e4, 1e4, 3e4};
     for (int i = 0; i < 4; i++) {
@@ -213,7 +215,8 @@ static void test_robot_sweep_invalid(void **state)
                  "library: x\ngaits:\n  - name: w\n    type: walking\n    alpha: 0.4\n"
                  "    F_w: 100\n    sweep:\n      %s: [1, %s]\n",
                  keys[k].key, keys[k].bad);
-        assert_int_equal(dsg_config_load_data(y, strlen(y), "bad.yaml", &cfg, err, sizeof err), -1);
+        assert_int_equal(dsg_library_load_data(y, strlen(y), "bad.yaml", &cfg, err, sizeof err),
+                         -1);
         snprintf(want, sizeof want, "bad.yaml:8: key 'gaits[0].sweep.%s[1]'", keys[k].key);
         if (!strstr(err, want))
             fail_msg("swept %s: \"%s\" lacks \"%s\"", keys[k].key, err, want);
@@ -222,7 +225,8 @@ static void test_robot_sweep_invalid(void **state)
                  "library: x\ngaits:\n  - name: w\n    type: walking\n    alpha: 0.4\n"
                  "    F_w: 100\n    %s: %s\n",
                  keys[k].key, keys[k].bad);
-        assert_int_equal(dsg_config_load_data(y, strlen(y), "bad.yaml", &cfg, err, sizeof err), -1);
+        assert_int_equal(dsg_library_load_data(y, strlen(y), "bad.yaml", &cfg, err, sizeof err),
+                         -1);
         snprintf(want, sizeof want, "bad.yaml:7: key 'gaits[0].%s'", keys[k].key);
         if (!strstr(err, want))
             fail_msg("given %s: \"%s\" lacks \"%s\"", keys[k].key, err, want);
@@ -232,7 +236,7 @@ static void test_robot_sweep_invalid(void **state)
                     "gaits:\n  - { name: w, type: free, alpha: 0.4, leg_mass: 3 }\n";
     dsg_config cfg;
     char err[512] = "";
-    assert_int_equal(dsg_config_load_data(m, strlen(m), "bad.yaml", &cfg, err, sizeof err), -1);
+    assert_int_equal(dsg_library_load_data(m, strlen(m), "bad.yaml", &cfg, err, sizeof err), -1);
     assert_non_null(strstr(err, "bad.yaml:4: key 'gaits[0].leg_mass'"));
 }
 
@@ -330,8 +334,8 @@ static void test_invalid_configs(void **state)
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         dsg_config cfg;
         char err[512] = "";
-        int st = dsg_config_load_data(cases[i].yaml, strlen(cases[i].yaml), "bad.yaml", &cfg, err,
-                                      sizeof err);
+        int st = dsg_library_load_data(cases[i].yaml, strlen(cases[i].yaml), "bad.yaml", &cfg, err,
+                                       sizeof err);
         if (st != -1)
             fail_msg("case %zu loaded, expected an error naming %s", i, cases[i].key);
         char want[200];
@@ -352,8 +356,8 @@ static void expect_said(const said_case *cases, size_t n)
     for (size_t i = 0; i < n; i++) {
         dsg_config cfg;
         char err[512] = "", want[200];
-        int st = dsg_config_load_data(cases[i].yaml, strlen(cases[i].yaml), "bad.yaml", &cfg, err,
-                                      sizeof err);
+        int st = dsg_library_load_data(cases[i].yaml, strlen(cases[i].yaml), "bad.yaml", &cfg, err,
+                                       sizeof err);
         if (st != -1)
             fail_msg("case %zu loaded, expected an error naming %s", i, cases[i].key);
         snprintf(want, sizeof want, "bad.yaml:%d: key '%s'", cases[i].line, cases[i].key);
@@ -419,7 +423,7 @@ static void test_scalar_alias_loads(void **state)
                        "100 }\n  - { name: v, type: walking, alpha: *a, F_w: 120 }\n";
     dsg_config cfg;
     char err[512] = "";
-    if (dsg_config_load_data(yaml, strlen(yaml), "alias.yaml", &cfg, err, sizeof err))
+    if (dsg_library_load_data(yaml, strlen(yaml), "alias.yaml", &cfg, err, sizeof err))
         fail_msg("%s", err);
     assert_int_equal(cfg.n_gaits, 2);
     assert_true(cfg.gaits[1].contact.alpha == 0.35);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "dsg_config.h"
+#include "dsg_library_load.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -15,7 +16,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     dsg_config cfg;
     char err[1024];
     err[0] = '\0';
-    if (dsg_config_load_data((const char *)data, size, "fuzz.yaml", &cfg, err, sizeof err) == 0) {
+    if (dsg_library_load_data((const char *)data, size, "fuzz.yaml", &cfg, err, sizeof err) == 0) {
         if (cfg.n_gaits < 1)
             abort(); /* a valid config has at least one gait */
         dsg_config_free(&cfg);

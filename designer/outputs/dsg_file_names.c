@@ -168,3 +168,27 @@ size_t dsg_file_names_longest(const dsg_config *cfg)
         }
     return longest;
 }
+
+int dsg_file_names_check(const dsg_config *cfg, char *err, size_t errlen)
+{
+    int gi = 0, other = 0;
+    char file[DSG_NAME_MAX + 64];
+    int st = dsg_file_names_collision(cfg, &gi, &other, file, sizeof file);
+    if (st < 0) {
+        snprintf(err, errlen, "%s:1: key 'gaits': out of memory checking the file names",
+                 cfg->source);
+        return -1;
+    }
+    if (st == 0)
+        return 0;
+    const dsg_gait *g = &cfg->gaits[gi];
+    int n = snprintf(err, errlen, "%s:%d: key 'gaits[%d].name': '%s': its file %s is ", cfg->source,
+                     g->name_line, g->entry, g->name, file);
+    size_t at = n < 0 ? 0 : (size_t)n < errlen ? (size_t)n : errlen;
+    if (other < 0)
+        snprintf(err + at, errlen - at, "one of the library's; choose another name");
+    else
+        snprintf(err + at, errlen - at, "also a file of gait '%s'; choose another name",
+                 cfg->gaits[other].name);
+    return -1;
+}

@@ -1,6 +1,6 @@
 /* The raw schema of a config (SPEC 7) for libcyaml: the fixed sections as static tables,
  * the gait fields and the sweep: map from the sweepable-key table. */
-#include "dsg_config_parts.h"
+#include "dsg_config_impl.h"
 
 static const cyaml_strval_t gait_type_strings[] = {
     {"walking", DYN_GAIT_WALKING}, {"jogging", DYN_GAIT_JOGGING}, {"free", DYN_GAIT_FREE}};

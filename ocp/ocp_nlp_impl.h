@@ -6,7 +6,7 @@
 #ifndef OCP_NLP_H
 #define OCP_NLP_H
 
-#include "ocp_method.h"
+#include "ocp_method_impl.h"
 #include "ocp_solve.h"
 
 enum { OCP_NZ = 6 }; /* per collocation point: q1, q2, v1, v2, u1, u2 */

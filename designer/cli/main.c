@@ -15,6 +15,7 @@
 #include "dsg_freq.h"
 #include "dsg_generation.h"
 #include "dsg_io.h"
+#include "dsg_library_load.h"
 #include "dsg_merge.h"
 #include "dsg_provenance.h"
 #include "dsg_run.h"
@@ -234,9 +235,9 @@ int main(int argc, char **argv)
     dsg_config cfg;
     char err[1024];
     int st = a.config
-                 ? dsg_config_load_file(a.config, &cfg, err, sizeof err)
-                 : dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
-                                        "<built-in configs/paper.yaml>", &cfg, err, sizeof err);
+                 ? dsg_library_load_file(a.config, &cfg, err, sizeof err)
+                 : dsg_library_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
+                                         "<built-in configs/paper.yaml>", &cfg, err, sizeof err);
     if (st) {
         fprintf(stderr, "gaitdesign: %s\n", err);
         return 2;

@@ -1,17 +1,19 @@
 /* The config loader's parts, private to it (dsg_config.h is the public face):
  *   dsg_config_schema.c  the raw schema: what the YAML may hold, read by libcyaml;
  *   dsg_config_lines.c   the line index (key path -> line, scalar text) and error messages;
+ *   dsg_config_keys.c    the sweepable-key table and the checks of one value;
  *   dsg_config_check.c   validation and resolution of the library-wide sections;
- *   dsg_config_expand.c  the sweepable-key table, sweep expansion and gait contacts.
+ *   dsg_config_expand.c  sweep expansion and gait contacts;
+ *   dsg_config_design.c  the design: keys of a gait and of the library.
  *
  * Adding a library-wide config key: a field in its raw_* struct and one schema entry
  * (dsg_config_schema.c), its check and its place in dsg_config (dsg_config_check.c), and
  * its name in dsg_cfg_numeric_keys when it is a number.
- * Adding a sweepable gait key: one entry in dsg_cfg_sweep_keys (dsg_config_expand.c) and
+ * Adding a sweepable gait key: one entry in dsg_cfg_sweep_keys (dsg_config_keys.c) and
  * its slot in dsg_cfg_values; the gait field, the sweep: field, the number check, the range
  * check, the expansion and the names all follow from that entry. */
-#ifndef DSG_CONFIG_PARTS_H
-#define DSG_CONFIG_PARTS_H
+#ifndef DSG_CONFIG_IMPL_H
+#define DSG_CONFIG_IMPL_H
 
 #include <cyaml/cyaml.h>
 #include <stdarg.h>
@@ -222,6 +224,9 @@ typedef struct {
 
 /* "FILE:LINE: key 'PATH': reason" at the line of PATH, or of its nearest listed parent.
  * Returns -1. */
+/* The line of path in the file: its own, else its nearest parent's, else 1. */
+int dsg_cfg_path_line(const dsg_cfg_ctx *c, const char *path);
+
 int dsg_cfg_fail(const dsg_cfg_ctx *c, const char *path, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
@@ -255,9 +260,6 @@ int dsg_cfg_need_whole(const dsg_cfg_ctx *c, const char *path);
 
 /* Letters, digits, '_', '-' and '.' only. */
 int dsg_cfg_name_ok(const char *s);
-
-/* No two files of the run share a name (dsg_file_names): else an error at the gait's name. */
-int dsg_cfg_check_file_names(const dsg_cfg_ctx *c, const dsg_config *cfg);
 
 /* Every number as written parses whole (cyaml reads "1e3x" as 1000). */
 int dsg_cfg_check_number_texts(const dsg_cfg_ctx *c);

@@ -1,5 +1,5 @@
 /* Loading a config: the line index, libcyaml with the raw schema, the number texts, the
- * library-wide sections, then the gaits (see dsg_config_parts.h for the parts). */
+ * library-wide sections, then the gaits (see dsg_config_impl.h for the parts). */
 #include "dsg_config.h"
 
 #include <errno.h>
@@ -8,7 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "dsg_config_parts.h"
+#include "dsg_config_impl.h"
 
 static int load(const char *yaml, size_t len, const char *source, dsg_config *cfg, char *err,
                 size_t errlen)
@@ -79,8 +79,6 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
         status = dsg_cfg_expand_gaits(&c, rc, cfg);
     if (!status)
         status = dsg_cfg_shared_design(&c, rc->design, cfg);
-    if (!status)
-        status = dsg_cfg_check_file_names(&c, cfg);
     if (rc)
         cyaml_free(&ycfg, &schema.top, rc, 0);
     dsg_cfg_index_free(&ix);

@@ -6,67 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dsg_config_parts.h"
-#include "dsg_file_names.h"
-
-int dsg_cfg_need_finite(const dsg_cfg_ctx *c, const char *path, const double *v, double *out)
-{
-    if (!v)
-        return 0;
-    if (!isfinite(*v))
-        return dsg_cfg_fail(c, path, "must be a finite number");
-    *out = *v;
-    return 0;
-}
-
-int dsg_cfg_need_range(const dsg_cfg_ctx *c, const char *path, double v, double lo, int lo_open,
-                       double hi)
-{
-    if (isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi)
-        return 0;
-    return dsg_cfg_fail(c, path, "must lie in %s%g, %g] (got %g)", lo_open ? "(" : "[", lo, hi, v);
-}
-
-int dsg_cfg_need_whole(const dsg_cfg_ctx *c, const char *path)
-{
-    const char *t = dsg_cfg_index_text(c->ix, path);
-    if (!t || !*t)
-        return 0;
-    const char *d = t + (*t == '+' || *t == '-');
-    if (*d && strspn(d, "0123456789") == strlen(d) && strlen(d) <= 9)
-        return 0;
-    return dsg_cfg_fail(c, path, "must be a whole number below 1e9 (got '%s')", t);
-}
-
-int dsg_cfg_name_ok(const char *s)
-{
-    /* A leading '.' would make hidden files, "." and ".." leave the directory. */
-    if (*s == '.')
-        return 0;
-    for (; *s; s++)
-        if (!((*s >= 'a' && *s <= 'z') || (*s >= 'A' && *s <= 'Z') || (*s >= '0' && *s <= '9') ||
-              *s == '_' || *s == '-' || *s == '.'))
-            return 0;
-    return 1;
-}
-
-int dsg_cfg_check_file_names(const dsg_cfg_ctx *c, const dsg_config *cfg)
-{
-    int gi = 0, other = 0;
-    char file[DSG_NAME_MAX + 64], p[64];
-    int st = dsg_file_names_collision(cfg, &gi, &other, file, sizeof file);
-    if (st < 0)
-        return dsg_cfg_fail(c, "gaits", "out of memory checking the file names");
-    if (st == 0)
-        return 0;
-    const dsg_gait *g = &cfg->gaits[gi];
-    snprintf(p, sizeof p, "gaits[%d].name", g->entry);
-    if (other < 0)
-        return dsg_cfg_fail(c, p, "'%s': its file %s is one of the library's; choose another name",
-                            g->name, file);
-    return dsg_cfg_fail(c, p, "'%s': its file %s is also a file of gait '%s'; choose another name",
-                        g->name, file, cfg->gaits[other].name);
-}
+#include "dsg_config_impl.h"
 
 /* The numeric keys besides the sweepable ones (dsg_cfg_sweep_keys). */
 static const char *const numeric_keys[] = {

@@ -10,6 +10,7 @@
 #include "dsg_finish.h"
 #include "dsg_freq.h"
 #include "dsg_generation.h"
+#include "dsg_library_load.h"
 #include "dsg_outputs.h"
 #include "dsg_provenance.h"
 #include "dsg_run.h"
@@ -203,7 +204,7 @@ int dsg_merge_library(const char *dir, const dsg_config *cfg, FILE *msg, int wai
         }
     } else {
         dsg_config own;
-        if (dsg_config_load_data(text, len, path, &own, err, sizeof err)) {
+        if (dsg_library_load_data(text, len, path, &own, err, sizeof err)) {
             fprintf(stderr, "gaitdesign: %s\n", err);
             rc = 2;
         } else {

@@ -1,33 +1,11 @@
-/* Gaits of a config: the sweepable-key table, sweep expansion (SPEC 7) and each gait's
+/* Gaits of a config: sweep expansion (SPEC 7) and each gait's
  * contact, with jogging partners matched to their walking gait value by value. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "dsg_config_parts.h"
-
-#define SLOT(field) offsetof(dsg_cfg_values, field)
-
-/* The keys a gait may give and its sweep: may vary, in the order names list them. */
-const dsg_cfg_sweep_key dsg_cfg_sweep_keys[] = {
-    {"alpha", SLOT(alpha), 1e-6, M_PI / 2, 0, 1, "[1e-6, pi/2)", DSG_CFG_REQUIRED},
-    {"F_w", SLOT(F_w), 0.0, 1e9, 1, 0, NULL, DSG_CFG_PAIRED},
-    {"delta", SLOT(delta), 0.0, 1.0, 1, 0, NULL, 0},
-    {"gamma", SLOT(gamma), 0.0, 1e12, 1, 0, NULL, DSG_CFG_PAIRED},
-    {"u_max", SLOT(u_max), 0.0, 1e9, 1, 0, NULL, 0},
-    {"leg_mass", SLOT(leg_mass), 0.0, 1e6, 1, 0, NULL, DSG_CFG_ROBOT},
-    {"leg_length", SLOT(leg_length), 0.0, 1e3, 1, 0, NULL, DSG_CFG_ROBOT},
-    {"leg_stiffness", SLOT(leg_stiffness), 0.0, 1e9, 0, 0, NULL, DSG_CFG_ROBOT},
-    {"hip_stiffness", SLOT(hip_stiffness), 0.0, 1e9, 0, 0, NULL, DSG_CFG_ROBOT},
-    {"damping", SLOT(damping), 0.0, 1e6, 0, 0, NULL, DSG_CFG_ROBOT},
-    {"walking_gamma", SLOT(walking_gamma), 0.0, 1e12, 1, 0, NULL, DSG_CFG_PAIRED},
-    {"design_period", SLOT(design_period), 0.0, 1e6, 1, 0, NULL,
-     DSG_CFG_PAIRED | DSG_CFG_SWEEP_ONLY},
-};
-const int dsg_cfg_n_sweep_keys = sizeof dsg_cfg_sweep_keys / sizeof dsg_cfg_sweep_keys[0];
-_Static_assert(sizeof dsg_cfg_sweep_keys / sizeof dsg_cfg_sweep_keys[0] <= DSG_CFG_SWEEP_MAX,
-               "raise DSG_CFG_SWEEP_MAX");
+#include "dsg_config_impl.h"
 
 /* The value of sweepable key k in v (its slot), read and written. */
 static double value_of(const dsg_cfg_values *v, int k)
@@ -40,29 +18,6 @@ static double value_of(const dsg_cfg_values *v, int k)
 static void set_value(dsg_cfg_values *v, int k, double x)
 {
     memcpy((char *)v + dsg_cfg_sweep_keys[k].slot, &x, sizeof x);
-}
-
-int dsg_cfg_sweep_key_find(const char *key)
-{
-    for (int k = 0; k < dsg_cfg_n_sweep_keys; k++)
-        if (strcmp(dsg_cfg_sweep_keys[k].key, key) == 0)
-            return k;
-    return -1;
-}
-
-int dsg_cfg_check_key(const dsg_cfg_ctx *c, const char *path, int k, double v)
-{
-    const dsg_cfg_sweep_key *e = &dsg_cfg_sweep_keys[k];
-    if (isfinite(v) && (e->lo_open ? v > e->lo : v >= e->lo) &&
-        (e->hi_open ? v < e->hi : v <= e->hi))
-        return 0;
-    char range[64];
-    if (e->range)
-        snprintf(range, sizeof range, "%s", e->range);
-    else
-        snprintf(range, sizeof range, "%s%g, %g%s", e->lo_open ? "(" : "[", e->lo, e->hi,
-                 e->hi_open ? ")" : "]");
-    return dsg_cfg_fail(c, path, "must lie in %s (got %g)", range, v);
 }
 
 /* A gait before its contact: values, its config entry, and its place in the sweep. */
@@ -375,13 +330,15 @@ static int resolve_gait(const dsg_cfg_ctx *c, const raw_gait *g, const expanded 
                       .sweep_total = e->sweep_total};
     snprintf(out->name, sizeof out->name, "%s%s", g->name, e->suffix);
     snprintf(out->base, sizeof out->base, "%s", g->name);
+    char p[128];
+    snprintf(p, sizeof p, "gaits[%d].name", e->entry);
+    out->name_line = dsg_cfg_path_line(c, p);
     if (e->last_key >= 0) {
         snprintf(out->sweep_key, sizeof out->sweep_key, "%s", dsg_cfg_sweep_keys[e->last_key].key);
         out->sweep_value = e->sweep_value;
     }
     if (gait_model(c, e, cfg, out))
         return -1;
-    char p[128];
     /* The stiffnesses a design starts from (SPEC 9.1). */
     double ks = isnan(e->v.leg_stiffness) ? cfg->physical.leg_stiffness : e->v.leg_stiffness;
     double kc = isnan(e->v.hip_stiffness) ? cfg->physical.hip_stiffness : e->v.hip_stiffness;

@@ -1,10 +1,10 @@
 /* Gait-library configuration (SPEC 7): YAML through libcyaml, validated, with every error
  * naming the file, the line and the key.
  *
- * The loader is in parts (dsg_config_parts.h): schema, line index, validation, expansion.
+ * The loader is in parts (dsg_config_impl.h): schema, line index, validation, expansion.
  * A new library-wide key is a raw_* field plus a schema entry (dsg_config_schema.c) and its
  * check (dsg_config_check.c); a new sweepable gait key is one entry in dsg_cfg_sweep_keys
- * (dsg_config_expand.c) and its slot in dsg_cfg_values. */
+ * (dsg_config_keys.c) and its slot in dsg_cfg_values. */
 #ifndef DSG_CONFIG_H
 #define DSG_CONFIG_H
 
@@ -41,6 +41,7 @@ typedef struct {
     int max_iter;             /* Ipopt iterations per continuation stage */
     char match[DSG_NAME_MAX]; /* walking gait whose area a jogging gait matches, or "" */
     int entry;                /* index of its entry under gaits: in the config */
+    int name_line;            /* line of that entry's name in the config (for messages) */
     char base[DSG_NAME_MAX];  /* that entry's name (the gait's name without sweep suffix) */
     int sweep_index;          /* position in that entry's sweep (0 when not swept) */
     int sweep_total;          /* gaits the entry expands to (1 when not swept) */

@@ -5,7 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "dsg_config_parts.h"
+#include "dsg_config_impl.h"
 #include "dyn_freq.h"
 
 #define OPT (CYAML_FLAG_OPTIONAL | CYAML_FLAG_POINTER)

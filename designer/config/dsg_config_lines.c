@@ -6,7 +6,7 @@
 #include <string.h>
 #include <yaml.h>
 
-#include "dsg_config_parts.h"
+#include "dsg_config_impl.h"
 
 /* Copies text (at most max characters) into the arena; returns its offset, or -1. */
 static int arena_add(dsg_cfg_index *ix, const char *text, size_t max)
@@ -183,7 +183,7 @@ const char *dsg_cfg_index_text(const dsg_cfg_index *ix, const char *path)
     return NULL;
 }
 
-int dsg_cfg_fail(const dsg_cfg_ctx *c, const char *path, const char *fmt, ...)
+int dsg_cfg_path_line(const dsg_cfg_ctx *c, const char *path)
 {
     char p[160];
     snprintf(p, sizeof p, "%s", path);
@@ -197,8 +197,12 @@ int dsg_cfg_fail(const dsg_cfg_ctx *c, const char *path, const char *fmt, ...)
             break;
         *cut = '\0';
     }
-    if (line == 0)
-        line = 1; /* a key the file lacks altogether: the document starts at line 1 */
+    return line ? line : 1; /* a key the file lacks altogether: the document starts at line 1 */
+}
+
+int dsg_cfg_fail(const dsg_cfg_ctx *c, const char *path, const char *fmt, ...)
+{
+    int line = dsg_cfg_path_line(c, path);
     char reason[400];
     va_list ap;
     va_start(ap, fmt);

@@ -17,6 +17,10 @@ extern const char *const dsg_library_files[];
  * the name in file, -1 out of memory. */
 int dsg_file_names_collision(const dsg_config *cfg, int *gi, int *other, char *file, size_t len);
 
+/* No two files of cfg's run share a name: 0, else -1 with "FILE:LINE: key 'gaits[i].name':
+ * ..." in err, as the config loader words its errors. */
+int dsg_file_names_check(const dsg_config *cfg, char *err, size_t errlen);
+
 /* The length of the longest file name cfg's run writes. */
 size_t dsg_file_names_longest(const dsg_config *cfg);
 
