@@ -97,3 +97,8 @@ foreach(t_cost reliability:220 valgrind_run:170 test_report:70 test_floquet:20 s
     set_tests_properties(${t} PROPERTIES COST ${cost})
   endif()
 endforeach()
+
+# The layout's dependency rules (README, Layout) against every #include and object file.
+add_test(NAME layout_rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.sh
+         ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(layout_rules PROPERTIES LABELS layout)
