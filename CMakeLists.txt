@@ -67,6 +67,7 @@ if(NOT CMOCKA_LIBRARY OR NOT CMOCKA_INCLUDE_DIR)
 endif()
 find_library(MATH_LIBRARY m REQUIRED)
 
+add_subdirectory(runtime)
 add_subdirectory(dynamics)
 add_subdirectory(ocp)
 add_subdirectory(designer)

@@ -38,11 +38,11 @@ target_link_libraries(gd_dsg_plots PUBLIC gd_dsg_config)
 gd_room(gd_dsg_gait gait gait/dsg_summary.c gait/dsg_freq.c gait/dsg_optimise.c
         gait/dsg_design.c gait/dsg_track.c gait/dsg_reference.c gait/dsg_resonance.c
         gait/dsg_floquet.c)
-target_link_libraries(gd_dsg_gait PUBLIC gd_dsg_store)
+target_link_libraries(gd_dsg_gait PUBLIC gd_dsg_store gd_runtime)
 
 gd_room(gd_dsg_outputs outputs outputs/dsg_outputs.c outputs/dsg_out_cycle.c
         outputs/dsg_out_track.c outputs/dsg_out_anim.c outputs/dsg_out_resonance.c
-        outputs/dsg_out_floquet.c outputs/dsg_file_names.c)
+        outputs/dsg_out_floquet.c outputs/dsg_out_ctl.c outputs/dsg_out_margins.c outputs/dsg_file_names.c)
 target_link_libraries(gd_dsg_outputs PUBLIC gd_dsg_gait gd_dsg_plots)
 
 gd_room(gd_dsg_report report report/dsg_plot.c report/dsg_report.c)

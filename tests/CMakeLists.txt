@@ -1,4 +1,4 @@
-add_executable(gd_bench EXCLUDE_FROM_ALL bench.c)
+add_executable(gd_bench EXCLUDE_FROM_ALL bench.c bench_runtime.c)
 target_link_libraries(gd_bench PRIVATE gd_designer)
 target_compile_definitions(gd_bench PRIVATE GD_GAITDESIGN="$<TARGET_FILE:gaitdesign>")
 add_dependencies(gd_bench gaitdesign)
@@ -27,6 +27,14 @@ add_test(NAME design_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/design_conf
                                $<TARGET_FILE:gaitdesign>)
 gd_test(test_floquet)
 gd_test(test_reference)
+gd_test(test_runtime)
+gd_test(test_sampled)
+find_package(Threads REQUIRED)
+target_link_libraries(test_runtime PRIVATE Threads::Threads)
+# The runtime as a robot's build takes it: C99 alone, the exported headers, software in the
+# loop on its own integrator.
+add_test(NAME runtime_sil COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime_test.sh
+                                  $<TARGET_FILE:gaitdesign> ${PROJECT_SOURCE_DIR})
 
 # Every seed and every input the fuzzer ever crashed on loads or fails cleanly.
 gd_test(test_corpus)

@@ -17,6 +17,8 @@
  * from the last point against the predictor: iterations and CPU s.
  * Co-design: the walking gait with both stiffnesses free against its fixed-parameter solve,
  * the two-gait shared design against its two fixed-parameter solves (SPEC 9.1).
+ * Runtime: ns per gaitctl_step (runtime/gaitctl.c) on 1 kHz samples of each gait, against
+ * one evaluation of the continuous loop's feedback and oscillator (`gd_bench runtime`).
  * Monodromy: for the three cycles of the nominal walking and jogging gaits, the monodromy
  * by CVODES sensitivities (rtol 1e-10) against central differences of one period
  * (2 n simulations at rtol 1e-12): median CPU ms of 3 runs each and their difference.
@@ -47,6 +49,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_runtime.h"
 #include "dsg_config.h"
 #include "dsg_finish.h"
 #include "dsg_floquet.h"
@@ -882,6 +885,17 @@ static int bench_floquet_stage(const dsg_config *cfg)
     return 0;
 }
 
+/* The runtime table: ns per gaitctl_step of each gait against the continuous loop. */
+static int bench_runtime_rows(const dsg_config *cfg, const int *gaits, dsg_row *rows)
+{
+    printf("\n| gait       |     steps | ns per step  | continuous feedback+osc. ns | ratio |\n");
+    printf("|------------|-----------|--------------|-----------------------------|-------|\n");
+    int st = 0;
+    for (int k = 0; k < 2; k++)
+        st |= bench_runtime(cfg, gaits[k], &rows[k]);
+    return st;
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 1 && strcmp(argv[1], "rss-child") == 0)
@@ -908,6 +922,11 @@ int main(int argc, char **argv)
     for (int k = 0; k < 2; k++)
         dsg_analyze_gait(&cfg, gaits[k], &rows[k]);
     int st = 0, only_sim = argc > 1 && strcmp(argv[1], "sim") == 0;
+    if (argc > 1 && strcmp(argv[1], "runtime") == 0) {
+        st = bench_runtime_rows(&cfg, gaits, rows) | bench_margins();
+        dsg_config_free(&cfg);
+        return st ? 1 : 0;
+    }
     if (argc > 1 && strcmp(argv[1], "floquet") == 0) {
         st |= bench_floquet_stage(&cfg);
         goto monodromy;
@@ -960,6 +979,7 @@ sim:
     st |= bench_resonance_library(&cfg);
     st |= bench_design(&cfg, gaits, rows);
     st |= bench_floquet_stage(&cfg);
+    st |= bench_runtime_rows(&cfg, gaits, rows) | bench_margins();
 monodromy:
     printf("\n| gait       | cycle |  n | sensitivities CPU ms | central FD CPU ms | max |dM|/|M| "
            "|\n");

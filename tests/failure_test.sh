@@ -33,6 +33,13 @@ control:
   k_phase: 8
   k_freq: 8
   k_effort: 2
+  rate: 1000
+  delay: 0.001
+  noise:
+    angle: 0.001
+    velocity: 0.01
+  quantum: 0.001
+  seed: 3
 gaits:
   - name: w
     type: walking
@@ -49,11 +56,12 @@ YAML
 "$gd" analyze base.yaml --out base_out --quiet >/dev/null 2>&1
 check "the base config is valid" $?
 # Zero is a legal value for these keys; every other bad value of every key is an error.
-zero_ok=" gravity leg_stiffness hip_stiffness damping max_iter kp kd k_freq k_effort coarse_intervals "
+zero_ok=" gravity leg_stiffness hip_stiffness damping max_iter kp kd k_freq k_effort coarse_intervals rate delay angle velocity quantum seed "
 bad=0 n=0
 for key in leg_mass leg_length gravity leg_stiffness hip_stiffness damping walking_gamma \
            intervals u_max max_iter tol period_min period_max sigma_v sigma_f kp kd k_phase \
-           k_freq k_effort alpha F_w delta gamma coarse_intervals; do
+           k_freq k_effort alpha F_w delta gamma coarse_intervals rate delay angle velocity \
+           quantum seed; do
   for v in .nan nan .inf -.inf inf 1e308 -1e308 1e30 -1 0 1e3x; do
     n=$((n + 1))
     # The first line holding the key gets the value (per-gait keys: the first gait's).

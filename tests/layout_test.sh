@@ -39,11 +39,15 @@ check() {
             bad = 0
             for (f in files) {
                 dir = f; sub(/\/[^\/]*$/, "", dir)
+                room = dir # a folder inside a room (runtime/examples) is of that room
+                while (!(room in rank) && room ~ /\//) sub(/\/[^\/]*$/, "", room)
+                if (room in rank) dir = room
                 while ((getline line < (tree "/" f)) > 0) {
                     if (line !~ /^#include "/) continue
                     h = line; sub(/^#include "/, "", h); sub(/".*/, "", h)
                     if (!(h in where)) continue
                     to = where[h]
+                    while (!(to in rank) && to ~ /\//) sub(/\/[^\/]*$/, "", to)
                     if (h ~ /_impl\.h$/ && to != dir) {
                         printf "%s includes %s: a private header of %s\n", f, h, to; bad = 1; continue }
                     if (dir ~ /^tests/) continue

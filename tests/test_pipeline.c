@@ -124,7 +124,8 @@ static void simulate_gait(const dsg_config *cfg, int gi, const ocp_result *res, 
 {
     dyn_track_run start;
     dsg_natural_gait(cfg, gi, r);
-    assert_int_equal(dsg_track_gait(cfg, gi, res, r, &start), 0);
+    dsg_margins margins;
+    assert_int_equal(dsg_track_gait(cfg, gi, res, r, &start, &margins), 0);
     dyn_track_run_free(&start);
 }
 

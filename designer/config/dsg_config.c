@@ -72,6 +72,8 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
     if (!status)
         status = dsg_cfg_build_floquet(&c, rc->analysis, &cfg->floquet);
     if (!status)
+        status = dsg_cfg_build_margins(&c, rc->analysis, &cfg->margins);
+    if (!status)
         status = dsg_cfg_build_sim(&c, rc->sim, cfg);
     if (!status)
         status = dsg_cfg_build_animation(&c, rc->animation, &cfg->animation_cycles);

@@ -57,6 +57,13 @@ typedef struct {
     double k_phase;  /* 1/s */
     double k_freq;   /* 1/s^2 */
     double k_effort; /* share of the effort's Gauss-Newton frequency step per cycle */
+    /* Sampled control (SPEC 10.3): the controller as a robot runs it; rate 0: continuous. */
+    double rate;           /* Hz */
+    double delay;          /* s */
+    double noise_angle;    /* rad, standard deviation */
+    double noise_velocity; /* rad/s, standard deviation */
+    double quantum;        /* rad */
+    int seed;
 } dsg_control;
 
 /* The band of the resonance curve (SPEC 9.2): fractions of omega_opt; 0 points: off. */
@@ -89,6 +96,7 @@ typedef struct {
     dsg_resonance_band resonance;
     int animation_cycles; /* animation.cycles: of the optimal gait per animation, 0: none */
     int floquet; /* 1: the Floquet multipliers of every gait (SPEC 9.3; analysis.floquet) */
+    int margins; /* 1: the controller's loop-rate and delay margins (SPEC 10.3) */
     const dyn_sim_integrator *sim_integrator; /* sim.integrator (NULL: the default) */
     double sim_rtol; /* sim.rtol, relative tolerance of every simulation (0: their defaults) */
     dsg_gait *gaits;

@@ -14,7 +14,8 @@ static const char *const numeric_keys[] = {
     "J",           "K",          "G",       "walking_gamma", "intervals",     "coarse_intervals",
     "u_max",       "max_iter",   "tol",     "period_min",    "period_max",    "sigma_v",
     "sigma_f",     "kp",         "kd",      "k_phase",       "k_freq",        "k_effort",
-    "time_budget", "period",     "omega",   "weight"};
+    "time_budget", "period",     "omega",   "weight",        "rate",          "delay",
+    "angle",       "velocity",   "quantum", "seed"};
 
 static int is_numeric_key(const char *name)
 {
@@ -125,6 +126,43 @@ int dsg_cfg_build_contact(const dsg_cfg_ctx *c, const raw_contact *rc, dsg_confi
 }
 
 /* Controller gains: NaN keeps the controller's default. */
+/* control: rate, delay, noise, quantum, seed (SPEC 10.3). */
+static int build_sampling(const dsg_cfg_ctx *c, const raw_control *rc, dsg_control *o)
+{
+    const struct {
+        const char *key;
+        const double *v;
+        double *out, hi;
+        const char *unit;
+    } f[] = {
+        {"control.rate", rc->rate, &o->rate, 1e6, "Hz"},
+        {"control.delay", rc->delay, &o->delay, 10.0, "s"},
+        {"control.noise.angle", rc->noise ? rc->noise->angle : NULL, &o->noise_angle, 1.0, "rad"},
+        {"control.noise.velocity", rc->noise ? rc->noise->velocity : NULL, &o->noise_velocity,
+         100.0, "rad/s"},
+        {"control.quantum", rc->quantum, &o->quantum, 0.1, "rad"}};
+    for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) {
+        if (!f[k].v)
+            continue;
+        if (!(*f[k].v >= 0.0) || !(*f[k].v <= f[k].hi))
+            return dsg_cfg_fail(c, f[k].key, "must lie in [0, %g] %s (got %g)", f[k].hi, f[k].unit,
+                                *f[k].v);
+        *f[k].out = *f[k].v;
+    }
+    if (o->rate > 0.0 && o->rate < 1.0)
+        return dsg_cfg_fail(c, "control.rate", "must be 0 (continuous) or at least 1 Hz (got %g)",
+                            o->rate);
+    if (rc->seed) {
+        if (dsg_cfg_need_whole(c, "control.seed"))
+            return -1;
+        if (*rc->seed < 0)
+            return dsg_cfg_fail(c, "control.seed", "must be a whole number >= 0 (got %d)",
+                                *rc->seed);
+        o->seed = *rc->seed;
+    }
+    return 0;
+}
+
 int dsg_cfg_build_control(const dsg_cfg_ctx *c, const raw_control *rc, dsg_control *o)
 {
     *o = (dsg_control){.kp = NAN, .kd = NAN, .k_phase = NAN, .k_freq = NAN, .k_effort = NAN};
@@ -146,6 +184,8 @@ int dsg_cfg_build_control(const dsg_cfg_ctx *c, const raw_control *rc, dsg_contr
             return dsg_cfg_fail(c, f[k].key, "must be a gain in [0, 1e6] (got %g)", *f[k].v);
         *f[k].out = *f[k].v;
     }
+    if (build_sampling(c, rc, o))
+        return -1;
     if (!isnan(o->k_freq) && o->k_freq > 0.0 && !isnan(o->k_phase) && o->k_phase == 0.0)
         return dsg_cfg_fail(c, "control.k_phase",
                             "must be positive when k_freq is (the oscillator "
@@ -280,6 +320,18 @@ int dsg_cfg_build_sim(const dsg_cfg_ctx *c, const raw_sim *rs, dsg_config *cfg)
 }
 
 /* analysis.floquet: true or false as written (cyaml takes any other word for false). */
+int dsg_cfg_build_margins(const dsg_cfg_ctx *c, const raw_analysis *ra, int *on)
+{
+    *on = 1;
+    if (!ra || !ra->margins)
+        return 0;
+    const char *t = dsg_cfg_index_text(c->ix, "analysis.margins");
+    if (t && strcmp(t, "true") != 0 && strcmp(t, "false") != 0)
+        return dsg_cfg_fail(c, "analysis.margins", "must be true or false (got '%s')", t);
+    *on = *ra->margins;
+    return 0;
+}
+
 int dsg_cfg_build_floquet(const dsg_cfg_ctx *c, const raw_analysis *ra, int *on)
 {
     *on = 1;

@@ -94,7 +94,14 @@ typedef struct {
 } raw_ocp;
 
 typedef struct {
+    double *angle, *velocity;
+} raw_noise;
+
+typedef struct {
     double *kp, *kd, *k_phase, *k_freq, *k_effort;
+    double *rate, *delay, *quantum;
+    raw_noise *noise;
+    int *seed;
 } raw_control;
 
 typedef struct {
@@ -105,6 +112,7 @@ typedef struct {
 typedef struct {
     raw_resonance *resonance;
     bool *floquet;
+    bool *margins;
 } raw_analysis;
 
 typedef struct {
@@ -276,6 +284,9 @@ int dsg_cfg_build_animation(const dsg_cfg_ctx *c, const raw_animation *ra, int *
 int dsg_cfg_build_resonance(const dsg_cfg_ctx *c, const raw_analysis *ra, dsg_resonance_band *b);
 /* Whether the Floquet multipliers are computed (analysis.floquet, default true). */
 int dsg_cfg_build_floquet(const dsg_cfg_ctx *c, const raw_analysis *ra, int *on);
+
+/* analysis.margins (default on): the loop-rate and delay margins of SPEC 10.3. */
+int dsg_cfg_build_margins(const dsg_cfg_ctx *c, const raw_analysis *ra, int *on);
 /* The simulations' integrator and tolerance (sim:, SPEC 9.4) into cfg. */
 int dsg_cfg_build_sim(const dsg_cfg_ctx *c, const raw_sim *rs, dsg_config *cfg);
 

@@ -25,12 +25,21 @@ static const cyaml_schema_field_t model_fields[] = {
     CYAML_FIELD_SEQUENCE("G", OPT, raw_model, G, &float_entry, 4, 4),
     CYAML_FIELD_END};
 
+static const cyaml_schema_field_t noise_fields[] = {
+    CYAML_FIELD_FLOAT_PTR("angle", OPT, raw_noise, angle),
+    CYAML_FIELD_FLOAT_PTR("velocity", OPT, raw_noise, velocity), CYAML_FIELD_END};
+
 static const cyaml_schema_field_t control_fields[] = {
     CYAML_FIELD_FLOAT_PTR("kp", OPT, raw_control, kp),
     CYAML_FIELD_FLOAT_PTR("kd", OPT, raw_control, kd),
     CYAML_FIELD_FLOAT_PTR("k_phase", OPT, raw_control, k_phase),
     CYAML_FIELD_FLOAT_PTR("k_freq", OPT, raw_control, k_freq),
     CYAML_FIELD_FLOAT_PTR("k_effort", OPT, raw_control, k_effort),
+    CYAML_FIELD_FLOAT_PTR("rate", OPT, raw_control, rate),
+    CYAML_FIELD_FLOAT_PTR("delay", OPT, raw_control, delay),
+    CYAML_FIELD_MAPPING_PTR("noise", OPT, raw_control, noise, noise_fields),
+    CYAML_FIELD_FLOAT_PTR("quantum", OPT, raw_control, quantum),
+    CYAML_FIELD_INT_PTR("seed", OPT, raw_control, seed),
     CYAML_FIELD_END};
 
 static const cyaml_schema_field_t sim_fields[] = {
@@ -45,7 +54,8 @@ static const cyaml_schema_field_t animation_fields[] = {
     CYAML_FIELD_INT_PTR("cycles", OPT, raw_animation, cycles), CYAML_FIELD_END};
 static const cyaml_schema_field_t analysis_fields[] = {
     CYAML_FIELD_MAPPING_PTR("resonance", OPT, raw_analysis, resonance, resonance_fields),
-    CYAML_FIELD_BOOL_PTR("floquet", OPT, raw_analysis, floquet), CYAML_FIELD_END};
+    CYAML_FIELD_BOOL_PTR("floquet", OPT, raw_analysis, floquet),
+    CYAML_FIELD_BOOL_PTR("margins", OPT, raw_analysis, margins), CYAML_FIELD_END};
 
 static const cyaml_schema_field_t contact_fields[] = {
     CYAML_FIELD_FLOAT_PTR("walking_gamma", OPT, raw_contact, walking_gamma), CYAML_FIELD_END};

@@ -1,5 +1,7 @@
 #include "dsg_reference.h"
 
+#include "gaitctl.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -109,37 +111,15 @@ void dsg_reference_free(dsg_reference *ref)
     memset(ref, 0, sizeof *ref);
 }
 
-/* Half cycle k at phase psi: the step's spline (its first or last interval continued
- * beyond the ends), legs swapped on the odd half cycles. */
+_Static_assert(DSG_REF_CHANNELS == GAITCTL_CHANNELS, "the runtime reads the reference's splines");
+
+/* Half cycle k at phase psi: the runtime's interpolant (one formula for the tool and the
+ * robot), the step's spline continued beyond its ends, legs swapped on odd half cycles. */
 static void eval_half(const dsg_reference *ref, double psi, long k, double x[4], double u[2],
                       double acc[2])
 {
-    int n = ref->n;
-    double tau = (psi * (1.0 / M_PI) - (double)k) * n;
-    int j = (int)floor(tau);
-    j = j < 0 ? 0 : j >= n ? n - 1 : j;
-    double w = tau - j, y[DSG_REF_CHANNELS];
-    const double(*cf)[4] = ref->coef[j];
-    for (int r = 0; r < DSG_REF_CHANNELS; r++)
-        y[r] = cf[r][0] + w * (cf[r][1] + w * (cf[r][2] + w * cf[r][3]));
-    /* The second step is the first with the legs swapped (S). */
-    int a = (int)(k & 1), b = !a;
-    x[0] = y[a];
-    x[1] = y[b];
-    x[2] = y[2 + a];
-    x[3] = y[2 + b];
-    u[0] = y[4 + a];
-    u[1] = y[4 + b];
-    if (!acc)
-        return;
-    /* The velocity splines' slope: d/dt = omega_opt d/dpsi = omega_opt (n / pi) d/dw. */
-    double s = ref->gait->omega_opt * n * (1.0 / M_PI), dv[2];
-    for (int i = 0; i < 2; i++) {
-        const double *c = cf[2 + i];
-        dv[i] = s * (c[1] + w * (2.0 * c[2] + 3.0 * w * c[3]));
-    }
-    acc[0] = dv[a];
-    acc[1] = dv[b];
+    gaitctl_spline_eval(ref->n, (const double(*)[GAITCTL_CHANNELS][4])ref->coef,
+                        ref->gait->omega_opt, psi, k, x, u, acc);
 }
 
 void dsg_reference_at(void *ctx, double psi, double x[4], double u[2], double a[2])

@@ -81,6 +81,8 @@ const dsg_summary_column dsg_summary_columns[] = {
     NUM("floquet_track_max", "", floquet_track_max, NULL, 0),
     TEXT("floquet_unstable", floquet_unstable, NULL, 0, NULL),
     TEXT("floquet_no_orbit", floquet_no_orbit, NULL, 0, NULL),
+    NUM("ctl_rate_min", "Hz", ctl_rate_min, NULL, 0),
+    NUM("ctl_delay_max", "s", ctl_delay_max, NULL, 0),
 };
 const int dsg_n_summary_columns = (int)(sizeof dsg_summary_columns / sizeof dsg_summary_columns[0]);
 

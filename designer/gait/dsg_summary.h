@@ -65,6 +65,10 @@ typedef struct {
     double floquet_ff_max, floquet_nl_max, floquet_track_max;
     char floquet_unstable[32];
     char floquet_no_orbit[32];
+    /* The sampled controller's margins (SPEC 10.3): the lowest loop rate of the ladder
+     * 2000 ... 62.5 Hz at which the start scenario still settles (Hz) and the longest
+     * measurement delay of the ladder 0 ... 16 ms at 1 kHz (s); NaN where none does. */
+    double ctl_rate_min, ctl_delay_max;
     double wall_ms;   /* wall time of the whole gait (optimiser and simulations) */
     char status[192]; /* "ok" or a short reason */
 } dsg_row;

@@ -18,6 +18,99 @@ static const double PUSH_TORQUE = 20.0;   /* N m on leg 1 */
 static const double PUSH_DURATION = 0.05; /* s */
 static const double SETTLE_ERR = 0.02;    /* of alpha, tracking error counted as settled */
 static const double STEADY_SPREAD = 1e-3; /* relative spread of periods of a steady gait */
+/* The margins' ladders (SPEC 10.3): loop rates (Hz) without delay, delays (s) at 1 kHz. */
+static const double MARGIN_RATES[] = {2000.0, 1000.0, 500.0, 250.0, 125.0, 62.5};
+static const double MARGIN_DELAYS[] = {0.0, 0.5e-3, 1e-3, 2e-3, 4e-3, 8e-3, 16e-3};
+static const double MARGIN_PERIOD = 2e-3; /* of T_opt: every period from the 10th cycle */
+enum { MARGIN_CYCLES = 22 };              /* simulated: the 10th cycle and ten more */
+
+dyn_track_scenario dsg_track_start_scenario(const dsg_config *cfg, int gi, const ocp_result *res,
+                                            const dsg_row *row)
+{
+    const dsg_gait *g = &cfg->gaits[gi];
+    double T = res->T_opt;
+    return (dyn_track_scenario){.plant = &g->model,
+                                .contact = &g->contact,
+                                .x0 = {0.1, -0.1, 0.0, 0.0},
+                                .psi0 = 0.0,
+                                .omega0 = row->omega_ql,
+                                .t_end = TRACK_CYCLES * T,
+                                .sample_dt = T / SAMPLES_PER_CYCLE,
+                                .integrator = cfg->sim_integrator,
+                                .rtol = cfg->sim_rtol,
+                                .max_stuck = 2.0 * T,
+                                .stop = cfg->stop};
+}
+
+/* Whether the start scenario settles with the controller sampled as sm: every period from
+ * the 10th cycle within MARGIN_PERIOD of T_opt, and the tracking error RMS of the last ten
+ * cycles under SETTLE_ERR of alpha. */
+static int settles(const dyn_tracker *tr, dyn_track_scenario sc, const dyn_track_sampling *sm,
+                   double T, double alpha, double *worst, double *err_rms)
+{
+    sc.sampling = sm;
+    sc.t_end = MARGIN_CYCLES * T;
+    dyn_track_run run;
+    char err[256];
+    *worst = *err_rms = NAN;
+    if (dyn_track_simulate(tr, &sc, &run, err, sizeof err))
+        return 0;
+    int ran = run.stats.status == DYN_SIM_OK && run.n_cycles >= 20;
+    for (int k = 9; ran && k < run.n_cycles; k++)
+        *worst = fmax(k == 9 ? 0.0 : *worst, fabs(run.period[k] - T) / T);
+    double period, effort;
+    dyn_track_tail(&run, 10, &period, err_rms, &effort);
+    dyn_track_run_free(&run);
+    return ran && *worst < MARGIN_PERIOD && *err_rms < SETTLE_ERR * alpha;
+}
+
+/* The last rung of a ladder before the first that fails (NaN: the first fails). The rate
+ * ladder's 1 kHz rung is the delay ladder's first: passed in as known (-1: unknown). */
+static double ladder(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_track_sampling sm,
+                     double T, double alpha, const double *rungs, int n, int delays, dsg_margins *m,
+                     int *at_1khz)
+{
+    double last = NAN;
+    for (int k = 0; k < n && m->n < DSG_MARGIN_RUNGS; k++) {
+        if (delays)
+            sm.delay = rungs[k];
+        else
+            sm.rate = rungs[k];
+        int shared = delays ? rungs[k] == 0.0 : rungs[k] == 1000.0;
+        dsg_margin_rung *r = &m->rung[m->n];
+        if (shared && *at_1khz >= 0) {
+            *r = m->rung[*at_1khz];
+        } else {
+            r->settled = settles(tr, *sc, &sm, T, alpha, &r->worst_period, &r->err_rms);
+            if (shared)
+                *at_1khz = m->n;
+        }
+        r->delay = delays;
+        r->value = rungs[k];
+        m->n++;
+        if (!r->settled)
+            break;
+        last = rungs[k];
+    }
+    return last;
+}
+
+/* ctl_rate_min and ctl_delay_max of the tracker tr (SPEC 10.3): no noise, the runtime's
+ * gait g. */
+static void track_margins(const dsg_config *cfg, int gi, const ocp_result *res,
+                          const dyn_tracker *tr, const struct gaitctl_gait *g, dsg_row *row,
+                          dsg_margins *m)
+{
+    dyn_track_scenario sc = dsg_track_start_scenario(cfg, gi, res, row);
+    dyn_track_sampling sm = {.gait = g, .rate = 1000.0};
+    double alpha = cfg->gaits[gi].contact.alpha;
+    int at_1khz = -1;
+    row->ctl_rate_min = ladder(tr, &sc, sm, res->T_opt, alpha, MARGIN_RATES,
+                               (int)(sizeof MARGIN_RATES / sizeof MARGIN_RATES[0]), 0, m, &at_1khz);
+    row->ctl_delay_max =
+        ladder(tr, &sc, sm, res->T_opt, alpha, MARGIN_DELAYS,
+               (int)(sizeof MARGIN_DELAYS / sizeof MARGIN_DELAYS[0]), 1, m, &at_1khz);
+}
 
 void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const dsg_reference *ref,
                  dyn_tracker *tr)
@@ -35,6 +128,29 @@ void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const dsg_re
     tr->ref_ctx = (void *)ref;
 }
 
+void dsg_track_runtime_gait(const dyn_tracker *tr, const dsg_reference *ref, double u_max,
+                            struct gaitctl_gait *g)
+{
+    *g = (struct gaitctl_gait){.n = ref->n,
+                               .coef = (const double(*)[GAITCTL_CHANNELS][4])ref->coef,
+                               .omega_ref = tr->omega_ref,
+                               .mu = tr->design->mu,
+                               .kp = tr->kp,
+                               .kd = tr->kd,
+                               .k_phase = tr->k_phase,
+                               .k_freq = tr->k_freq,
+                               .k_effort = tr->k_effort,
+                               .effort_norm = dyn_track_effort_norm(tr),
+                               .freq_rate_max = tr->freq_rate_max,
+                               .amp_floor = tr->amp_floor,
+                               .actuation = GAITCTL_LEGS,
+                               .u_max = u_max};
+    g->zJz = dyn_gait_direction(tr->design, tr->z, g->Jz);
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 2; k++)
+            g->J[i][k] = tr->design->J[i][k];
+}
+
 /* Largest relative deviation of the last n periods from their mean. */
 static double period_spread(const dyn_track_run *run, int n, double mean)
 {
@@ -44,9 +160,30 @@ static double period_spread(const dyn_track_run *run, int n, double mean)
     return d;
 }
 
-/* The scenarios of dsg_track_gait with the tracker tr of the solved gait res. */
+int dsg_track_settles(const dsg_config *cfg, int gi, const ocp_result *res, const dsg_row *row,
+                      double rate, double delay)
+{
+    dsg_reference ref;
+    char err[256];
+    if (dsg_reference_init(&ref, res, err, sizeof err))
+        return -1;
+    dyn_tracker tr;
+    dsg_tracker(cfg, gi, row, &ref, &tr);
+    struct gaitctl_gait g;
+    dsg_track_runtime_gait(&tr, &ref, cfg->gaits[gi].u_max, &g);
+    dyn_track_sampling sm = {.gait = &g, .rate = rate, .delay = delay};
+    double worst, err_rms;
+    int ok = settles(&tr, dsg_track_start_scenario(cfg, gi, res, row), &sm, res->T_opt,
+                     cfg->gaits[gi].contact.alpha, &worst, &err_rms);
+    dsg_reference_free(&ref);
+    return ok;
+}
+
+/* The scenarios of dsg_track_gait with the tracker tr of the solved gait res, sampled as sm
+ * (NULL: the continuous controller). */
 static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
-                           const dyn_tracker *trp, dsg_row *row, dyn_track_run *start)
+                           const dyn_tracker *trp, const dyn_track_sampling *sm, dsg_row *row,
+                           dyn_track_run *start)
 {
     const dsg_gait *g = &cfg->gaits[gi];
     const dyn_contact *c = &g->contact;
@@ -54,19 +191,8 @@ static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
     dyn_tracker tr = *trp;
     char err[256];
 
-    /* Start: from q = (0.1, -0.1) at rest, oscillator at omega_ql and at the phase of
-     * that state (a forward extreme of leg 1, where the gait starts). */
-    dyn_track_scenario sc = {.plant = &g->model,
-                             .contact = c,
-                             .x0 = {0.1, -0.1, 0.0, 0.0},
-                             .psi0 = 0.0,
-                             .omega0 = row->omega_ql,
-                             .t_end = TRACK_CYCLES * T,
-                             .sample_dt = T / SAMPLES_PER_CYCLE,
-                             .integrator = cfg->sim_integrator,
-                             .rtol = cfg->sim_rtol,
-                             .max_stuck = 2.0 * T,
-                             .stop = cfg->stop};
+    dyn_track_scenario sc = dsg_track_start_scenario(cfg, gi, res, row);
+    sc.sampling = sm;
     dyn_track_run run;
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);
@@ -154,8 +280,9 @@ static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
 }
 
 int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,
-                   dyn_track_run *start)
+                   dyn_track_run *start, dsg_margins *margins)
 {
+    margins->n = 0;
     snprintf(row->track_status, sizeof row->track_status, "ok");
     memset(start, 0, sizeof *start);
     dsg_reference ref;
@@ -166,7 +293,19 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
     }
     dyn_tracker tr;
     dsg_tracker(cfg, gi, row, &ref, &tr);
-    int st = track_scenarios(cfg, gi, res, &tr, row, start);
+    struct gaitctl_gait g;
+    dsg_track_runtime_gait(&tr, &ref, cfg->gaits[gi].u_max, &g);
+    const dsg_control *k = &cfg->control;
+    dyn_track_sampling sm = {.gait = &g,
+                             .rate = k->rate,
+                             .delay = k->delay,
+                             .noise_angle = k->noise_angle,
+                             .noise_velocity = k->noise_velocity,
+                             .quantum = k->quantum,
+                             .seed = (unsigned long long)k->seed};
+    int st = track_scenarios(cfg, gi, res, &tr, k->rate > 0.0 ? &sm : NULL, row, start);
+    if (st == 0 && cfg->margins && !(cfg->stop && *cfg->stop))
+        track_margins(cfg, gi, res, &tr, &g, row, margins);
     dsg_reference_free(&ref);
     return st;
 }

@@ -53,9 +53,10 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
     int solved = strcmp(keep, "ok") == 0;
     failed |= dsg_natural_gait(cfg, gi, row);
     dyn_track_run start = {0};
+    dsg_margins margins = {0};
     int tracked = 0;
     if (solved && isfinite(res.T_opt)) {
-        failed |= dsg_track_gait(cfg, gi, &res, row, &start);
+        failed |= dsg_track_gait(cfg, gi, &res, row, &start, &margins);
         tracked = start.samples != NULL;
     }
     dsg_resonance_curve curve = {0};
@@ -75,7 +76,8 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
                              .opt = &res,
                              .track = tracked ? &start : NULL,
                              .resonance = &curve,
-                             .floquet = have_floquet ? &fl : NULL};
+                             .floquet = have_floquet ? &fl : NULL,
+                             .margins = margins.n ? &margins : NULL};
         if (dsg_write_gait_outputs(&r, dir, row)) {
             dsg_remove_gait_outputs(dir, row->gait);
             row->outputs = 0;

@@ -16,11 +16,14 @@ const dsg_gait_output *const dsg_gait_outputs[] = {
     &dsg_output_track_frames_csv, /* <gait>_track_frames.csv */
     &dsg_output_resonance_csv,    /* <gait>_resonance.csv */
     &dsg_output_floquet_csv,      /* <gait>_floquet.csv */
+    &dsg_output_ctl_h,            /* <gait>_ctl.h */
+    &dsg_output_margins_csv,      /* <gait>_margins.csv */
     &dsg_output_gif,              /* <gait>.gif */
     &dsg_output_cycle_png,        /* <gait>_cycle.png */
     &dsg_output_track_gif,        /* <gait>_track.gif */
     &dsg_output_track_png,        /* <gait>_track.png */
     &dsg_output_resonance_png,    /* <gait>_resonance.png */
+    &dsg_output_margins_png,      /* <gait>_margins.png */
 };
 const int dsg_n_gait_outputs = (int)(sizeof dsg_gait_outputs / sizeof dsg_gait_outputs[0]);
 

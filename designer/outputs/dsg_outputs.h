@@ -15,6 +15,7 @@
 #include "dsg_gnuplot.h"
 #include "dsg_resonance.h"
 #include "dsg_summary.h"
+#include "dsg_track.h"
 #include "dyn_track.h"
 #include "ocp_solve.h"
 
@@ -27,6 +28,7 @@ typedef struct {
     const dyn_track_run *track;           /* the controller's start scenario, or NULL */
     const dsg_resonance_curve *resonance; /* the resonance curve, or NULL */
     const struct dsg_floquet *floquet;    /* the Floquet multipliers, or NULL */
+    const dsg_margins *margins;           /* the controller's margins' ladders, or NULL */
 } dsg_gait_result;
 
 typedef struct {
@@ -60,6 +62,12 @@ enum { DSG_ANIM_FPS = 25, DSG_ANIM_WIDTH = 480, DSG_ANIM_HEIGHT = 360 };
 /* Frames of an animation of `cycles` cycles of period T (s): cycles x 25 x T, rounded. */
 int dsg_anim_frames(double cycles, double T);
 extern const dsg_gait_output dsg_output_floquet_csv;
+extern const dsg_gait_output dsg_output_ctl_h;
+extern const dsg_gait_output dsg_output_margins_csv, dsg_output_margins_png;
+
+/* The C identifier of a gait in its exported controller (gaitctl_<id>): the name with every
+ * character outside [A-Za-z0-9_] replaced by '_'. */
+void dsg_ctl_id(char *buf, size_t len, const char *gait);
 
 /* "<gait><suffix>" of output k. */
 void dsg_output_file(char *buf, size_t len, const char *gait, int k);

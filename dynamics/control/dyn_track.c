@@ -1,4 +1,5 @@
 #include "dyn_track.h"
+#include "dyn_track_sampled_impl.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -118,7 +119,7 @@ static void effort_direction(const dyn_tracker *tr, const double xr[4], const do
 
 /* Mean |du/d omega|^2 over the reference at its own frequency: the effort's Gauss-Newton
  * curvature in omega_c (over two). */
-static double effort_norm(const dyn_tracker *tr)
+double dyn_track_effort_norm(const dyn_tracker *tr)
 {
     enum { N = 256 };
     double s = 0.0, g[2], xr[4], uff[2], ar[2];
@@ -313,7 +314,8 @@ void dyn_track_ref_restart(void *ctx, double t, const double x[4], const double 
 void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_contact *contact,
                      dyn_track_loop *loop, dyn_sim_setup *s)
 {
-    *loop = (dyn_track_loop){.tr = tr, .contact = contact, .effort_norm = effort_norm(tr)};
+    *loop =
+        (dyn_track_loop){.tr = tr, .contact = contact, .effort_norm = dyn_track_effort_norm(tr)};
     *s = (dyn_sim_setup){.model = plant,
                          .contact = contact,
                          .feedback = track_feedback,
@@ -343,8 +345,10 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
         snprintf(err, errlen, "out of memory for %d tracking samples", run->cap_samples);
         return -1;
     }
+    /* Sampled, the phase is the runtime's, which holds no half cycle. */
+    dyn_ref_half_fn ref_half = sc->sampling ? NULL : tr->ref_half;
     ref_cache cache = {.ref = tr->ref,
-                       .ref_half = tr->ref_half,
+                       .ref_half = ref_half,
                        .ctx = tr->ref_ctx,
                        .half = (long)floor(sc->psi0 / M_PI)};
     dyn_tracker trc = *tr;
@@ -353,8 +357,8 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
     track_ctx c = {.tr = &trc,
                    .contact = sc->contact,
                    .run = run,
-                   .ref_half = tr->ref_half ? &cache.half : NULL,
-                   .effort_norm = effort_norm(tr)};
+                   .ref_half = ref_half ? &cache.half : NULL,
+                   .effort_norm = dyn_track_effort_norm(tr)};
     dyn_sim_setup s = {.model = sc->plant,
                        .contact = sc->contact,
                        .feedback = track_feedback,
@@ -363,8 +367,8 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                        .ctrl = track_oscillator,
                        .ctrl_x0 = {sc->psi0, sc->omega0},
                        /* A reference by half cycles: held between the events at its jumps. */
-                       .ctrl_root = tr->ref_half ? dyn_track_ref_root : NULL,
-                       .on_ctrl_root = tr->ref_half ? dyn_track_ref_restart : NULL,
+                       .ctrl_root = ref_half ? dyn_track_ref_root : NULL,
+                       .on_ctrl_root = ref_half ? dyn_track_ref_restart : NULL,
                        .dist_t0 = sc->push_t0,
                        .dist_t1 = sc->push_t1,
                        .dist_u = {sc->push_u[0], sc->push_u[1]},
@@ -381,6 +385,10 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                         * times that is a motion that chatters, not a gait. */
                        .max_steps =
                            20000L * (long)((sc->t_end - sc->t0) / (100.0 * sc->sample_dt) + 1.0)};
+    if (sc->sampling && dyn_track_sampled_setup(&c, sc, &s, err, errlen)) {
+        dyn_track_run_free(run);
+        return -1;
+    }
     dyn_sim_log log = {0};
     if (dyn_simulate(&s, sc->x0, sc->t_end, &log, &run->stats, err, errlen)) {
         dyn_sim_log_free(&log);

@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "dyn_sim.h"
+#include "gaitctl.h"
 
 /* The gait to play back at phase psi (rad, any real; the gait has period 2 pi in psi and
  * starts at psi = 0): reference state (q1, q2, q1', q2') at the design frequency,
@@ -48,6 +49,23 @@ typedef struct {
 void dyn_tracker_defaults(dyn_tracker *tr, const dyn_model *design, const double z[2],
                           double omega_ref, double alpha);
 
+/* Mean |du/d omega|^2 (N m s/rad)^2 over tr's reference at its own frequency: the effort's
+ * Gauss-Newton curvature in the oscillator's frequency, which normalises its effort step. */
+double dyn_track_effort_norm(const dyn_tracker *tr);
+
+/* The controller as a robot runs it (SPEC 10.3): the runtime's step (runtime/gaitctl.c) on
+ * gait, sampled at rate, on the state measured delay earlier plus seeded Gaussian noise and
+ * rounded to quantum; its torque held between samples. */
+typedef struct {
+    const struct gaitctl_gait *gait; /* the tracker's gait for the runtime */
+    double rate;                     /* Hz */
+    double delay;                    /* s */
+    double noise_angle;              /* rad, standard deviation (0: none) */
+    double noise_velocity;           /* rad/s, standard deviation (0: none) */
+    double quantum;                  /* rad, resolution of the angles (0: exact) */
+    unsigned long long seed;         /* of the noise */
+} dyn_track_sampling;
+
 /* One closed-loop simulation. The plant may differ from the design model. */
 typedef struct {
     const dyn_model *plant;
@@ -62,7 +80,8 @@ typedef struct {
     const dyn_sim_integrator *integrator; /* NULL: the default */
     double rtol;      /* relative tolerance, absolute rtol / 100 (0: DYN_TRACK_RTOL) */
     double max_stuck; /* s, a leg stuck longer is no gait: DYN_SIM_SLIDING (0: no limit) */
-    const volatile sig_atomic_t *stop; /* NULL, or set: end the simulation (DYN_SIM_STOPPED) */
+    const volatile sig_atomic_t *stop;  /* NULL, or set: end the simulation (DYN_SIM_STOPPED) */
+    const dyn_track_sampling *sampling; /* NULL: the continuous controller */
 } dyn_track_scenario;
 
 /* Default relative tolerance of the closed-loop simulations. */
@@ -91,6 +110,12 @@ typedef struct {
     dyn_track_run *run;         /* samples go there (NULL: none recorded) */
     long *ref_half;             /* the half cycle the reference holds (NULL: none held) */
     double effort_norm;         /* (N m s/rad)^2, mean |du/d omega|^2 over the reference */
+    /* Sampled (dyn_track_scenario.sampling): the runtime's state, the joint torques (N m)
+     * and the oscillator's drive held since the last sample at t_held (s). */
+    const dyn_track_sampling *sampling;
+    struct gaitctl ctl;
+    double u_held[2], t_held, dpsi_held, domega_held;
+    unsigned long long rng;
 } dyn_track_loop;
 
 /* The closed loop of tr on plant and contact as a simulation setup: controller states

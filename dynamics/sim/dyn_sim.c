@@ -9,6 +9,7 @@
 
 #include "dyn_sim_integrator.h"
 #include "dyn_sim_modes.h"
+#include "dyn_sim_sampler_impl.h"
 
 static const dyn_sim_integrator *const integrators[] = {&dyn_sim_bdf, &dyn_sim_erk};
 
@@ -157,6 +158,11 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
             c.dist_on = 1;
         bp[n_bp++] = s->dist_t1;
     }
+    dyn_sim_sampler sp;
+    if (dyn_sim_sampler_init(&sp, s, t, x, err, errlen))
+        return -1;
+    if (sp.on)
+        dyn_sim_sampler_fire(&sp, t); /* the first sample, at the start */
     dyn_sim_modes_start(&c, t, x);
     dyn_sim_system sys = {.n = c.n,
                           .n_roots = DYN_N_ROOTS,
@@ -164,10 +170,12 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
                           .rhs = cb_field,
                           .jac = cb_jac,
                           .roots = cb_roots};
-    double t_stop = n_bp ? fmin(bp[0], t_end) : t_end;
+    double t_stop = fmin(n_bp ? fmin(bp[0], t_end) : t_end, dyn_sim_sampler_next(&sp));
     void *mem = ig->alloc(&sys, t, x, t_stop, s->rtol, s->atol, err, errlen);
-    if (!mem)
+    if (!mem) {
+        dyn_sim_sampler_free(&sp);
         return -1;
+    }
     double g_prev[DYN_N_ROOTS], g_now[DYN_N_ROOTS], since[2] = {t, t};
     const int none[2] = {0, 0};
     track_stuck(&c, none, t, since, log, st);
@@ -206,6 +214,7 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
             break;
         }
         emit_samples(&c, ig, mem, t, &next_sample, end_sample);
+        dyn_sim_sampler_tap(&sp, ig, mem, t);
         dyn_sim_modes_roots(&c, t, x, g_now);
         for (int i = 0; i < 2; i++) {
             if (c.stuck[i] && s->max_stuck > 0.0 && t - since[i] > s->max_stuck) {
@@ -215,11 +224,19 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
         }
         if (st->status != DYN_SIM_OK)
             break;
-        if (flag == DYN_STEP_STOP && next_bp < n_bp && t >= bp[next_bp]) {
-            /* A breakpoint of the disturbance: switch it and start afresh. */
-            c.dist_on = !c.dist_on;
-            next_bp++;
-            t_stop = next_bp < n_bp ? fmin(bp[next_bp], t_end) : t_end;
+        int at_bp = flag == DYN_STEP_STOP && next_bp < n_bp && t >= bp[next_bp];
+        int at_sample = flag == DYN_STEP_STOP && t >= dyn_sim_sampler_next(&sp);
+        if (at_bp || at_sample) {
+            /* A breakpoint of the disturbance (switch it) or a controller sample (its torque
+             * held from here): start afresh. */
+            if (at_bp) {
+                c.dist_on = !c.dist_on;
+                next_bp++;
+            }
+            if (at_sample)
+                dyn_sim_sampler_fire(&sp, t);
+            t_stop =
+                fmin(next_bp < n_bp ? fmin(bp[next_bp], t_end) : t_end, dyn_sim_sampler_next(&sp));
             if (ig->reinit(mem, t, x, err, errlen) || ig->set_stop(mem, t_stop, err, errlen)) {
                 st->status = DYN_SIM_SOLVER_ERROR;
                 break;
@@ -280,5 +297,6 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
     memcpy(st->xc_end, x + 4, (size_t)s->n_ctrl * sizeof *x);
     ig->counters(mem, &st->steps, &st->rejected, &st->rhs_evals, &st->jac_evals);
     ig->free(mem);
+    dyn_sim_sampler_free(&sp);
     return 0;
 }

@@ -87,6 +87,11 @@ typedef struct {
      * passed is the total applied one (feedback plus disturbance). */
     double sample_dt;
     void (*on_sample)(void *ctx, double t, const double x[4], const double *xc, const double u[2]);
+    /* Sampled control (SPEC 10.3): with ctl_dt > 0 the integrator stops at t0 + k ctl_dt,
+     * k = 0, 1, ..., and on_ctl gets the plant state measured ctl_delay earlier (the initial
+     * state for times before t0); the torque feedback returns from then on is held. */
+    double ctl_dt, ctl_delay; /* s */
+    void (*on_ctl)(void *ctx, double t, const double x_measured[4]);
     const dyn_sim_integrator *integrator; /* NULL: the default */
     double sigma_v;   /* rad/s; > 0: the smoothed switch c = (1 - tanh(v / sigma_v)) / 2 instead
                        * of the exact one (no velocity events, no stuck mode; for comparison) */
