@@ -29,6 +29,8 @@ gd_test(test_floquet)
 gd_test(test_reference)
 gd_test(test_runtime)
 gd_test(test_sampled)
+target_sources(test_runtime PRIVATE solved_walk.c)
+target_sources(test_sampled PRIVATE solved_walk.c)
 find_package(Threads REQUIRED)
 target_link_libraries(test_runtime PRIVATE Threads::Threads)
 # The runtime as a robot's build takes it: C99 alone, the exported headers, software in the

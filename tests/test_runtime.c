@@ -14,51 +14,8 @@
 
 #include <cmocka.h>
 
-#include "dsg_config.h"
-#include "dsg_freq.h"
-#include "dsg_optimise.h"
-#include "dsg_reference.h"
-#include "dsg_track.h"
 #include "gaitctl.h"
-
-static const char walk_yaml[] =
-    "library: t\ngaits:\n  - { name: walk, type: walking, alpha: 0.4, F_w: 100 }\n";
-
-/* One solved walking gait and its controller, shared by the tests of the group. */
-typedef struct {
-    dsg_config cfg;
-    dsg_row row;
-    ocp_result res;
-    dsg_reference ref;
-    dyn_tracker tr;
-    struct gaitctl_gait g;
-} solved;
-
-static int group_setup(void **state)
-{
-    solved *s = calloc(1, sizeof *s);
-    char err[512];
-    if (!s || dsg_config_load_data(walk_yaml, strlen(walk_yaml), "test", &s->cfg, err, sizeof err))
-        return -1;
-    if (dsg_analyze_gait(&s->cfg, 0, &s->row) ||
-        dsg_optimise_gait(&s->cfg, 0, NULL, &s->row, &s->res) ||
-        dsg_reference_init(&s->ref, &s->res, err, sizeof err))
-        return -1;
-    dsg_tracker(&s->cfg, 0, &s->row, &s->ref, &s->tr);
-    dsg_track_runtime_gait(&s->tr, &s->ref, 0.0, &s->g);
-    *state = s;
-    return 0;
-}
-
-static int group_teardown(void **state)
-{
-    solved *s = *state;
-    dsg_reference_free(&s->ref);
-    ocp_result_free(&s->res);
-    dsg_config_free(&s->cfg);
-    free(s);
-    return 0;
-}
+#include "solved_walk.h"
 
 /* States away from the gait, phases inside the half cycles (the continuous loop moves the
  * phase off a multiple of pi by 1e-10; these stay clear of that). */
@@ -67,23 +24,36 @@ static const double probe_x[3][4] = {
 static const double probe_psi[3] = {0.7, 2.9, 4.4};
 static const double probe_omega[3] = {9.1, 9.9, 10.4};
 
-/* The sample's torque is the continuous feedback u(x, psi, omega). */
-static void test_torque_is_the_continuous_feedback(void **state)
+/* Probe k sampled by the runtime (torque u, held drive d) and evaluated by the continuous
+ * loop (feedback uc, oscillator dc), at the same state, phase and frequency. */
+static void probe(const solved_walk *s, int k, double u[2], double d[2], double uc[2], double dc[2])
 {
-    solved *s = *state;
     dyn_track_loop loop;
     dyn_sim_setup setup;
     dyn_track_setup(&s->tr, &s->cfg.gaits[0].model, &s->cfg.gaits[0].contact, &loop, &setup);
-    double worst = 0.0;
+    struct gaitctl c;
+    assert_int_equal(gaitctl_init(&c, &s->g), GAITCTL_OK);
+    assert_int_equal(gaitctl_reset(&c, probe_psi[k], probe_omega[k]), GAITCTL_OK);
+    assert_int_equal(gaitctl_step(&c, 1e-3, probe_x[k], probe_x[k] + 2, u), GAITCTL_OK);
+    d[0] = c.dpsi;
+    d[1] = c.domega;
+    double du_dx[2][4], xc[2] = {probe_psi[k], probe_omega[k]};
+    setup.feedback(setup.feedback_ctx, 0.0, probe_x[k], xc, uc, du_dx, NULL);
+    setup.ctrl(setup.feedback_ctx, 0.0, probe_x[k], xc, dc, NULL);
+}
+
+static double rel(double a, double b)
+{
+    return fabs(a - b) / (1.0 + fabs(b));
+}
+
+/* The sample's torque is the continuous feedback u(x, psi, omega). */
+static void test_torque_is_the_continuous_feedback(void **state)
+{
+    double worst = 0.0, u[2], d[2], uc[2], dc[2];
     for (int k = 0; k < 3; k++) {
-        struct gaitctl c;
-        assert_int_equal(gaitctl_init(&c, &s->g), GAITCTL_OK);
-        assert_int_equal(gaitctl_reset(&c, probe_psi[k], probe_omega[k]), GAITCTL_OK);
-        double u[2], uc[2], du_dx[2][4], xc[2] = {probe_psi[k], probe_omega[k]};
-        assert_int_equal(gaitctl_step(&c, 1e-3, probe_x[k], probe_x[k] + 2, u), GAITCTL_OK);
-        setup.feedback(setup.feedback_ctx, 0.0, probe_x[k], xc, uc, du_dx, NULL);
-        for (int i = 0; i < 2; i++)
-            worst = fmax(worst, fabs(u[i] - uc[i]) / (1.0 + fabs(uc[i])));
+        probe(*state, k, u, d, uc, dc);
+        worst = fmax(worst, fmax(rel(u[0], uc[0]), rel(u[1], uc[1])));
     }
     printf("torque against the continuous feedback: %.2e relative\n", worst);
     assert_true(worst < 1e-12);
@@ -92,20 +62,10 @@ static void test_torque_is_the_continuous_feedback(void **state)
 /* The held drive is the continuous oscillator's (psi', omega') at the sample. */
 static void test_drive_is_the_continuous_oscillator(void **state)
 {
-    solved *s = *state;
-    dyn_track_loop loop;
-    dyn_sim_setup setup;
-    dyn_track_setup(&s->tr, &s->cfg.gaits[0].model, &s->cfg.gaits[0].contact, &loop, &setup);
-    double worst = 0.0;
+    double worst = 0.0, u[2], d[2], uc[2], dc[2];
     for (int k = 0; k < 3; k++) {
-        struct gaitctl c;
-        gaitctl_init(&c, &s->g);
-        gaitctl_reset(&c, probe_psi[k], probe_omega[k]);
-        double u[2], xc[2] = {probe_psi[k], probe_omega[k]}, dxc[2];
-        assert_int_equal(gaitctl_step(&c, 1e-3, probe_x[k], probe_x[k] + 2, u), GAITCTL_OK);
-        setup.ctrl(setup.feedback_ctx, 0.0, probe_x[k], xc, dxc, NULL);
-        worst = fmax(worst, fabs(c.dpsi - dxc[0]) / (1.0 + fabs(dxc[0])));
-        worst = fmax(worst, fabs(c.domega - dxc[1]) / (1.0 + fabs(dxc[1])));
+        probe(*state, k, u, d, uc, dc);
+        worst = fmax(worst, fmax(rel(d[0], dc[0]), rel(d[1], dc[1])));
     }
     printf("drive against the continuous oscillator: %.2e relative\n", worst);
     assert_true(worst < 1e-12);
@@ -115,7 +75,7 @@ static void test_drive_is_the_continuous_oscillator(void **state)
  * the oscillator by the exact solution psi + p dt + d dt^2 / 2, omega + d dt. */
 static void test_constant_drive_is_integrated_exactly(void **state)
 {
-    solved *s = *state;
+    solved_walk *s = *state;
     struct gaitctl c;
     gaitctl_init(&c, &s->g);
     gaitctl_reset(&c, 1.1, 9.3);
@@ -132,7 +92,7 @@ static void test_constant_drive_is_integrated_exactly(void **state)
  * it was. */
 static void test_bad_samples_leave_the_state(void **state)
 {
-    solved *s = *state;
+    solved_walk *s = *state;
     struct gaitctl c;
     gaitctl_init(&c, &s->g);
     double u[2], q[2] = {0.3, -0.3}, dq[2] = {0.1, 0.2};
@@ -161,7 +121,7 @@ static void test_bad_samples_leave_the_state(void **state)
  * actuator saturates at u_max. */
 static void test_actuation_projects_and_saturates(void **state)
 {
-    solved *s = *state;
+    solved_walk *s = *state;
     struct gaitctl_gait g = s->g;
     double uj[2] = {30.0, -10.0}, u[2];
     g.actuation = GAITCTL_HIP;
@@ -200,7 +160,7 @@ static void *run_controller(void *arg)
 
 static void test_two_threads_give_the_torques_of_one(void **state)
 {
-    solved *s = *state;
+    solved_walk *s = *state;
     run_log *one = calloc(1, sizeof *one), *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b);
     assert_non_null(one);
     assert_non_null(a);
@@ -229,5 +189,5 @@ int main(void)
         cmocka_unit_test(test_actuation_projects_and_saturates),
         cmocka_unit_test(test_two_threads_give_the_torques_of_one),
     };
-    return cmocka_run_group_tests(tests, group_setup, group_teardown);
+    return cmocka_run_group_tests(tests, solved_walk_setup, solved_walk_teardown);
 }

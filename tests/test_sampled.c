@@ -12,54 +12,12 @@
 
 #include <cmocka.h>
 
-#include "dsg_config.h"
-#include "dsg_freq.h"
-#include "dsg_optimise.h"
-#include "dsg_reference.h"
-#include "dsg_track.h"
-
-static const char walk_yaml[] =
-    "library: t\ngaits:\n  - { name: walk, type: walking, alpha: 0.4, F_w: 100 }\n";
-
-typedef struct {
-    dsg_config cfg;
-    dsg_row row;
-    ocp_result res;
-    dsg_reference ref;
-    dyn_tracker tr;
-    struct gaitctl_gait g;
-} solved;
-
-static int group_setup(void **state)
-{
-    solved *s = calloc(1, sizeof *s);
-    char err[512];
-    if (!s || dsg_config_load_data(walk_yaml, strlen(walk_yaml), "test", &s->cfg, err, sizeof err))
-        return -1;
-    if (dsg_analyze_gait(&s->cfg, 0, &s->row) ||
-        dsg_optimise_gait(&s->cfg, 0, NULL, &s->row, &s->res) ||
-        dsg_reference_init(&s->ref, &s->res, err, sizeof err))
-        return -1;
-    dsg_tracker(&s->cfg, 0, &s->row, &s->ref, &s->tr);
-    dsg_track_runtime_gait(&s->tr, &s->ref, 0.0, &s->g);
-    *state = s;
-    return 0;
-}
-
-static int group_teardown(void **state)
-{
-    solved *s = *state;
-    dsg_reference_free(&s->ref);
-    ocp_result_free(&s->res);
-    dsg_config_free(&s->cfg);
-    free(s);
-    return 0;
-}
+#include "solved_walk.h"
 
 /* The start scenario sampled as sm (continuous: NULL): its tail (period s, error rad,
  * effort N m) and, against the continuous run's samples ref (NULL: none), the largest
  * difference of the angles at the recorded samples (rad). */
-static dyn_track_run start_run(const solved *s, const dyn_track_sampling *sm, double f[4],
+static dyn_track_run start_run(const solved_walk *s, const dyn_track_sampling *sm, double f[4],
                                const dyn_track_run *ref)
 {
     dyn_track_scenario sc = dsg_track_start_scenario(&s->cfg, 0, &s->res, &s->row);
@@ -83,7 +41,7 @@ static dyn_track_run start_run(const solved *s, const dyn_track_sampling *sm, do
  * least as fast. */
 static void test_sampled_converges_at_first_order(void **state)
 {
-    solved *s = *state;
+    solved_walk *s = *state;
     double cont[4], d[3][4];
     static const double rates[3] = {4000.0, 8000.0, 16000.0};
     dyn_track_run c = start_run(s, NULL, cont, NULL);
@@ -112,7 +70,7 @@ static void test_sampled_converges_at_first_order(void **state)
  * a measurement half a period old. */
 static void test_slow_or_late_loops_do_not_entrain(void **state)
 {
-    solved *s = *state;
+    solved_walk *s = *state;
     double T = s->res.T_opt;
     assert_int_equal(dsg_track_settles(&s->cfg, 0, &s->res, &s->row, 1000.0, 0.0), 1);
     assert_int_equal(dsg_track_settles(&s->cfg, 0, &s->res, &s->row, 20.0, 0.0), 0);
@@ -120,7 +78,7 @@ static void test_slow_or_late_loops_do_not_entrain(void **state)
 }
 
 /* The start scenario with measurement noise and quantisation, as its recorded samples. */
-static dyn_track_run noisy_run(const solved *s, unsigned long long seed)
+static dyn_track_run noisy_run(const solved_walk *s, unsigned long long seed)
 {
     dyn_track_sampling sm = {.gait = &s->g,
                              .rate = 500.0,
@@ -140,7 +98,7 @@ static dyn_track_run noisy_run(const solved *s, unsigned long long seed)
 
 static void test_same_seed_same_run(void **state)
 {
-    solved *s = *state;
+    solved_walk *s = *state;
     dyn_track_run a = noisy_run(s, 7), b = noisy_run(s, 7), c = noisy_run(s, 8);
     size_t bytes = (size_t)a.n_samples * DYN_TRACK_COLS * sizeof *a.samples;
     assert_int_equal(a.n_samples, b.n_samples);
@@ -158,5 +116,5 @@ int main(void)
         cmocka_unit_test(test_slow_or_late_loops_do_not_entrain),
         cmocka_unit_test(test_same_seed_same_run),
     };
-    return cmocka_run_group_tests(tests, group_setup, group_teardown);
+    return cmocka_run_group_tests(tests, solved_walk_setup, solved_walk_teardown);
 }

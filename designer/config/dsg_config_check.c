@@ -320,26 +320,25 @@ int dsg_cfg_build_sim(const dsg_cfg_ctx *c, const raw_sim *rs, dsg_config *cfg)
 }
 
 /* analysis.floquet: true or false as written (cyaml takes any other word for false). */
-int dsg_cfg_build_margins(const dsg_cfg_ctx *c, const raw_analysis *ra, int *on)
+/* A true/false key of analysis: (default on). */
+static int build_flag(const dsg_cfg_ctx *c, const bool *v, const char *path, int *on)
 {
     *on = 1;
-    if (!ra || !ra->margins)
+    if (!v)
         return 0;
-    const char *t = dsg_cfg_index_text(c->ix, "analysis.margins");
+    const char *t = dsg_cfg_index_text(c->ix, path);
     if (t && strcmp(t, "true") != 0 && strcmp(t, "false") != 0)
-        return dsg_cfg_fail(c, "analysis.margins", "must be true or false (got '%s')", t);
-    *on = *ra->margins;
+        return dsg_cfg_fail(c, path, "must be true or false (got '%s')", t);
+    *on = *v;
     return 0;
+}
+
+int dsg_cfg_build_margins(const dsg_cfg_ctx *c, const raw_analysis *ra, int *on)
+{
+    return build_flag(c, ra ? ra->margins : NULL, "analysis.margins", on);
 }
 
 int dsg_cfg_build_floquet(const dsg_cfg_ctx *c, const raw_analysis *ra, int *on)
 {
-    *on = 1;
-    if (!ra || !ra->floquet)
-        return 0;
-    const char *t = dsg_cfg_index_text(c->ix, "analysis.floquet");
-    if (t && strcmp(t, "true") != 0 && strcmp(t, "false") != 0)
-        return dsg_cfg_fail(c, "analysis.floquet", "must be true or false (got '%s')", t);
-    *on = *ra->floquet;
-    return 0;
+    return build_flag(c, ra ? ra->floquet : NULL, "analysis.floquet", on);
 }
