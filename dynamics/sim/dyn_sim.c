@@ -133,6 +133,221 @@ static void log_crossing(dyn_sim_log *log, int n, double t, const double *x)
                        i < n ? x[i] : 0.0);
 }
 
+/* One simulation as it runs: the setup, the integrator, the modes and clocks, and what it
+ * has found so far. */
+typedef struct {
+    const dyn_sim_setup *s;
+    const dyn_sim_integrator *ig;
+    void *mem;
+    dyn_sim_modes c;
+    dyn_sim_sampler sp;
+    double t, t_end, x[DYN_SIM_NX];
+    double bp[2]; /* breakpoints of the disturbance, in order */
+    int n_bp, next_bp;
+    double g_prev[DYN_N_ROOTS], since[2];
+    long quick_events;
+    double t_last_event;
+    long next_sample, end_sample; /* of the recorded samples */
+    dyn_sim_log *log;
+    dyn_sim_stats *st;
+    char *err;
+    size_t errlen;
+} sim_run;
+
+/* The next time no step may pass: a breakpoint, a controller sample or the end. */
+static double next_stop(const sim_run *r)
+{
+    double t = r->next_bp < r->n_bp ? fmin(r->bp[r->next_bp], r->t_end) : r->t_end;
+    return fmin(t, dyn_sim_sampler_next(&r->sp));
+}
+
+/* The state, modes, clocks and integrator at the start. Returns 0 or -1 (nothing held). */
+static int run_begin(sim_run *r, const double x0[4])
+{
+    const dyn_sim_setup *s = r->s;
+    r->ig = s->integrator ? s->integrator : dyn_sim_default_integrator();
+    memcpy(r->x, x0, 4 * sizeof *r->x);
+    memcpy(r->x + 4, s->ctrl_x0, (size_t)s->n_ctrl * sizeof *r->x);
+    dyn_sim_modes_init(&r->c, s);
+    r->t = s->t0;
+    if (s->dist_t1 > s->dist_t0 && s->dist_t0 >= r->t) {
+        if (s->dist_t0 > r->t)
+            r->bp[r->n_bp++] = s->dist_t0;
+        else
+            r->c.dist_on = 1;
+        r->bp[r->n_bp++] = s->dist_t1;
+    }
+    if (dyn_sim_sampler_init(&r->sp, s, r->t, r->x, r->err, r->errlen))
+        return -1;
+    if (r->sp.on)
+        dyn_sim_sampler_fire(&r->sp, r->t); /* the first sample, at the start */
+    dyn_sim_modes_start(&r->c, r->t, r->x);
+    dyn_sim_system sys = {.n = r->c.n,
+                          .n_roots = DYN_N_ROOTS,
+                          .ctx = &r->c,
+                          .rhs = cb_field,
+                          .jac = cb_jac,
+                          .roots = cb_roots};
+    r->mem = r->ig->alloc(&sys, r->t, r->x, next_stop(r), s->rtol, s->atol, r->err, r->errlen);
+    if (!r->mem) {
+        dyn_sim_sampler_free(&r->sp);
+        return -1;
+    }
+    r->since[0] = r->since[1] = r->t;
+    const int none[2] = {0, 0};
+    track_stuck(&r->c, none, r->t, r->since, r->log, r->st);
+    r->st->status = DYN_SIM_OK;
+    r->t_last_event = -1.0;
+    dyn_sim_modes_roots(&r->c, r->t, r->x, r->g_prev);
+    /* Samples on the grid of multiples of sample_dt in [t0, t_end), also when resuming at
+     * t0 > 0. */
+    int sampled = s->on_sample && s->sample_dt > 0.0;
+    r->next_sample = sampled ? sample_index(r->t, s->sample_dt) : 0;
+    r->end_sample = sampled ? sample_index(r->t_end, s->sample_dt) : 0;
+    if (sampled && r->next_sample < r->end_sample &&
+        (double)r->next_sample * s->sample_dt <= r->t) {
+        double u[2];
+        dyn_sim_modes_torque(&r->c, r->t, r->x, u);
+        s->on_sample(s->feedback_ctx, r->t, r->x, r->x + 4, u);
+        r->next_sample++;
+    }
+    return 0;
+}
+
+/* Restarts the integrator at the current state (the field may have jumped). */
+static void restart(sim_run *r)
+{
+    if (r->ig->reinit(r->mem, r->t, r->x, r->err, r->errlen))
+        r->st->status = DYN_SIM_SOLVER_ERROR;
+    else
+        dyn_sim_modes_roots(&r->c, r->t, r->x, r->g_prev);
+}
+
+/* After a step that ended on the stop time: a breakpoint of the disturbance (switch it) or a
+ * controller sample (its torque held from here), and the next stop. 1 when it was one. */
+static int on_stop(sim_run *r)
+{
+    int at_bp = r->next_bp < r->n_bp && r->t >= r->bp[r->next_bp];
+    int at_sample = r->t >= dyn_sim_sampler_next(&r->sp);
+    if (!at_bp && !at_sample)
+        return 0;
+    if (at_bp) {
+        r->c.dist_on = !r->c.dist_on;
+        r->next_bp++;
+    }
+    if (at_sample)
+        dyn_sim_sampler_fire(&r->sp, r->t);
+    if (r->ig->reinit(r->mem, r->t, r->x, r->err, r->errlen) ||
+        r->ig->set_stop(r->mem, next_stop(r), r->err, r->errlen)) {
+        r->st->status = DYN_SIM_SOLVER_ERROR;
+        return 1;
+    }
+    dyn_sim_modes_roots(&r->c, r->t, r->x, r->g_prev);
+    return 1;
+}
+
+/* A step that ended on roots: the crossing and turn logs, the controller's event, the
+ * contact modes (chatter is sliding), the event limit; restarts when the field jumped. */
+static void on_roots(sim_run *r, const int *found, const double *g_now)
+{
+    const dyn_sim_setup *s = r->s;
+    dyn_sim_stats *st = r->st;
+    st->events++;
+    if (r->log && found[DYN_ROOT_GAIT] > 0)
+        log_crossing(r->log, r->c.n, r->t, r->x);
+    if (r->log && found[DYN_ROOT_V] && !r->c.stuck[0])
+        dyn_sim_append(&r->log->turn_q1, &r->log->n_turns, &r->log->cap_turns, r->x[0]);
+    int jumped = 0;
+    if (found[DYN_ROOT_CTRL] && s->on_ctrl_root) {
+        s->on_ctrl_root(s->feedback_ctx, r->t, r->x, r->x + 4, found[DYN_ROOT_CTRL]);
+        jumped = 1; /* the feedback may have jumped */
+    }
+    if (dyn_sim_modes_contact_event(&r->c, found)) {
+        const int was[2] = {r->c.stuck[0], r->c.stuck[1]};
+        dyn_sim_modes_update(&r->c, r->t, r->x, found);
+        track_stuck(&r->c, was, r->t, r->since, r->log, st);
+        /* Events piling up at one instant: a mode that chatters. */
+        r->quick_events = (r->t - r->t_last_event < 1e-9) ? r->quick_events + 1 : 0;
+        r->t_last_event = r->t;
+        if (r->quick_events > 50)
+            st->status = DYN_SIM_SLIDING;
+        jumped = 1;
+    }
+    if (st->status != DYN_SIM_OK)
+        return;
+    if (s->max_events > 0 && st->events > s->max_events) {
+        st->status = DYN_SIM_LIMIT;
+        return;
+    }
+    if (jumped)
+        restart(r);
+    else
+        memcpy(r->g_prev, g_now, sizeof r->g_prev);
+}
+
+/* One step of the loop and what it ended on. Returns 0 to go on, 1 when the run ends. */
+static int run_step(sim_run *r, long *n_steps, long max_steps)
+{
+    const dyn_sim_setup *s = r->s;
+    dyn_sim_stats *st = r->st;
+    if (s->stop && *s->stop) {
+        st->status = DYN_SIM_STOPPED;
+        return 1;
+    }
+    if (++*n_steps > max_steps) {
+        st->status = DYN_SIM_LIMIT;
+        snprintf(r->err, r->errlen, "more than %ld steps by t = %g s", max_steps, r->t);
+        return 1;
+    }
+    int found[DYN_N_ROOTS];
+    int flag = r->ig->step(r->mem, r->t_end, &r->t, r->x, found);
+    if (flag < 0) {
+        st->status = DYN_SIM_SOLVER_ERROR;
+        snprintf(st->message, sizeof st->message, "%s", r->ig->message(r->mem));
+        snprintf(r->err, r->errlen, "%s step failed with flag %d at t = %g", r->ig->name, flag,
+                 r->t);
+        return 1;
+    }
+    emit_samples(&r->c, r->ig, r->mem, r->t, &r->next_sample, r->end_sample);
+    dyn_sim_sampler_tap(&r->sp, r->ig, r->mem, r->t);
+    double g_now[DYN_N_ROOTS];
+    dyn_sim_modes_roots(&r->c, r->t, r->x, g_now);
+    for (int i = 0; i < 2; i++) {
+        if (r->c.stuck[i] && s->max_stuck > 0.0 && r->t - r->since[i] > s->max_stuck) {
+            st->status = DYN_SIM_SLIDING;
+            snprintf(r->err, r->errlen, "leg %d stuck since t = %g s", i + 1, r->since[i]);
+        }
+    }
+    if (st->status != DYN_SIM_OK)
+        return 1;
+    if (flag == DYN_STEP_STOP && on_stop(r))
+        return st->status != DYN_SIM_OK;
+    if (flag != DYN_STEP_ROOT) {
+        /* A contact root that changed sign inside a step would be a straddled kink. */
+        for (int k = 0; k < DYN_ROOT_GAIT; k++)
+            if (r->g_prev[k] * g_now[k] < 0.0)
+                st->max_straddle = fmax(st->max_straddle, fabs(g_now[k]));
+        memcpy(r->g_prev, g_now, sizeof g_now);
+        return 0;
+    }
+    on_roots(r, found, g_now);
+    return st->status != DYN_SIM_OK;
+}
+
+/* Closes what is open at the end: stuck intervals, the final state, the counters. */
+static void run_end(sim_run *r)
+{
+    const int at_end[2] = {r->c.stuck[0], r->c.stuck[1]};
+    r->c.stuck[0] = r->c.stuck[1] = 0;
+    track_stuck(&r->c, at_end, r->t, r->since, r->log, r->st);
+    r->st->t_end = r->t;
+    memcpy(r->st->x_end, r->x, 4 * sizeof *r->x);
+    memcpy(r->st->xc_end, r->x + 4, (size_t)r->s->n_ctrl * sizeof *r->x);
+    r->ig->counters(r->mem, &r->st->steps, &r->st->rejected, &r->st->rhs_evals, &r->st->jac_evals);
+    r->ig->free(r->mem);
+    dyn_sim_sampler_free(&r->sp);
+}
+
 int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_sim_log *log,
                  dyn_sim_stats *st, char *err, size_t errlen)
 {
@@ -141,162 +356,12 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
         snprintf(err, errlen, "bad controller state count %d", s->n_ctrl);
         return -1;
     }
-    const dyn_sim_integrator *ig = s->integrator ? s->integrator : dyn_sim_default_integrator();
-    double x[DYN_SIM_NX];
-    memcpy(x, x0, 4 * sizeof *x);
-    memcpy(x + 4, s->ctrl_x0, (size_t)s->n_ctrl * sizeof *x);
-    dyn_sim_modes c;
-    dyn_sim_modes_init(&c, s);
-    /* Breakpoints of the disturbance, in order. */
-    double bp[2];
-    int n_bp = 0, next_bp = 0;
-    double t = s->t0;
-    if (s->dist_t1 > s->dist_t0 && s->dist_t0 >= t) {
-        if (s->dist_t0 > t)
-            bp[n_bp++] = s->dist_t0;
-        else
-            c.dist_on = 1;
-        bp[n_bp++] = s->dist_t1;
-    }
-    dyn_sim_sampler sp;
-    if (dyn_sim_sampler_init(&sp, s, t, x, err, errlen))
+    sim_run r = {.s = s, .t_end = t_end, .log = log, .st = st, .err = err, .errlen = errlen};
+    if (run_begin(&r, x0))
         return -1;
-    if (sp.on)
-        dyn_sim_sampler_fire(&sp, t); /* the first sample, at the start */
-    dyn_sim_modes_start(&c, t, x);
-    dyn_sim_system sys = {.n = c.n,
-                          .n_roots = DYN_N_ROOTS,
-                          .ctx = &c,
-                          .rhs = cb_field,
-                          .jac = cb_jac,
-                          .roots = cb_roots};
-    double t_stop = fmin(n_bp ? fmin(bp[0], t_end) : t_end, dyn_sim_sampler_next(&sp));
-    void *mem = ig->alloc(&sys, t, x, t_stop, s->rtol, s->atol, err, errlen);
-    if (!mem) {
-        dyn_sim_sampler_free(&sp);
-        return -1;
-    }
-    double g_prev[DYN_N_ROOTS], g_now[DYN_N_ROOTS], since[2] = {t, t};
-    const int none[2] = {0, 0};
-    track_stuck(&c, none, t, since, log, st);
-    st->status = DYN_SIM_OK;
-    long quick_events = 0;
-    double t_last_event = -1.0;
-    dyn_sim_modes_roots(&c, t, x, g_prev);
-    /* Samples on the grid of multiples of sample_dt in [t0, t_end), also when resuming at
-     * t0 > 0. */
-    int sampled = s->on_sample && s->sample_dt > 0.0;
-    long next_sample = sampled ? sample_index(t, s->sample_dt) : 0;
-    long end_sample = sampled ? sample_index(t_end, s->sample_dt) : 0;
-    if (sampled && next_sample < end_sample && (double)next_sample * s->sample_dt <= t) {
-        double u[2];
-        dyn_sim_modes_torque(&c, t, x, u);
-        s->on_sample(s->feedback_ctx, t, x, x + 4, u);
-        next_sample++;
-    }
     long n_steps = 0, max_steps = s->max_steps > 0 ? s->max_steps : 5000000;
-    while (t < t_end) {
-        if (s->stop && *s->stop) {
-            st->status = DYN_SIM_STOPPED;
-            break;
-        }
-        if (++n_steps > max_steps) {
-            st->status = DYN_SIM_LIMIT;
-            snprintf(err, errlen, "more than %ld steps by t = %g s", max_steps, t);
-            break;
-        }
-        int found[DYN_N_ROOTS];
-        int flag = ig->step(mem, t_end, &t, x, found);
-        if (flag < 0) {
-            st->status = DYN_SIM_SOLVER_ERROR;
-            snprintf(st->message, sizeof st->message, "%s", ig->message(mem));
-            snprintf(err, errlen, "%s step failed with flag %d at t = %g", ig->name, flag, t);
-            break;
-        }
-        emit_samples(&c, ig, mem, t, &next_sample, end_sample);
-        dyn_sim_sampler_tap(&sp, ig, mem, t);
-        dyn_sim_modes_roots(&c, t, x, g_now);
-        for (int i = 0; i < 2; i++) {
-            if (c.stuck[i] && s->max_stuck > 0.0 && t - since[i] > s->max_stuck) {
-                st->status = DYN_SIM_SLIDING;
-                snprintf(err, errlen, "leg %d stuck since t = %g s", i + 1, since[i]);
-            }
-        }
-        if (st->status != DYN_SIM_OK)
-            break;
-        int at_bp = flag == DYN_STEP_STOP && next_bp < n_bp && t >= bp[next_bp];
-        int at_sample = flag == DYN_STEP_STOP && t >= dyn_sim_sampler_next(&sp);
-        if (at_bp || at_sample) {
-            /* A breakpoint of the disturbance (switch it) or a controller sample (its torque
-             * held from here): start afresh. */
-            if (at_bp) {
-                c.dist_on = !c.dist_on;
-                next_bp++;
-            }
-            if (at_sample)
-                dyn_sim_sampler_fire(&sp, t);
-            t_stop =
-                fmin(next_bp < n_bp ? fmin(bp[next_bp], t_end) : t_end, dyn_sim_sampler_next(&sp));
-            if (ig->reinit(mem, t, x, err, errlen) || ig->set_stop(mem, t_stop, err, errlen)) {
-                st->status = DYN_SIM_SOLVER_ERROR;
-                break;
-            }
-            dyn_sim_modes_roots(&c, t, x, g_prev);
-            continue;
-        }
-        if (flag != DYN_STEP_ROOT) {
-            /* A contact root that changed sign inside a step would be a straddled kink. */
-            for (int r = 0; r < DYN_ROOT_GAIT; r++)
-                if (g_prev[r] * g_now[r] < 0.0)
-                    st->max_straddle = fmax(st->max_straddle, fabs(g_now[r]));
-            memcpy(g_prev, g_now, sizeof g_now);
-            continue;
-        }
-        st->events++;
-        if (log && found[DYN_ROOT_GAIT] > 0)
-            log_crossing(log, c.n, t, x);
-        if (log && found[DYN_ROOT_V] && !c.stuck[0])
-            dyn_sim_append(&log->turn_q1, &log->n_turns, &log->cap_turns, x[0]);
-        int restart = 0;
-        if (found[DYN_ROOT_CTRL] && s->on_ctrl_root) {
-            s->on_ctrl_root(s->feedback_ctx, t, x, x + 4, found[DYN_ROOT_CTRL]);
-            restart = 1; /* the feedback may have jumped */
-        }
-        if (dyn_sim_modes_contact_event(&c, found)) {
-            const int was[2] = {c.stuck[0], c.stuck[1]};
-            dyn_sim_modes_update(&c, t, x, found);
-            track_stuck(&c, was, t, since, log, st);
-            /* Events piling up at one instant: a mode that chatters. */
-            quick_events = (t - t_last_event < 1e-9) ? quick_events + 1 : 0;
-            t_last_event = t;
-            if (quick_events > 50)
-                st->status = DYN_SIM_SLIDING;
-            restart = 1;
-        }
-        if (st->status != DYN_SIM_OK)
-            break;
-        if (s->max_events > 0 && st->events > s->max_events) {
-            st->status = DYN_SIM_LIMIT;
-            break;
-        }
-        if (!restart) {
-            memcpy(g_prev, g_now, sizeof g_now);
-            continue;
-        }
-        if (ig->reinit(mem, t, x, err, errlen)) {
-            st->status = DYN_SIM_SOLVER_ERROR;
-            break;
-        }
-        dyn_sim_modes_roots(&c, t, x, g_prev);
-    }
-    const int at_end[2] = {c.stuck[0], c.stuck[1]};
-    c.stuck[0] = c.stuck[1] = 0;
-    track_stuck(&c, at_end, t, since, log, st);
-    st->t_end = t;
-    memcpy(st->x_end, x, 4 * sizeof *x);
-    memcpy(st->xc_end, x + 4, (size_t)s->n_ctrl * sizeof *x);
-    ig->counters(mem, &st->steps, &st->rejected, &st->rhs_evals, &st->jac_evals);
-    ig->free(mem);
-    dyn_sim_sampler_free(&sp);
+    while (r.t < t_end && !run_step(&r, &n_steps, max_steps))
+        ;
+    run_end(&r);
     return 0;
 }
