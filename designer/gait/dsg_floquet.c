@@ -42,63 +42,65 @@ static dyn_monodromy_options options(void)
     return dyn_monodromy_options_default();
 }
 
-int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,
-                     dsg_floquet *fl)
+/* A loop's orbit setup: the gait's plant under a feedback, integrated by ORBIT_INTEGRATOR. */
+static dyn_sim_setup orbit_setup(const dsg_config *cfg, const dsg_gait *g, dyn_feedback_fn fb,
+                                 void *ctx, const dyn_monodromy_options *o)
 {
-    const dsg_gait *g = &cfg->gaits[gi];
-    memset(fl, 0, sizeof *fl);
-    fl->gait = res;
-    dyn_monodromy_options o = options();
-    char err[256];
-    double T = res->T_opt;
+    return (dyn_sim_setup){.model = &g->model,
+                           .contact = &g->contact,
+                           .feedback = fb,
+                           .feedback_ctx = ctx,
+                           .integrator = ORBIT_INTEGRATOR,
+                           .rtol = o->rtol,
+                           .atol = o->atol,
+                           .max_events = 100000,
+                           .stop = cfg->stop};
+}
 
-    /* Open loop: the cycle from an eighth of the period, away from every event (the gait
-     * starts at a turning point on the contact boundary). */
+/* Open loop: the cycle from an eighth of the period, away from every event (the gait starts
+ * at a turning point on the contact boundary). x: scratch state. */
+static int open_loop(const dsg_config *cfg, const dsg_gait *g, const ocp_result *res,
+                     dsg_floquet *fl, double *x, char *err, size_t errlen)
+{
+    double T = res->T_opt, u[2];
     fl->t0 = T / 8.0;
-    fl->setup[DSG_FLOQUET_FF] = (dyn_sim_setup){.model = &g->model,
-                                                .contact = &g->contact,
-                                                .feedback = feed_forward,
-                                                .feedback_ctx = fl,
-                                                .integrator = ORBIT_INTEGRATOR,
-                                                .rtol = o.rtol,
-                                                .atol = o.atol,
-                                                .max_events = 100000,
-                                                .stop = cfg->stop};
-    double x[DYN_SIM_NX] = {0}, u[2];
+    fl->setup[DSG_FLOQUET_FF] = orbit_setup(cfg, g, feed_forward, fl, &fl->options[0]);
     ocp_sample(res, fl->t0, x, u);
-    fl->options[DSG_FLOQUET_FF] = fl->options[DSG_FLOQUET_NL] = o;
     int st =
         dyn_floquet_orbit(&fl->setup[DSG_FLOQUET_FF], x, T, 0, NULL, &fl->options[DSG_FLOQUET_FF],
-                          &fl->cycle[DSG_FLOQUET_FF], err, sizeof err);
+                          &fl->cycle[DSG_FLOQUET_FF], err, errlen);
     fl->ran[DSG_FLOQUET_FF] = st == 0;
+    return st;
+}
 
-    /* The natural oscillation, its gain held where the amplitude loop left it. */
+/* The natural oscillation, its gain held where the amplitude loop left it. */
+static int natural_loop(const dsg_config *cfg, const dsg_gait *g, const dsg_row *row,
+                        dsg_floquet *fl, double *x, char *err, size_t errlen)
+{
     dyn_sim_status ns =
         dyn_natural_steady(&g->model, &g->contact, row->mode_ql, row->omega_ql, &fl->natural, x);
-    if (ns == DYN_SIM_OK && isfinite(row->omega_nl)) {
-        fl->setup[DSG_FLOQUET_NL] = (dyn_sim_setup){.model = &g->model,
-                                                    .contact = &g->contact,
-                                                    .feedback = dyn_natural_feedback,
-                                                    .feedback_ctx = &fl->natural,
-                                                    .integrator = ORBIT_INTEGRATOR,
-                                                    .rtol = o.rtol,
-                                                    .atol = o.atol,
-                                                    .max_events = 100000,
-                                                    .stop = cfg->stop};
-        st |= dyn_floquet_orbit(&fl->setup[DSG_FLOQUET_NL], x, 2.0 * M_PI / row->omega_nl, 1, NULL,
-                                &fl->options[DSG_FLOQUET_NL], &fl->cycle[DSG_FLOQUET_NL], err,
-                                sizeof err);
-        fl->ran[DSG_FLOQUET_NL] = 1;
-    }
+    if (ns != DYN_SIM_OK || !isfinite(row->omega_nl))
+        return 0;
+    fl->setup[DSG_FLOQUET_NL] =
+        orbit_setup(cfg, g, dyn_natural_feedback, &fl->natural, &fl->options[DSG_FLOQUET_NL]);
+    fl->ran[DSG_FLOQUET_NL] = 1;
+    return dyn_floquet_orbit(&fl->setup[DSG_FLOQUET_NL], x, 2.0 * M_PI / row->omega_nl, 1, NULL,
+                             &fl->options[DSG_FLOQUET_NL], &fl->cycle[DSG_FLOQUET_NL], err, errlen);
+}
 
-    /* The entrainment loop, settled from the gait's start: state, phase, frequency. */
-    if (dsg_reference_init(&fl->reference, res, err, sizeof err)) {
-        snprintf(row->status, sizeof row->status, "floquet:setup_failed");
-        return 1;
-    }
+/* The entrainment loop, settled from the gait's start: state, phase, frequency. Returns 0,
+ * 1 when its orbit could not be set up, -1 without a reference. */
+static int track_loop(const dsg_config *cfg, int gi, const ocp_result *res, const dsg_row *row,
+                      dsg_floquet *fl, double *x, char *err, size_t errlen)
+{
+    const dsg_gait *g = &cfg->gaits[gi];
+    double T = res->T_opt, u[2];
+    if (dsg_reference_init(&fl->reference, res, err, errlen))
+        return -1;
     dsg_tracker(cfg, gi, row, &fl->reference, &fl->tracker);
     dyn_sim_setup *ts = &fl->setup[DSG_FLOQUET_TRACK];
     dyn_track_setup(&fl->tracker, &g->model, &g->contact, &fl->loop, ts);
+    dyn_monodromy_options o = options();
     ts->integrator = ORBIT_INTEGRATOR;
     ts->stop = cfg->stop;
     ts->rtol = o.rtol;
@@ -113,27 +115,35 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
     dyn_sim_setup settle = *ts;
     settle.integrator = dyn_sim_default_integrator();
     dyn_sim_stats sst;
-    if (dyn_simulate(&settle, x, 20.5 * T, NULL, &sst, err, sizeof err) == 0 &&
-        sst.status == DYN_SIM_OK) {
-        memcpy(x, sst.x_end, 4 * sizeof *x);
-        memcpy(x + 4, sst.xc_end, 2 * sizeof *x);
-        /* The phase within its cycle: finite differences in it stay small. */
-        x[4] = fmod(x[4], 2.0 * M_PI);
-        fl->shift[DSG_FLOQUET_TRACK][4] = 2.0 * M_PI;
-        dyn_monodromy_options *ot = &fl->options[DSG_FLOQUET_TRACK];
-        *ot = o;
-        ot->ctrl_root_jumps = 1;
-        /* Held to the state's tolerance the sensitivities, not the state, would set the
-         * steps; looser, the monodromy stays within what test_floquet asks (README). */
-        ot->sens_tol = TRACK_SENS_TOL;
-        st |= dyn_floquet_orbit(ts, x, T, 1, fl->shift[DSG_FLOQUET_TRACK], ot,
-                                &fl->cycle[DSG_FLOQUET_TRACK], err, sizeof err);
-        fl->ran[DSG_FLOQUET_TRACK] = 1;
-    }
-    if (st) {
-        snprintf(row->status, sizeof row->status, "floquet:setup_failed");
-        return 1;
-    }
+    if (dyn_simulate(&settle, x, 20.5 * T, NULL, &sst, err, errlen) != 0 ||
+        sst.status != DYN_SIM_OK)
+        return 0;
+    memcpy(x, sst.x_end, 4 * sizeof *x);
+    memcpy(x + 4, sst.xc_end, 2 * sizeof *x);
+    /* The phase within its cycle: finite differences in it stay small. */
+    x[4] = fmod(x[4], 2.0 * M_PI);
+    fl->shift[DSG_FLOQUET_TRACK][4] = 2.0 * M_PI;
+    dyn_monodromy_options *ot = &fl->options[DSG_FLOQUET_TRACK];
+    *ot = o;
+    ot->ctrl_root_jumps = 1;
+    /* Held to the state's tolerance the sensitivities, not the state, would set the steps;
+     * looser, the monodromy stays within what test_floquet asks (README). */
+    ot->sens_tol = TRACK_SENS_TOL;
+    fl->ran[DSG_FLOQUET_TRACK] = 1;
+    return dyn_floquet_orbit(ts, x, T, 1, fl->shift[DSG_FLOQUET_TRACK], ot,
+                             &fl->cycle[DSG_FLOQUET_TRACK], err, errlen) != 0;
+}
+
+/* Appends cycle k's name to a ";"-separated list. */
+static void append_name(char *buf, size_t len, int k)
+{
+    size_t at = strlen(buf);
+    snprintf(buf + at, len - at, "%s%s", at ? ";" : "", dsg_floquet_cycle_names[k]);
+}
+
+/* The row's Floquet columns from the cycles that ran. */
+static void floquet_row(const dsg_floquet *fl, dsg_row *row)
+{
     double *col[DSG_FLOQUET_CYCLES] = {&row->floquet_ff_max, &row->floquet_nl_max,
                                        &row->floquet_track_max};
     row->floquet_unstable[0] = '\0';
@@ -147,18 +157,31 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
         double size = 0.0;
         for (int j = 0; j < 4; j++)
             size = fmax(size, fabs(c->x0[j]));
-        if (!(c->residual <= ORBIT_RESIDUAL_MAX * size)) {
-            size_t len = strlen(row->floquet_no_orbit);
-            snprintf(row->floquet_no_orbit + len, sizeof row->floquet_no_orbit - len, "%s%s",
-                     len ? ";" : "", dsg_floquet_cycle_names[k]);
-        }
+        if (!(c->residual <= ORBIT_RESIDUAL_MAX * size))
+            append_name(row->floquet_no_orbit, sizeof row->floquet_no_orbit, k);
         /* On or outside the unit circle: said in the row, never hidden. */
-        if (c->max_modulus >= 1.0 - UNIT_CIRCLE_TOL) {
-            size_t len = strlen(row->floquet_unstable);
-            snprintf(row->floquet_unstable + len, sizeof row->floquet_unstable - len, "%s%s",
-                     len ? ";" : "", dsg_floquet_cycle_names[k]);
-        }
+        if (c->max_modulus >= 1.0 - UNIT_CIRCLE_TOL)
+            append_name(row->floquet_unstable, sizeof row->floquet_unstable, k);
     }
+}
+
+int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,
+                     dsg_floquet *fl)
+{
+    const dsg_gait *g = &cfg->gaits[gi];
+    memset(fl, 0, sizeof *fl);
+    fl->gait = res;
+    fl->options[DSG_FLOQUET_FF] = fl->options[DSG_FLOQUET_NL] = options();
+    char err[256];
+    double x[DYN_SIM_NX] = {0};
+    int st = open_loop(cfg, g, res, fl, x, err, sizeof err);
+    st |= natural_loop(cfg, g, row, fl, x, err, sizeof err);
+    int tr = track_loop(cfg, gi, res, row, fl, x, err, sizeof err);
+    if (tr < 0 || st || tr) {
+        snprintf(row->status, sizeof row->status, "floquet:setup_failed");
+        return 1;
+    }
+    floquet_row(fl, row);
     return 0;
 }
 

@@ -179,6 +179,73 @@ int dsg_track_settles(const dsg_config *cfg, int gi, const ocp_result *res, cons
     return ok;
 }
 
+/* Push: a torque impulse on leg 1 at the start of a settled cycle (t_push), resumed from the
+ * start scenario's state there (the integrator restarts at the push in either case). */
+static void push_scenario(const dyn_tracker *tr, const dyn_track_scenario *sc,
+                          const dyn_track_run *start, double t_push, double T, double alpha,
+                          dsg_row *row)
+{
+    dyn_track_scenario ps = *sc;
+    const double *xs = start->cycle_state[PUSH_AT_CYCLE];
+    memcpy(ps.x0, xs, sizeof ps.x0);
+    ps.psi0 = xs[4];
+    ps.omega0 = xs[5];
+    ps.t0 = t_push;
+    ps.push_t0 = t_push;
+    ps.push_t1 = t_push + PUSH_DURATION;
+    ps.push_u[0] = PUSH_TORQUE;
+    ps.t_end = t_push + PUSH_CYCLES * T;
+    dyn_track_run run;
+    char err[256];
+    if (dyn_track_simulate(tr, &ps, &run, err, sizeof err) != 0)
+        return;
+    if (run.stats.status == DYN_SIM_OK) {
+        double t_rec;
+        dyn_track_recovery(&run, t_push, SETTLE_ERR * alpha, &t_rec, &row->track_push_err_peak);
+        row->track_push_cycles = t_rec / T;
+    } else {
+        dsg_sim_status(row->track_status, sizeof row->track_status, "push:", run.stats.status,
+                       run.stats.message);
+    }
+    dyn_track_run_free(&run);
+}
+
+/* Mismatch: the plant's contact force +20 % and its damping doubled; the controller
+ * (reference, feed-forward, gains) unchanged. */
+static void mismatch_scenario(const dyn_tracker *tr, const dyn_track_scenario *sc,
+                              const dsg_gait *g, dsg_row *row)
+{
+    const dyn_contact *c = &g->contact;
+    double alpha = c->alpha;
+    char err[256];
+    dyn_model plant = g->model;
+    plant.mu *= 2.0;
+    dyn_contact pc = *c;
+    int ok = 0;
+    if (c->type == DYN_GAIT_WALKING)
+        ok = dyn_contact_walking(alpha, 1.2 * c->F_max, c->gamma, c->leg_length, &pc, err,
+                                 sizeof err);
+    else if (c->type == DYN_GAIT_JOGGING)
+        ok = dyn_contact_jogging(alpha, c->delta, 1.2 * c->gamma, c->leg_length, &pc, err,
+                                 sizeof err);
+    dyn_track_scenario ms = *sc;
+    ms.plant = &plant;
+    ms.contact = &pc;
+    dyn_track_run run;
+    if (ok != 0 || dyn_track_simulate(tr, &ms, &run, err, sizeof err) != 0)
+        return;
+    if (run.stats.status == DYN_SIM_OK) {
+        dyn_track_tail(&run, TRACK_TAIL, &row->track_mis_period, &row->track_mis_err_rms,
+                       &row->track_mis_effort_rms);
+        if (!(period_spread(&run, TRACK_TAIL, row->track_mis_period) < STEADY_SPREAD))
+            snprintf(row->track_status, sizeof row->track_status, "mismatch:unsteady");
+    } else {
+        dsg_sim_status(row->track_status, sizeof row->track_status, "mismatch:", run.stats.status,
+                       run.stats.message);
+    }
+    dyn_track_run_free(&run);
+}
+
 /* The scenarios of dsg_track_gait with the tracker tr of the solved gait res, sampled as sm
  * (NULL: the continuous controller). */
 static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
@@ -186,14 +253,11 @@ static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
                            dyn_track_run *start)
 {
     const dsg_gait *g = &cfg->gaits[gi];
-    const dyn_contact *c = &g->contact;
-    double alpha = c->alpha, T = res->T_opt;
+    double alpha = g->contact.alpha, T = res->T_opt;
     dyn_tracker tr = *trp;
     char err[256];
-
     dyn_track_scenario sc = dsg_track_start_scenario(cfg, gi, res, row);
     sc.sampling = sm;
-    dyn_track_run run;
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);
     memset(start, 0, sizeof *start);
@@ -220,62 +284,9 @@ static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
     row->track_settle_cycles = dyn_track_settled_from(start, 0, SETTLE_ERR * alpha);
     if (row->track_settle_cycles < 0)
         snprintf(row->track_status, sizeof row->track_status, "unsettled");
-    double t_push = start->n_cycles > PUSH_AT_CYCLE ? start->cycle_start[PUSH_AT_CYCLE] : NAN;
-
-    /* Push: a torque impulse on leg 1 at the start of a settled cycle, resumed from the start
-     * scenario's state there (the integrator restarts at the push in either case). */
-    if (isfinite(t_push)) {
-        dyn_track_scenario ps = sc;
-        const double *xs = start->cycle_state[PUSH_AT_CYCLE];
-        memcpy(ps.x0, xs, sizeof ps.x0);
-        ps.psi0 = xs[4];
-        ps.omega0 = xs[5];
-        ps.t0 = t_push;
-        ps.push_t0 = t_push;
-        ps.push_t1 = t_push + PUSH_DURATION;
-        ps.push_u[0] = PUSH_TORQUE;
-        ps.t_end = t_push + PUSH_CYCLES * T;
-        if (dyn_track_simulate(&tr, &ps, &run, err, sizeof err) == 0) {
-            if (run.stats.status == DYN_SIM_OK) {
-                double t_rec;
-                dyn_track_recovery(&run, t_push, SETTLE_ERR * alpha, &t_rec,
-                                   &row->track_push_err_peak);
-                row->track_push_cycles = t_rec / T;
-            } else {
-                dsg_sim_status(row->track_status, sizeof row->track_status,
-                               "push:", run.stats.status, run.stats.message);
-            }
-            dyn_track_run_free(&run);
-        }
-    }
-
-    /* Mismatch: the plant's contact force +20 % and its damping doubled; the controller
-     * (reference, feed-forward, gains) unchanged. */
-    dyn_model plant = g->model;
-    plant.mu *= 2.0;
-    dyn_contact pc = *c;
-    int ok = 0;
-    if (c->type == DYN_GAIT_WALKING)
-        ok = dyn_contact_walking(alpha, 1.2 * c->F_max, c->gamma, c->leg_length, &pc, err,
-                                 sizeof err);
-    else if (c->type == DYN_GAIT_JOGGING)
-        ok = dyn_contact_jogging(alpha, c->delta, 1.2 * c->gamma, c->leg_length, &pc, err,
-                                 sizeof err);
-    dyn_track_scenario ms = sc;
-    ms.plant = &plant;
-    ms.contact = &pc;
-    if (ok == 0 && dyn_track_simulate(&tr, &ms, &run, err, sizeof err) == 0) {
-        if (run.stats.status == DYN_SIM_OK) {
-            dyn_track_tail(&run, TRACK_TAIL, &row->track_mis_period, &row->track_mis_err_rms,
-                           &row->track_mis_effort_rms);
-            if (!(period_spread(&run, TRACK_TAIL, row->track_mis_period) < STEADY_SPREAD))
-                snprintf(row->track_status, sizeof row->track_status, "mismatch:unsteady");
-        } else {
-            dsg_sim_status(row->track_status, sizeof row->track_status,
-                           "mismatch:", run.stats.status, run.stats.message);
-        }
-        dyn_track_run_free(&run);
-    }
+    if (start->n_cycles > PUSH_AT_CYCLE)
+        push_scenario(&tr, &sc, start, start->cycle_start[PUSH_AT_CYCLE], T, alpha, row);
+    mismatch_scenario(&tr, &sc, g, row);
     return 0;
 }
 

@@ -327,15 +327,14 @@ void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_co
                          .max_events = 1000000};
 }
 
-int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_track_run *run,
-                       char *err, size_t errlen)
+/* The run's sample arrays, sized up front: the sampler never allocates. */
+static int run_alloc(const dyn_track_scenario *sc, dyn_track_run *run, char *err, size_t errlen)
 {
     memset(run, 0, sizeof *run);
     if (!(sc->sample_dt > 0.0) || !(sc->t_end > sc->t0)) {
         snprintf(err, errlen, "tracking needs a positive duration and sample spacing");
         return -1;
     }
-    /* Sized up front: the sampler never allocates. */
     run->cap_samples = (int)((sc->t_end - sc->t0) / sc->sample_dt) + 3;
     run->samples = malloc((size_t)run->cap_samples * DYN_TRACK_COLS * sizeof *run->samples);
     run->sq_err = malloc((size_t)run->cap_samples * sizeof *run->sq_err);
@@ -345,6 +344,82 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
         snprintf(err, errlen, "out of memory for %d tracking samples", run->cap_samples);
         return -1;
     }
+    return 0;
+}
+
+/* The closed loop of scenario sc as a simulation setup (c: its callbacks' context). */
+static dyn_sim_setup scenario_setup(const dyn_track_scenario *sc, track_ctx *c, int held_half)
+{
+    double rtol = sc->rtol > 0.0 ? sc->rtol : DYN_TRACK_RTOL;
+    return (dyn_sim_setup){
+        .model = sc->plant,
+        .contact = sc->contact,
+        .feedback = track_feedback,
+        .feedback_ctx = c,
+        .n_ctrl = N_XC,
+        .ctrl = track_oscillator,
+        .ctrl_x0 = {sc->psi0, sc->omega0},
+        /* A reference by half cycles: held between the events at its jumps. */
+        .ctrl_root = held_half ? dyn_track_ref_root : NULL,
+        .on_ctrl_root = held_half ? dyn_track_ref_restart : NULL,
+        .dist_t0 = sc->push_t0,
+        .dist_t1 = sc->push_t1,
+        .dist_u = {sc->push_u[0], sc->push_u[1]},
+        .sample_dt = sc->sample_dt,
+        .on_sample = track_sample,
+        .integrator = sc->integrator,
+        .stop = sc->stop,
+        .t0 = sc->t0,
+        .max_stuck = sc->max_stuck,
+        .rtol = rtol,
+        .atol = 1e-2 * rtol,
+        .max_events = 1000000,
+        /* About 1 100 steps a cycle on the built-in gaits (bench): twenty times that is a
+         * motion that chatters, not a gait. */
+        .max_steps = 20000L * (long)((sc->t_end - sc->t0) / (100.0 * sc->sample_dt) + 1.0)};
+}
+
+/* The cycles between increasing crossings of q1 - q2 (the log's) with their period, RMS
+ * error and RMS torque; samples are uniform in time, so their mean is the time average. */
+static int harvest_cycles(const dyn_sim_log *log, dyn_track_run *run, char *err, size_t errlen)
+{
+    int nc = log->n_crossings > 1 ? log->n_crossings - 1 : 0;
+    run->cycle_start = malloc((size_t)(nc + 1) * sizeof(double));
+    run->period = malloc((size_t)(nc + 1) * sizeof(double));
+    run->err_rms = malloc((size_t)(nc + 1) * sizeof(double));
+    run->effort_rms = malloc((size_t)(nc + 1) * sizeof(double));
+    run->cycle_state = malloc((size_t)(nc + 1) * sizeof *run->cycle_state);
+    if (!run->cycle_start || !run->period || !run->err_rms || !run->effort_rms ||
+        !run->cycle_state) {
+        snprintf(err, errlen, "out of memory for %d cycles", nc);
+        return -1;
+    }
+    int j = 0;
+    for (int k = 0; k < nc; k++) {
+        double a = log->crossings[k], b = log->crossings[k + 1], se = 0.0, su = 0.0;
+        int n = 0;
+        while (j < run->n_samples && run->samples[(size_t)j * DYN_TRACK_COLS] < a)
+            j++;
+        for (; j < run->n_samples && run->samples[(size_t)j * DYN_TRACK_COLS] < b; j++, n++) {
+            se += run->sq_err[j];
+            su += run->sq_u[j];
+        }
+        run->cycle_start[k] = a;
+        memcpy(run->cycle_state[k], log->crossing_x + (size_t)k * DYN_SIM_NX,
+               sizeof run->cycle_state[k]);
+        run->period[k] = b - a;
+        run->err_rms[k] = n ? sqrt(se / n) : NAN;
+        run->effort_rms[k] = n ? sqrt(su / n) : NAN;
+    }
+    run->n_cycles = nc;
+    return 0;
+}
+
+int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_track_run *run,
+                       char *err, size_t errlen)
+{
+    if (run_alloc(sc, run, err, errlen))
+        return -1;
     /* Sampled, the phase is the runtime's, which holds no half cycle. */
     dyn_ref_half_fn ref_half = sc->sampling ? NULL : tr->ref_half;
     ref_cache cache = {.ref = tr->ref,
@@ -359,77 +434,19 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                    .run = run,
                    .ref_half = ref_half ? &cache.half : NULL,
                    .effort_norm = dyn_track_effort_norm(tr)};
-    dyn_sim_setup s = {.model = sc->plant,
-                       .contact = sc->contact,
-                       .feedback = track_feedback,
-                       .feedback_ctx = &c,
-                       .n_ctrl = N_XC,
-                       .ctrl = track_oscillator,
-                       .ctrl_x0 = {sc->psi0, sc->omega0},
-                       /* A reference by half cycles: held between the events at its jumps. */
-                       .ctrl_root = ref_half ? dyn_track_ref_root : NULL,
-                       .on_ctrl_root = ref_half ? dyn_track_ref_restart : NULL,
-                       .dist_t0 = sc->push_t0,
-                       .dist_t1 = sc->push_t1,
-                       .dist_u = {sc->push_u[0], sc->push_u[1]},
-                       .sample_dt = sc->sample_dt,
-                       .on_sample = track_sample,
-                       .integrator = sc->integrator,
-                       .stop = sc->stop,
-                       .t0 = sc->t0,
-                       .max_stuck = sc->max_stuck,
-                       .rtol = sc->rtol > 0.0 ? sc->rtol : DYN_TRACK_RTOL,
-                       .atol = 1e-2 * (sc->rtol > 0.0 ? sc->rtol : DYN_TRACK_RTOL),
-                       .max_events = 1000000,
-                       /* About 1 100 steps a cycle on the built-in gaits (bench): twenty
-                        * times that is a motion that chatters, not a gait. */
-                       .max_steps =
-                           20000L * (long)((sc->t_end - sc->t0) / (100.0 * sc->sample_dt) + 1.0)};
+    dyn_sim_setup s = scenario_setup(sc, &c, ref_half != NULL);
     if (sc->sampling && dyn_track_sampled_setup(&c, sc, &s, err, errlen)) {
         dyn_track_run_free(run);
         return -1;
     }
     dyn_sim_log log = {0};
-    if (dyn_simulate(&s, sc->x0, sc->t_end, &log, &run->stats, err, errlen)) {
-        dyn_sim_log_free(&log);
-        dyn_track_run_free(run);
-        return -1;
-    }
-    int nc = log.n_crossings > 1 ? log.n_crossings - 1 : 0;
-    run->cycle_start = malloc((size_t)(nc + 1) * sizeof(double));
-    run->period = malloc((size_t)(nc + 1) * sizeof(double));
-    run->err_rms = malloc((size_t)(nc + 1) * sizeof(double));
-    run->effort_rms = malloc((size_t)(nc + 1) * sizeof(double));
-    run->cycle_state = malloc((size_t)(nc + 1) * sizeof *run->cycle_state);
-    if (!run->cycle_start || !run->period || !run->err_rms || !run->effort_rms ||
-        !run->cycle_state) {
-        dyn_sim_log_free(&log);
-        dyn_track_run_free(run);
-        snprintf(err, errlen, "out of memory for %d cycles", nc);
-        return -1;
-    }
-    /* Cycles between increasing crossings of q1 - q2; samples are uniform in time, so
-     * their mean is the time average. */
-    int j = 0;
-    for (int k = 0; k < nc; k++) {
-        double a = log.crossings[k], b = log.crossings[k + 1], se = 0.0, su = 0.0;
-        int n = 0;
-        while (j < run->n_samples && run->samples[(size_t)j * DYN_TRACK_COLS] < a)
-            j++;
-        for (; j < run->n_samples && run->samples[(size_t)j * DYN_TRACK_COLS] < b; j++, n++) {
-            se += run->sq_err[j];
-            su += run->sq_u[j];
-        }
-        run->cycle_start[k] = a;
-        memcpy(run->cycle_state[k], log.crossing_x + (size_t)k * DYN_SIM_NX,
-               sizeof run->cycle_state[k]);
-        run->period[k] = b - a;
-        run->err_rms[k] = n ? sqrt(se / n) : NAN;
-        run->effort_rms[k] = n ? sqrt(su / n) : NAN;
-    }
-    run->n_cycles = nc;
+    int st = dyn_simulate(&s, sc->x0, sc->t_end, &log, &run->stats, err, errlen);
+    if (st == 0)
+        st = harvest_cycles(&log, run, err, errlen);
     dyn_sim_log_free(&log);
-    return 0;
+    if (st)
+        dyn_track_run_free(run);
+    return st;
 }
 
 int dyn_track_settled_from(const dyn_track_run *run, int from, double err_tol)
