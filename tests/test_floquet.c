@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <cmocka.h>
 
@@ -583,10 +584,41 @@ static void test_sliding_sensitivities_match_fd(void **state)
     assert_true(d0 > 10.0 * FD_AGREE);
 }
 
+/* A solver error of the monodromy's CVODES (here a negative tolerance) is returned with
+ * its message and SUNDIALS' own text kept in the stats: nothing reaches stderr. */
+static void test_monodromy_solver_errors_stay_off_stderr(void **state)
+{
+    (void)state;
+    sliding_case k;
+    sliding_setup(&k);
+    dyn_monodromy_options o = dyn_monodromy_options_default();
+    o.rtol = -1.0;
+    double M[16];
+    char err[256] = "";
+    dyn_sim_stats st;
+    fflush(stderr);
+    FILE *cap = tmpfile();
+    assert_non_null(cap);
+    int saved = dup(fileno(stderr));
+    dup2(fileno(cap), fileno(stderr));
+    int rc = dyn_monodromy(&k.s, k.x0, k.T, &o, M, NULL, &st, err, sizeof err);
+    fflush(stderr);
+    dup2(saved, fileno(stderr));
+    close(saved);
+    long written = ftell(cap);
+    fclose(cap);
+    printf("           rc %d, message '%s', %ld bytes to stderr\n", rc, err, written);
+    assert_int_equal(rc, -1);
+    assert_non_null(strstr(err, "CVodeSStolerances"));
+    assert_int_equal(written, 0);
+}
+
 int main(void)
 {
-    const struct CMUnitTest unit[] = {cmocka_unit_test(test_saltation_matrix_of_a_jump),
-                                      cmocka_unit_test(test_sliding_sensitivities_match_fd)};
+    const struct CMUnitTest unit[] = {
+        cmocka_unit_test(test_saltation_matrix_of_a_jump),
+        cmocka_unit_test(test_sliding_sensitivities_match_fd),
+        cmocka_unit_test(test_monodromy_solver_errors_stay_off_stderr)};
     const struct CMUnitTest free_tests[] = {
         cmocka_unit_test(test_free_open_loop_multipliers_are_exp_lambda_T),
         cmocka_unit_test(test_free_sensitivities_match_fd)};

@@ -202,6 +202,243 @@ static void cross_ctrl_event(sens_ctx *c, double t, const double *x, int saltati
     apply(n, S, yS);
 }
 
+/* One monodromy as it runs: the loop, CVODES with its sensitivities, the clocks and the
+ * counters summed over re-initialisations. */
+typedef struct {
+    sens_ctx c;
+    const dyn_sim_setup *s;
+    const dyn_monodromy_options *o;
+    int n;
+    double T, t_final, t;
+    SUNContext ctx;
+    N_Vector y, *yS;
+    SUNMatrix A;
+    SUNLinearSolver LS;
+    void *cv;
+    double bp[2]; /* the disturbance window's ends */
+    int n_bp, next_bp;
+    double stuck_since[2];
+    long steps, rhs, jac;
+    int on_section, sens_read;
+    char message[160]; /* SUNDIALS' text of its last error (its handler writes here) */
+} mono;
+
+static void mono_error(int code, const char *module, const char *function, char *msg, void *ud)
+{
+    (void)code;
+    (void)module;
+    mono *m = ud;
+    snprintf(m->message, sizeof m->message, "%s: %s", function, msg);
+}
+
+/* CVODES on the loop from x0, the sensitivities at the identity. Returns 0, or -1 with a
+ * message (what was allocated is released by mono_free). */
+static int mono_solver(mono *m, double *xs, char *err, size_t errlen)
+{
+    const dyn_monodromy_options *o = m->o;
+    int n = m->n;
+    if (dyn_sun_check(SUNContext_Create(NULL, &m->ctx), "SUNContext_Create", err, errlen))
+        return -1;
+    m->y = N_VNew_Serial(n, m->ctx);
+    m->yS = m->y ? N_VCloneVectorArray(n, m->y) : NULL;
+    m->A = SUNDenseMatrix(n, n, m->ctx);
+    m->LS = m->y && m->A ? SUNLinSol_Dense(m->y, m->A, m->ctx) : NULL;
+    m->cv = CVodeCreate(CV_BDF, m->ctx);
+    if (!m->y || !m->yS || !m->A || !m->LS || !m->cv) {
+        snprintf(err, errlen, "cannot allocate the CVODES solver");
+        return -1;
+    }
+    /* The sensitivities (unit initial states, so of size one) may take a looser tolerance
+     * than the state: the state's error sets the orbit's residual, theirs only the
+     * monodromy. */
+    double tol_s = o->sens_tol > 0.0 ? o->sens_tol : 1.0, atol_s[DYN_SIM_NX];
+    for (int k = 0; k < n; k++)
+        atol_s[k] = tol_s * o->atol;
+    dyn_sim_modes_start(&m->c.modes, 0.0, xs);
+    memcpy(N_VGetArrayPointer(m->y), xs, (size_t)n * sizeof *xs);
+    for (int k = 0; k < n; k++) {
+        N_VConst(0.0, m->yS[k]);
+        N_VGetArrayPointer(m->yS[k])[k] = 1.0;
+    }
+    void *cv = m->cv;
+    return dyn_sun_check(CVodeInit(cv, cb_rhs, 0.0, m->y), "CVodeInit", err, errlen) ||
+                   dyn_sun_check(CVodeSetErrHandlerFn(cv, mono_error, m), "CVodeSetErrHandlerFn",
+                                 err, errlen) ||
+                   dyn_sun_check(CVodeSStolerances(cv, o->rtol, o->atol), "CVodeSStolerances", err,
+                                 errlen) ||
+                   dyn_sun_check(CVodeSetUserData(cv, &m->c), "CVodeSetUserData", err, errlen) ||
+                   dyn_sun_check(CVodeSetLinearSolver(cv, m->LS, m->A), "CVodeSetLinearSolver", err,
+                                 errlen) ||
+                   dyn_sun_check(CVodeSetJacFn(cv, cb_jac), "CVodeSetJacFn", err, errlen) ||
+                   dyn_sun_check(CVodeRootInit(cv, DYN_N_ROOTS, cb_roots), "CVodeRootInit", err,
+                                 errlen) ||
+                   dyn_sun_check(CVodeSetNoInactiveRootWarn(cv), "CVodeSetNoInactiveRootWarn", err,
+                                 errlen) ||
+                   dyn_sun_check(CVodeSetStopTime(cv, m->t_final), "CVodeSetStopTime", err,
+                                 errlen) ||
+                   dyn_sun_check(CVodeSetMaxNumSteps(cv, 100000), "CVodeSetMaxNumSteps", err,
+                                 errlen) ||
+                   dyn_sun_check(CVodeSensInit(cv, n, CV_STAGGERED, cb_sens, m->yS),
+                                 "CVodeSensInit", err, errlen) ||
+                   dyn_sun_check(CVodeSensSStolerances(cv, tol_s * o->rtol, atol_s),
+                                 "CVodeSensSStolerances", err, errlen) ||
+                   dyn_sun_check(CVodeSetSensErrCon(cv, SUNTRUE), "CVodeSetSensErrCon", err, errlen)
+               ? -1
+               : 0;
+}
+
+/* The monodromy's set-up: the modes, the solver, the disturbance's breakpoints (the field
+ * jumps in time there; no saltation, the surface t = const does not depend on the state). */
+static int mono_create(mono *m, const dyn_sim_setup *s, const double *x0, double T,
+                       const dyn_monodromy_options *o, char *err, size_t errlen)
+{
+    *m = (mono){.s = s, .o = o, .T = T, .t_final = o->section ? 1.5 * T : T};
+    double xs[DYN_SIM_NX];
+    memcpy(xs, x0, (size_t)(4 + s->n_ctrl) * sizeof *x0);
+    dyn_sim_modes_init(&m->c.modes, s);
+    m->n = m->c.modes.n;
+    int rc = mono_solver(m, xs, err, errlen);
+    if (s->dist_t1 > s->dist_t0 && s->dist_t0 >= 0.0) {
+        if (s->dist_t0 > 0.0)
+            m->bp[m->n_bp++] = s->dist_t0;
+        else
+            m->c.modes.dist_on = 1;
+        m->bp[m->n_bp++] = s->dist_t1;
+    }
+    if (!rc && m->n_bp && m->bp[0] < m->t_final)
+        rc = dyn_sun_check(CVodeSetStopTime(m->cv, m->bp[0]), "CVodeSetStopTime", err, errlen);
+    return rc;
+}
+
+/* The solver's counters since its last re-initialisation, added to the totals. */
+static void mono_count(mono *m)
+{
+    long s1 = 0, r1 = 0, j1 = 0;
+    CVodeGetNumSteps(m->cv, &s1);
+    CVodeGetNumRhsEvals(m->cv, &r1);
+    CVodeGetNumJacEvals(m->cv, &j1);
+    m->steps += s1;
+    m->rhs += r1;
+    m->jac += j1;
+}
+
+/* Where the field jumped (found: the roots, all 0 at a breakpoint): the sensitivities
+ * carried across, the stuck time kept, the solver restarted. Returns 0 to go on, 1 when the
+ * loop ends (the section, or an error in st). */
+static int mono_jump(mono *m, const int *found, dyn_sim_stats *st, char *err, size_t errlen)
+{
+    if (CVodeGetSens(m->cv, &m->t, m->yS) < 0) {
+        st->status = DYN_SIM_SOLVER_ERROR;
+        return 1;
+    }
+    m->sens_read = m->on_section; /* the jump below is the last change */
+    double *x = N_VGetArrayPointer(m->y), t = m->t;
+    if (found[DYN_ROOT_CTRL] && m->o->ctrl_root_jumps)
+        cross_ctrl_event(&m->c, t, x, m->o->saltation, m->yS);
+    const int was[2] = {m->c.modes.stuck[0], m->c.modes.stuck[1]};
+    cross_event(&m->c, t, x, found, m->o->saltation, m->yS);
+    for (int i = 0; i < 2; i++) {
+        if (!was[i] && m->c.modes.stuck[i])
+            m->stuck_since[i] = t;
+        else if (was[i] && !m->c.modes.stuck[i])
+            st->stuck_time[i] += t - m->stuck_since[i];
+    }
+    if (m->on_section)
+        return 1;
+    mono_count(m);
+    if (dyn_sun_check(CVodeReInit(m->cv, t, m->y), "CVodeReInit", err, errlen) ||
+        dyn_sun_check(CVodeSensReInit(m->cv, CV_STAGGERED, m->yS), "CVodeSensReInit", err,
+                      errlen)) {
+        st->status = DYN_SIM_SOLVER_ERROR;
+        return 1;
+    }
+    return 0;
+}
+
+/* The period (or up to the section's return), event by event. */
+static void mono_loop(mono *m, dyn_sim_stats *st, char *err, size_t errlen)
+{
+    const dyn_sim_setup *s = m->s;
+    st->status = DYN_SIM_OK;
+    while (m->t < m->t_final && !m->on_section) {
+        if (s->stop && *s->stop) { /* a signal: checked at every event, tens of ms apart */
+            st->status = DYN_SIM_STOPPED;
+            return;
+        }
+        int flag = CVode(m->cv, m->t_final, m->y, &m->t, CV_NORMAL);
+        if (flag < 0) {
+            st->status = DYN_SIM_SOLVER_ERROR;
+            snprintf(st->message, sizeof st->message, "%s", m->message);
+            snprintf(err, errlen, "CVODES failed with flag %d at t = %g", flag, m->t);
+            return;
+        }
+        int found[DYN_N_ROOTS] = {0}, jump = 0;
+        if (flag == CV_TSTOP_RETURN && m->next_bp < m->n_bp && m->t >= m->bp[m->next_bp] &&
+            m->t < m->t_final) {
+            m->c.modes.dist_on = !m->c.modes.dist_on;
+            m->next_bp++;
+            double t_stop = m->next_bp < m->n_bp && m->bp[m->next_bp] < m->t_final
+                                ? m->bp[m->next_bp]
+                                : m->t_final;
+            if (dyn_sun_check(CVodeSetStopTime(m->cv, t_stop), "CVodeSetStopTime", err, errlen)) {
+                st->status = DYN_SIM_SOLVER_ERROR;
+                return;
+            }
+            jump = 1;
+        } else if (flag != CV_ROOT_RETURN) {
+            return;
+        } else {
+            CVodeGetRootInfo(m->cv, found);
+            st->events++;
+            jump = dyn_sim_modes_contact_event(&m->c.modes, found) ||
+                   (found[DYN_ROOT_CTRL] && m->o->ctrl_root_jumps);
+            m->on_section = m->o->section && found[DYN_ROOT_GAIT] > 0 && m->t > 0.5 * m->T;
+        }
+        if (jump && mono_jump(m, found, st, err, errlen))
+            return; /* a gait crossing alone: nothing jumps */
+    }
+}
+
+/* M (column k: the sensitivity to initial state k), the end state and the counters. */
+static void mono_harvest(mono *m, double *M, double *x_end, dyn_sim_stats *st)
+{
+    int n = m->n;
+    const double *x = N_VGetArrayPointer(m->y);
+    for (int k = 0; k < n; k++) {
+        const double *sk = N_VGetArrayPointer(m->yS[k]);
+        for (int r = 0; r < n; r++)
+            M[r * n + k] = sk[r];
+    }
+    if (x_end)
+        memcpy(x_end, x, (size_t)n * sizeof *x);
+    mono_count(m);
+    st->steps = m->steps;
+    st->rhs_evals = m->rhs;
+    st->jac_evals = m->jac;
+    st->t_end = m->t;
+    for (int i = 0; i < 2; i++)
+        if (m->c.modes.stuck[i])
+            st->stuck_time[i] += m->t - m->stuck_since[i];
+    memcpy(st->x_end, x, 4 * sizeof *x);
+    memcpy(st->xc_end, x + 4, (size_t)m->s->n_ctrl * sizeof *x);
+}
+
+static void mono_free(mono *m)
+{
+    if (m->cv)
+        CVodeFree(&m->cv);
+    if (m->LS)
+        SUNLinSolFree(m->LS);
+    if (m->A)
+        SUNMatDestroy(m->A);
+    if (m->yS)
+        N_VDestroyVectorArray(m->yS, m->n);
+    if (m->y)
+        N_VDestroy(m->y);
+    if (m->ctx)
+        SUNContext_Free(&m->ctx);
+}
+
 int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
                   const dyn_monodromy_options *o, double *M, double *x_end, dyn_sim_stats *st,
                   char *err, size_t errlen)
@@ -211,174 +448,17 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
         snprintf(err, errlen, "monodromy needs a valid loop and T > 0");
         return -1;
     }
-    sens_ctx c;
-    double xs[DYN_SIM_NX];
-    memcpy(xs, x0, (size_t)(4 + s->n_ctrl) * sizeof *x0);
-    dyn_sim_modes_init(&c.modes, s);
-    int n = c.modes.n;
-    double t_final = o->section ? 1.5 * T : T;
-    SUNContext ctx = NULL;
-    if (dyn_sun_check(SUNContext_Create(NULL, &ctx), "SUNContext_Create", err, errlen))
-        return -1;
-    N_Vector y = N_VNew_Serial(n, ctx);
-    N_Vector *yS = y ? N_VCloneVectorArray(n, y) : NULL;
-    SUNMatrix A = SUNDenseMatrix(n, n, ctx);
-    SUNLinearSolver LS = y && A ? SUNLinSol_Dense(y, A, ctx) : NULL;
-    void *cv = CVodeCreate(CV_BDF, ctx);
-    int rc = 0;
-    /* The sensitivities (unit initial states, so of size one) may take a looser tolerance
-     * than the state: the state's error sets the orbit's residual, theirs only the
-     * monodromy. */
-    double tol_s = o->sens_tol > 0.0 ? o->sens_tol : 1.0, atol_s[DYN_SIM_NX];
-    for (int k = 0; k < n; k++)
-        atol_s[k] = tol_s * o->atol;
-    if (!y || !yS || !A || !LS || !cv) {
-        snprintf(err, errlen, "cannot allocate the CVODES solver");
-        rc = -1;
-    }
+    mono m;
+    int rc = mono_create(&m, s, x0, T, o, err, errlen);
     if (!rc) {
-        dyn_sim_modes_start(&c.modes, 0.0, xs);
-        memcpy(N_VGetArrayPointer(y), xs, (size_t)n * sizeof *xs);
-        for (int k = 0; k < n; k++) {
-            N_VConst(0.0, yS[k]);
-            N_VGetArrayPointer(yS[k])[k] = 1.0;
-        }
-        rc =
-            dyn_sun_check(CVodeInit(cv, cb_rhs, 0.0, y), "CVodeInit", err, errlen) ||
-            dyn_sun_check(CVodeSStolerances(cv, o->rtol, o->atol), "CVodeSStolerances", err,
-                          errlen) ||
-            dyn_sun_check(CVodeSetUserData(cv, &c), "CVodeSetUserData", err, errlen) ||
-            dyn_sun_check(CVodeSetLinearSolver(cv, LS, A), "CVodeSetLinearSolver", err, errlen) ||
-            dyn_sun_check(CVodeSetJacFn(cv, cb_jac), "CVodeSetJacFn", err, errlen) ||
-            dyn_sun_check(CVodeRootInit(cv, DYN_N_ROOTS, cb_roots), "CVodeRootInit", err, errlen) ||
-            dyn_sun_check(CVodeSetNoInactiveRootWarn(cv), "CVodeSetNoInactiveRootWarn", err,
-                          errlen) ||
-            dyn_sun_check(CVodeSetStopTime(cv, t_final), "CVodeSetStopTime", err, errlen) ||
-            dyn_sun_check(CVodeSetMaxNumSteps(cv, 100000), "CVodeSetMaxNumSteps", err, errlen) ||
-            dyn_sun_check(CVodeSensInit(cv, n, CV_STAGGERED, cb_sens, yS), "CVodeSensInit", err,
-                          errlen) ||
-            dyn_sun_check(CVodeSensSStolerances(cv, tol_s * o->rtol, atol_s),
-                          "CVodeSensSStolerances", err, errlen) ||
-            dyn_sun_check(CVodeSetSensErrCon(cv, SUNTRUE), "CVodeSetSensErrCon", err, errlen);
-    }
-    /* The disturbance window's ends: the field jumps in time there (no saltation, the
-     * surface t = const does not depend on the state). */
-    double bp[2];
-    int n_bp = 0, next_bp = 0;
-    if (s->dist_t1 > s->dist_t0 && s->dist_t0 >= 0.0) {
-        if (s->dist_t0 > 0.0)
-            bp[n_bp++] = s->dist_t0;
-        else
-            c.modes.dist_on = 1;
-        bp[n_bp++] = s->dist_t1;
-    }
-    if (!rc && n_bp && bp[0] < t_final)
-        rc = dyn_sun_check(CVodeSetStopTime(cv, bp[0]), "CVodeSetStopTime", err, errlen);
-    double t = 0.0, stuck_since[2] = {0.0, 0.0};
-    long steps = 0, rhs = 0, jac = 0;
-    st->status = DYN_SIM_OK;
-    int on_section = 0, sens_read = 0;
-    while (!rc && t < t_final && !on_section) {
-        if (s->stop && *s->stop) { /* a signal: checked at every event, tens of ms apart */
-            st->status = DYN_SIM_STOPPED;
-            break;
-        }
-        int flag = CVode(cv, t_final, y, &t, CV_NORMAL);
-        if (flag < 0) {
+        mono_loop(&m, st, err, errlen);
+        if (st->status == DYN_SIM_OK && o->section && !m.on_section)
+            st->status = DYN_SIM_LIMIT; /* no return to the section by 1.5 T */
+        if (st->status == DYN_SIM_OK && !m.sens_read && CVodeGetSens(m.cv, &m.t, m.yS) < 0)
             st->status = DYN_SIM_SOLVER_ERROR;
-            snprintf(err, errlen, "CVODES failed with flag %d at t = %g", flag, t);
-            break;
-        }
-        int found[DYN_N_ROOTS] = {0}, jump = 0;
-        if (flag == CV_TSTOP_RETURN && next_bp < n_bp && t >= bp[next_bp] && t < t_final) {
-            c.modes.dist_on = !c.modes.dist_on;
-            next_bp++;
-            double t_stop = next_bp < n_bp && bp[next_bp] < t_final ? bp[next_bp] : t_final;
-            if (dyn_sun_check(CVodeSetStopTime(cv, t_stop), "CVodeSetStopTime", err, errlen)) {
-                st->status = DYN_SIM_SOLVER_ERROR;
-                break;
-            }
-            jump = 1;
-        } else if (flag != CV_ROOT_RETURN) {
-            break;
-        } else {
-            CVodeGetRootInfo(cv, found);
-            st->events++;
-            jump = dyn_sim_modes_contact_event(&c.modes, found) ||
-                   (found[DYN_ROOT_CTRL] && o->ctrl_root_jumps);
-            on_section = o->section && found[DYN_ROOT_GAIT] > 0 && t > 0.5 * T;
-        }
-        if (!jump)
-            continue; /* the gait crossing: nothing jumps */
-        if (CVodeGetSens(cv, &t, yS) < 0) {
-            st->status = DYN_SIM_SOLVER_ERROR;
-            break;
-        }
-        sens_read = on_section; /* the jump below is the last change */
-        double *x = N_VGetArrayPointer(y);
-        if (found[DYN_ROOT_CTRL] && o->ctrl_root_jumps)
-            cross_ctrl_event(&c, t, x, o->saltation, yS);
-        const int was[2] = {c.modes.stuck[0], c.modes.stuck[1]};
-        cross_event(&c, t, x, found, o->saltation, yS);
-        for (int i = 0; i < 2; i++) {
-            if (!was[i] && c.modes.stuck[i])
-                stuck_since[i] = t;
-            else if (was[i] && !c.modes.stuck[i])
-                st->stuck_time[i] += t - stuck_since[i];
-        }
-        if (on_section)
-            break;
-        long s1 = 0, r1 = 0, j1 = 0;
-        CVodeGetNumSteps(cv, &s1);
-        CVodeGetNumRhsEvals(cv, &r1);
-        CVodeGetNumJacEvals(cv, &j1);
-        steps += s1;
-        rhs += r1;
-        jac += j1;
-        if (dyn_sun_check(CVodeReInit(cv, t, y), "CVodeReInit", err, errlen) ||
-            dyn_sun_check(CVodeSensReInit(cv, CV_STAGGERED, yS), "CVodeSensReInit", err, errlen)) {
-            st->status = DYN_SIM_SOLVER_ERROR;
-            break;
-        }
+        mono_harvest(&m, M, x_end, st);
     }
-    if (!rc && st->status == DYN_SIM_OK && o->section && !on_section)
-        st->status = DYN_SIM_LIMIT; /* no return to the section by 1.5 T */
-    if (!rc && st->status == DYN_SIM_OK && !sens_read && CVodeGetSens(cv, &t, yS) < 0)
-        st->status = DYN_SIM_SOLVER_ERROR;
-    if (!rc) {
-        const double *x = N_VGetArrayPointer(y);
-        for (int k = 0; k < n; k++) {
-            const double *sk = N_VGetArrayPointer(yS[k]);
-            for (int r = 0; r < n; r++)
-                M[r * n + k] = sk[r];
-        }
-        if (x_end)
-            memcpy(x_end, x, (size_t)n * sizeof *x);
-        long s1 = 0, r1 = 0, j1 = 0;
-        CVodeGetNumSteps(cv, &s1);
-        CVodeGetNumRhsEvals(cv, &r1);
-        CVodeGetNumJacEvals(cv, &j1);
-        st->steps = steps + s1;
-        st->rhs_evals = rhs + r1;
-        st->jac_evals = jac + j1;
-        st->t_end = t;
-        for (int i = 0; i < 2; i++)
-            if (c.modes.stuck[i])
-                st->stuck_time[i] += t - stuck_since[i];
-        memcpy(st->x_end, x, 4 * sizeof *x);
-        memcpy(st->xc_end, x + 4, (size_t)s->n_ctrl * sizeof *x);
-    }
-    if (cv)
-        CVodeFree(&cv);
-    if (LS)
-        SUNLinSolFree(LS);
-    if (A)
-        SUNMatDestroy(A);
-    if (yS)
-        N_VDestroyVectorArray(yS, n);
-    if (y)
-        N_VDestroy(y);
-    SUNContext_Free(&ctx);
+    mono_free(&m);
     return rc;
 }
 
