@@ -176,11 +176,119 @@ static double max_norm(int n, const double *v)
  * tolerance. */
 #define NOISE_FLOOR_RES 1e-6
 
+/* Newton's search for an orbit: the loop, the orbit so far (in out) and its residual. */
+typedef struct {
+    const dyn_sim_setup *s;
+    int autonomous;
+    const double *shift;
+    const dyn_monodromy_options *o;
+    dyn_floquet *out;
+    int n, m;              /* states; unknowns (with the return time when autonomous) */
+    double xe[DYN_SIM_NX]; /* x(T; x0) */
+    double r[DYN_SIM_NX + 1], res;
+} newton;
+
+/* Newton's system for x(T; x0) - x0 - shift = 0, x0 held on the section for an autonomous
+ * orbit (the bordered column f(x(T)) takes up the change of the return time): A d = -r. */
+static void newton_system(const newton *nw, double *A, double *d)
+{
+    int n = nw->n, m = nw->m;
+    double fe[DYN_SIM_NX] = {0};
+    if (nw->autonomous)
+        field_at(nw->s, nw->out->T, nw->xe, fe);
+    for (int a = 0; a < n; a++) {
+        for (int b = 0; b < n; b++)
+            A[a * m + b] = nw->out->M[a * n + b] - (a == b ? 1.0 : 0.0);
+        if (nw->autonomous)
+            A[a * m + n] = fe[a];
+        d[a] = -nw->r[a];
+    }
+    if (nw->autonomous) {
+        A[n * m + 0] = 1.0;
+        A[n * m + 1] = -1.0;
+    }
+}
+
+enum { STEP_ACCEPTED = 1, STEP_AT_FLOOR = 2, STEP_CONVERGED = 4 };
+
+/* The damped step along d (of length step) by Deuflhard's natural monotonicity test, the
+ * orbit moved there when a trial passes. Returns STEP_* flags, or -1 with a message. */
+static int newton_step(newton *nw, const double *A, const double *d, double step, double xtol,
+                       char *err, size_t errlen)
+{
+    dyn_floquet *out = nw->out;
+    int n = nw->n, flags = 0;
+    for (double lam = 1.0; lam > 1e-3 && !(flags & (STEP_ACCEPTED | STEP_AT_FLOOR)); lam *= 0.5) {
+        /* An autonomous trial returns to the section when it does: the last return time
+         * only bounds the search (a far step may predict any, even a negative, one). */
+        double x1[DYN_SIM_NX] = {0}, T1 = out->T;
+        double M1[DYN_SIM_NX * DYN_SIM_NX], xe1[DYN_SIM_NX], r1[DYN_SIM_NX];
+        double res1, d1[DYN_SIM_NX + 1] = {0};
+        for (int k = 0; k < n; k++)
+            x1[k] = out->x0[k] + lam * d[k];
+        if (nw->autonomous)
+            onto_section_exactly(x1);
+        dyn_sim_status keep = out->status;
+        if (period_map(nw->s, x1, &T1, nw->autonomous, nw->shift, nw->o, out, M1, xe1, r1, &res1,
+                       err, errlen))
+            return -1;
+        dyn_sim_status got = out->status;
+        out->status = keep;
+        if (got != DYN_SIM_OK)
+            continue;
+        /* Deuflhard's natural monotonicity test: the simplified Newton correction at the
+         * trial point (the old Jacobian's) must be shorter than the step. Not the residual:
+         * near a nearly neutral direction a good step leaves a residual in the well-restored
+         * directions, from the orbits' curvature, that is larger than the small one along
+         * the neutral direction it removed. */
+        for (int k = 0; k < n; k++)
+            d1[k] = -r1[k];
+        double theta = solve(nw->m, A, d1) ? INFINITY : max_norm(n, d1) / step;
+        /* Near the orbit a full step that gains neither a factor 4 in the residual nor in the
+         * correction is at the integration's noise floor: halving it would only chase that
+         * noise. */
+        int at_floor =
+            lam == 1.0 && nw->res < NOISE_FLOOR_RES && !(res1 < 0.25 * nw->res) && !(theta < 0.25);
+        if (at_floor)
+            flags |= STEP_AT_FLOOR;
+        if (at_floor ? res1 < nw->res : theta <= 1.0 - 0.25 * lam) {
+            memcpy(out->x0, x1, sizeof x1);
+            out->T = T1;
+            memcpy(out->M, M1, sizeof M1);
+            memcpy(nw->xe, xe1, sizeof xe1);
+            memcpy(nw->r, r1, sizeof r1);
+            nw->res = res1;
+            flags |= STEP_ACCEPTED;
+            /* The simplified correction from there, below xtol: converged. */
+            if (theta * step <= xtol)
+                flags |= STEP_CONVERGED;
+        }
+    }
+    return flags;
+}
+
+/* The orbit's multipliers and the largest nontrivial modulus (left NaN on failure). */
+static void orbit_multipliers(const dyn_sim_setup *s, int autonomous, dyn_floquet *out)
+{
+    int n = out->n;
+    if (!autonomous) {
+        if (dyn_eigenvalues(n, out->M, out->re, out->im))
+            return;
+        sort_multipliers(n, out->re, out->im);
+    } else if (trivial_split(n, s, out)) {
+        return;
+    }
+    out->max_modulus = 0.0;
+    for (int k = 0; k < n; k++)
+        if (k != out->trivial)
+            out->max_modulus = fmax(out->max_modulus, hypot(out->re[k], out->im[k]));
+}
+
 int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, int autonomous,
                       const double *shift, const dyn_monodromy_options *o, dyn_floquet *out,
                       char *err, size_t errlen)
 {
-    int n = 4 + s->n_ctrl, m = autonomous ? n + 1 : n;
+    int n = 4 + s->n_ctrl;
     memset(out, 0, sizeof *out);
     out->n = n;
     out->autonomous = autonomous;
@@ -194,95 +302,36 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
      * magnifies (README). */
     if (autonomous && onto_section(s, out->x0, T, out, err, errlen))
         return -1;
-    double xe[DYN_SIM_NX] = {0}, r[DYN_SIM_NX + 1] = {0}, res = INFINITY;
+    newton nw = {.s = s,
+                 .autonomous = autonomous,
+                 .shift = shift,
+                 .o = o,
+                 .out = out,
+                 .n = n,
+                 .m = autonomous ? n + 1 : n,
+                 .res = INFINITY};
     if (out->status == DYN_SIM_OK && period_map(s, out->x0, &out->T, autonomous, shift, o, out,
-                                                out->M, xe, r, &res, err, errlen))
+                                                out->M, nw.xe, nw.r, &nw.res, err, errlen))
         return -1;
-    /* Damped Newton on x(T; x0) - x0 - shift = 0, x0 held on the section for an autonomous
-     * orbit (the bordered column f(x(T)) takes up the change of the return time). */
     int it = 0;
-    for (; it < 12 && out->status == DYN_SIM_OK && res > 1e-11; it++) {
+    for (; it < 12 && out->status == DYN_SIM_OK && nw.res > 1e-11; it++) {
         double A[(DYN_SIM_NX + 1) * (DYN_SIM_NX + 1)] = {0}, d[DYN_SIM_NX + 1] = {0};
-        double fe[DYN_SIM_NX] = {0};
-        if (autonomous)
-            field_at(s, out->T, xe, fe);
-        for (int a = 0; a < n; a++) {
-            for (int b = 0; b < n; b++)
-                A[a * m + b] = out->M[a * n + b] - (a == b ? 1.0 : 0.0);
-            if (autonomous)
-                A[a * m + n] = fe[a];
-            d[a] = -r[a];
-        }
-        if (autonomous) {
-            A[n * m + 0] = 1.0;
-            A[n * m + 1] = -1.0;
-        }
-        if (solve(m, A, d))
+        newton_system(&nw, A, d);
+        if (solve(nw.m, A, d))
             break;
         double step = max_norm(n, d), xtol = ORBIT_XTOL * (1.0 + max_norm(n, out->x0));
         if (step <= xtol)
             break; /* the orbit point is known to xtol: a step would cost a monodromy */
-        int accepted = 0, at_floor = 0, converged = 0;
-        for (double lam = 1.0; lam > 1e-3 && !accepted && !at_floor; lam *= 0.5) {
-            /* An autonomous trial returns to the section when it does: the last return time
-             * only bounds the search (a far step may predict any, even a negative, one). */
-            double x1[DYN_SIM_NX] = {0}, T1 = out->T;
-            double M1[DYN_SIM_NX * DYN_SIM_NX], xe1[DYN_SIM_NX], r1[DYN_SIM_NX];
-            double res1, d1[DYN_SIM_NX + 1] = {0};
-            for (int k = 0; k < n; k++)
-                x1[k] = out->x0[k] + lam * d[k];
-            if (autonomous)
-                onto_section_exactly(x1);
-            dyn_sim_status keep = out->status;
-            if (period_map(s, x1, &T1, autonomous, shift, o, out, M1, xe1, r1, &res1, err, errlen))
-                return -1;
-            dyn_sim_status got = out->status;
-            out->status = keep;
-            if (got != DYN_SIM_OK)
-                continue;
-            /* Deuflhard's natural monotonicity test: the simplified Newton correction at the
-             * trial point (the old Jacobian's) must be shorter than the step. Not the
-             * residual: near a nearly neutral direction a good step leaves a residual in
-             * the well-restored directions, from the orbits' curvature, that is larger than
-             * the small one along the neutral direction it removed. */
-            for (int k = 0; k < n; k++)
-                d1[k] = -r1[k];
-            double theta = solve(m, A, d1) ? INFINITY : max_norm(n, d1) / step;
-            /* Near the orbit a full step that gains neither a factor 4 in the residual nor in
-             * the correction is at the integration's noise floor: halving it would only
-             * chase that noise. */
-            at_floor =
-                lam == 1.0 && res < NOISE_FLOOR_RES && !(res1 < 0.25 * res) && !(theta < 0.25);
-            if (at_floor ? res1 < res : theta <= 1.0 - 0.25 * lam) {
-                memcpy(out->x0, x1, sizeof x1);
-                out->T = T1;
-                memcpy(out->M, M1, sizeof M1);
-                memcpy(xe, xe1, sizeof xe1);
-                memcpy(r, r1, sizeof r1);
-                res = res1;
-                accepted = 1;
-                /* The simplified correction from there, below xtol: converged. */
-                converged = theta * step <= xtol;
-            }
-        }
-        if (!accepted || at_floor || converged)
+        int flags = newton_step(&nw, A, d, step, xtol, err, errlen);
+        if (flags < 0)
+            return -1;
+        if (!(flags & STEP_ACCEPTED) || (flags & (STEP_AT_FLOOR | STEP_CONVERGED)))
             break;
     }
-    out->residual = res;
+    out->residual = nw.res;
     out->newton_iterations = it;
-    if (out->status != DYN_SIM_OK)
-        return 0;
-    if (!autonomous) {
-        if (dyn_eigenvalues(n, out->M, out->re, out->im))
-            return 0;
-        sort_multipliers(n, out->re, out->im);
-    } else if (trivial_split(n, s, out)) {
-        return 0;
-    }
-    out->max_modulus = 0.0;
-    for (int k = 0; k < n; k++)
-        if (k != out->trivial)
-            out->max_modulus = fmax(out->max_modulus, hypot(out->re[k], out->im[k]));
+    if (out->status == DYN_SIM_OK)
+        orbit_multipliers(s, autonomous, out);
     return 0;
 }
 
