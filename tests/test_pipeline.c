@@ -1,5 +1,5 @@
-/* The pipeline on the built-in library against the targets of the simulation and control
- * issue: omega_nl against omega_opt and amp_nl against alpha (two independent routes to the
+/* The pipeline on the built-in library, run once for a group of tests, one property each:
+ * omega_nl against omega_opt and amp_nl against alpha (two independent routes to the
  * natural gait: simulation of the exact model, optimisation of the smoothed one), the
  * entrainment controller's start, push and mismatch scenarios, and its convergence: the
  * slowest Floquet multiplier of the tracked gait and the period of each cycle of the start
@@ -22,101 +22,218 @@
 #include "dsg_outputs.h"
 #include "dsg_track.h"
 
-static void test_builtin_targets(void **state)
-{
-    (void)state;
+/* The built-in library run once for the group: its rows and its gaits' files. */
+enum { MAX_GAITS = 16 };
+typedef struct {
     dsg_config cfg;
-    char err[512], dir[] = "/tmp/gd-test-pipeline-XXXXXX";
-    assert_non_null(mkdtemp(dir));
-    assert_int_equal(dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
-                                          "<built-in>", &cfg, err, sizeof err),
-                     0);
-    /* The resonance curves are not looked at here; test_resonance and test_report check
-     * them on this library. */
-    cfg.resonance.points = 0;
+    dsg_row rows[MAX_GAITS];
+    char dir[64];
+} library;
+
+static int library_setup(void **state)
+{
+    library *L = calloc(1, sizeof *L);
+    char err[512];
+    if (!L)
+        return -1;
+    snprintf(L->dir, sizeof L->dir, "/tmp/gd-test-pipeline-XXXXXX");
+    if (!mkdtemp(L->dir) || dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
+                                                 "<built-in>", &L->cfg, err, sizeof err))
+        return -1;
+    /* The resonance curves and the controller's margins are not looked at here
+     * (test_resonance, test_report and test_sampled check them). */
+    L->cfg.resonance.points = 0;
+    L->cfg.margins = 0;
+    if (L->cfg.n_gaits > MAX_GAITS)
+        return -1;
     printf("%-10s %9s %9s %7s %8s %8s %8s %6s %7s %9s %s\n", "gait", "omega_nl", "omega_opt",
            "amp%", "period%", "err/a%", "effort%", "settle", "push", "mis_T", "track");
-    for (int i = 0; i < cfg.n_gaits; i++) {
-        dsg_row r;
-        assert_int_equal(dsg_analyze_gait(&cfg, i, &r), 0);
-        assert_int_equal(dsg_run_gait(&cfg, i, dir, NULL, &r, NULL), 0);
-        double a = cfg.gaits[i].contact.alpha;
-        double dT = (r.track_period - r.T_opt) / r.T_opt;
-        double dU = (r.track_effort_rms - r.effort_rms) / r.effort_rms;
-        printf("%-10s %9.5f %9.5f %7.3f %8.4f %8.4f %8.4f %6d %7.3f %9.6f %s\n", cfg.gaits[i].name,
-               r.omega_nl, r.omega_opt, 100.0 * (r.amp_nl - a) / a, 100.0 * dT,
-               100.0 * r.track_err_rms / a, 100.0 * dU, r.track_settle_cycles, r.track_push_cycles,
-               r.track_mis_period, r.track_status);
-        assert_string_equal(r.status, "ok");
-        assert_true(fabs(r.omega_nl - r.omega_opt) / r.omega_opt < 0.01);
-        assert_true(fabs(r.amp_nl - a) / a < 0.05);
-        assert_true(fabs(dT) < 0.005);
-        assert_true(r.track_err_rms < 0.02 * a);
-        assert_true(fabs(dU) < 0.05);
-        assert_true(r.track_settle_cycles >= 0);
-        assert_true(isfinite(r.track_push_cycles) && r.track_push_cycles <= 5.0);
-        assert_string_equal(r.track_status, "ok");
-        assert_true(isfinite(r.track_mis_period) && isfinite(r.track_mis_effort_rms));
-        /* The mismatched plant has a stronger contact and more damping: the loop moves to
-         * where that plant's torque is least, a different period for walking (whose natural
-         * frequency moves with the contact force; jogging's hardly does), and pays for the
-         * damping in torque. */
-        if (cfg.gaits[i].contact.type == DYN_GAIT_WALKING)
-            assert_true(fabs(r.track_mis_period - r.T_opt) / r.T_opt > 0.005);
-        assert_true(r.track_mis_effort_rms > r.effort_rms);
-        char path[600];
-        snprintf(path, sizeof path, "%s/%s_track.csv", dir, cfg.gaits[i].name);
-        FILE *f = fopen(path, "r");
-        assert_non_null(f);
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        dsg_row *r = &L->rows[i];
+        if (dsg_analyze_gait(&L->cfg, i, r) || dsg_run_gait(&L->cfg, i, L->dir, NULL, r, NULL))
+            return -1;
+        double a = L->cfg.gaits[i].contact.alpha;
+        printf("%-10s %9.5f %9.5f %7.3f %8.4f %8.4f %8.4f %6d %7.3f %9.6f %s\n",
+               L->cfg.gaits[i].name, r->omega_nl, r->omega_opt, 100.0 * (r->amp_nl - a) / a,
+               100.0 * (r->track_period - r->T_opt) / r->T_opt, 100.0 * r->track_err_rms / a,
+               100.0 * (r->track_effort_rms - r->effort_rms) / r->effort_rms,
+               r->track_settle_cycles, r->track_push_cycles, r->track_mis_period, r->track_status);
+    }
+    *state = L;
+    return 0;
+}
+
+static int library_teardown(void **state)
+{
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++)
+        dsg_remove_gait_outputs(L->dir, L->cfg.gaits[i].name);
+    int rc = rmdir(L->dir);
+    dsg_config_free(&L->cfg);
+    free(L);
+    return rc;
+}
+
+/* A gait's file in the library's directory, opened past its header (returned in head). */
+static FILE *gait_file(const library *L, int i, const char *suffix, char *head, size_t len)
+{
+    char path[600];
+    snprintf(path, sizeof path, "%s/%s%s", L->dir, L->cfg.gaits[i].name, suffix);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    assert_non_null(fgets(head, (int)len, f));
+    return f;
+}
+
+#define FOR_GAITS(L, i, r)                                                                         \
+    library *L = *state;                                                                           \
+    for (int i = 0; i < L->cfg.n_gaits; i++)                                                       \
+        for (const dsg_row *r = &L->rows[i]; r; r = NULL)
+
+static void test_every_gait_and_its_tracking_ok(void **state)
+{
+    FOR_GAITS(L, i, r)
+    {
+        assert_string_equal(r->status, "ok");
+        assert_string_equal(r->track_status, "ok");
+    }
+}
+
+/* Two independent routes to the natural gait: the simulated exact model and the optimum of
+ * the smoothed one. */
+static void test_omega_nl_within_1pc_of_omega_opt(void **state)
+{
+    FOR_GAITS(L, i, r)
+    assert_true(fabs(r->omega_nl - r->omega_opt) / r->omega_opt < 0.01);
+}
+
+static void test_amp_nl_within_5pc_of_alpha(void **state)
+{
+    FOR_GAITS(L, i, r)
+    {
+        double a = L->cfg.gaits[i].contact.alpha;
+        assert_true(fabs(r->amp_nl - a) / a < 0.05);
+    }
+}
+
+static void test_tracked_period_within_half_pc_of_T_opt(void **state)
+{
+    FOR_GAITS(L, i, r)
+    assert_true(fabs(r->track_period - r->T_opt) / r->T_opt < 0.005);
+}
+
+static void test_tracking_error_under_2pc_of_alpha(void **state)
+{
+    FOR_GAITS(L, i, r)
+    assert_true(r->track_err_rms < 0.02 * L->cfg.gaits[i].contact.alpha);
+}
+
+/* A natural gait needs almost no feedback: the tracked torque is the optimum's. */
+static void test_tracked_effort_within_5pc_of_optimum(void **state)
+{
+    FOR_GAITS(L, i, r)
+    assert_true(fabs(r->track_effort_rms - r->effort_rms) / r->effort_rms < 0.05);
+}
+
+static void test_start_scenario_settles(void **state)
+{
+    FOR_GAITS(L, i, r)
+    assert_true(r->track_settle_cycles >= 0);
+}
+
+static void test_push_recovered_within_5_cycles(void **state)
+{
+    FOR_GAITS(L, i, r)
+    assert_true(isfinite(r->track_push_cycles) && r->track_push_cycles <= 5.0);
+}
+
+/* The mismatched plant has a stronger contact: the loop moves to where that plant's torque
+ * is least, a different period for walking (whose natural frequency moves with the contact
+ * force; jogging's hardly does). */
+static void test_mismatch_moves_the_walking_period(void **state)
+{
+    FOR_GAITS(L, i, r)
+    {
+        assert_true(isfinite(r->track_mis_period));
+        if (L->cfg.gaits[i].contact.type == DYN_GAIT_WALKING)
+            assert_true(fabs(r->track_mis_period - r->T_opt) / r->T_opt > 0.005);
+    }
+}
+
+/* ... and more damping, which it pays for in torque. */
+static void test_mismatch_costs_torque(void **state)
+{
+    FOR_GAITS(L, i, r)
+    assert_true(isfinite(r->track_mis_effort_rms) && r->track_mis_effort_rms > r->effort_rms);
+}
+
+static void test_track_csv_has_its_header(void **state)
+{
+    FOR_GAITS(L, i, r)
+    {
         char line[256];
-        assert_non_null(fgets(line, sizeof line, f));
-        assert_string_equal(line, "t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c\n");
+        FILE *f = gait_file(L, i, "_track.csv", line, sizeof line);
         fclose(f);
-        /* Issue 12: the entrainment loop contracts at least by half a cycle, and from the
-         * 10th cycle of the start on every period is within 0.2 % of T_opt. */
-        assert_true(r.floquet_track_max <= 0.5);
-        snprintf(path, sizeof path, "%s/%s_track_cycles.csv", dir, cfg.gaits[i].name);
-        f = fopen(path, "r");
-        assert_non_null(f);
-        assert_non_null(fgets(line, sizeof line, f));
+        assert_string_equal(line, "t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c\n");
+    }
+}
+
+/* The entrainment loop contracts at least by half a cycle. */
+static void test_tracked_loop_contracts_by_half(void **state)
+{
+    FOR_GAITS(L, i, r)
+    assert_true(r->floquet_track_max <= 0.5);
+}
+
+/* From the 10th cycle of the start on, every period is within 0.2 % of T_opt. */
+static void test_periods_from_the_10th_cycle_within_0_2pc(void **state)
+{
+    FOR_GAITS(L, i, r)
+    {
+        char line[256];
+        FILE *f = gait_file(L, i, "_track_cycles.csv", line, sizeof line);
         int cycle, late = 0;
         double t0, period, worst = 0.0;
         while (fscanf(f, "%d,%lf,%lf,%*f,%*f", &cycle, &t0, &period) == 3)
             if (cycle >= 9) {
-                worst = fmax(worst, fabs(period - r.T_opt) / r.T_opt);
+                worst = fmax(worst, fabs(period - r->T_opt) / r->T_opt);
                 late++;
             }
         fclose(f);
-        printf("%-10s floquet_track_max %.4f, periods of cycles 10 to %d within %.2e of T_opt\n",
-               cfg.gaits[i].name, r.floquet_track_max, late + 9, worst);
+        printf("%-10s periods of cycles 10 to %d within %.2e of T_opt\n", L->cfg.gaits[i].name,
+               late + 9, worst);
         assert_true(late >= 20);
         assert_true(worst <= 0.002);
-        /* An orbit the row claims found is periodic: its trivial multiplier (index -1 of
-         * an autonomous cycle) is 1. */
-        snprintf(path, sizeof path, "%s/%s_floquet.csv", dir, cfg.gaits[i].name);
-        f = fopen(path, "r");
-        assert_non_null(f);
-        assert_non_null(fgets(line, sizeof line, f));
-        char name[16];
+    }
+}
+
+/* An orbit the row claims found is periodic: its trivial multiplier (index -1 of an
+ * autonomous cycle) is 1. */
+static void test_trivial_multipliers_are_one(void **state)
+{
+    FOR_GAITS(L, i, r)
+    {
+        char line[256], name[16];
+        FILE *f = gait_file(L, i, "_floquet.csv", line, sizeof line);
         int index, trivial = 0;
         double re, im;
         while (fscanf(f, "%15[^,],%d,%lf,%lf,%*f\n", name, &index, &re, &im) == 4)
             if (index == -1) {
-                int claimed = strstr(r.floquet_no_orbit, name) == NULL;
-                printf("%-10s %-5s trivial multiplier %.9f%s\n", cfg.gaits[i].name, name, re,
-                       claimed ? "" : " (orbit not closed: said in floquet_no_orbit)");
-                if (claimed)
+                printf("%-10s %-5s trivial multiplier %.9f\n", L->cfg.gaits[i].name, name, re);
+                if (strstr(r->floquet_no_orbit, name) == NULL)
                     assert_true(hypot(re - 1.0, im) < 1e-6);
                 trivial++;
             }
         fclose(f);
         assert_int_equal(trivial, 2);
-        /* Issue 12: every orbit of the built-in library closes (walk_F150's nl did not). */
-        assert_string_equal(r.floquet_no_orbit, "");
-        dsg_remove_gait_outputs(dir, cfg.gaits[i].name);
     }
-    dsg_config_free(&cfg);
-    assert_int_equal(rmdir(dir), 0);
+}
+
+/* Every orbit of the built-in library closes (walk_F150's nl once did not). */
+static void test_every_orbit_closes(void **state)
+{
+    FOR_GAITS(L, i, r)
+    assert_string_equal(r->floquet_no_orbit, "");
 }
 
 /* The simulated figures of one solved gait with the config's integrator. */
@@ -222,8 +339,25 @@ static void test_weak_spring_gait(void **state)
 
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_builtin_targets),
-                                       cmocka_unit_test(test_integrators_agree),
-                                       cmocka_unit_test(test_weak_spring_gait)};
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    const struct CMUnitTest built_in[] = {
+        cmocka_unit_test(test_every_gait_and_its_tracking_ok),
+        cmocka_unit_test(test_omega_nl_within_1pc_of_omega_opt),
+        cmocka_unit_test(test_amp_nl_within_5pc_of_alpha),
+        cmocka_unit_test(test_tracked_period_within_half_pc_of_T_opt),
+        cmocka_unit_test(test_tracking_error_under_2pc_of_alpha),
+        cmocka_unit_test(test_tracked_effort_within_5pc_of_optimum),
+        cmocka_unit_test(test_start_scenario_settles),
+        cmocka_unit_test(test_push_recovered_within_5_cycles),
+        cmocka_unit_test(test_mismatch_moves_the_walking_period),
+        cmocka_unit_test(test_mismatch_costs_torque),
+        cmocka_unit_test(test_track_csv_has_its_header),
+        cmocka_unit_test(test_tracked_loop_contracts_by_half),
+        cmocka_unit_test(test_periods_from_the_10th_cycle_within_0_2pc),
+        cmocka_unit_test(test_trivial_multipliers_are_one),
+        cmocka_unit_test(test_every_orbit_closes)};
+    const struct CMUnitTest others[] = {cmocka_unit_test(test_integrators_agree),
+                                        cmocka_unit_test(test_weak_spring_gait)};
+    int failed =
+        cmocka_run_group_tests_name("built-in library", built_in, library_setup, library_teardown);
+    return failed + cmocka_run_group_tests_name("others", others, NULL, NULL);
 }
