@@ -1,4 +1,4 @@
-add_executable(gd_bench EXCLUDE_FROM_ALL bench.c)
+add_executable(gd_bench EXCLUDE_FROM_ALL bench.c bench_run.c)
 target_link_libraries(gd_bench PRIVATE gd_designer)
 target_compile_definitions(gd_bench PRIVATE GD_GAITDESIGN="$<TARGET_FILE:gaitdesign>")
 add_dependencies(gd_bench gaitdesign)

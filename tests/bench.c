@@ -33,7 +33,9 @@
  * runs only these rows.
  * Floquet stage: dsg_floquet_gait on every gait of the built-in library, median CPU ms of 3
  * runs, and per cycle the monodromies Newton evaluated, their steps and its iterations;
- * `gd_bench floquet` runs only these rows and the monodromy rows. */
+ * `gd_bench floquet` runs only these rows and the monodromy rows.
+ * The whole run: `gd_bench run --before GAITDESIGN` (bench_run.c) runs only the table of
+ * the run's six figures, the given binary against this build's. */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -47,6 +49,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_run.h"
 #include "dsg_config.h"
 #include "dsg_finish.h"
 #include "dsg_floquet.h"
@@ -896,6 +899,8 @@ int main(int argc, char **argv)
         return bench_memory(self) ? 1 : 0;
     if (argc > 1 && strcmp(argv[1], "plots") == 0)
         return bench_plots() ? 1 : 0;
+    if (argc > 1 && strcmp(argv[1], "run") == 0)
+        return bench_run(argc - 1, argv + 1);
     dsg_config cfg;
     char err[512];
     if (dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len, "built-in", &cfg,
