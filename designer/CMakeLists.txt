@@ -17,13 +17,13 @@ add_custom_target(
 
 add_library(gd_designer STATIC dsg_config.c dsg_config_schema.c dsg_config_lines.c
             dsg_config_check.c dsg_config_expand.c dsg_config_design.c dsg_design.c dsg_io.c dsg_summary.c dsg_freq.c dsg_analyze.c dsg_optimise.c
-            dsg_track.c dsg_reference.c dsg_outputs.c dsg_out_cycle.c dsg_out_track.c dsg_out_anim.c dsg_gait.c
+            dsg_track.c dsg_reference.c dsg_outputs.c dsg_out_cycle.c dsg_out_track.c dsg_out_anim.c dsg_anim_gd.c dsg_gait.c
             dsg_run.c dsg_gnuplot.c dsg_gp_live.c dsg_plot.c dsg_report.c dsg_finish.c dsg_resonance.c
             dsg_out_resonance.c dsg_floquet.c dsg_out_floquet.c dsg_provenance.c dsg_shard.c dsg_merge.c dsg_file_names.c dsg_generation.c
             ${CMAKE_CURRENT_BINARY_DIR}/builtin_paper.c ${CMAKE_CURRENT_BINARY_DIR}/gd_version.c)
 add_dependencies(gd_designer gd_version_file)
 target_include_directories(gd_designer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gd_designer PUBLIC gd_ocp PkgConfig::CYAML PkgConfig::LIBYAML)
+target_link_libraries(gd_designer PUBLIC gd_ocp PkgConfig::CYAML PkgConfig::LIBYAML PkgConfig::GD)
 
 add_executable(gaitdesign main.c)
 target_link_libraries(gaitdesign PRIVATE gd_designer)

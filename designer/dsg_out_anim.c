@@ -1,8 +1,8 @@
 /* The animations (SPEC 9.5): DIR/<gait>.gif, a few cycles of the optimal gait sampled from
  * the collocation interpolant, and <gait>_track.gif, the controller's start scenario
  * settling, sampled from its simulation. Both in real time at DSG_ANIM_FPS frames per
- * second. Each is drawn by the plot script from its frame file (<gait>_frames.csv,
- * <gait>_track_frames.csv), which holds one row per frame with the drawing in metres: the
+ * second. Each is drawn with libgd (dsg_anim_gd.c) from the rows of its frame file
+ * (<gait>_frames.csv, <gait>_track_frames.csv), one row per frame with the drawing in metres: the
  * legs to scale from leg_length, hinged at the hip (0, 0), the ground at the top of the
  * uncompressed foot springs, each spring compressed onto the ground while its leg is in
  * contact, the normal force as an arrow and each hip torque as a bar. */
@@ -10,18 +10,19 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "dsg_anim.h"
 #include "dsg_io.h"
 #include "dsg_outputs.h"
 
 enum {
-    COLS = 22,            /* the columns of HEADER */
+    COLS = DSG_AF_COLS,   /* the columns of HEADER */
     TRACK_MIN_CYCLES = 4, /* the start scenario is shown until it has settled, plus two */
     TRACK_MAX_CYCLES = 8, /* cycles, within these bounds */
 };
 static const char HEADER[] = "frame,t,phase,q1,q2,u1,u2,phi1,phi2,kx1,ky1,fx1,fy1,kx2,ky2,fx2,"
                              "fy2,arrow1,arrow2,bar1,bar2,cycle";
-static const double ARROW = 0.35; /* of leg_length: the force arrow at the largest force */
-static const double BAR = 0.45;   /* of leg_length: the torque bar at the largest torque */
+static const double ARROW = DSG_ANIM_ARROW; /* of leg_length */
+static const double BAR = DSG_ANIM_BAR;
 
 int dsg_anim_frames(double cycles, double T)
 {
@@ -76,14 +77,10 @@ static void scale_frames(double *rows, int n, double l)
     }
 }
 
-static int write_rows(const char *dir, const char *file, double *rows, int n, double l, char *err,
-                      size_t errlen)
-{
-    scale_frames(rows, n, l);
-    int st = dsg_write_table(dir, file, HEADER, rows, n, COLS, err, errlen);
-    free(rows);
-    return st;
-}
+/* The frames of one animation (malloc'd, scaled) into *out: 0, 1 when there are none, or
+ * -1 with a message. */
+typedef int frames_fn(const dsg_gait_result *r, const char *file, double **out, int *n, char *err,
+                      size_t errlen);
 
 /* Normal force of the exact model (2): phi(q) while the leg swings backward, else 0. */
 static double normal_force(const dyn_contact *c, double q, double v)
@@ -91,8 +88,8 @@ static double normal_force(const dyn_contact *c, double q, double v)
     return v < 0.0 ? dyn_contact_force(c, q) : 0.0;
 }
 
-static int write_gait_frames(const dsg_gait_result *r, const char *dir, const char *file, char *err,
-                             size_t errlen)
+static int gait_frames(const dsg_gait_result *r, const char *file, double **out, int *n_out,
+                       char *err, size_t errlen)
 {
     const dyn_contact *c = &r->cfg->gaits[r->gi].contact;
     const ocp_result *res = r->opt;
@@ -111,7 +108,51 @@ static int write_gait_frames(const dsg_gait_result *r, const char *dir, const ch
         const double phi[2] = {normal_force(c, x[0], x[2]), normal_force(c, x[1], x[3])};
         frame_row(rows + (size_t)k * COLS, k, c, t, s / T, T, x, u, phi);
     }
-    return write_rows(dir, file, rows, n, c->leg_length, err, errlen);
+    scale_frames(rows, n, c->leg_length);
+    *out = rows;
+    *n_out = n;
+    return 0;
+}
+
+static int write_frames(frames_fn *frames, const dsg_gait_result *r, const char *dir,
+                        const char *file, char *err, size_t errlen)
+{
+    double *rows;
+    int n, st = frames(r, file, &rows, &n, err, errlen);
+    if (st)
+        return st;
+    st = dsg_write_table(dir, file, HEADER, rows, n, COLS, err, errlen);
+    free(rows);
+    return st;
+}
+
+/* The GIF of the frames; none (1) when there are no frames. */
+static int write_gif(frames_fn *frames, const dsg_gait_result *r, int track, const char *dir,
+                     const char *file, char *err, size_t errlen)
+{
+    const dyn_contact *c = &r->cfg->gaits[r->gi].contact;
+    double *rows;
+    int n, st = frames(r, file, &rows, &n, err, errlen);
+    if (st)
+        return st;
+    char title[DSG_NAME_MAX + 128];
+    if (track)
+        snprintf(title, sizeof title, "%s: controller start from rest", r->row->gait);
+    else
+        snprintf(title, sizeof title, "%s (%s): optimal gait, T = %.4f s", r->row->gait,
+                 r->row->type, r->opt->T_opt);
+    /* Two actuators, one per leg (u1, u2). */
+    dsg_anim_style style = {
+        .title = title, .leg_length = c->leg_length, .eps = c->eps, .track = track, .actuators = 2};
+    st = n > 0 ? dsg_anim_gif(dir, file, rows, n, &style, err, errlen) : 1;
+    free(rows);
+    return st;
+}
+
+static int write_gait_frames(const dsg_gait_result *r, const char *dir, const char *file, char *err,
+                             size_t errlen)
+{
+    return write_frames(gait_frames, r, dir, file, err, errlen);
 }
 
 const dsg_gait_output dsg_output_frames_csv = {
@@ -119,8 +160,8 @@ const dsg_gait_output dsg_output_frames_csv = {
     .caption = "the frames of the animation, from the collocation interpolant",
     .write = write_gait_frames};
 
-static int write_track_frames(const dsg_gait_result *r, const char *dir, const char *file,
-                              char *err, size_t errlen)
+static int track_frames(const dsg_gait_result *r, const char *file, double **out, int *n_out,
+                        char *err, size_t errlen)
 {
     const dyn_track_run *run = r->track;
     if (!run || run->n_samples < 2 || r->cfg->animation_cycles == 0)
@@ -160,7 +201,16 @@ static int write_track_frames(const dsg_gait_result *r, const char *dir, const c
         frame_row(rows + (size_t)k * COLS, k, c, t, phase < 0.0 ? phase + 1.0 : phase, T, x, u,
                   phi);
     }
-    return write_rows(dir, file, rows, n, c->leg_length, err, errlen);
+    scale_frames(rows, n, c->leg_length);
+    *out = rows;
+    *n_out = n;
+    return 0;
+}
+
+static int write_track_frames(const dsg_gait_result *r, const char *dir, const char *file,
+                              char *err, size_t errlen)
+{
+    return write_frames(track_frames, r, dir, file, err, errlen);
 }
 
 const dsg_gait_output dsg_output_track_frames_csv = {
@@ -168,121 +218,23 @@ const dsg_gait_output dsg_output_track_frames_csv = {
     .caption = "the frames of the start scenario's animation, from its simulation",
     .write = write_track_frames};
 
-/* The gnuplot commands of one animation: the frame file read row by row, every length in
- * metres and to scale (size ratio -1). */
-static void plot_anim(dsg_gp_script *s, const char *gif, const char *csv, const dsg_row *r,
-                      int track)
+static int write_gait_gif(const dsg_gait_result *r, const char *dir, const char *file, char *err,
+                          size_t errlen)
 {
-    FILE *f = s->f;
-    double l = r->leg_length, yg = -l * (1.0 - r->eps);
-    double y0 = -1.3 * l, y1 = 0.45 * l;
-    double x1 = 0.5 * (y1 - y0) * DSG_ANIM_WIDTH / DSG_ANIM_HEIGHT, tx = -x1 + 0.03 * l;
-    fprintf(f, "\n# %s: %s, %d frames per second (real time)\n", r->gait,
-            track ? "animation of the controller's start scenario"
-                  : "animation of the optimal gait",
-            DSG_ANIM_FPS);
-    /* butt: thick lines as gd polygons; the default round ends stamp a brush per pixel,
-     * each stamp a search of the palette (most of a frame's time). */
-    fprintf(f,
-            "set terminal gif animate delay %d loop 0 size %d,%d butt noenhanced "
-            "font 'DejaVuSans,9'\n",
-            100 / DSG_ANIM_FPS, DSG_ANIM_WIDTH, DSG_ANIM_HEIGHT);
-    dsg_gp_output(s, gif);
-    fputs("f = ", f);
-    dsg_gp_quoted(f, csv);
-    fprintf(f,
-            "\nstats f using 1 nooutput\nn_frames = STATS_records\n"
-            "unset key\nunset border\nunset xtics\nunset ytics\nunset grid\n"
-            "set margins 0,0,0,0\nset size ratio -1\n"
-            "set xrange [%.6g:%.6g]\nset yrange [%.6g:%.6g]\n"
-            "set object 1 rectangle from %.6g,%.6g to %.6g,%.6g fillcolor rgb '#ece3cf' "
-            "fillstyle solid noborder behind\n"
-            "set arrow 1 from %.6g,%.6g to %.6g,%.6g nohead lw 2 lc rgb '#7a6a4f'\n",
-            -x1, x1, y0, y1, -x1, y0, x1, yg, -x1, yg, x1, yg);
-    char title[DSG_NAME_MAX + 128];
-    if (track)
-        snprintf(title, sizeof title, "%s: controller start from rest", r->gait);
-    else
-        snprintf(title, sizeof title, "%s (%s): optimal gait, T = %.4f s", r->gait, r->type,
-                 r->T_opt);
-    fputs("set label 1 ", f);
-    dsg_gp_quoted(f, title);
-    fprintf(f,
-            " at %.6g,%.6g left\n"
-            "set label 2 'real time, %d frames/s' at %.6g,%.6g right\n"
-            "set arrow 2 from 0,%.6g to 0,%.6g nohead lc rgb '#999999'\n",
-            tx, 0.39 * l, DSG_ANIM_FPS, -tx, 0.39 * l, 0.07 * l, 0.24 * l);
-    const char *clock = track ? "sprintf('t = %5.2f s   cycle %2d   oscillator phase %.2f', $2, "
-                                "$22 + 1, $3)"
-                              : "sprintf('t = %5.2f s   phase %.2f of the cycle', $2, $3)";
-    /* Legs (rigid part; spring loaded on the ground, or free and dashed; foot), hip, force
-     * arrows from the ground to the foot, torque bars from x = 0. gd draws a point symbol
-     * with the last line's thickness: a 1-pixel line under the hip comes first, so that a
-     * free foot stays an open circle. */
-    fprintf(
-        f,
-        "do for [i=1:n_frames] {\n"
-        "  plot f every ::i::i using (0):(0):10:11 with vectors nohead lw 7 lc rgb '#1f5fa8', \\\n"
-        "    '' every ::i::i using (0):(0):14:15 with vectors nohead lw 7 lc rgb '#c0392b', \\\n"
-        "    '' every ::i::i using 10:11:($8 > 0 ? $12 - $10 : NaN):($13 - $11) with vectors "
-        "nohead lw 4 lc rgb '#e67e22', \\\n"
-        "    '' every ::i::i using 14:15:($9 > 0 ? $16 - $14 : NaN):($17 - $15) with vectors "
-        "nohead lw 4 lc rgb '#e67e22', \\\n"
-        "    '' every ::i::i using 10:11:($8 > 0 ? NaN : $12 - $10):($13 - $11) with vectors "
-        "nohead lw 2 dt 2 lc rgb '#777777', \\\n"
-        "    '' every ::i::i using 14:15:($9 > 0 ? NaN : $16 - $14):($17 - $15) with vectors "
-        "nohead lw 2 dt 2 lc rgb '#777777', \\\n"
-        "    '' every ::i::i using (0):(0):(%.6g):(0) with vectors nohead lw 1 lc rgb 'black', "
-        "\\\n"
-        "    '' every ::i::i using 12:13:($8 > 0 ? 7 : 6) with points pt variable ps 1 lc rgb "
-        "'#1f5fa8', \\\n"
-        "    '' every ::i::i using 16:17:($9 > 0 ? 7 : 6) with points pt variable ps 1 lc rgb "
-        "'#c0392b', \\\n"
-        "    '' every ::i::i using (0):(0) with points pt 7 ps 1.6 lc rgb 'black', \\\n"
-        "    '' every ::i::i using 12:($13 - $18):(0):($18 > 0 ? $18 : NaN) with vectors head "
-        "filled size screen 0.02,25 lw 3 lc rgb '#2e8b57', \\\n"
-        "    '' every ::i::i using 16:($17 - $19):(0):($19 > 0 ? $19 : NaN) with vectors head "
-        "filled size screen 0.02,25 lw 3 lc rgb '#2e8b57', \\\n"
-        "    '' every ::i::i using ($12 + %.6g):($13 - 0.5 * $18):($8 > 0 && $12 >= 0 ? "
-        "sprintf('phi1 %%.0f N', $8) : '') with labels left tc rgb '#2e8b57', \\\n"
-        "    '' every ::i::i using ($12 - %.6g):($13 - 0.5 * $18):($8 > 0 && $12 < 0 ? "
-        "sprintf('phi1 %%.0f N', $8) : '') with labels right tc rgb '#2e8b57', \\\n"
-        "    '' every ::i::i using ($16 + %.6g):($17 - 0.5 * $19):($9 > 0 && $16 >= 0 ? "
-        "sprintf('phi2 %%.0f N', $9) : '') with labels left tc rgb '#2e8b57', \\\n"
-        "    '' every ::i::i using ($16 - %.6g):($17 - 0.5 * $19):($9 > 0 && $16 < 0 ? "
-        "sprintf('phi2 %%.0f N', $9) : '') with labels right tc rgb '#2e8b57', \\\n"
-        "    '' every ::i::i using (0):(%.6g):20:(0) with vectors nohead lw 8 lc rgb '#1f5fa8', "
-        "\\\n"
-        "    '' every ::i::i using (0):(%.6g):21:(0) with vectors nohead lw 8 lc rgb '#c0392b', "
-        "\\\n"
-        "    '' every ::i::i using (%.6g):(%.6g):(sprintf('hip torque u1 %%+6.1f N m', $6)) with "
-        "labels left tc rgb '#1f5fa8', \\\n"
-        "    '' every ::i::i using (%.6g):(%.6g):(sprintf('hip torque u2 %%+6.1f N m', $7)) with "
-        "labels left tc rgb '#c0392b', \\\n"
-        "    '' every ::i::i using (%.6g):(%.6g):(%s) with labels left\n"
-        "}\n",
-        0.01 * l, 0.04 * l, 0.04 * l, 0.04 * l, 0.04 * l, 0.20 * l, 0.11 * l, tx, 0.20 * l, tx,
-        0.11 * l, tx, 0.30 * l, clock);
-    fputs("set output\nreset\n@png_terminal\n@defaults\n", f);
-}
-
-static void plot_gait_anim(dsg_gp_script *s, const char *gif, const char *csv, const dsg_row *r)
-{
-    plot_anim(s, gif, csv, r, 0);
+    return write_gif(gait_frames, r, 0, dir, file, err, errlen);
 }
 
 const dsg_gait_output dsg_output_gif = {.suffix = ".gif",
                                         .caption = "animation of the optimal gait (real time)",
-                                        .from = "_frames.csv",
-                                        .plot = plot_gait_anim};
+                                        .write = write_gait_gif};
 
-static void plot_track_anim(dsg_gp_script *s, const char *gif, const char *csv, const dsg_row *r)
+static int write_track_gif(const dsg_gait_result *r, const char *dir, const char *file, char *err,
+                           size_t errlen)
 {
-    plot_anim(s, gif, csv, r, 1);
+    return write_gif(track_frames, r, 1, dir, file, err, errlen);
 }
 
 const dsg_gait_output dsg_output_track_gif = {
     .suffix = "_track.gif",
     .caption = "animation of the controller settling from its start (real time)",
-    .from = "_track_frames.csv",
-    .plot = plot_track_anim};
+    .write = write_track_gif};

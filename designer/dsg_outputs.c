@@ -6,8 +6,8 @@
 #include <unistd.h>
 
 /* Bit k of dsg_row.outputs is entry k. The data files come first (the gait's pipeline
- * writes them), then the images (the plot script draws them from the data); the report
- * shows a gait's images in this order. */
+ * writes them), then the images (the animations drawn by the pipeline, the others by the
+ * plot script from the data); the report shows a gait's images in this order. */
 const dsg_gait_output *const dsg_gait_outputs[] = {
     &dsg_output_cycle_csv,        /* <gait>.csv */
     &dsg_output_track_csv,        /* <gait>_track.csv */
@@ -102,6 +102,13 @@ void dsg_remove_gait_outputs(const char *dir, const char *gait)
 {
     for (int k = 0; k < dsg_n_gait_outputs; k++)
         remove_output(dir, gait, k);
+}
+
+int dsg_output_is_image(int k)
+{
+    const char *s = dsg_gait_outputs[k]->suffix;
+    size_t n = strlen(s);
+    return n >= 4 && (strcmp(s + n - 4, ".png") == 0 || strcmp(s + n - 4, ".gif") == 0);
 }
 
 int dsg_output_present(const dsg_row *row, int k, int plots_drawn)

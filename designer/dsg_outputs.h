@@ -32,12 +32,13 @@ typedef struct {
 typedef struct {
     const char *suffix;  /* the file is DIR/<gait><suffix> */
     const char *caption; /* what the report calls it */
-    /* A data file, written by the gait's pipeline atomically into DIR/file. Returns 0, 1
-     * when this gait has nothing for it (no file), or -1 with a message. NULL: an image. */
+    /* A file written by the gait's pipeline atomically into DIR/file (a data file, or an
+     * image it draws itself, the animations). Returns 0, 1 when this gait has nothing for
+     * it (no file), or -1 with a message. NULL: an image the plot script draws. */
     int (*write)(const dsg_gait_result *r, const char *dir, const char *file, char *err,
                  size_t errlen);
-    /* An image: the suffix of the output it is drawn from, and its commands in the plot
-     * script (drawing `file` from `from_file`, both names relative to DIR). */
+    /* An image of the plot script: the suffix of the output it is drawn from, and its
+     * commands in the plot script (drawing `file` from `from_file`, both names relative to DIR). */
     const char *from;
     void (*plot)(dsg_gp_script *s, const char *file, const char *from_file, const dsg_row *row);
 } dsg_gait_output;
@@ -81,6 +82,9 @@ int dsg_link_gait_outputs(const char *from, const char *to, const dsg_row *row, 
 /* Removes every file of the gait from dir (a failed gait leaves nothing of an earlier
  * run behind to be taken for its own). */
 void dsg_remove_gait_outputs(const char *dir, const char *gait);
+
+/* 1 when output k is an image (its suffix ends in .png or .gif): the report shows it. */
+int dsg_output_is_image(int k);
 
 /* 1 when output k of the row's gait is in the directory: a data file its pipeline wrote,
  * or an image drawn from one (when the plots were drawn). */

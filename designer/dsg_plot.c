@@ -524,7 +524,7 @@ int dsg_plot_library(const char *dir, const dsg_config *cfg, const dsg_row *rows
         dsg_plot_abort(p);
         if (msg)
             fprintf(msg,
-                    "gaitdesign: gnuplot is not installed: wrote the plot and animation data and "
+                    "gaitdesign: gnuplot is not installed: wrote the plot data and "
                     "%s/plots.gp (run `gnuplot plots.gp` there to draw them)\n",
                     dir);
         return 1;

@@ -187,7 +187,7 @@ static void gait_section(FILE *f, const dsg_row *r, int done, int drawn)
     fputs("<div class=\"figs\">\n", f);
     for (int k = 0; k < dsg_n_gait_outputs; k++) {
         const dsg_gait_output *o = dsg_gait_outputs[k];
-        if (o->write || !done || !dsg_output_present(r, k, drawn))
+        if (!dsg_output_is_image(k) || !done || !dsg_output_present(r, k, drawn))
             continue;
         char file[DSG_NAME_MAX + 64];
         dsg_output_file(file, sizeof file, r->gait, k);
@@ -196,7 +196,7 @@ static void gait_section(FILE *f, const dsg_row *r, int done, int drawn)
     fputs("</div>\n<ul>", f);
     for (int k = 0; k < dsg_n_gait_outputs; k++) {
         const dsg_gait_output *o = dsg_gait_outputs[k];
-        if (!o->write || !done || !dsg_output_present(r, k, drawn))
+        if (dsg_output_is_image(k) || !done || !dsg_output_present(r, k, drawn))
             continue;
         char file[DSG_NAME_MAX + 64];
         dsg_output_file(file, sizeof file, r->gait, k);
@@ -242,8 +242,7 @@ int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows
     fprintf(f, ", by gaitdesign %s (commit %s), %s. %d gaits, %d done, %d failed.</p>\n",
             dsg_tool_version, dsg_tool_commit, date, cfg->n_gaits, cfg->n_gaits - n_bad, n_bad);
     if (!drawn) {
-        fputs("<p class=\"missing\" id=\"plots-missing\">The plots and animations are missing: ",
-              f);
+        fputs("<p class=\"missing\" id=\"plots-missing\">The plots are missing: ", f);
         if (in->plots == DSG_PLOTS_NO_GNUPLOT)
             fputs("gnuplot was not installed when this page was written.", f);
         else {
@@ -347,7 +346,7 @@ int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows
     }
     for (int i = 0; i < cfg->n_gaits; i++)
         for (int k = 0; k < dsg_n_gait_outputs; k++) {
-            if (!dsg_gait_outputs[k]->write || !done[i] || !dsg_output_present(&rows[i], k, 0))
+            if (dsg_output_is_image(k) || !done[i] || !dsg_output_present(&rows[i], k, 0))
                 continue;
             char file[DSG_NAME_MAX + 64];
             dsg_output_file(file, sizeof file, rows[i].gait, k);

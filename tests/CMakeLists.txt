@@ -81,7 +81,7 @@ target_include_directories(test_report PRIVATE ${CMOCKA_INCLUDE_DIR})
 target_link_libraries(test_report PRIVATE gd_designer ${CMOCKA_LIBRARY})
 target_compile_definitions(test_report PRIVATE GD_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/report_test")
 add_test(NAME test_report COMMAND test_report $<TARGET_FILE:gaitdesign>)
-# Label presentation: what it checks is the page and the GIF files gnuplot drew; the C code
+# Label presentation: what it checks is the page and the GIF files (libgd) it shows; the C code
 # behind them runs in the sanitizer pass in cli_contract, test_pipeline and the unit tests.
 set_tests_properties(test_report PROPERTIES TIMEOUT 600 LABELS presentation)
 

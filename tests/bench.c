@@ -796,7 +796,7 @@ static int plots_run(const char *extra, int live, double *wall, double *tail, do
             images = 0;
             for (int i = 0; i < cfg.n_gaits; i++)
                 for (int k = 0; k < dsg_n_gait_outputs; k++)
-                    images += !dsg_gait_outputs[k]->write && dsg_output_present(&rows[i], k, 1);
+                    images += dsg_output_is_image(k) && dsg_output_present(&rows[i], k, 1);
         }
     }
     if (images < 0)

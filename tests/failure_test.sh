@@ -130,23 +130,26 @@ left=$(ls -a s_out | grep -c gd-tmp)
 check "no temporary file left ($left)" $([ "$left" = 0 ] && echo 0 || echo 1)
 
 # gnuplot failing while it draws beside the run: one that complains once and draws the rest
-# (exit 1 at the end) and one whose input is cut off after a few images (it ends with blocks
-# unanswered). The run still succeeds; no image is kept, not even those drawn whole, the
-# page says the plots failed, no temporary file is left.
+# (exit 1 at the end) and one whose input is cut off after 1500 bytes, inside the first block
+# of every process (the header is 0.5 kB, a block 2 kB; it ends with blocks
+# unanswered). The run still succeeds; no plot is kept, not even those drawn whole, the
+# page says the plots failed, no temporary file is left. The animations, drawn by libgd
+# beside gnuplot, are kept (two gaits, two each).
 if command -v gnuplot >/dev/null; then
   real=$(command -v gnuplot)
   mkdir -p badgp/complains badgp/cut
   printf '#!/bin/sh\n{ echo no_such_command; cat; } | %s\n' "$real" >badgp/complains/gnuplot
-  printf '#!/bin/sh\ndd bs=1 count=8000 2>/dev/null | %s\n' "$real" >badgp/cut/gnuplot
+  printf '#!/bin/sh\ndd bs=1 count=1500 2>/dev/null | %s\n' "$real" >badgp/cut/gnuplot
   chmod +x badgp/complains/gnuplot badgp/cut/gnuplot
   printf 'library: p\nocp: { intervals: 20 }\nanalysis: { resonance: { points: 3 }, floquet: false }\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100 }\n  - { name: j, type: jogging, alpha: 0.4, delta: 0.3, match_area: w }\n' >plots.yaml
   for how in complains cut; do
     PATH="$tmp/badgp/$how:$PATH" "$gd" run plots.yaml --out "p_$how" >/dev/null 2>e.txt
     rc=$?
-    images=$(ls "p_$how/current" | grep -c -e '\.png$' -e '\.gif$')
+    images=$(ls "p_$how/current" | grep -c -e '\.png$')
+    gifs=$(ls "p_$how/current" | grep -c -e '\.gif$')
     left=$(find "p_$how" -name '.gd-tmp-*' | wc -l)
-    check "gnuplot that $how: exit 0 ($rc), said, $images images kept, $left temporaries" \
-      $([ $rc = 0 ] && grep -q 'plots not drawn: gnuplot failed' e.txt && [ "$images" = 0 ] &&
+    check "gnuplot that $how: exit 0 ($rc), said, $images plots and $gifs animations kept, $left temporaries" \
+      $([ $rc = 0 ] && grep -q 'plots not drawn: gnuplot failed' e.txt && [ "$images" = 0 ] && [ "$gifs" = 4 ] &&
         [ "$left" = 0 ] && grep -q 'gnuplot failed' "p_$how/index.html" && echo 0 || echo 1)
   done
 fi

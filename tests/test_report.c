@@ -2,8 +2,9 @@
  * built-in library loaded by a real headless chromium from the file system (every image
  * decoded, every link a file of the directory, one table row per gait, a screenshot in
  * this test's directory), the GIF files parsed block by block (signature, logical screen,
- * frames and their delay), a failing gait marked in the page with no stale animation left,
- * and a run without gnuplot whose page says the plots are missing and lists the data.
+ * frames and their delay) and their first frames decoded by libgd, a failing gait marked in
+ * the page with no stale animation left, and a run without gnuplot whose page says the
+ * plots are missing, shows the animations (drawn without it) and lists the data.
  * Usage: test_report GAITDESIGN (the binary); GD_TEST_DIR is where the runs go. */
 #include <math.h>
 #include <setjmp.h>
@@ -17,7 +18,9 @@
 #include <unistd.h>
 
 #include <cmocka.h>
+#include <gd.h>
 
+#include "dsg_anim.h"
 #include "dsg_outputs.h"
 
 static const char *gaitdesign; /* the binary under test */
@@ -398,6 +401,54 @@ static void test_gifs_valid(void **state)
     }
 }
 
+static int rgb_at(gdImagePtr im, int x, int y)
+{
+    int c = gdImageGetPixel(im, x, y);
+    return gdImageRed(im, c) << 16 | gdImageGreen(im, c) << 8 | gdImageBlue(im, c);
+}
+
+/* The first frame of each animation as libgd decodes it: the configured size, the hip black
+ * at the centre, the ground's colour at the bottom, and beside each torque bar's row the
+ * five columns just short of the longest bar (0.45 leg lengths) clear: its label ends
+ * before any bar can reach it. The built-in library's legs are 1 m: 360 / 1.75 px per m,
+ * the hip at (240, 0.45 x 360 / 1.75). */
+static void test_gif_first_frames_decode(void **state)
+{
+    (void)state;
+    gait_line g[16] = {0};
+    int n = read_summary(builtin, g, 16);
+    assert_true(n > 0);
+    const double s = DSG_ANIM_HEIGHT / 1.75;
+    const int hx = DSG_ANIM_WIDTH / 2, hy = (int)lround(0.45 * s);
+    const int bar_left = (int)lround(hx - DSG_ANIM_BAR * s);
+    for (int i = 0; i < 2 * n; i++) {
+        char file[DSG_NAME_MAX + 32], path[4200];
+        snprintf(file, sizeof file, "%s%s", g[i / 2].name, i % 2 ? "_track.gif" : ".gif");
+        snprintf(path, sizeof path, "%s/%s", builtin, file);
+        FILE *f = fopen(path, "rb");
+        assert_non_null(f);
+        gdImagePtr im = gdImageCreateFromGif(f);
+        fclose(f);
+        assert_non_null(im);
+        int clear = 1;
+        for (int bar = 0; bar < 2; bar++) {
+            int y = (int)lround((0.45 - (0.20 - 0.09 * bar)) * s);
+            for (int yy = y - 6; yy <= y + 6; yy++)
+                for (int x = bar_left - 5; x < bar_left; x++)
+                    clear &= rgb_at(im, x, yy) == 0xffffff;
+        }
+        printf("%-16s %dx%d, hip #%06x, ground #%06x, gap left of the bars %s\n", file,
+               gdImageSX(im), gdImageSY(im), rgb_at(im, hx, hy), rgb_at(im, 2, DSG_ANIM_HEIGHT - 2),
+               clear ? "clear" : "NOT clear");
+        assert_int_equal(gdImageSX(im), DSG_ANIM_WIDTH);
+        assert_int_equal(gdImageSY(im), DSG_ANIM_HEIGHT);
+        assert_int_equal(rgb_at(im, hx, hy), 0x000000);
+        assert_int_equal(rgb_at(im, 2, DSG_ANIM_HEIGHT - 2), 0xece3cf);
+        assert_true(clear);
+        gdImageDestroy(im);
+    }
+}
+
 /* The run in which the gait fails: a short resonance curve, no Floquet multipliers (neither
  * is looked at here; the multipliers cost most of a run). */
 static const char two_gaits[] = "library: report-test\n"
@@ -476,8 +527,9 @@ static void test_failed_gait_marked(void **state)
     free(dom);
 }
 
-/* Without gnuplot on the PATH: the run succeeds, draws nothing, and its page says the plots
- * are missing while it still links every data file. */
+/* Without gnuplot on the PATH: the run succeeds, draws no plot, and its page says the plots
+ * are missing while it still links every data file; the animations (libgd) are there and
+ * are the page's only images. */
 static void test_without_gnuplot(void **state)
 {
     (void)state;
@@ -493,15 +545,21 @@ static void test_without_gnuplot(void **state)
     fclose(f);
     assert_int_equal(sh("mkdir -p '%s'", empty), 0);
     assert_int_equal(run_gaitdesign(cfg, dir, empty), 0);
-    assert_false(exists(dir, "free.gif") || exists(dir, "free_cycle.png") ||
-                 exists(dir, "fig1b_force.png"));
+    assert_false(exists(dir, "free_cycle.png") || exists(dir, "fig1b_force.png"));
+    gif_facts a;
+    assert_int_equal(gif_read(dir, "free.gif", &a), 0);
+    assert_true(exists(dir, "free_track.gif"));
     char *page = slurp(dir, "index.html", NULL);
     assert_non_null(page);
     assert_non_null(strstr(page, "id=\"plots-missing\""));
     assert_non_null(strstr(page, "gnuplot was not installed"));
-    assert_int_equal(count(page, "<img "), 0);
+    assert_int_equal(count(page, "<img "), 2);
+    assert_non_null(strstr(page, "src=\"free.gif\""));
+    assert_non_null(strstr(page, "src=\"free_track.gif\""));
     int links = check_links(page, dir);
-    printf("without gnuplot: %d links to files, all present, no image\n", links);
+    printf("without gnuplot: %d links to files, all present, %d frames in free.gif, the two "
+           "animations the only images\n",
+           links, a.frames);
     static const char *const data[] = {
         "summary.csv",     "analysis.csv",         "plots.gp", "free.csv", "free_track.csv",
         "free_frames.csv", "free_track_frames.csv"};
@@ -527,6 +585,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_builtin_page_loads_in_chromium),
         cmocka_unit_test(test_gifs_valid),
+        cmocka_unit_test(test_gif_first_frames_decode),
         cmocka_unit_test(test_failed_gait_marked),
         cmocka_unit_test(test_without_gnuplot),
     };
