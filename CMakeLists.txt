@@ -1,9 +1,13 @@
 cmake_minimum_required(VERSION 3.25)
-project(gaitdesign VERSION 0.1.0 LANGUAGES C)
+project(gaitdesign VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
+# One C++ file: ocp/ocp_ipopt_reopt.cpp, Ipopt's C++ application behind a C interface.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()

@@ -1,6 +1,7 @@
 #include "dsg_resonance.h"
 
 #include "dsg_optimise.h"
+#include "ocp_resolve.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -84,7 +85,7 @@ static int predict(const chain *ch, double T, int order, ocp_warm *buf, const oc
 /* One fixed-period solve at omega from `warm` (NULL: cold); if that fails, from
  * `fallback` (unless NULL or the same), then cold. The warm start that a solved point
  * hands on is kept in `out` (left as it was when the solve failed). */
-static int solve_at(const ocp_problem *prob, const ocp_options *opt, double omega,
+static int solve_at(const ocp_problem *prob, const ocp_options *opt, ocp_resolver *rs, double omega,
                     const ocp_warm *warm, const ocp_warm *fallback, dsg_resonance_point *pt,
                     ocp_warm *out, char *err, size_t errlen)
 {
@@ -114,7 +115,12 @@ static int solve_at(const ocp_problem *prob, const ocp_options *opt, double omeg
         /* As along a sweep: a neighbour one grid step away converges in a handful of
          * iterations, and one that does not is restarted rather than left to wander. */
         o.max_iter = tries[t] && opt->max_iter > 100 ? 100 : opt->max_iter;
-        if (ocp_solve(prob, &o, tries[t], &res, err, errlen))
+        /* A warm start by the curve's resolver (one Ipopt set-up for the curve), a cold
+         * one by the whole continuation. */
+        int fail = tries[t] && rs ? ocp_resolver_solve(rs, o.fixed_period, tries[t], o.max_iter,
+                                                       &res, err, errlen)
+                                  : ocp_solve(prob, &o, tries[t], &res, err, errlen);
+        if (fail)
             return -1;
         pt->iterations += res.iterations;
         pt->solve_ms += res.solve_ms;
@@ -136,9 +142,9 @@ static int solve_at(const ocp_problem *prob, const ocp_options *opt, double omeg
 /* One solve at omega from the chain's prediction (falling back to its latest point); the
  * solved point, if any, is kept in `out`, *rough says whether it was reached across a
  * kink. */
-static int solve_next(const ocp_problem *prob, const ocp_options *opt, int order, const chain *ch,
-                      double omega, ocp_warm *pred, dsg_resonance_point *pt, ocp_warm *out,
-                      int *rough, char *err, size_t errlen)
+static int solve_next(const ocp_problem *prob, const ocp_options *opt, ocp_resolver *rs, int order,
+                      const chain *ch, double omega, ocp_warm *pred, dsg_resonance_point *pt,
+                      ocp_warm *out, int *rough, char *err, size_t errlen)
 {
     const ocp_warm *start;
     int degree;
@@ -146,7 +152,7 @@ static int solve_next(const ocp_problem *prob, const ocp_options *opt, int order
         snprintf(err, errlen, "out of memory for a warm start");
         return -1;
     }
-    int st = solve_at(prob, opt, omega, start, ch->n ? ch->w[0] : NULL, pt, out, err, errlen);
+    int st = solve_at(prob, opt, rs, omega, start, ch->n ? ch->w[0] : NULL, pt, out, err, errlen);
     /* From the last point alone a steep stretch takes 3 iterations too: only a polynomial's
      * miss tells a kink. */
     *rough = pt->iterations > SMOOTH_ITERATIONS && degree >= 1;
@@ -155,9 +161,9 @@ static int solve_next(const ocp_problem *prob, const ocp_options *opt, int order
 
 /* Continues the chain from omega_from (its latest point's frequency) to omega in steps of
  * at most `step`; pt is the last point, its iterations and time those of all steps. */
-static int walk_to(const ocp_problem *prob, const ocp_options *opt, int order, chain ch,
-                   double omega_from, double omega, double step, dsg_resonance_point *pt, char *err,
-                   size_t errlen)
+static int walk_to(const ocp_problem *prob, const ocp_options *opt, ocp_resolver *rs, int order,
+                   chain ch, double omega_from, double omega, double step, dsg_resonance_point *pt,
+                   char *err, size_t errlen)
 {
     int steps = step > 0.0 ? (int)ceil(fabs(omega - omega_from) / step - 1e-9) : 1;
     if (steps < 1)
@@ -177,7 +183,7 @@ static int walk_to(const ocp_problem *prob, const ocp_options *opt, int order, c
                 out = &buf[k];
         }
         int rough;
-        st = solve_next(prob, opt, order, &ch, om, &pred, pt, out, &rough, err, errlen);
+        st = solve_next(prob, opt, rs, order, &ch, om, &pred, pt, out, &rough, err, errlen);
         it += pt->iterations;
         ms += pt->solve_ms;
         if (!st && strcmp(pt->status_text, "ok") == 0)
@@ -232,13 +238,16 @@ int dsg_resonance_solve_with(int order, const ocp_problem *prob, const ocp_optio
         return -1;
     }
     int c = 0, st = 0;
+    /* Without a resolver (a problem of its own period or free parameters), ocp_solve. */
+    char rs_err[256];
+    ocp_resolver *rs = ocp_resolver_new(prob, opt, rs_err, sizeof rs_err);
     for (int k = 1; k < n; k++)
         if (fabs(omega[k] - optimum->omega_opt) < fabs(omega[c] - optimum->omega_opt))
             c = k;
     const chain from_optimum = {.n = 1, .w = {&optimum->warm}, .T = {optimum->T_opt}};
     if (n > 0)
-        st = solve_next(prob, opt, order, &from_optimum, omega[c], &pred, &pts[c], &w[c], &rough[c],
-                        err, errlen);
+        st = solve_next(prob, opt, rs, order, &from_optimum, omega[c], &pred, &pts[c], &w[c],
+                        &rough[c], err, errlen);
     /* Outward, one step on each side in turn: each point from the solved ones nearest it,
      * so that the first steps on one side use the other's too. */
     for (int j = 1; j < n && !st; j++)
@@ -247,8 +256,8 @@ int dsg_resonance_solve_with(int order, const ocp_problem *prob, const ocp_optio
             if (k < 0 || k >= n)
                 continue;
             chain ch = nearest_chain(n, omega, w, pts, rough, omega[k], order);
-            st = solve_next(prob, opt, order, ch.n ? &ch : &from_optimum, omega[k], &pred, &pts[k],
-                            &w[k], &rough[k], err, errlen);
+            st = solve_next(prob, opt, rs, order, ch.n ? &ch : &from_optimum, omega[k], &pred,
+                            &pts[k], &w[k], &rough[k], err, errlen);
         }
     /* Without a grid, the steps of the default band (1 % of omega_opt). */
     double step = n > 1 ? fabs(omega[n - 1] - omega[0]) / (n - 1) : 0.01 * optimum->omega_opt;
@@ -265,8 +274,9 @@ int dsg_resonance_solve_with(int order, const ocp_problem *prob, const ocp_optio
             om0 = 2.0 * M_PI / ch.T[0];
         else
             ch = from_optimum;
-        st = walk_to(prob, opt, order, ch, om0, extra[e], step, &extra_pts[e], err, errlen);
+        st = walk_to(prob, opt, rs, order, ch, om0, extra[e], step, &extra_pts[e], err, errlen);
     }
+    ocp_resolver_free(rs);
     for (int k = 0; k < n; k++)
         ocp_warm_free(&w[k]);
     free(w);

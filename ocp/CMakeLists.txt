@@ -1,4 +1,5 @@
 add_library(gd_ocp STATIC ocp_solve.c ocp_problem.c ocp_layout.c ocp_ipopt.c
-            ocp_hermite_simpson.c ocp_trapezoidal.c)
+            ocp_hermite_simpson.c ocp_trapezoidal.c ocp_resolve.c ocp_ipopt_reopt.cpp)
+# ocp_ipopt_reopt.cpp, the one C++ file: Ipopt's C++ application (ocp_reopt.h).
 target_include_directories(gd_ocp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gd_ocp PUBLIC gd_dynamics PkgConfig::IPOPT)

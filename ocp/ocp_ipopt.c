@@ -274,33 +274,101 @@ static Bool cb_iter(Index alg_mod, Index iter_count, Number obj_value, Number in
  * the objective by alpha^2 (its weighted mean over the gaits). Without contact the problem is
  * then the same at every amplitude, and Ipopt's tolerances are relative to the gait; the
  * parameter block has its own scale (ocp_param). */
+/* The callbacks with plain types (ocp_reopt_nlp). */
+int ocp_ipopt_eval_f(void *ud, const double *x, int new_x, double *obj)
+{
+    return cb_f(0, (Number *)x, new_x, obj, ud);
+}
+
+int ocp_ipopt_eval_grad_f(void *ud, const double *x, int new_x, double *grad)
+{
+    return cb_grad_f(((ocp_eval *)ud)->nlp->n, (Number *)x, new_x, grad, ud);
+}
+
+int ocp_ipopt_eval_g(void *ud, const double *x, int new_x, double *g)
+{
+    return cb_g(0, (Number *)x, new_x, 0, g, ud);
+}
+
+int ocp_ipopt_eval_jac_g(void *ud, const double *x, int new_x, int *iRow, int *jCol, double *values)
+{
+    return cb_jac_g(0, (Number *)x, new_x, 0, 0, iRow, jCol, values, ud);
+}
+
+int ocp_ipopt_eval_h(void *ud, const double *x, int new_x, double obj_factor, const double *lambda,
+                     int new_lambda, int *iRow, int *jCol, double *values)
+{
+    return cb_h(0, (Number *)x, new_x, obj_factor, 0, (Number *)lambda, new_lambda, 0, iRow, jCol,
+                values, ud);
+}
+
+int ocp_ipopt_iteration(void *ud, int iter)
+{
+    return cb_iter(0, iter, 0, 0, 0, 0, 0, 0, 0, 0, 0, ud);
+}
+
+void ocp_ipopt_scaling(const ocp_nlp *L, double *obj_scale, double *xs, double *gs)
+{
+    double wa2 = 0.0, w = 0.0;
+    for (int s = 0; s < L->n_seg; s++) {
+        const ocp_seg *S = &L->seg[s];
+        const dyn_model *md = S->prob->model;
+        double a = S->prob->contact->alpha, om = S->prob->omega_guess;
+        double j = 0.5 * (md->J[0][0] + md->J[1][1]);
+        const double sc[OCP_NZ] = {a, a, a * om, a * om, a * j * om * om, a * j * om * om};
+        for (int p = 0; p < S->P; p++)
+            for (int i = 0; i < OCP_NZ; i++)
+                xs[S->x0 + OCP_NZ * p + i] = 1.0 / sc[i];
+        for (int i = 0; i < 4 * S->n_blocks; i++)
+            gs[S->g0 + i] = 1.0 / sc[i % 4];
+        wa2 += S->weight * a * a;
+        w += S->weight;
+    }
+    for (int j = 0; j < L->n_par; j++)
+        xs[L->ip0 + j] = 1.0;
+    *obj_scale = w / wa2;
+}
+
 static int gait_scaling(const ocp_nlp *L, IpoptProblem ip)
 {
     double *xs = malloc((size_t)L->n * sizeof *xs), *gs = malloc((size_t)L->m * sizeof *gs);
     int st = -1;
     if (xs && gs) {
-        double wa2 = 0.0, w = 0.0;
-        for (int s = 0; s < L->n_seg; s++) {
-            const ocp_seg *S = &L->seg[s];
-            const dyn_model *md = S->prob->model;
-            double a = S->prob->contact->alpha, om = S->prob->omega_guess;
-            double j = 0.5 * (md->J[0][0] + md->J[1][1]);
-            const double sc[OCP_NZ] = {a, a, a * om, a * om, a * j * om * om, a * j * om * om};
-            for (int p = 0; p < S->P; p++)
-                for (int i = 0; i < OCP_NZ; i++)
-                    xs[S->x0 + OCP_NZ * p + i] = 1.0 / sc[i];
-            for (int i = 0; i < 4 * S->n_blocks; i++)
-                gs[S->g0 + i] = 1.0 / sc[i % 4];
-            wa2 += S->weight * a * a;
-            w += S->weight;
-        }
-        for (int j = 0; j < L->n_par; j++)
-            xs[L->ip0 + j] = 1.0;
-        st = SetIpoptProblemScaling(ip, w / wa2, xs, gs) ? 0 : -1;
+        double obj;
+        ocp_ipopt_scaling(L, &obj, xs, gs);
+        st = SetIpoptProblemScaling(ip, obj, xs, gs) ? 0 : -1;
     }
     free(xs);
     free(gs);
     return st;
+}
+
+void ocp_ipopt_bounds(const ocp_nlp *L, double u_max, double *xl, double *xu)
+{
+    for (int s = 0; s < L->n_seg; s++) {
+        const ocp_seg *S = &L->seg[s];
+        double *sl = xl + S->x0, *su = xu + S->x0;
+        for (int p = 0; p < S->P; p++) {
+            for (int i = 0; i < 2; i++) {
+                sl[OCP_NZ * p + OCP_VQ1 + i] = -M_PI / 2;
+                su[OCP_NZ * p + OCP_VQ1 + i] = M_PI / 2;
+                sl[OCP_NZ * p + OCP_VV1 + i] = -1e20;
+                su[OCP_NZ * p + OCP_VV1 + i] = 1e20;
+                sl[OCP_NZ * p + OCP_VU1 + i] = -u_max;
+                su[OCP_NZ * p + OCP_VU1 + i] = u_max;
+            }
+        }
+        double x0[4], xN[4];
+        ocp_problem_boundary(S->prob, x0, xN);
+        for (int r = 0; r < 4; r++) {
+            sl[r] = su[r] = x0[r];
+            sl[OCP_NZ * (S->P - 1) + r] = su[OCP_NZ * (S->P - 1) + r] = xN[r];
+        }
+    }
+    for (int j = 0; j < L->n_par; j++) {
+        xl[L->ip0 + j] = L->par[j].lo / L->par[j].scale;
+        xu[L->ip0 + j] = L->par[j].hi / L->par[j].scale;
+    }
 }
 
 void *ocp_ipopt_create(const ocp_nlp *L, double u_max)
@@ -309,30 +377,7 @@ void *ocp_ipopt_create(const ocp_nlp *L, double u_max)
     double *gl = calloc((size_t)L->m, sizeof *gl), *gu = calloc((size_t)L->m, sizeof *gu);
     IpoptProblem ip = NULL;
     if (xl && xu && gl && gu) {
-        for (int s = 0; s < L->n_seg; s++) {
-            const ocp_seg *S = &L->seg[s];
-            double *sl = xl + S->x0, *su = xu + S->x0;
-            for (int p = 0; p < S->P; p++) {
-                for (int i = 0; i < 2; i++) {
-                    sl[OCP_NZ * p + OCP_VQ1 + i] = -M_PI / 2;
-                    su[OCP_NZ * p + OCP_VQ1 + i] = M_PI / 2;
-                    sl[OCP_NZ * p + OCP_VV1 + i] = -1e20;
-                    su[OCP_NZ * p + OCP_VV1 + i] = 1e20;
-                    sl[OCP_NZ * p + OCP_VU1 + i] = -u_max;
-                    su[OCP_NZ * p + OCP_VU1 + i] = u_max;
-                }
-            }
-            double x0[4], xN[4];
-            ocp_problem_boundary(S->prob, x0, xN);
-            for (int r = 0; r < 4; r++) {
-                sl[r] = su[r] = x0[r];
-                sl[OCP_NZ * (S->P - 1) + r] = su[OCP_NZ * (S->P - 1) + r] = xN[r];
-            }
-        }
-        for (int j = 0; j < L->n_par; j++) {
-            xl[L->ip0 + j] = L->par[j].lo / L->par[j].scale;
-            xu[L->ip0 + j] = L->par[j].hi / L->par[j].scale;
-        }
+        ocp_ipopt_bounds(L, u_max, xl, xu);
         ip = CreateIpoptProblem(L->n, xl, xu, L->m, gl, gu, L->nnz_jac, L->nnz_hess, 0, cb_f, cb_g,
                                 cb_grad_f, cb_jac_g, cb_h);
     }
@@ -349,21 +394,21 @@ void *ocp_ipopt_create(const ocp_nlp *L, double u_max)
     return ip;
 }
 
-void ocp_ipopt_options(void *ipv, const ocp_options *o, int stage, int max_iter)
+void ocp_ipopt_set_options(const ocp_ipopt_setter *ip, const ocp_options *o, int stage,
+                           int max_iter)
 {
-    IpoptProblem ip = ipv;
-    AddIpoptNumOption(ip, "tol", o->tol);
-    AddIpoptIntOption(ip, "max_iter", max_iter);
-    AddIpoptIntOption(ip, "print_level", o->print_level);
-    AddIpoptStrOption(ip, "sb", "yes");
-    AddIpoptStrOption(ip, "mu_strategy", "adaptive");
+    ip->num(ip->h, "tol", o->tol);
+    ip->integer(ip->h, "max_iter", max_iter);
+    ip->integer(ip->h, "print_level", o->print_level);
+    ip->str(ip->h, "sb", "yes");
+    ip->str(ip->h, "mu_strategy", "adaptive");
     /* gait_scaling: tol and acceptable_tol then hold on the problem in units of the gait;
      * the absolute checks on the unscaled one (constr_viol_tol 1e-4, dual_inf_tol 1,
      * compl_inf_tol 1e-4) are looser than those at every amplitude the config allows. */
-    AddIpoptStrOption(ip, "nlp_scaling_method", "user-scaling");
+    ip->str(ip->h, "nlp_scaling_method", "user-scaling");
     /* The least-squares multiplier estimate costs a factorization as large as an
      * iteration's and did not reduce the iteration count on any gait measured. */
-    AddIpoptNumOption(ip, "constr_mult_init_max", 0.0);
+    ip->num(ip->h, "constr_mult_init_max", 0.0);
     /* MUMPS does most of the work (7 factorisations, 2 analyses and 12 solves of the KKT
      * matrix per gait at N = 100). Measured on the nominal walking gait by
      * instruction counts (callgrind; wall times on this machine vary by 30 %), from
@@ -372,36 +417,57 @@ void ocp_ipopt_options(void *ipv, const ocp_options *o, int stage, int max_iter)
      * the residual asks for it, -12 %; no MC64 permutation or scaling (the KKT matrix is
      * well scaled: the optimum and iterations are unchanged), -5 %; Mehrotra's probing
      * for the barrier parameter, -3 %. Ipopt grows the workspace if MUMPS needs more. */
-    AddIpoptIntOption(ip, "mumps_mem_percent", 10);
-    AddIpoptIntOption(ip, "mumps_pivot_order", 6);
-    AddIpoptIntOption(ip, "mumps_permuting_scaling", 0);
-    AddIpoptIntOption(ip, "mumps_scaling", 0);
-    AddIpoptIntOption(ip, "min_refinement_steps", 0);
-    AddIpoptStrOption(ip, "mu_oracle", "probing");
-    AddIpoptStrOption(ip, "hessian_approximation",
-                      o->hessian == OCP_HESSIAN_EXACT ? "exact" : "limited-memory");
+    ip->integer(ip->h, "mumps_mem_percent", 10);
+    ip->integer(ip->h, "mumps_pivot_order", 6);
+    ip->integer(ip->h, "mumps_permuting_scaling", 0);
+    ip->integer(ip->h, "mumps_scaling", 0);
+    ip->integer(ip->h, "min_refinement_steps", 0);
+    ip->str(ip->h, "mu_oracle", "probing");
+    ip->str(ip->h, "hessian_approximation",
+            o->hessian == OCP_HESSIAN_EXACT ? "exact" : "limited-memory");
     if (o->ipopt_output_file) {
-        AddIpoptStrOption(ip, "output_file", (char *)o->ipopt_output_file);
-        AddIpoptIntOption(ip, "file_print_level", 5);
+        ip->str(ip->h, "output_file", o->ipopt_output_file);
+        ip->integer(ip->h, "file_print_level", 5);
     }
     if (o->derivative_test && stage == 0) {
-        AddIpoptStrOption(ip, "derivative_test", "second-order");
-        AddIpoptNumOption(ip, "derivative_test_tol", 1e-4);
-        AddIpoptNumOption(ip, "point_perturbation_radius", 0.0);
+        ip->str(ip->h, "derivative_test", "second-order");
+        ip->num(ip->h, "derivative_test_tol", 1e-4);
+        ip->num(ip->h, "point_perturbation_radius", 0.0);
     }
     if (stage > 0) {
-        AddIpoptStrOption(ip, "warm_start_init_point", "yes");
-        AddIpoptNumOption(ip, "warm_start_bound_push", 1e-9);
-        AddIpoptNumOption(ip, "warm_start_bound_frac", 1e-9);
-        AddIpoptNumOption(ip, "warm_start_slack_bound_push", 1e-9);
-        AddIpoptNumOption(ip, "warm_start_slack_bound_frac", 1e-9);
-        AddIpoptNumOption(ip, "warm_start_mult_bound_push", 1e-9);
-        AddIpoptStrOption(ip, "mu_strategy", "monotone");
+        ip->str(ip->h, "warm_start_init_point", "yes");
+        ip->num(ip->h, "warm_start_bound_push", 1e-9);
+        ip->num(ip->h, "warm_start_bound_frac", 1e-9);
+        ip->num(ip->h, "warm_start_slack_bound_push", 1e-9);
+        ip->num(ip->h, "warm_start_slack_bound_frac", 1e-9);
+        ip->num(ip->h, "warm_start_mult_bound_push", 1e-9);
+        ip->str(ip->h, "mu_strategy", "monotone");
         /* The start is a solved problem next to this one: its barrier is already spent,
          * and restarting at 1e-6 only costs the iterations that bring it back down
          * (one per stage at the default schedule, one in seven along a sweep). */
-        AddIpoptNumOption(ip, "mu_init", 1e-9);
+        ip->num(ip->h, "mu_init", 1e-9);
     }
+}
+
+static void c_num(void *h, const char *k, double v)
+{
+    AddIpoptNumOption(h, (char *)k, v);
+}
+
+static void c_int(void *h, const char *k, int v)
+{
+    AddIpoptIntOption(h, (char *)k, v);
+}
+
+static void c_str(void *h, const char *k, const char *v)
+{
+    AddIpoptStrOption(h, (char *)k, (char *)v);
+}
+
+void ocp_ipopt_options(void *ip, const ocp_options *o, int stage, int max_iter)
+{
+    const ocp_ipopt_setter set = {.h = ip, .num = c_num, .integer = c_int, .str = c_str};
+    ocp_ipopt_set_options(&set, o, stage, max_iter);
 }
 
 void ocp_ipopt_set_tol(void *ip, double tol)

@@ -131,6 +131,11 @@ void ocp_defects(ocp_eval *E, const double *x, int new_x, double *g);
 /* The period of gait s at x (s). */
 double ocp_period(const ocp_nlp *nlp, int s, const double *x);
 
+/* Fills res[s] (s over the gaits) from the solved point x (g: m numbers of workspace);
+ * res[0]'s status, iterations and time set. Returns 0 or -1 without memory (ocp_solve.c). */
+int ocp_store_results(ocp_eval *E, const ocp_options *opt, const double *x, double obj,
+                      ocp_result *res, double *g);
+
 /* The Ipopt binding (ocp_ipopt.c). */
 
 /* An Ipopt problem with the bounds of the NLP and its callbacks; NULL if Ipopt refused. */
@@ -138,6 +143,34 @@ void *ocp_ipopt_create(const ocp_nlp *nlp, double u_max);
 
 /* Sets the options of one stage (stage 0 is cold) with at most max_iter iterations. */
 void ocp_ipopt_options(void *ip, const ocp_options *o, int stage, int max_iter);
+
+/* Where options go: the C interface's problem or the C++ application (ocp_reopt.h). */
+typedef struct {
+    void *h;
+    void (*num)(void *h, const char *key, double v);
+    void (*integer)(void *h, const char *key, int v);
+    void (*str)(void *h, const char *key, const char *v);
+} ocp_ipopt_setter;
+
+/* The options of ocp_ipopt_options through a setter. */
+void ocp_ipopt_set_options(const ocp_ipopt_setter *set, const ocp_options *o, int stage,
+                           int max_iter);
+
+/* The variable bounds of the NLP (its constraints are = 0). */
+void ocp_ipopt_bounds(const ocp_nlp *nlp, double u_max, double *xl, double *xu);
+
+/* The user scaling (in units of the gait) of the objective, the variables and constraints. */
+void ocp_ipopt_scaling(const ocp_nlp *nlp, double *obj_scale, double *xs, double *gs);
+
+/* The callbacks with plain types, ud an ocp_eval (for ocp_reopt_nlp). */
+int ocp_ipopt_eval_f(void *ud, const double *x, int new_x, double *obj);
+int ocp_ipopt_eval_grad_f(void *ud, const double *x, int new_x, double *grad);
+int ocp_ipopt_eval_g(void *ud, const double *x, int new_x, double *g);
+int ocp_ipopt_eval_jac_g(void *ud, const double *x, int new_x, int *iRow, int *jCol,
+                         double *values);
+int ocp_ipopt_eval_h(void *ud, const double *x, int new_x, double obj_factor, const double *lambda,
+                     int new_lambda, int *iRow, int *jCol, double *values);
+int ocp_ipopt_iteration(void *ud, int iter);
 
 /* Overrides the stage's tolerance. */
 void ocp_ipopt_set_tol(void *ip, double tol);

@@ -266,9 +266,8 @@ static int on_bound(const ocp_param *p, double v)
     return p->lo < p->hi && (v <= p->lo + tol || v >= p->hi - tol);
 }
 
-/* Fills res[s] (s over the gaits) from the solved point. Returns 0 or -1 without memory. */
-static int store_results(ocp_eval *E, const ocp_options *opt, const double *x, double obj,
-                         ocp_result *res, double *g)
+int ocp_store_results(ocp_eval *E, const ocp_options *opt, const double *x, double obj,
+                      ocp_result *res, double *g)
 {
     const ocp_nlp *nlp = E->nlp;
     for (int s = 0; s < nlp->n_seg; s++)
@@ -441,7 +440,7 @@ static int solve_spec(const ocp_nlp_spec *spec, const ocp_options *opt, const oc
         start_guess(&L, opt, w->x);
     }
     res->solve_ms = ocp_clock_ms() - t0;
-    if (!st && store_results(&E, opt, w->x, obj, res, g)) {
+    if (!st && ocp_store_results(&E, opt, w->x, obj, res, g)) {
         snprintf(err, errlen, "out of memory storing the solution");
         st = -1;
     }

@@ -105,8 +105,10 @@ static int write_configs(const char *dir, char paths[N_CONFIGS][512])
         return -1;
     const char *walk_end = strchr(walk, '\n');
     char walk_only[4096];
+    if (!walk_end)
+        return -1;
     size_t head = (size_t)(gaits - lib) + 8, line = (size_t)(walk_end - walk) + 1;
-    if (!walk_end || head + line >= sizeof walk_only)
+    if (head + line >= sizeof walk_only)
         return -1;
     memcpy(walk_only, lib, head);
     memcpy(walk_only + head, walk, line);
