@@ -1,5 +1,6 @@
 /* The optimiser against the analytic free gait, mesh convergence, Ipopt's derivative
- * checker, the mirror symmetry of the cycle, optimality in T, and failure reporting. */
+ * checker, the mirror symmetry of the cycle, optimality in T, failure reporting, and the
+ * resolver (one Ipopt application re-solving at period after period) against ocp_solve. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -15,6 +16,7 @@
 #include "dsg_freq.h"
 #include "dsg_optimise.h"
 #include "dyn_freq.h"
+#include "ocp_resolve.h"
 
 typedef struct {
     dsg_config cfg;
@@ -322,6 +324,52 @@ static void test_failures_reported(void **state)
     dsg_config_free(&fx.cfg);
 }
 
+/* The resolver is ocp_solve's last stage at a fixed period, set up once: along a chain of
+ * periods (the first the optimum's own, which stops before any iteration and so leaves the
+ * structure to the next), each solve from the last one's solution has the same status,
+ * iterations and effort as ocp_solve from the same start. */
+static void test_resolver_same_as_ocp_solve(void **state)
+{
+    (void)state;
+    fixture fx;
+    assert_int_equal(load(&fx, "library: t\nocp: { intervals: 50 }\ngaits:\n"
+                               "  - { name: w, type: walking, alpha: 0.4, F_w: 100 }\n"),
+                     0);
+    ocp_problem prob = dsg_ocp_problem(&fx.cfg, 0, &fx.rows[0]);
+    ocp_result opt, a = {0}, b = {0};
+    assert_int_equal(solve(&fx, 0, fx.cfg.ocp, &opt), 0);
+    char err[256];
+    ocp_resolver *rs = ocp_resolver_new(&prob, &fx.cfg.ocp, err, sizeof err);
+    assert_non_null(rs);
+    ocp_warm wa = {0}, wb = {0};
+    assert_int_equal(ocp_warm_copy(&wa, &opt.warm), 0);
+    assert_int_equal(ocp_warm_copy(&wb, &opt.warm), 0);
+    for (int k = 0; k < 5; k++) {
+        ocp_options o = fx.cfg.ocp;
+        o.fixed_period = opt.T_opt * (1.0 + 0.03 * k);
+        o.max_iter = 100;
+        assert_int_equal(ocp_solve(&prob, &o, &wa, &a, err, sizeof err), 0);
+        assert_int_equal(ocp_resolver_solve(rs, o.fixed_period, &wb, 100, &b, err, sizeof err), 0);
+        double d = fabs(a.effort_rms - b.effort_rms) / a.effort_rms;
+        printf("           T %.6f s: ocp_solve %d it %s, resolver %d it %s, d effort %.1e\n",
+               o.fixed_period, a.iterations, a.status_text, b.iterations, b.status_text, d);
+        assert_string_equal(a.status_text, "ok");
+        assert_string_equal(b.status_text, "ok");
+        assert_int_equal(a.iterations, b.iterations);
+        assert_true(b.T_opt == o.fixed_period);
+        assert_true(d < 1e-12);
+        assert_int_equal(ocp_warm_copy(&wa, &a.warm), 0);
+        assert_int_equal(ocp_warm_copy(&wb, &b.warm), 0);
+        ocp_result_free(&a);
+        ocp_result_free(&b);
+    }
+    ocp_warm_free(&wa);
+    ocp_warm_free(&wb);
+    ocp_resolver_free(rs);
+    ocp_result_free(&opt);
+    dsg_config_free(&fx.cfg);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -333,6 +381,7 @@ int main(void)
         cmocka_unit_test(test_builtin_gaits),
         cmocka_unit_test(test_coarse_fallback),
         cmocka_unit_test(test_failures_reported),
+        cmocka_unit_test(test_resolver_same_as_ocp_solve),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
