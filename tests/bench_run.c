@@ -219,17 +219,16 @@ static void print_table(const char *const bins[BINS], double fig[BINS][FIGS][REP
 {
     static const struct {
         const char *label, *unit, *target;
-        double scale;
     } rows[FIGS] = {
-        {"default run, built-in library, wall", "s", "<= 1.5 s", 1.0},
-        {"the same, CPU of the run and its children", "s", "<= 2.5 s", 1.0},
-        {"resonance point, CPU, walk_F100's curve", "ms", "<= 2 ms", 1.0},
-        {"optimiser first solve walk_F100 N = 100", "ms", "ratio <= 0.5", 1.0},
-        {"one GIF of the optimal gait, CPU", "s", "<= 0.05 s", 1.0},
-        {"Floquet stage of the built-in library, CPU", "s", "<= 0.4 s", 1.0},
+        {"default run, built-in library, wall", "s", "<= 1.5 s"},
+        {"the same, CPU of the run and its children", "s", "<= 2.5 s"},
+        {"resonance point, CPU, walk_F100's curve", "ms", "<= 2 ms"},
+        {"optimiser first solve walk_F100 N = 100", "ms", "ratio <= 0.5"},
+        {"one GIF of the optimal gait, CPU", "s", "<= 0.05 s"},
+        {"Floquet stage of the built-in library, CPU", "s", "<= 0.4 s"},
     };
     printf("before: %s\nafter:  %s\n", bins[0], bins[1]);
-    printf("\n| %-44s | before | after   | after / before | target       |\n",
+    printf("\n| %-45s | before | after   | after / before | target       |\n",
            "figure (median of 3)");
     printf("|-----------------------------------------------|--------|---------|----------------|--"
            "------------|\n");
@@ -237,7 +236,7 @@ static void print_table(const char *const bins[BINS], double fig[BINS][FIGS][REP
         double m[BINS];
         for (int b = 0; b < BINS; b++) {
             qsort(fig[b][f], REPS, sizeof fig[b][f][0], cmp_double);
-            m[b] = rows[f].scale * fig[b][f][REPS / 2];
+            m[b] = fig[b][f][REPS / 2];
         }
         char label[96];
         snprintf(label, sizeof label, "%s, %s", rows[f].label, rows[f].unit);
