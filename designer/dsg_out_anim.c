@@ -2,10 +2,10 @@
  * the collocation interpolant, and <gait>_track.gif, the controller's start scenario
  * settling, sampled from its simulation. Both in real time at DSG_ANIM_FPS frames per
  * second. Each is drawn with libgd (dsg_anim_gd.c) from the rows of its frame file
- * (<gait>_frames.csv, <gait>_track_frames.csv), one row per frame with the drawing in metres: the
- * legs to scale from leg_length, hinged at the hip (0, 0), the ground at the top of the
- * uncompressed foot springs, each spring compressed onto the ground while its leg is in
- * contact, the normal force as an arrow and each hip torque as a bar. */
+ * (<gait>_frames.csv, <gait>_track_frames.csv), one row per frame with the drawing in
+ * metres: the legs to scale from leg_length, hinged at the hip (0, 0), the ground at the
+ * top of the uncompressed foot springs, each spring compressed onto the ground while its leg
+ * is in contact, the normal force as an arrow and each hip torque as a bar. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
