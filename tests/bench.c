@@ -35,7 +35,9 @@
  * runs only these rows.
  * Floquet stage: dsg_floquet_gait on every gait of the built-in library, median CPU ms of 3
  * runs, and per cycle the monodromies Newton evaluated, their steps and its iterations;
- * `gd_bench floquet` runs only these rows and the monodromy rows. */
+ * `gd_bench floquet` runs only these rows and the monodromy rows.
+ * The whole run: `gd_bench run --before GAITDESIGN` (bench_run.c) runs only the table of
+ * the run's six figures, the given binary against this build's. */
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -49,6 +51,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_run.h"
 #include "bench_runtime.h"
 #include "dsg_config.h"
 #include "dsg_finish.h"
@@ -796,7 +799,7 @@ static int plots_run(const char *extra, int live, double *wall, double *tail, do
             images = 0;
             for (int i = 0; i < cfg.n_gaits; i++)
                 for (int k = 0; k < dsg_n_gait_outputs; k++)
-                    images += !dsg_gait_outputs[k]->write && dsg_output_present(&rows[i], k, 1);
+                    images += dsg_output_is_image(k) && dsg_output_present(&rows[i], k, 1);
         }
     }
     if (images < 0)
@@ -910,6 +913,8 @@ int main(int argc, char **argv)
         return bench_memory(self) ? 1 : 0;
     if (argc > 1 && strcmp(argv[1], "plots") == 0)
         return bench_plots() ? 1 : 0;
+    if (argc > 1 && strcmp(argv[1], "run") == 0)
+        return bench_run(argc - 1, argv + 1);
     dsg_config cfg;
     char err[512];
     if (dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len, "built-in", &cfg,
