@@ -33,6 +33,30 @@ static long lock_holder(int fd)
     return strtol(buf, NULL, 10);
 }
 
+/* DIR/name opened relative to DIR's descriptor, never through a link (O_NOFOLLOW), and
+ * only when it is a regular file of one name (a FIFO would block, a device or a hard link
+ * to a file elsewhere is not ours): else -1 with *foreign set. */
+static int open_lock(const char *dir, const char *name, int *foreign)
+{
+    *foreign = 0;
+    int dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd < 0)
+        return -1;
+    int fd = openat(dfd, name, O_RDWR | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
+    int e = errno;
+    close(dfd);
+    struct stat sb;
+    if (fd < 0 && e == ELOOP)
+        *foreign = 1;
+    if (fd >= 0 && (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode) || sb.st_nlink != 1)) {
+        close(fd);
+        fd = -1;
+        *foreign = 1;
+    }
+    errno = e;
+    return fd;
+}
+
 /* The lock in either mode: exclusive (a whole run, a merge: the holder's pid written in
  * the file) or shared (the shards of one library, side by side). */
 static int lock_dir(const char *dir, const char *name, int shared, int wait,
@@ -42,10 +66,17 @@ static int lock_dir(const char *dir, const char *name, int shared, int wait,
         return -1;
     char path[1400];
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    int foreign;
+    int fd = open_lock(dir, name, &foreign);
     if (fd < 0) {
-        snprintf(err, errlen, "cannot open the lock %s: %s", path, strerror(errno));
-        return -1;
+        if (foreign)
+            snprintf(err, errlen,
+                     "the lock %s is not a plain file of its own (a symbolic link, a hard link "
+                     "or a special file): refused, nothing written through it",
+                     path);
+        else
+            snprintf(err, errlen, "cannot open the lock %s: %s", path, strerror(errno));
+        return foreign ? -2 : -1;
     }
     for (;;) {
         if (flock(fd, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) == 0)

@@ -1,6 +1,7 @@
 #include "dsg_io.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -8,12 +9,43 @@
 
 static const char tmp_mark[] = ".gd-tmp-";
 
+/* Creates DIR/NAME's temporary relative to DIR's descriptor, never through a link (a
+ * planted one is removed as itself, then the name created anew: O_EXCL). */
+static int open_tmp(dsg_afile *af, const char *dir, const char *tmp_name)
+{
+    int dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd < 0)
+        return -1;
+    int fd = -1;
+    for (int attempt = 0; fd < 0 && attempt < 2; attempt++) {
+        fd = openat(dfd, tmp_name, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+        if (fd < 0 && (errno != EEXIST || unlinkat(dfd, tmp_name, 0) != 0))
+            break;
+    }
+    int e = errno;
+    close(dfd);
+    errno = e;
+    if (fd < 0)
+        return -1;
+    af->f = fdopen(fd, "w");
+    if (!af->f) {
+        e = errno;
+        close(fd);
+        unlink(af->tmp);
+        errno = e;
+        return -1;
+    }
+    return 0;
+}
+
 int dsg_afile_open(dsg_afile *af, const char *dir, const char *name, char *err, size_t errlen)
 {
+    char tmp_name[sizeof af->tmp];
     snprintf(af->path, sizeof af->path, "%s/%s", dir, name);
-    snprintf(af->tmp, sizeof af->tmp, "%s/%s%ld-%s", dir, tmp_mark, (long)getpid(), name);
-    af->f = fopen(af->tmp, "w");
-    if (!af->f) {
+    snprintf(tmp_name, sizeof tmp_name, "%s%ld-%s", tmp_mark, (long)getpid(), name);
+    snprintf(af->tmp, sizeof af->tmp, "%s/%s", dir, tmp_name);
+    af->f = NULL;
+    if (open_tmp(af, dir, tmp_name)) {
         snprintf(err, errlen, "cannot write %s: %s", af->tmp, strerror(errno));
         return -1;
     }
@@ -28,6 +60,7 @@ int dsg_afile_commit(dsg_afile *af, char *err, size_t errlen)
     if (fclose(af->f) != 0)
         bad = 1;
     af->f = NULL;
+    /* rename(2) replaces a link at the final name itself, never what it points to. */
     if (bad || rename(af->tmp, af->path) != 0) {
         snprintf(err, errlen, "cannot write %s: %s", af->path, strerror(errno));
         unlink(af->tmp);

@@ -50,6 +50,9 @@ add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_t
 # Faults of the file system and of signals (kill -9, full disks, locks): label faults, run
 # in the Release pass; the sanitizer pass (`ctest -LE "valgrind|faults"`) has the rest.
 set_tests_properties(reliability PROPERTIES LABELS faults)
+# Trust boundaries (issue 21): planted links, forged shard parts, foreign names in DIR.
+add_test(NAME security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh $<TARGET_FILE:gaitdesign>)
+set_tests_properties(security PROPERTIES LABELS faults)
 add_test(NAME failure_paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failure_test.sh $<TARGET_FILE:gaitdesign>)
 
 # Shards and their merge (SPEC 9.6) against one run of the same library.
