@@ -347,15 +347,15 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
                 if (write_all(w[k].cmd, &cmd, sizeof cmd) == 0)
                     continue;
             }
-            /* The worker is gone: a crash mid-chain fails what it had not finished. */
+            /* The worker is gone: a crash mid-chain fails the gait it was running; the
+             * rest of its chain never ran (marked with the chains never handed out). */
             if (w[k].chain >= 0 && !(o->interrupted && *o->interrupted)) {
-                for (int i = end[w[k].chain] - w[k].remaining + 1; i <= end[w[k].chain]; i++) {
-                    snprintf(rows[i].status, sizeof rows[i].status, "worker:crashed");
-                    done[i] = 1;
-                    failed++;
-                    note_failed(o, i, 1);
-                    progress_line(o, cfg, i, ++n_done, total, &rows[i]);
-                }
+                int i = end[w[k].chain] - w[k].remaining + 1;
+                snprintf(rows[i].status, sizeof rows[i].status, "worker:crashed");
+                done[i] = 1;
+                failed++;
+                note_failed(o, i, 1);
+                progress_line(o, cfg, i, ++n_done, total, &rows[i]);
             }
             close(w[k].res);
             close(w[k].cmd);
@@ -375,6 +375,27 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
     free(w);
     free(pf);
     return failed;
+}
+
+/* After the workers: a gait of the run's chains without a row never ran (its worker died
+ * before it, or every worker did); it is a failed row "not_run", never "ok". Not after a
+ * stop signal (nothing is published then). Returns how many. */
+static int mark_not_run(const dsg_run_options *o, const int *start, const int *end, int n_chains,
+                        dsg_row *rows, int *done)
+{
+    if (o->interrupted && *o->interrupted)
+        return 0;
+    int n = 0;
+    for (int k = 0; k < n_chains; k++)
+        for (int i = start[k]; i <= end[k]; i++) {
+            if (done[i])
+                continue;
+            snprintf(rows[i].status, sizeof rows[i].status, "not_run");
+            done[i] = 1;
+            note_failed(o, i, 1);
+            n++;
+        }
+    return n;
 }
 
 int dsg_run_library(const dsg_config *cfg, const char *dir, const dsg_run_options *o, dsg_row *rows,
@@ -418,6 +439,8 @@ int dsg_run_library(const dsg_config *cfg, const char *dir, const dsg_run_option
     if (o->jobs > 1 && n_chains > 1) {
         failed =
             run_workers(cfg, dir, o, from, start, end, n_chains, total, rows, done, err, errlen);
+        if (failed >= 0)
+            failed += mark_not_run(o, start, end, n_chains, rows, done);
     } else {
         local_ctx c = {.o = o, .cfg = cfg, .done = done, .total = total};
         for (int k = 0; k < n_chains && !(o->interrupted && *o->interrupted); k++)

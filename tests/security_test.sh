@@ -53,4 +53,50 @@ check "1: temporary names planted as links: never followed (exit $rc, the file i
   $([ $rc = 0 ] && [ "$(cat victim2)" = keep ] && echo 0 || echo 1)
 
 
+# ---- 2. A row's status is true for every gait ----
+# Four slow gaits (a stiff contact: minutes of solving), each a chain of its own, on two
+# workers; both workers killed in their first solve: the two they ran crashed, the other
+# two never ran.
+cat >slow.yaml <<'YAML'
+library: slow
+analysis: { resonance: { points: 0 }, floquet: false }
+animation: { cycles: 0 }
+gaits:
+  - { name: j1, type: jogging, alpha: 0.4, delta: 0.3, gamma: 1e7 }
+  - { name: j2, type: jogging, alpha: 0.41, delta: 0.3, gamma: 1e7 }
+  - { name: j3, type: jogging, alpha: 0.42, delta: 0.3, gamma: 1e7 }
+  - { name: j4, type: jogging, alpha: 0.43, delta: 0.3, gamma: 1e7 }
+YAML
+kill_workers() { # pid of a run: kills its two worker processes once both are busy
+  local kids=
+  for _ in $(seq 200); do
+    kids=$(ps -o pid=,comm= --ppid "$1" | awk '$2 == "gaitdesign" { print $1 }')
+    [ "$(echo $kids | wc -w)" -ge 2 ] && break
+    sleep 0.02
+  done
+  sleep 0.3
+  kill -9 $kids
+}
+"$gd" run slow.yaml --out s2 --jobs 2 --quiet >s2.table 2>/dev/null &
+pid=$!
+kill_workers $pid
+wait $pid
+rc=$?
+n_crashed=$(status_count s2/summary.csv worker:crashed)
+n_not_run=$(status_count s2/summary.csv not_run)
+check "2: both workers killed: exit 1 ($rc), 2 rows worker:crashed ($n_crashed), 2 not_run ($n_not_run)" \
+  $([ $rc = 1 ] && [ "$n_crashed" = 2 ] && [ "$n_not_run" = 2 ] && echo 0 || echo 1)
+check "2: the printed table says not_run, never ok" \
+  $([ "$(grep -c '^j[1-4] .* not_run ' s2.table)" = 2 ] && ! grep -q '^j[1-4] .* ok ' s2.table && echo 0 || echo 1)
+check "2: run.yaml counts 4 failures of 4" \
+  $(grep -q '^ *failed: 4$' s2/run.yaml && grep -q '^ *gaits: 4$' s2/run.yaml && echo 0 || echo 1)
+"$gd" run slow.yaml --out s2s --shard 0/1 --jobs 2 --quiet >/dev/null 2>&1 &
+pid=$!
+kill_workers $pid
+wait $pid
+"$gd" merge s2s --quiet >/dev/null 2>&1
+check "2: the same through a shard and its merge" \
+  $([ "$(status_count s2s/summary.csv worker:crashed)" = 2 ] &&
+    [ "$(status_count s2s/summary.csv not_run)" = 2 ] && echo 0 || echo 1)
+
 finish security
