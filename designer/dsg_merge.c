@@ -30,18 +30,25 @@ static void merge_state_free(merge_state *s)
     free(s->missing);
 }
 
-/* The parts' rows over the analysis of every gait; returns the number of missing parts. */
-static int join_parts(const char *dir, const dsg_config *cfg, int n_shards, merge_state *s)
+/* The parts' rows over the analysis of every gait; returns the number of missing parts,
+ * or -1 when a part's rows are refused (err says which part and record). */
+static int join_parts(const char *dir, const dsg_config *cfg, int n_shards, merge_state *s,
+                      char *err, size_t errlen)
 {
     int n_missing = 0;
     for (int i = 0; i < cfg->n_gaits; i++)
         dsg_analyze_gait(cfg, i, &s->rows[i]);
     for (int k = 0; k < n_shards; k++) {
         char why[1400];
-        int st =
-            dsg_shard_load(dir, k, n_shards, cfg, s->rows, s->done, s->failed, why, sizeof why);
+        int st = dsg_shard_load(dir, k, n_shards, cfg, s->shard_of, s->rows, s->done, s->failed,
+                                why, sizeof why);
         if (st == 0)
             continue;
+        if (st < 0) {
+            snprintf(err, errlen, "%s: refused; re-run shard %d/%d, then merge again", why, k,
+                     n_shards);
+            return -1;
+        }
         int n_gaits = 0;
         for (int i = 0; i < cfg->n_gaits; i++) {
             if (s->shard_of[i] != k)
@@ -107,6 +114,21 @@ static int gather_files(const char *dir, const dsg_config *cfg, int n_shards, co
     return 0;
 }
 
+/* 1 when DIR's current generation is a run's or a merge's that had every gait: its
+ * run.yaml says "status: finished". */
+static int current_is_complete(const char *dir)
+{
+    char path[1400], text[8192];
+    snprintf(path, sizeof path, "%s/current/run.yaml", dir);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return 0;
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = '\0';
+    return strstr(text, "\nstatus: finished\n") != NULL;
+}
+
 static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg, int wait,
                  int argc, char *const *argv)
 {
@@ -137,7 +159,22 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
         merge_state_free(&s);
         return 2;
     }
-    int n_missing = join_parts(dir, cfg, n_shards, &s);
+    int n_missing = join_parts(dir, cfg, n_shards, &s, err, sizeof err);
+    if (n_missing > 0 && current_is_complete(dir)) {
+        snprintf(err, sizeof err,
+                 "%s holds a complete generation: a merge missing %d of %d shards is not "
+                 "published over it; re-run them, then merge again",
+                 dir, n_missing, n_shards);
+        n_missing = -1;
+    }
+    if (n_missing < 0) {
+        fprintf(stderr, "gaitdesign: %s\n", err);
+        dsg_generation_abandon(&gen);
+        fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n", dir);
+        close(lock);
+        merge_state_free(&s);
+        return 2;
+    }
     int n_failed = 0;
     for (int i = 0; i < cfg->n_gaits; i++)
         n_failed += s.failed[i] || !s.done[i];

@@ -12,7 +12,10 @@
 #include "dsg_config.h"
 #include "dsg_summary.h"
 
-/* Parses "K/N" (0 <= K < N <= 100000). Returns 0, or -1. */
+/* The largest N of --shard K/N and of a part directory a merge reads. */
+#define DSG_SHARD_MAX 100000
+
+/* Parses "K/N" (0 <= K < N <= DSG_SHARD_MAX). Returns 0, or -1. */
 int dsg_shard_parse(const char *text, int *k, int *n);
 
 /* DIR/shards/K-of-N into buf. */
@@ -37,10 +40,20 @@ int dsg_shard_save(const char *dir, int k, int n, const dsg_config *cfg, const d
 int dsg_shard_find(const char *dir, int *n, char **text, size_t *len, char *path, size_t pathlen,
                    char *err, size_t errlen);
 
-/* Reads part k of n into rows, done and failed (entries of its gaits only). Returns 0; 1
- * when the part has no rows (reason in err: never started, or did not finish); -1 when
- * its rows do not belong to cfg or to this build (reason in err). */
-int dsg_shard_load(const char *dir, int k, int n, const dsg_config *cfg, dsg_row *rows, int *done,
-                   int *failed, char *err, size_t errlen);
+/* Reads part k of n (shard_of: the part of each gait, dsg_shard_of_gaits) into rows, done
+ * and failed (entries of its gaits only). Returns 0; 1 when the part has no rows (reason in
+ * err: never started, or did not finish); -1 when its rows are damaged or do not belong to
+ * cfg, to this part or to this build (err names the file and the record). */
+int dsg_shard_load(const char *dir, int k, int n, const dsg_config *cfg, const int *shard_of,
+                   dsg_row *rows, int *done, int *failed, char *err, size_t errlen);
+
+/* The checks of dsg_shard_load on the bytes of a part (name: for the messages; commit: the
+ * build whose parts are taken, NULL for any): the format version, the header's and every
+ * record's checksum, the config's hash, the part, the count of rows, each record's gait
+ * (one of the part's, once) and text fields (NUL inside, one CSV field). All rows are taken
+ * or none. Returns 0, or -1 with a message. */
+int dsg_shard_parse_part(const void *data, size_t len, const char *name, int k, int n,
+                         const dsg_config *cfg, const int *shard_of, const char *commit,
+                         dsg_row *rows, int *done, int *failed, char *err, size_t errlen);
 
 #endif

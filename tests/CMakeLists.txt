@@ -36,6 +36,10 @@ if(GD_FUZZ)
   add_executable(fuzz_config fuzz/fuzz_config.c)
   target_link_libraries(fuzz_config PRIVATE gd_designer)
   target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer)
+  add_executable(fuzz_shard_part fuzz/fuzz_shard_part.c)
+  target_link_libraries(fuzz_shard_part PRIVATE gd_designer)
+  target_link_options(fuzz_shard_part PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(fuzz_shard_part PRIVATE GD_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 endif()
 
 # valgrind memcheck of a whole run (label valgrind; not in the sanitizer build, and only

@@ -99,4 +99,73 @@ check "2: the same through a shard and its merge" \
   $([ "$(status_count s2s/summary.csv worker:crashed)" = 2 ] &&
     [ "$(status_count s2s/summary.csv not_run)" = 2 ] && echo 0 || echo 1)
 
+# ---- 3. Shard parts checked, not trusted ----
+# forge FILE WHERE OFFSET HEX [keep]: writes the bytes at OFFSET of a part's header (WHERE
+# h) or of its record WHERE, then puts that checksum right (FNV-1a 64) unless "keep" (and
+# with a sixth argument drops the last 8 bytes). The
+# layout: a header of 112 bytes and its checksum, then each record (gait, failed, the row
+# of row_size bytes, at header offset 88) and its checksum; a row's status is its last
+# 192 bytes.
+forge() {
+  perl -e '
+    use strict; use integer;
+    my ($file, $where, $off, $hex, $keep) = @ARGV;
+    open(my $f, "+<:raw", $file) or die "$file: $!";
+    local $/; my $d = <$f>;
+    my $H = 112;
+    my $R = 8 + unpack("l<", substr($d, 88, 4));
+    sub fnv { my $h = -3750763034362895579; $h = ($h ^ $_) * 1099511628211 for unpack("C*", $_[0]); $h }
+    my ($start, $len) = $where eq "h" ? (0, $H) : ($H + 8 + $where * ($R + 8), $R);
+    my $b = pack("H*", $hex);
+    substr($d, $start + $off, length $b) = $b;
+    substr($d, $start + $len, 8) = pack("q<", fnv(substr($d, $start, $len))) unless $keep;
+    $d = substr($d, 0, length($d) - 8) if @ARGV > 5;
+    seek($f, 0, 0); print $f $d; truncate($f, length $d); close $f;' "$@"
+}
+"$gd" run tiny.yaml --out p3 --shard 0/2 --quiet >/dev/null 2>&1
+"$gd" run tiny.yaml --out p3 --shard 1/2 --quiet >/dev/null 2>&1
+rs=$(od -An -t d4 -j 88 -N 4 p3/shards/0-of-2/rows.bin 2>/dev/null | tr -d ' ')
+rs=${rs:-1256}
+status_at=$((8 + rs - 192))
+# refused CASE WHERE OFFSET HEX [keep]: a fresh copy of the parts, part 0 forged, merged:
+# exit 2 naming part 0's rows.bin (and the record when WHERE is one), nothing published.
+refused() {
+  local case=$1 where=$2
+  shift 2
+  rm -rf "f3_$case" && mkdir "f3_$case" && cp -a p3/shards "f3_$case/"
+  forge "f3_$case/shards/0-of-2/rows.bin" "$where" "$@"
+  "$gd" merge "f3_$case" --quiet >"f3_$case.out" 2>"f3_$case.err"
+  local rc=$? named=1
+  if [ "$where" = h ]; then
+    grep -q "shards/0-of-2/rows.bin: .*refused" "f3_$case.err" && named=0
+  else
+    grep -q "shards/0-of-2/rows.bin: record $where: .*refused" "f3_$case.err" && named=0
+  fi
+  check "3: $case: exit 2 ($rc) naming part and record, nothing published ($(head -1 "f3_$case.err" | cut -c 1-160))" \
+    $([ $rc = 2 ] && [ $named = 0 ] && [ ! -e "f3_$case/current" ] && echo 0 || echo 1)
+}
+refused "a status without its NUL" 0 $status_at "$(printf '41%.0s' $(seq 192))"
+refused "a flipped bit in a number" 0 152 01 keep
+refused "a comma in the status" 0 $status_at 6f6b2c78797a00
+refused "a newline in the gait type" 0 136 77616c6b0a00
+refused "a header claiming 0 rows" h 104 00000000
+refused "a header claiming -1 rows" h 104 ffffffff
+refused "a record claiming another shard's gait" 0 0 01000000
+refused "a part of another build (its commit)" h 12 "$(printf 'ff%.0s' $(seq 8))"
+refused "a part of another format version" h 8 01000000
+refused "a truncated part" h 0 67 keep truncate
+# A complete merge, then a part lost: the next merge does not publish the partial one.
+rm -rf c3 && mkdir c3 && cp -a p3/shards c3/
+"$gd" merge c3 --quiet >/dev/null 2>&1
+rm c3/shards/1-of-2/rows.bin
+"$gd" merge c3 --quiet >/dev/null 2>c3.err
+rc=$?
+check "3: a partial merge over a complete one: exit 2 ($rc), the complete summary kept" \
+  $([ $rc = 2 ] && [ "$(status_count c3/summary.csv ok)" = 2 ] && echo 0 || echo 1)
+rm -rf h3 && mkdir h3 && cp -a p3/shards h3/ && mkdir h3/shards/0-of-2147483647
+timeout 20 "$gd" merge h3 --quiet >/dev/null 2>h3.err
+rc=$?
+check "3: a stray part 0-of-2147483647: exit 2 ($rc) at once, named" \
+  $([ $rc = 2 ] && grep -q "0-of-2147483647" h3.err && echo 0 || echo 1)
+
 finish security

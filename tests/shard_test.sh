@@ -39,14 +39,22 @@ for _ in $(seq 200); do [ -f "$tmp/n3/shards/1-of-3/rows.bin" ] || break; sleep 
 kill -9 $bg 2>/dev/null
 wait $bg 2>/dev/null
 bg=
-"$gd" merge "$tmp/n3" --quiet >/dev/null 2>"$tmp/killed.err"
+# Over the complete generation of the first merge it publishes nothing (exit 2); the same
+# parts alone in a directory of their own are merged, the missing part named.
+"$gd" merge "$tmp/n3" --quiet >/dev/null 2>"$tmp/over.err"
+rc=$?
+check "merge with a killed shard over a complete generation: exit 2 ($rc), nothing published" \
+  $([ $rc = 2 ] && grep -q "not published over it" "$tmp/over.err" &&
+    ! grep -q ',shard:missing,' "$tmp/n3/summary.csv" && echo 0 || echo 1)
+mkdir "$tmp/n3k" && cp -a "$tmp/n3/shards" "$tmp/n3k/"
+"$gd" merge "$tmp/n3k" --quiet >/dev/null 2>"$tmp/killed.err"
 rc=$?
 check "merge with a killed shard exits 1 ($rc)" $([ $rc = 1 ] && echo 0 || echo 1)
 grep -q "shard 1/3 started but did not finish" "$tmp/killed.err"
 check "the merge names the killed shard ($(head -1 "$tmp/killed.err"))" $?
-missing=$(grep -c ',shard:missing,' "$tmp/n3/summary.csv")
-rows=$(($(wc -l <"$tmp/n3/summary.csv") - 1))
-theirs=$(sed -n 's/^gaits: //p' "$tmp/n3/shards/1-of-3/run.yaml")
+missing=$(grep -c ',shard:missing,' "$tmp/n3k/summary.csv")
+rows=$(($(wc -l <"$tmp/n3k/summary.csv") - 1))
+theirs=$(sed -n 's/^gaits: //p' "$tmp/n3k/shards/1-of-3/run.yaml")
 check "the summary keeps every row, $missing of $rows marked shard:missing (the shard's $theirs)" \
   $([ "$rows" = 15 ] && [ "$missing" = "$theirs" ] && [ "$missing" -gt 0 ] && echo 0 || echo 1)
 
