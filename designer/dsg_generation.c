@@ -198,6 +198,14 @@ static int sweep_dir(const char *dir, long keep)
     return st;
 }
 
+int dsg_holds_run_results(const char *dir)
+{
+    char p[1100];
+    struct stat sb;
+    snprintf(p, sizeof p, "%s/summary.csv", dir);
+    return lstat(p, &sb) == 0;
+}
+
 int dsg_generation_begin(dsg_generation *g, const char *dir, char *err, size_t errlen)
 {
     memset(g, 0, sizeof *g);

@@ -29,6 +29,12 @@ int dsg_lock_dir(const char *dir, const char *name, int wait, const volatile sig
 int dsg_lock_dir_shared(const char *dir, const char *name, int wait,
                         const volatile sig_atomic_t *stop, char *err, size_t errlen);
 
+/* Where `analyze` publishes when its DIR holds a run's results: DIR/analyze. */
+#define DSG_ANALYZE_DIR "analyze"
+
+/* 1 when DIR holds the results of a run or a merge (DIR/summary.csv, a link or a file). */
+int dsg_holds_run_results(const char *dir);
+
 typedef struct {
     char dir[1024];   /* the output directory */
     char stage[1100]; /* where this run writes: DIR/.stage-<pid> */

@@ -287,9 +287,19 @@ int main(int argc, char **argv)
         rc = interrupted ? 130 : 2;
         goto cleanup;
     }
-    /* A shard writes into its part, the merge publishes; a whole run builds a generation. */
+    /* A shard writes into its part, the merge publishes; a whole run builds a generation,
+     * an analysis too, in DIR/analyze when DIR holds a run's results (never over them). */
+    char gen_dir[1100];
+    snprintf(gen_dir, sizeof gen_dir, "%s", dir);
+    if (strcmp(a.command, "analyze") == 0 && dsg_holds_run_results(dir)) {
+        snprintf(gen_dir, sizeof gen_dir, "%s/%s", dir, DSG_ANALYZE_DIR);
+        if (!a.quiet)
+            fprintf(stderr, "%s holds the results of a run: the analysis goes to %s\n", dir,
+                    gen_dir);
+    }
     if (a.n_shards ? dsg_shard_begin(dir, a.shard, a.n_shards, err, sizeof err)
-                   : dsg_generation_begin(&gen, dir, err, sizeof err)) {
+                   : dsg_prepare_dir(gen_dir, err, sizeof err) ||
+                         dsg_generation_begin(&gen, gen_dir, err, sizeof err)) {
         fprintf(stderr, "gaitdesign: %s\n", err);
         goto cleanup;
     }

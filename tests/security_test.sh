@@ -168,4 +168,26 @@ rc=$?
 check "3: a stray part 0-of-2147483647: exit 2 ($rc) at once, named" \
   $([ $rc = 2 ] && grep -q "0-of-2147483647" h3.err && echo 0 || echo 1)
 
+# ---- 4. analyze beside a run's results ----
+"$gd" run tiny.yaml --out a4 --quiet >/dev/null 2>&1
+"$gd" analyze tiny.yaml --out a4 --quiet >/dev/null 2>a4.err
+rc=$?
+check "4: analyze into a run's directory: exit 0 ($rc), summary.csv and the gait files kept" \
+  $([ $rc = 0 ] && [ "$(status_count a4/summary.csv ok)" = 2 ] && [ -s a4/w.csv ] && [ -s a4/f.csv ] &&
+    echo 0 || echo 1)
+check "4: its own files in DIR/analyze" \
+  $([ -s a4/analyze/analysis.csv ] && cmp -s a4/analyze/config.yaml tiny.yaml && echo 0 || echo 1)
+# analyze --wait queued behind a run: it runs after the run has published, beside its results.
+"$gd" run slow.yaml --out a4w --jobs 2 --quiet >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 100); do [ -s a4w/.gaitdesign.lock ] && break; sleep 0.02; done
+"$gd" analyze tiny.yaml --out a4w --wait --quiet >/dev/null 2>&1 &
+apid=$!
+kill_workers $pid # its gaits end (crashed, not run): it publishes, then analyze runs
+wait $pid
+wait $apid
+rc=$?
+check "4: analyze --wait behind a run: exit 0 ($rc), the run's summary kept" \
+  $([ $rc = 0 ] && [ -e a4w/summary.csv ] && [ -s a4w/analyze/analysis.csv ] && echo 0 || echo 1)
+
 finish security
