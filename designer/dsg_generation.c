@@ -24,6 +24,61 @@ static int starts(const char *s, const char *prefix)
     return strncmp(s, prefix, strlen(prefix)) == 0;
 }
 
+/* The number n of a name <prefix><n> (decimal digits only, 1 <= n <= DSG_GENERATION_MAX);
+ * 0 when the name is not of that form, -1 when its number is beyond the bound. */
+static long name_number(const char *s, const char *prefix)
+{
+    if (!starts(s, prefix))
+        return 0;
+    s += strlen(prefix);
+    size_t n = strspn(s, "0123456789");
+    if (n == 0 || s[n] != '\0')
+        return 0;
+    if (n > 15)
+        return -1;
+    long v = strtol(s, NULL, 10);
+    return v > DSG_GENERATION_MAX ? -1 : v;
+}
+
+/* A file inside each generation (and staging directory) of the tool: what it did not mark
+ * it never removes. */
+static const char owner_mark[] = ".gaitdesign-generation";
+
+/* 1 when DIR/name is a real directory (not a link) holding the mark, or an empty one. */
+static int is_our_tree(const char *dir, const char *name)
+{
+    char p[1400];
+    struct stat sb;
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    if (lstat(p, &sb) != 0 || !S_ISDIR(sb.st_mode))
+        return 0;
+    snprintf(p, sizeof p, "%s/%s/%s", dir, name, owner_mark);
+    if (lstat(p, &sb) == 0 && S_ISREG(sb.st_mode))
+        return 1;
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    DIR *d = opendir(p);
+    int n = 0;
+    for (struct dirent *e; d && (e = readdir(d)) != NULL;)
+        n += strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
+    if (d)
+        closedir(d);
+    return d && n == 0;
+}
+
+/* 1 when DIR/name is one of the tool's temporaries: .gd-tmp-<pid>-..., a file or a link. */
+static int is_our_tmp(const char *dir, const char *name)
+{
+    if (!starts(name, tmp_mark))
+        return 0;
+    const char *s = name + strlen(tmp_mark);
+    size_t n = strspn(s, "0123456789");
+    char p[1400];
+    struct stat sb;
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    return n > 0 && s[n] == '-' && lstat(p, &sb) == 0 &&
+           (S_ISREG(sb.st_mode) || S_ISLNK(sb.st_mode));
+}
+
 /* The pid written in a lock file, or 0. */
 static long lock_holder(int fd)
 {
@@ -145,16 +200,21 @@ int dsg_remove_tree(const char *path)
     return nftw(path, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
 }
 
-/* The number of DIR/current's generation, or 0 when there is none. */
+/* The number of DIR/current's generation, 0 when there is none, -1 when DIR/current is
+ * not the tool's (not a link to gen-<n>, 1 <= n <= DSG_GENERATION_MAX). */
 static long current_number(const char *dir)
 {
     char link[1100], target[256];
+    struct stat sb;
     snprintf(link, sizeof link, "%s/%s", dir, current);
+    if (lstat(link, &sb) != 0)
+        return 0;
     ssize_t n = readlink(link, target, sizeof target - 1);
     if (n <= 0)
-        return 0;
+        return -1;
     target[n] = '\0';
-    return starts(target, gen_mark) ? strtol(target + strlen(gen_mark), NULL, 10) : 0;
+    long v = name_number(target, gen_mark);
+    return v > 0 ? v : -1;
 }
 
 /* 1 when DIR/name is a link to current/name (one of the links this module makes). */
@@ -170,8 +230,9 @@ static int is_our_link(const char *dir, const char *name)
     return strcmp(target, want) == 0;
 }
 
-/* Removes staging directories, temporaries and every generation but keep (0: all but the
- * current one) and links that lead nowhere. */
+/* Removes the tool's staging directories and temporaries, every generation of its own but
+ * the current one and keep (0: none), and its links that lead nowhere. Names it did not
+ * write (a gen-7-notes, a .stage-notes, a gen-<n> without its mark) stay. */
 static int sweep_dir(const char *dir, long keep)
 {
     long cur = current_number(dir);
@@ -184,10 +245,9 @@ static int sweep_dir(const char *dir, long keep)
         const char *s = e->d_name;
         char p[1400];
         snprintf(p, sizeof p, "%s/%s", dir, s);
-        int gen = starts(s, gen_mark);
-        long n = gen ? strtol(s + strlen(gen_mark), NULL, 10) : 0;
-        if (starts(s, stage_mark) || starts(s, tmp_mark) ||
-            (gen && n != cur && n != keep && n > 0)) {
+        long n = name_number(s, gen_mark);
+        if ((name_number(s, stage_mark) > 0 && is_our_tree(dir, s)) || is_our_tmp(dir, s) ||
+            (n > 0 && n != cur && n != keep && is_our_tree(dir, s))) {
             if (dsg_remove_tree(p) != 0)
                 st = -1;
         } else if (is_our_link(dir, s) && access(p, F_OK) != 0) {
@@ -210,25 +270,40 @@ int dsg_generation_begin(dsg_generation *g, const char *dir, char *err, size_t e
 {
     memset(g, 0, sizeof *g);
     snprintf(g->dir, sizeof g->dir, "%s", dir);
+    long top = current_number(dir);
+    if (top < 0) {
+        snprintf(err, errlen,
+                 "%s/%s is not gaitdesign's (a link to gen-<n>, n at most %ld): move it, or "
+                 "choose another --out",
+                 dir, current, (long)DSG_GENERATION_MAX);
+        return -2;
+    }
     if (sweep_dir(dir, 0) != 0) {
         snprintf(err, errlen, "cannot remove what an earlier run left in %s: %s", dir,
                  strerror(errno));
         return -1;
     }
     /* Above every generation still present, so that a name is never reused. */
-    long top = current_number(dir);
     DIR *d = opendir(dir);
-    for (struct dirent *e; d && (e = readdir(d)) != NULL;)
-        if (starts(e->d_name, gen_mark)) {
-            long n = strtol(e->d_name + strlen(gen_mark), NULL, 10);
-            top = n > top ? n : top;
-        }
+    for (struct dirent *e; d && (e = readdir(d)) != NULL;) {
+        long n = name_number(e->d_name, gen_mark);
+        top = n > top ? n : top;
+    }
     if (d)
         closedir(d);
+    if (top >= DSG_GENERATION_MAX) {
+        snprintf(err, errlen, "%s: generation %ld is the last one (at most %ld): move it", dir, top,
+                 (long)DSG_GENERATION_MAX);
+        return -2;
+    }
     g->number = top + 1;
     snprintf(g->stage, sizeof g->stage, "%s/%s%ld", dir, stage_mark, (long)getpid());
-    if (mkdir(g->stage, 0777) != 0) {
-        snprintf(err, errlen, "cannot create %s: %s", g->stage, strerror(errno));
+    char mark[1200];
+    snprintf(mark, sizeof mark, "%s/%s", g->stage, owner_mark);
+    FILE *f = NULL;
+    if (mkdir(g->stage, 0777) != 0 || (f = fopen(mark, "wx")) == NULL || fclose(f) != 0) {
+        snprintf(err, errlen, "cannot create %s: %s", f ? g->stage : mark, strerror(errno));
+        dsg_remove_tree(g->stage);
         return -1;
     }
     return 0;
@@ -244,7 +319,7 @@ static int sync_dir(const char *path)
     return st;
 }
 
-/* DIR/name -> current/name, replacing a plain file of an earlier layout (atomically). */
+/* DIR/name -> current/name, where the name is free or already that link. */
 static int link_name(const char *dir, const char *name, char *err, size_t errlen)
 {
     if (is_our_link(dir, name))
@@ -254,9 +329,12 @@ static int link_name(const char *dir, const char *name, char *err, size_t errlen
     snprintf(tmp, sizeof tmp, "%s/%slink-%ld", dir, tmp_mark, (long)getpid());
     snprintf(target, sizeof target, "%s/%s", current, name);
     struct stat sb;
-    if (lstat(p, &sb) == 0 && S_ISDIR(sb.st_mode)) {
-        snprintf(err, errlen, "cannot publish %s: a directory of that name is in the way", p);
-        return -1;
+    if (lstat(p, &sb) == 0) {
+        snprintf(err, errlen,
+                 "cannot publish %s: a file of that name that is not gaitdesign's is in the way "
+                 "(move it, or choose another --out)",
+                 p);
+        return -2;
     }
     unlink(tmp);
     if (symlink(target, tmp) != 0 || rename(tmp, p) != 0) {
@@ -267,8 +345,24 @@ static int link_name(const char *dir, const char *name, char *err, size_t errlen
     return 0;
 }
 
-/* Links every file of the generation directory gen at its SPEC path in dir. */
-static int link_all(const char *dir, const char *gen, char *err, size_t errlen)
+/* 0 when DIR/name is free or the tool's link, else -2 with a message naming it. */
+static int free_name(const char *dir, const char *name, char *err, size_t errlen)
+{
+    char p[1400];
+    struct stat sb;
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    if (is_our_link(dir, name) || lstat(p, &sb) != 0)
+        return 0;
+    snprintf(err, errlen,
+             "cannot publish %s: a file of that name that is not gaitdesign's is in the way "
+             "(move it, or choose another --out)",
+             p);
+    return -2;
+}
+
+/* Links every file of the generation directory gen at its SPEC path in dir (check_only:
+ * checks that every such name is free or the tool's, and links nothing). */
+static int link_all(const char *dir, const char *gen, int check_only, char *err, size_t errlen)
 {
     DIR *d = opendir(gen);
     if (!d) {
@@ -277,8 +371,9 @@ static int link_all(const char *dir, const char *gen, char *err, size_t errlen)
     }
     int st = 0;
     for (struct dirent *e; st == 0 && (e = readdir(d)) != NULL;)
-        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0)
-            st = link_name(dir, e->d_name, err, errlen);
+        if (e->d_name[0] != '.')
+            st = check_only ? free_name(dir, e->d_name, err, errlen)
+                            : link_name(dir, e->d_name, err, errlen);
     closedir(d);
     return st;
 }
@@ -290,6 +385,15 @@ int dsg_generation_publish(dsg_generation *g, char *err, size_t errlen)
     snprintf(gen, sizeof gen, "%s/%s", g->dir, name);
     snprintf(link, sizeof link, "%s/%s", g->dir, current);
     snprintf(tmp, sizeof tmp, "%s/%scurrent-%ld", g->dir, tmp_mark, (long)getpid());
+    /* Every name checked before anything is published: a foreign one is refused whole. */
+    int st = link_all(g->dir, g->stage, 1, err, errlen);
+    if (st)
+        return st;
+    struct stat sb;
+    if (lstat(gen, &sb) == 0) {
+        snprintf(err, errlen, "cannot publish %s: a file of that name is in the way", gen);
+        return -2;
+    }
     if (sync_dir(g->stage) != 0 || rename(g->stage, gen) != 0) {
         snprintf(err, errlen, "cannot publish %s as %s: %s", g->stage, gen, strerror(errno));
         return -1;
@@ -298,7 +402,7 @@ int dsg_generation_publish(dsg_generation *g, char *err, size_t errlen)
     int first = current_number(g->dir) == 0;
     /* Links of new names dangle until the swap; plain files of an earlier layout are
      * replaced after it (before it they would point into the old generation). */
-    if (!first && link_all(g->dir, gen, err, errlen))
+    if (!first && link_all(g->dir, gen, 0, err, errlen))
         return -1;
     unlink(tmp);
     if (symlink(name, tmp) != 0 || rename(tmp, link) != 0) {
@@ -306,7 +410,7 @@ int dsg_generation_publish(dsg_generation *g, char *err, size_t errlen)
         unlink(tmp);
         return -1;
     }
-    if (first && link_all(g->dir, gen, err, errlen))
+    if (first && link_all(g->dir, gen, 0, err, errlen))
         return -1;
     sync_dir(g->dir);
     sweep_dir(g->dir, g->number);

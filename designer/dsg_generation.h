@@ -29,6 +29,10 @@ int dsg_lock_dir(const char *dir, const char *name, int wait, const volatile sig
 int dsg_lock_dir_shared(const char *dir, const char *name, int wait,
                         const volatile sig_atomic_t *stop, char *err, size_t errlen);
 
+/* The largest generation number: DIR/gen-<n> beyond it, or DIR/current pointing there, is
+ * not the tool's (exit 2), never an overflow. */
+#define DSG_GENERATION_MAX 1000000000L
+
 /* Where `analyze` publishes when its DIR holds a run's results: DIR/analyze. */
 #define DSG_ANALYZE_DIR "analyze"
 
@@ -41,13 +45,16 @@ typedef struct {
     long number;      /* of the generation it publishes: DIR/gen-<number> */
 } dsg_generation;
 
-/* With DIR locked: removes what earlier runs left unfinished and creates the staging
- * directory. Returns 0, or -1 with a message. */
+/* With DIR locked: removes what earlier runs left unfinished (only what the tool marked as
+ * its own) and creates the staging directory. Returns 0, -2 when DIR/current or the
+ * generation number is not the tool's (bad input: exit 2), or -1 with a message. */
 int dsg_generation_begin(dsg_generation *g, const char *dir, char *err, size_t errlen);
 
 /* Publishes the staging directory as the current generation and removes the previous one
- * and the links of files it alone had. Returns 0, or -1 with a message (the previous
- * generation is then still the current one, unless the swap itself was done). */
+ * and the links of files it alone had. Returns 0; -2 when a name the generation needs in
+ * DIR is taken by a file that is not the tool's (nothing published); or -1 with a message
+ * (the previous generation is then still the current one, unless the swap itself was
+ * done). */
 int dsg_generation_publish(dsg_generation *g, char *err, size_t errlen);
 
 /* Removes the staging directory: nothing of the run is published. */

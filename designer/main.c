@@ -197,15 +197,16 @@ static int publish(dsg_generation *gen, const dsg_config *cfg, const dsg_row *ro
         }
     if (!bad && record_run(gen->stage, cfg, rec))
         bad = 1;
-    if (!bad && dsg_generation_publish(gen, err, sizeof err)) {
+    int pst = bad ? 0 : dsg_generation_publish(gen, err, sizeof err);
+    if (pst) {
         fprintf(stderr, "gaitdesign: %s\n", err);
-        bad = 1;
+        bad = pst == -2 ? 2 : 1;
     }
     if (bad) {
         dsg_generation_abandon(gen);
         fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n",
                 gen->dir);
-        return 1;
+        return bad == 2 ? 2 : 1;
     }
     if (!quiet)
         fprintf(stderr, "published %s (generation %ld)\n", gen->dir, gen->number);

@@ -190,4 +190,32 @@ rc=$?
 check "4: analyze --wait behind a run: exit 0 ($rc), the run's summary kept" \
   $([ $rc = 0 ] && [ -e a4w/summary.csv ] && [ -s a4w/analyze/analysis.csv ] && echo 0 || echo 1)
 
+# ---- 5. Publishing removes and replaces only what the tool wrote ----
+mkdir -p o5/gen-7-notes && echo mine >o5/gen-7-notes/n.txt && echo mine >o5/gen-99.bak &&
+  echo mine >o5/.stage-notes && echo mine >o5/notes.txt
+"$gd" run tiny.yaml --out o5 --quiet >/dev/null 2>&1
+"$gd" run tiny.yaml --out o5 --quiet >/dev/null 2>&1
+rc=$?
+check "5: unknown names in DIR (gen-7-notes/, gen-99.bak, .stage-notes) left alone (exit $rc)" \
+  $([ $rc = 0 ] && [ -f o5/gen-7-notes/n.txt ] && [ -f o5/gen-99.bak ] && [ -f o5/.stage-notes ] &&
+    [ -f o5/notes.txt ] && echo 0 || echo 1)
+for f in config.yaml index.html; do
+  rm -rf "u5$f" && mkdir "u5$f" && echo mine >"u5$f/$f"
+  "$gd" run tiny.yaml --out "u5$f" --quiet >/dev/null 2>u5.err
+  rc=$?
+  check "5: a user's own $f in DIR: exit 2 ($rc) naming it, kept, nothing published" \
+    $([ $rc = 2 ] && grep -q "u5$f/$f" u5.err && [ "$(cat "u5$f/$f")" = mine ] &&
+      [ ! -e "u5$f/current" ] && echo 0 || echo 1)
+done
+printf 'library: g5\nocp: { intervals: 20 }\nanalysis: { resonance: { points: 0 }, floquet: false }\nanimation: { cycles: 0 }\ngaits:\n  - { name: gen-5, type: free, alpha: 0.4 }\n' >g5.yaml
+for _ in 1 2 3; do "$gd" run g5.yaml --out g5 --quiet >/dev/null 2>&1; done
+check "5: a gait named gen-5 keeps its links after three runs" \
+  $([ -s g5/gen-5.csv ] && [ -s g5/gen-5_track.csv ] && echo 0 || echo 1)
+mkdir -p o5m && "$gd" run tiny.yaml --out o5m --quiet >/dev/null 2>&1
+ln -sfn gen-9223372036854775807 o5m/current
+"$gd" run tiny.yaml --out o5m --quiet >/dev/null 2>o5m.err
+rc=$?
+check "5: current -> gen-9223372036854775807: exit 2 ($rc) naming it, no overflow" \
+  $([ $rc = 2 ] && grep -q "o5m/current" o5m.err && echo 0 || echo 1)
+
 finish security
