@@ -35,6 +35,11 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
                            .log_level = CYAML_LOG_ERROR,
                            .flags = CYAML_CFG_DEFAULT};
     raw_config *rc = NULL;
+    if (dsg_cfg_check_document(&c)) {
+        dsg_cfg_index_free(&ix);
+        dsg_config_free(cfg);
+        return -1;
+    }
     cyaml_err_t e =
         cyaml_load_data((const uint8_t *)yaml, len, &ycfg, &schema.top, (cyaml_data_t **)&rc, NULL);
     int status = 0;

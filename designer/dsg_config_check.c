@@ -113,6 +113,64 @@ int dsg_cfg_check_number_texts(const dsg_cfg_ctx *c)
     return 0;
 }
 
+/* The keys the schema reads as integers: decimal digits only (a sign allowed), never octal
+ * or hexadecimal; a leading zero is refused rather than guessed at ("010" is neither 8
+ * nor silently 10). */
+static const char *const integer_keys[] = {"intervals", "coarse_intervals", "max_iter", "points",
+                                           "cycles"};
+
+static const char *leaf_name(const char *path, char *leaf, size_t len)
+{
+    snprintf(leaf, len, "%s", path);
+    char *br = strrchr(leaf, '[');
+    if (br && br[strlen(br) - 1] == ']')
+        *br = '\0';
+    return strrchr(leaf, '.') ? strrchr(leaf, '.') + 1 : leaf;
+}
+
+/* The text of one number: "" when it is one of its kind, else why not. */
+static const char *number_text_problem(const char *name, const char *value)
+{
+    const char *d = value + (value[0] == '-' || value[0] == '+');
+    int integer = 0;
+    for (size_t k = 0; k < sizeof integer_keys / sizeof integer_keys[0]; k++)
+        integer |= strcmp(name, integer_keys[k]) == 0;
+    if ((integer || is_numeric_key(name)) && d[0] == '0' && (d[1] == 'x' || d[1] == 'X'))
+        return "a hexadecimal number: write it in decimal";
+    if (integer) {
+        size_t n = strspn(d, "0123456789");
+        if (n == 0 || d[n] != '\0')
+            return "not a whole number in decimal digits";
+        if (d[0] == '0' && n > 1)
+            return "a whole number with a leading zero: write it without (it is not octal)";
+    }
+    return "";
+}
+
+int dsg_cfg_check_document(const dsg_cfg_ctx *c)
+{
+    if (c->ix->too_deep_line) {
+        snprintf(c->err, c->errlen,
+                 "%s:%d: key '(document)': nested more than %d levels deep: not a config",
+                 c->source, c->ix->too_deep_line, DSG_CFG_MAX_DEPTH);
+        return -1;
+    }
+    if (c->ix->second_doc_line) {
+        snprintf(c->err, c->errlen,
+                 "%s:%d: key '(document)': a second YAML document: a config is one document",
+                 c->source, c->ix->second_doc_line);
+        return -1;
+    }
+    for (int i = 0; i < c->ix->n; i++) {
+        const char *path = dsg_cfg_index_path(c->ix, i), *value = dsg_cfg_index_value(c->ix, i);
+        char leaf[160];
+        const char *name = leaf_name(path, leaf, sizeof leaf), *why;
+        if (value[0] && *(why = number_text_problem(name, value)))
+            return dsg_cfg_fail(c, path, "'%s' is %s", value, why);
+    }
+    return 0;
+}
+
 int dsg_cfg_build_model(const dsg_cfg_ctx *c, const raw_model *rm, dsg_config *cfg)
 {
     dyn_physical p = dyn_physical_nominal();

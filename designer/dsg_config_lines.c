@@ -82,7 +82,7 @@ void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix)
         int is_map, want_key, seq_i;
     } st[IX_DEPTH];
     memset(st, 0, sizeof st);
-    int depth = -1, too_deep = 0, n_anchors = 0;
+    int depth = -1, too_deep = 0, n_anchors = 0, n_docs = 0;
     char key_path[160] = "";
     ix_anchor anchors[IX_ANCHORS];
     memset(anchors, 0, sizeof anchors);
@@ -92,6 +92,17 @@ void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix)
             break;
         yaml_event_type_t t = ev.type;
         int line = (int)ev.start_mark.line + 1;
+        /* A second document, or nesting no config has: refused by the loader, at once. */
+        n_docs += t == YAML_DOCUMENT_START_EVENT;
+        if (n_docs > 1 && !ix->second_doc_line)
+            ix->second_doc_line = line;
+        if ((t == YAML_MAPPING_START_EVENT || t == YAML_SEQUENCE_START_EVENT) &&
+            depth + 2 + too_deep > DSG_CFG_MAX_DEPTH && !ix->too_deep_line)
+            ix->too_deep_line = line;
+        if (ix->second_doc_line || ix->too_deep_line) {
+            yaml_event_delete(&ev);
+            break;
+        }
         const char *alias_text = NULL;
         if (t == YAML_ALIAS_EVENT)
             for (int a = n_anchors - 1; a >= 0 && !alias_text; a--)

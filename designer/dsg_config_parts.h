@@ -24,6 +24,9 @@
 
 enum { DSG_CFG_SWEEP_MAX = 16 };
 
+/* Mappings and sequences nested deeper than this are refused at once (a config has 5). */
+enum { DSG_CFG_MAX_DEPTH = 32 };
+
 /* The numbers of one gait a sweep may vary; NaN: not given. */
 typedef struct {
     double alpha; /* rad */
@@ -194,7 +197,9 @@ typedef struct {
 typedef struct {
     dsg_cfg_key_line *v;
     int n, cap;
-    char nul_path[160]; /* the first scalar with a NUL character in it ("" if none) */
+    char nul_path[160];  /* the first scalar with a NUL character in it ("" if none) */
+    int second_doc_line; /* line of a second YAML document (0: none) */
+    int too_deep_line;   /* line where the nesting passes DSG_CFG_MAX_DEPTH (0: never) */
     char *arena;
     size_t used, size;
 } dsg_cfg_index;
@@ -261,6 +266,11 @@ int dsg_cfg_check_file_names(const dsg_cfg_ctx *c, const dsg_config *cfg);
 
 /* Every number as written parses whole (cyaml reads "1e3x" as 1000). */
 int dsg_cfg_check_number_texts(const dsg_cfg_ctx *c);
+
+/* Before the schema reads anything: one YAML document, nested at most DSG_CFG_MAX_DEPTH
+ * deep, integers in decimal digits (no leading zero), no hexadecimal number. Else -1
+ * with a message naming the file, the line and the key. */
+int dsg_cfg_check_document(const dsg_cfg_ctx *c);
 
 /* The library-wide sections into cfg: model, contact, ocp, control. */
 int dsg_cfg_build_model(const dsg_cfg_ctx *c, const raw_model *rm, dsg_config *cfg);

@@ -218,4 +218,20 @@ rc=$?
 check "5: current -> gen-9223372036854775807: exit 2 ($rc) naming it, no overflow" \
   $([ $rc = 2 ] && grep -q "o5m/current" o5m.err && echo 0 || echo 1)
 
+# ---- 6. Integers in decimal, no hexadecimal floats, one document ----
+refused_config() { # name, key, expected message part, yaml (printf %b)
+  printf '%b' "$4" >"$1.yaml"
+  "$gd" analyze "$1.yaml" --out "o6_$1" --quiet >/dev/null 2>"$1.err"
+  local rc=$?
+  check "6: $1: exit 2 ($rc) naming file, line, key ($(head -1 "$1.err"))" \
+    $([ $rc = 2 ] && grep -q "^gaitdesign: $1.yaml:[0-9]*: key '[^']*$2'.*$3" "$1.err" &&
+      [ ! -e "o6_$1" ] && echo 0 || echo 1)
+}
+base6='library: n6\nocp: { intervals: 20 }\nanalysis: { resonance: { points: 3 }, floquet: false }\nanimation: { cycles: 0 }\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100 }\n'
+refused_config octal_points points 'leading zero' "$(printf '%s' "$base6" | sed 's/points: 3/points: 010/')"
+refused_config octal_08 points 'leading zero' "$(printf '%s' "$base6" | sed 's/points: 3/points: 08/')"
+refused_config octal_intervals intervals 'leading zero' "$(printf '%s' "$base6" | sed 's/intervals: 20/intervals: 0200/')"
+refused_config hex_float alpha 'hexadecimal' "$(printf '%s' "$base6" | sed 's/alpha: 0.4/alpha: 0x1p-1/')"
+refused_config two_documents '(document)' 'second YAML document' "$base6---\\n$base6"
+
 finish security
