@@ -116,8 +116,8 @@ int dsg_cfg_check_number_texts(const dsg_cfg_ctx *c)
 /* The keys the schema reads as integers: decimal digits only (a sign allowed), never octal
  * or hexadecimal; a leading zero is refused rather than guessed at ("010" is neither 8
  * nor silently 10). */
-static const char *const integer_keys[] = {"intervals", "coarse_intervals", "max_iter", "points",
-                                           "cycles"};
+static const char *const integer_keys[] = {"intervals", "coarse_intervals", "max_iter",
+                                           "points",    "cycles",           "max_gaits"};
 
 static const char *leaf_name(const char *path, char *leaf, size_t len)
 {

@@ -1,6 +1,7 @@
 /* Gaits of a config: the sweepable-key table, sweep expansion (SPEC 7) and each gait's
  * contact, with jogging partners matched to their walking gait value by value. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -208,7 +209,8 @@ static int push(const dsg_cfg_ctx *c, expanded_list *l, const expanded *e)
 }
 
 /* Entry gi expanded to the Cartesian product of its sweep, first key slowest. */
-static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi, expanded_list *out)
+static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi, long max_gaits,
+                        expanded_list *out)
 {
     const raw_gait *g = &rc->gaits[gi];
     char p[128];
@@ -233,15 +235,19 @@ static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi,
     for (int k = 0; k < DSG_CFG_SWEEP_MAX; k++)
         base.at[k] = -1;
     int keys[DSG_CFG_SWEEP_MAX], nk = 0;
-    long total = 1;
+    /* Counted against the limit before any gait is made (never past it: no overflow). */
+    long total = 1, room = max_gaits - out->n;
     for (int k = 0; sw && k < dsg_cfg_n_sweep_keys; k++)
         if (sw->v[k]) {
             keys[nk++] = k;
-            total *= sw->n[k];
+            total = total <= room ? total * (long)sw->n[k] : total;
         }
-    if (total > 10000) {
-        snprintf(p, sizeof p, "gaits[%u].sweep", gi);
-        return dsg_cfg_fail(c, p, "expands to %ld gaits (at most 10000)", total);
+    if (total > room) {
+        snprintf(p, sizeof p, "gaits[%u]%s", gi, sw ? ".sweep" : "");
+        return dsg_cfg_fail(c, p,
+                            "the library expands to more than %ld gaits here (limits: { max_gaits: "
+                            "N } raises the limit)",
+                            max_gaits);
     }
     base.sweep_total = (int)total;
     base.last_key = nk ? keys[nk - 1] : -1;
@@ -278,12 +284,37 @@ static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi,
     return 0;
 }
 
-static int find_gait(const dsg_config *cfg, const char *name)
+/* The names of the gaits resolved so far are hashed (c->names, open addressing, at most
+ * half full), so that expanding n gaits takes time linear in n (a search of cfg->gaits per
+ * gait was quadratic: 40,000 gaits took 10 s). */
+static size_t name_hash(const char *s)
 {
-    for (int i = 0; i < cfg->n_gaits; i++)
-        if (strcmp(cfg->gaits[i].name, name) == 0)
-            return i;
+    uint64_t h = 14695981039346656037ull;
+    for (; *s; s++)
+        h = (h ^ (unsigned char)*s) * 1099511628211ull;
+    return (size_t)h;
+}
+
+static int find_gait(const dsg_cfg_ctx *c, const dsg_config *cfg, const char *name)
+{
+    const dsg_cfg_names *t = c->names;
+    if (!t || !t->slot)
+        return -1;
+    for (size_t i = name_hash(name) & (t->cap - 1); t->slot[i] >= 0; i = (i + 1) & (t->cap - 1))
+        if (strcmp(cfg->gaits[t->slot[i]].name, name) == 0)
+            return t->slot[i];
     return -1;
+}
+
+static void add_gait_name(const dsg_cfg_ctx *c, const dsg_config *cfg, int gi)
+{
+    dsg_cfg_names *t = c->names;
+    if (!t || !t->slot)
+        return;
+    size_t i = name_hash(cfg->gaits[gi].name) & (t->cap - 1);
+    while (t->slot[i] >= 0)
+        i = (i + 1) & (t->cap - 1);
+    t->slot[i] = gi;
 }
 
 /* The contact of a jogging gait that matches the area of the gait named by its entry. */
@@ -293,9 +324,9 @@ static int matched_contact(const dsg_cfg_ctx *c, const raw_gait *g, const expand
     /* A jogging partner of a swept gait pairs with it value by value. */
     char target[DSG_NAME_MAX], p[128];
     snprintf(target, sizeof target, "%s%s", g->match_area, e->suffix);
-    int t = find_gait(cfg, target);
+    int t = find_gait(c, cfg, target);
     if (t < 0)
-        t = find_gait(cfg, g->match_area);
+        t = find_gait(c, cfg, g->match_area);
     snprintf(p, sizeof p, "gaits[%d].match_area", e->entry);
     if (strcmp(g->match_area, g->name) == 0)
         return dsg_cfg_fail(c, p, "'%s' is this gait itself: match a walking gait", g->match_area);
@@ -446,17 +477,33 @@ int dsg_cfg_expand_gaits(const dsg_cfg_ctx *c, const raw_config *rc, dsg_config 
 {
     expanded_list ex = {0};
     int status = 0;
+    long max_gaits = DSG_CFG_MAX_GAITS;
+    if (rc->limits && rc->limits->max_gaits) {
+        max_gaits = *rc->limits->max_gaits;
+        if (max_gaits < 1 || max_gaits > DSG_CFG_MAX_GAITS_LIMIT)
+            status = dsg_cfg_fail(c, "limits.max_gaits", "must lie in [1, %d] (got %ld)",
+                                  DSG_CFG_MAX_GAITS_LIMIT, max_gaits);
+    }
     for (unsigned gi = 0; gi < rc->gaits_count && !status; gi++)
-        status = expand_entry(c, rc, gi, &ex);
+        status = expand_entry(c, rc, gi, max_gaits, &ex);
     /* Every gait in its place in the config's order, contacts resolved walking (and
      * unmatched) gaits first, then the gaits matching their area; a place not yet filled
      * has the name "", which no gait has. */
+    dsg_cfg_names names = {0};
+    dsg_cfg_ctx cn = *c;
+    cn.names = &names;
+    c = &cn;
     if (!status && ex.n > 0) {
         cfg->gaits = calloc((size_t)ex.n, sizeof *cfg->gaits);
-        if (!cfg->gaits)
+        for (names.cap = 16; names.cap < 2 * (size_t)ex.n;)
+            names.cap *= 2;
+        names.slot = malloc(names.cap * sizeof *names.slot);
+        if (!cfg->gaits || !names.slot)
             status = dsg_cfg_fail(c, "gaits", "out of memory");
         else
             cfg->n_gaits = ex.n;
+        for (size_t k = 0; names.slot && k < names.cap; k++)
+            names.slot[k] = -1;
     }
     for (int pass = 0; pass < 2 && !status; pass++) {
         for (int i = 0; i < ex.n && !status; i++) {
@@ -465,15 +512,18 @@ int dsg_cfg_expand_gaits(const dsg_cfg_ctx *c, const raw_config *rc, dsg_config 
                 continue;
             dsg_gait out;
             status = resolve_gait(c, g, &ex.v[i], cfg, &out);
-            if (!status && find_gait(cfg, out.name) >= 0) {
+            if (!status && find_gait(c, cfg, out.name) >= 0) {
                 char p[128];
                 snprintf(p, sizeof p, "gaits[%d].name", ex.v[i].entry);
                 status = dsg_cfg_fail(c, p, "gait name '%s' is used twice", out.name);
             }
-            if (!status)
+            if (!status) {
                 cfg->gaits[i] = out;
+                add_gait_name(c, cfg, i);
+            }
         }
     }
     free(ex.v);
+    free(names.slot);
     return status;
 }

@@ -1,6 +1,7 @@
 /* The line index of a config (every mapping key's path, "gaits[1].alpha", with its line and
  * scalar text, read with libyaml) and the error messages that name file, line and key. */
 #include <limits.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -69,6 +70,8 @@ enum { IX_DEPTH = 16, IX_ANCHORS = 64 };
 typedef struct {
     char name[64], text[40];
 } ix_anchor;
+
+static void index_hash(dsg_cfg_index *ix);
 
 void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix)
 {
@@ -161,12 +164,15 @@ void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix)
             break;
     }
     yaml_parser_delete(&parser);
+    index_hash(ix);
 }
 
 void dsg_cfg_index_free(dsg_cfg_index *ix)
 {
     free(ix->v);
     free(ix->arena);
+    free(ix->bucket);
+    free(ix->next);
     *ix = (dsg_cfg_index){0};
 }
 
@@ -178,20 +184,65 @@ int dsg_cfg_index_last_line(const dsg_cfg_index *ix, const char *path)
     return 0;
 }
 
+static size_t path_hash(const char *s)
+{
+    uint64_t h = 14695981039346656037ull;
+    for (; *s; s++)
+        h = (h ^ (unsigned char)*s) * 1099511628211ull;
+    return (size_t)h;
+}
+
+/* Hashes the paths once the index is whole: a lookup per expanded gait was a scan of
+ * every key (quadratic in the gaits of a sweep). Without memory the scans remain. */
+static void index_hash(dsg_cfg_index *ix)
+{
+    size_t nb = 16;
+    while (nb < 2 * (size_t)ix->n)
+        nb *= 2;
+    ix->bucket = malloc(nb * sizeof *ix->bucket);
+    ix->next = malloc((size_t)(ix->n ? ix->n : 1) * sizeof *ix->next);
+    if (!ix->bucket || !ix->next) {
+        free(ix->bucket);
+        free(ix->next);
+        ix->bucket = ix->next = NULL;
+        return;
+    }
+    ix->n_buckets = nb;
+    for (size_t b = 0; b < nb; b++)
+        ix->bucket[b] = -1;
+    /* Last to first at each bucket's head: each chain in file order. */
+    for (int i = ix->n - 1; i >= 0; i--) {
+        size_t b = path_hash(dsg_cfg_index_path(ix, i)) & (nb - 1);
+        ix->next[i] = ix->bucket[b];
+        ix->bucket[b] = i;
+    }
+}
+
+/* The first entry of path (file order), or -1. */
+static int index_find(const dsg_cfg_index *ix, const char *path)
+{
+    if (!ix->bucket) {
+        for (int i = 0; i < ix->n; i++)
+            if (strcmp(dsg_cfg_index_path(ix, i), path) == 0)
+                return i;
+        return -1;
+    }
+    for (int i = ix->bucket[path_hash(path) & (ix->n_buckets - 1)]; i >= 0; i = ix->next[i])
+        if (strcmp(dsg_cfg_index_path(ix, i), path) == 0)
+            return i;
+    return -1;
+}
+
 int dsg_cfg_index_line(const dsg_cfg_index *ix, const char *path)
 {
-    for (int i = 0; i < ix->n; i++)
-        if (strcmp(dsg_cfg_index_path(ix, i), path) == 0)
-            return ix->v[i].line;
-    return 0;
+    int i = index_find(ix, path);
+    return i >= 0 ? ix->v[i].line : 0;
 }
 
 const char *dsg_cfg_index_text(const dsg_cfg_index *ix, const char *path)
 {
-    for (int i = 0; i < ix->n; i++)
-        if (strcmp(dsg_cfg_index_path(ix, i), path) == 0)
-            return dsg_cfg_index_value(ix, i);
-    return NULL;
+    int i = index_find(ix, path);
+    return i >= 0 ? dsg_cfg_index_value(ix, i) : NULL;
 }
 
 int dsg_cfg_fail(const dsg_cfg_ctx *c, const char *path, const char *fmt, ...)

@@ -112,6 +112,15 @@ typedef struct {
     int *cycles;
 } raw_animation;
 
+/* limits: the largest library a config may expand to. */
+typedef struct {
+    int *max_gaits;
+} raw_limits;
+
+/* The gaits a library may expand to without limits: { max_gaits: N }, and the most N may
+ * be. */
+enum { DSG_CFG_MAX_GAITS = 10000, DSG_CFG_MAX_GAITS_LIMIT = 10000000 };
+
 typedef struct {
     char *integrator;
     double *rtol;
@@ -170,6 +179,7 @@ typedef struct {
     raw_gait *gaits;
     unsigned gaits_count;
     raw_shared_design *design;
+    raw_limits *limits;
 } raw_config;
 
 /* The schema, built at load time from the fixed fields and the sweepable-key table. */
@@ -177,7 +187,7 @@ typedef struct {
     cyaml_schema_field_t sweep_fields[DSG_CFG_SWEEP_MAX + 1];
     cyaml_schema_field_t gait_fields[DSG_CFG_SWEEP_MAX + 8];
     cyaml_schema_value_t gait_entry;
-    cyaml_schema_field_t top_fields[12];
+    cyaml_schema_field_t top_fields[13];
     cyaml_schema_value_t top;
 } dsg_cfg_schema;
 
@@ -198,6 +208,8 @@ typedef struct {
     dsg_cfg_key_line *v;
     int n, cap;
     char nul_path[160];  /* the first scalar with a NUL character in it ("" if none) */
+    int *bucket, *next;  /* paths hashed: a bucket's entries in file order (NULL: none) */
+    size_t n_buckets;    /* a power of 2 */
     int second_doc_line; /* line of a second YAML document (0: none) */
     int too_deep_line;   /* line where the nesting passes DSG_CFG_MAX_DEPTH (0: never) */
     char *arena;
@@ -218,11 +230,18 @@ int dsg_cfg_index_line(const dsg_cfg_index *ix, const char *path);
 int dsg_cfg_index_last_line(const dsg_cfg_index *ix, const char *path);
 const char *dsg_cfg_index_text(const dsg_cfg_index *ix, const char *path);
 
+/* The names of the gaits expanded so far, hashed (dsg_config_expand.c). */
+typedef struct {
+    int *slot;  /* gait index, -1: empty */
+    size_t cap; /* a power of 2, at least twice the gaits */
+} dsg_cfg_names;
+
 typedef struct {
     const char *source;
     const dsg_cfg_index *ix;
     char *err;
     size_t errlen;
+    dsg_cfg_names *names; /* while the gaits are expanded */
 } dsg_cfg_ctx;
 
 /* "FILE:LINE: key 'PATH': reason" at the line of PATH, or of its nearest listed parent.

@@ -43,6 +43,8 @@ static const cyaml_schema_field_t resonance_fields[] = {
     CYAML_FIELD_INT_PTR("points", OPT, raw_resonance, points), CYAML_FIELD_END};
 static const cyaml_schema_field_t animation_fields[] = {
     CYAML_FIELD_INT_PTR("cycles", OPT, raw_animation, cycles), CYAML_FIELD_END};
+static const cyaml_schema_field_t limits_fields[] = {
+    CYAML_FIELD_INT_PTR("max_gaits", OPT, raw_limits, max_gaits), CYAML_FIELD_END};
 static const cyaml_schema_field_t analysis_fields[] = {
     CYAML_FIELD_MAPPING_PTR("resonance", OPT, raw_analysis, resonance, resonance_fields),
     CYAML_FIELD_BOOL_PTR("floquet", OPT, raw_analysis, floquet), CYAML_FIELD_END};
@@ -124,6 +126,7 @@ void dsg_cfg_schema_init(dsg_cfg_schema *s)
         CYAML_FIELD_SEQUENCE("gaits", CYAML_FLAG_POINTER, raw_config, gaits, &s->gait_entry, 1,
                              CYAML_UNLIMITED),
         CYAML_FIELD_MAPPING_PTR("design", OPT, raw_config, design, dsg_cfg_shared_design_fields),
+        CYAML_FIELD_MAPPING_PTR("limits", OPT, raw_config, limits, limits_fields),
         CYAML_FIELD_END};
     for (size_t i = 0; i < sizeof top / sizeof top[0]; i++)
         s->top_fields[i] = top[i];

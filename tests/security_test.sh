@@ -234,4 +234,37 @@ refused_config octal_intervals intervals 'leading zero' "$(printf '%s' "$base6" 
 refused_config hex_float alpha 'hexadecimal' "$(printf '%s' "$base6" | sed 's/alpha: 0.4/alpha: 0x1p-1/')"
 refused_config two_documents '(document)' 'second YAML document' "$base6---\\n$base6"
 
+# ---- 7. Limits that fail fast ----
+{ printf 'library: deep\ngaits: '; head -c 200000 /dev/zero | tr '\0' '['; head -c 200000 /dev/zero | tr '\0' ']'; echo; } >deep.yaml
+timeout 20 "$gd" analyze deep.yaml --out o7d --quiet >/dev/null 2>o7d.err
+rc=$?
+check "7: nesting 200,000 deep: exit 2 ($rc) at once, naming file, line, key" \
+  $([ $rc = 2 ] && grep -q "^gaitdesign: deep.yaml:2: key '(document)': nested more than" o7d.err && echo 0 || echo 1)
+# 20 entries of a 100 x 100 sweep: 200,000 gaits from a small file.
+big() { # entries, values per key
+  echo 'library: big'
+  echo 'analysis: { resonance: { points: 0 }, floquet: false }'
+  echo 'gaits:'
+  for e in $(seq "$1"); do
+    echo "  - { name: g$e, type: walking, alpha: 0.4, F_w: 100, sweep: { F_w: [$(seq -s, 1 "$2")], u_max: [$(seq -s, 1 "$2")] } }"
+  done
+}
+big 20 100 >big.yaml
+timeout 60 "$gd" run big.yaml --out o7b --quiet >/dev/null 2>o7b.err
+rc=$?
+check "7: a small file expanding to 200,000 gaits: exit 2 ($rc) naming the limit" \
+  $([ $rc = 2 ] && grep -q "^gaitdesign: big.yaml:[0-9]*: key 'gaits\[1\].sweep': .*more than 10000 gaits.*max_gaits" o7b.err &&
+    [ ! -e o7b ] && echo 0 || echo 1)
+# Loaded and run as a part that holds none of its 4,000 chains: the load alone.
+{ big 2 100; echo 'limits: { max_gaits: 20000 }'; } >big2.yaml
+"$gd" run big2.yaml --out o7c --shard 99998/99999 --quiet >/dev/null 2>o7c.err
+rc=$?
+check "7: limits: { max_gaits: 20000 } lets 20,000 gaits load (exit $rc)" \
+  $([ $rc = 0 ] && echo 0 || echo 1)
+{ big 1 2; echo 'limits: { max_gaits: 0 }'; } >big0.yaml
+"$gd" analyze big0.yaml --out o7z --quiet >/dev/null 2>o7z.err
+rc=$?
+check "7: limits.max_gaits 0: exit 2 ($rc) naming the key" \
+  $([ $rc = 2 ] && grep -q "key 'limits.max_gaits'" o7z.err && echo 0 || echo 1)
+
 finish security
