@@ -1,4 +1,6 @@
 /* gaitdesign: natural gaits for a biped with compliant feet (SPEC 6 command line). */
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -213,7 +215,48 @@ static int publish(dsg_generation *gen, const dsg_config *cfg, const dsg_row *ro
     return rc;
 }
 
+/* Descriptors 0-2 that the caller closed are opened on /dev/null, so that no file of the
+ * run (a lock, a temporary) gets one of them and receives the progress lines. */
+static void open_std_fds(void)
+{
+    for (int fd = 0; fd <= 2; fd++)
+        if (fcntl(fd, F_GETFD) < 0 && errno == EBADF) {
+            int got = open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+            if (got >= 0 && got != fd)
+                close(got); /* a lower one was closed too and is taken: not ours to move */
+        }
+}
+
+/* The command's status, made 1 when what it wrote on stdout did not all arrive (a full
+ * disk, a closed pipe): the results in DIR are published all the same (SIGPIPE is
+ * ignored, so a reader that went away costs the table, not the run). */
+static int check_stdout(int rc)
+{
+    int bad = fflush(stdout) != 0 || ferror(stdout);
+    int e = errno;
+    if (fclose(stdout) != 0 && !bad) {
+        bad = 1;
+        e = errno;
+    }
+    if (!bad)
+        return rc;
+    fprintf(stderr, "gaitdesign: cannot write to stdout: %s\n", strerror(e));
+    return rc == 0 ? 1 : rc;
+}
+
+static int run_command(int argc, char **argv);
+
 int main(int argc, char **argv)
+{
+    open_std_fds();
+    /* A closed reader of stdout is a write error (checked at the end), never a signal
+     * that kills a run, a merge or an analysis before it has published. A worker that
+     * has ended is an EPIPE on its pipe, handled there. */
+    signal(SIGPIPE, SIG_IGN);
+    return check_stdout(run_command(argc, argv));
+}
+
+static int run_command(int argc, char **argv)
 {
     if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
         usage(stdout);
@@ -270,8 +313,6 @@ int main(int argc, char **argv)
     }
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
-    /* A worker that has ended is an EPIPE on its pipe, handled there, not a fatal signal. */
-    signal(SIGPIPE, SIG_IGN);
     /* One run per directory: a whole run or analysis locks DIR, a shard its part and DIR
      * shared (the parts of one library run side by side, never beside a merge). */
     char rec_dir[1100];

@@ -267,4 +267,39 @@ rc=$?
 check "7: limits.max_gaits 0: exit 2 ($rc) naming the key" \
   $([ $rc = 2 ] && grep -q "key 'limits.max_gaits'" o7z.err && echo 0 || echo 1)
 
+# ---- 8. Streams: a closed pipe, closed descriptors, a full stdout ----
+# 30 gaits (no solve: max_iter 0): a table longer than a pipe's buffer of stdio.
+cat >many.yaml <<'YAML'
+library: many
+ocp: { intervals: 20, max_iter: 0 }
+analysis: { resonance: { points: 0 }, floquet: false }
+animation: { cycles: 0 }
+gaits:
+  - { name: m, type: free, alpha: 0.4, sweep: { alpha: [0.20, 0.21, 0.22, 0.23, 0.24, 0.25, 0.26, 0.27, 0.28, 0.29, 0.30, 0.31, 0.32, 0.33, 0.34, 0.35, 0.36, 0.37, 0.38, 0.39, 0.40, 0.41, 0.42, 0.43, 0.44, 0.45, 0.46, 0.47, 0.48, 0.49] } }
+YAML
+"$gd" run many.yaml --out p8 --shard 0/1 --quiet >/dev/null 2>&1
+"$gd" merge p8 --quiet 2>p8.err | :
+rc=${PIPESTATUS[0]}
+check "8: merge | (a reader gone): publishes, no staging left, exit 1 ($rc) saying so" \
+  $([ $rc = 1 ] && [ -s p8/summary.csv ] && ! ls -a p8 | grep -q '^\.stage-' &&
+    grep -q "cannot write to stdout" p8.err && echo 0 || echo 1)
+"$gd" run many.yaml --out r8 --quiet 2>r8.err | :
+rc=${PIPESTATUS[0]}
+check "8: run | (a reader gone): publishes, exit 1 ($rc) saying so" \
+  $([ $rc = 1 ] && [ -s r8/summary.csv ] && grep -q "cannot write to stdout" r8.err && echo 0 || echo 1)
+# stderr closed: the lock would be descriptor 2 and get the progress lines.
+"$gd" run tiny.yaml --out c8 >/dev/null 2>&-
+rc=$?
+"$gd" run tiny.yaml --out c8all <&- >&- 2>&-
+rc_all=$?
+check "8: stderr closed, and 0-2 closed: exit 0 ($rc, $rc_all), each lock holds the pid alone" \
+  $([ $rc = 0 ] && [ $rc_all = 0 ] && grep -qx '[0-9]*' c8/.gaitdesign.lock &&
+    grep -qx '[0-9]*' c8all/.gaitdesign.lock && echo 0 || echo 1)
+if [ -w /dev/full ]; then
+  "$gd" analyze tiny.yaml --out f8 --quiet >/dev/full 2>f8.err
+  rc=$?
+  check "8: stdout on a full disk (/dev/full): exit 1 ($rc), said" \
+    $([ $rc = 1 ] && grep -q "cannot write to stdout: No space left" f8.err && echo 0 || echo 1)
+fi
+
 finish security
