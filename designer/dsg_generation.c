@@ -114,7 +114,7 @@ static int open_lock(const char *dir, const char *name, int *foreign)
 
 /* The lock in either mode: exclusive (a whole run, a merge: the holder's pid written in
  * the file) or shared (the shards of one library, side by side). */
-static int lock_dir(const char *dir, const char *name, int shared, int wait,
+static int lock_dir(const char *dir, const char *name, int shared, int wait, FILE *say,
                     const volatile sig_atomic_t *stop, char *err, size_t errlen)
 {
     if (dsg_prepare_dir(dir, err, errlen))
@@ -133,6 +133,7 @@ static int lock_dir(const char *dir, const char *name, int shared, int wait,
             snprintf(err, errlen, "cannot open the lock %s: %s", path, strerror(errno));
         return foreign ? -2 : -1;
     }
+    int said = 0;
     for (;;) {
         if (flock(fd, (shared ? LOCK_SH : LOCK_EX) | LOCK_NB) == 0)
             break;
@@ -141,20 +142,23 @@ static int lock_dir(const char *dir, const char *name, int shared, int wait,
             close(fd);
             return -1;
         }
+        char who[1600];
+        /* Held shared (it can be taken so): shards are running, no pid to name. */
+        if (!shared && flock(fd, LOCK_SH | LOCK_NB) == 0) {
+            snprintf(who, sizeof who, "in use by the shards running there (lock %s)", path);
+            flock(fd, LOCK_UN);
+        } else {
+            snprintf(who, sizeof who, "in use by another run (pid %ld, lock %s)", lock_holder(fd),
+                     path);
+        }
         if (!wait || (stop && *stop)) {
-            /* Held shared (it can be taken so): shards are running, no pid to name. */
-            if (!shared && flock(fd, LOCK_SH | LOCK_NB) == 0)
-                snprintf(err, errlen,
-                         "%s is in use by the shards running there (lock %s); wait for them to "
-                         "end, or give --wait",
-                         dir, path);
-            else
-                snprintf(err, errlen,
-                         "%s is in use by another run (pid %ld, lock %s); wait for it to end, "
-                         "or give --wait",
-                         dir, lock_holder(fd), path);
+            snprintf(err, errlen, "%s is %s; wait for it to end, or give --wait", dir, who);
             close(fd);
             return -2;
+        }
+        if (say && !said++) {
+            fprintf(say, "waiting for %s: %s\n", dir, who);
+            fflush(say);
         }
         struct timespec ts = {.tv_sec = 0, .tv_nsec = 100000000L};
         nanosleep(&ts, NULL);
@@ -171,16 +175,16 @@ static int lock_dir(const char *dir, const char *name, int shared, int wait,
     return fd;
 }
 
-int dsg_lock_dir(const char *dir, const char *name, int wait, const volatile sig_atomic_t *stop,
-                 char *err, size_t errlen)
+int dsg_lock_dir(const char *dir, const char *name, int wait, FILE *say,
+                 const volatile sig_atomic_t *stop, char *err, size_t errlen)
 {
-    return lock_dir(dir, name, 0, wait, stop, err, errlen);
+    return lock_dir(dir, name, 0, wait, say, stop, err, errlen);
 }
 
-int dsg_lock_dir_shared(const char *dir, const char *name, int wait,
+int dsg_lock_dir_shared(const char *dir, const char *name, int wait, FILE *say,
                         const volatile sig_atomic_t *stop, char *err, size_t errlen)
 {
-    return lock_dir(dir, name, 1, wait, stop, err, errlen);
+    return lock_dir(dir, name, 1, wait, say, stop, err, errlen);
 }
 
 static int remove_entry(const char *path, const struct stat *sb, int type, struct FTW *ftw)
@@ -253,6 +257,22 @@ static int sweep_dir(const char *dir, long keep)
         } else if (is_our_link(dir, s) && access(p, F_OK) != 0) {
             unlink(p);
         }
+    }
+    closedir(d);
+    return st;
+}
+
+int dsg_remove_temporaries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return errno == ENOENT ? 0 : -1;
+    int st = 0;
+    for (struct dirent *e; (e = readdir(d)) != NULL;) {
+        char p[1400];
+        snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+        if (is_our_tmp(dir, e->d_name) && unlink(p) != 0 && errno != ENOENT)
+            st = -1;
     }
     closedir(d);
     return st;

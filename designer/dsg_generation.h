@@ -13,21 +13,27 @@
 
 #include <signal.h>
 #include <stddef.h>
+#include <stdio.h>
 
 /* The lock file of an output directory (or of a shard's part). */
 #define DSG_LOCK_FILE ".gaitdesign.lock"
 
 /* Takes the exclusive lock DIR/<name> (flock; the file holds the holder's pid), creating
- * DIR and its parents first. wait: poll until the lock is free or *stop is set. Returns
- * the lock's descriptor (closed on exec; the lock ends with the process), -2 when another
- * process holds it (err names its pid), -1 with a message on any other failure. */
-int dsg_lock_dir(const char *dir, const char *name, int wait, const volatile sig_atomic_t *stop,
-                 char *err, size_t errlen);
+ * DIR and its parents first. wait: poll until the lock is free or *stop is set, saying once
+ * on say (NULL: nothing) whom it waits for. Returns the lock's descriptor (closed on exec;
+ * the lock ends with the process), -2 when another process holds it (err names its pid)
+ * or the lock is not a plain file of its own, -1 with a message on any other failure. */
+int dsg_lock_dir(const char *dir, const char *name, int wait, FILE *say,
+                 const volatile sig_atomic_t *stop, char *err, size_t errlen);
 
 /* The same lock taken shared: the shards of a library hold DIR's lock so while they run
  * (side by side), so that a merge or a whole run (exclusive) never runs beside one. */
-int dsg_lock_dir_shared(const char *dir, const char *name, int wait,
+int dsg_lock_dir_shared(const char *dir, const char *name, int wait, FILE *say,
                         const volatile sig_atomic_t *stop, char *err, size_t errlen);
+
+/* Removes the temporaries (.gd-tmp-<pid>-...) a killed process left in dir (a shard's part,
+ * under its lock). Returns 0 or -1. */
+int dsg_remove_temporaries(const char *dir);
 
 /* The largest generation number: DIR/gen-<n> beyond it, or DIR/current pointing there, is
  * not the tool's (exit 2), never an overflow. */

@@ -72,10 +72,13 @@ static int parts_idle(const char *dir, int n_shards, char *err, size_t errlen)
         dsg_shard_dir(part, sizeof part, dir, k, n_shards);
         if (access(part, F_OK) != 0)
             continue;
-        int fd = dsg_lock_dir(part, DSG_LOCK_FILE, 0, NULL, err, errlen);
+        int fd = dsg_lock_dir(part, DSG_LOCK_FILE, 0, NULL, NULL, err, errlen);
         if (fd < 0)
             return -1;
         close(fd);
+        /* Idle, and no shard can start while the merge holds DIR: what a killed one left
+         * half-written goes. */
+        dsg_remove_temporaries(part);
     }
     return 0;
 }
@@ -150,7 +153,7 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
     dsg_generation gen;
     /* Exclusive for the whole merge: a shard (which holds DIR's lock shared) cannot start
      * or write while the parts are joined and published. */
-    int lock = dsg_lock_dir(dir, DSG_LOCK_FILE, wait, NULL, err, sizeof err);
+    int lock = dsg_lock_dir(dir, DSG_LOCK_FILE, wait, msg, NULL, err, sizeof err);
     if (lock < 0 || parts_idle(dir, n_shards, err, sizeof err) ||
         dsg_generation_begin(&gen, dir, err, sizeof err)) {
         fprintf(stderr, "gaitdesign: %s\n", err);

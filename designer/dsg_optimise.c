@@ -1,5 +1,6 @@
 #include "dsg_optimise.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -29,12 +30,16 @@ int dsg_optimise_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_r
         snprintf(row->status, sizeof row->status, "ocp:setup_failed");
         return 1;
     }
-    row->omega_opt = res->omega_opt;
-    row->T_opt = res->T_opt;
-    row->effort_rms = res->effort_rms;
+    /* A solve halted by its time budget (or a stop) ends wherever it was, often the
+     * initial guess: its numbers are not results, the columns stay empty (NaN). */
+    int halted = strcmp(res->status_text, "ocp:time_budget") == 0 ||
+                 strcmp(res->status_text, "ocp:stopped") == 0;
+    row->omega_opt = halted ? NAN : res->omega_opt;
+    row->T_opt = halted ? NAN : res->T_opt;
+    row->effort_rms = halted ? NAN : res->effort_rms;
     row->iterations = res->iterations;
     row->solve_ms = res->solve_ms;
-    row->defect_exact = res->defect_exact;
+    row->defect_exact = halted ? NAN : res->defect_exact;
     snprintf(row->status, sizeof row->status, "%s", res->status_text);
     return strcmp(res->status_text, "ok") != 0;
 }

@@ -63,15 +63,15 @@ void dsg_shard_dir(char *buf, size_t len, const char *dir, int k, int n)
     snprintf(buf, len, "%s/shards/%d-of-%d", dir, k, n);
 }
 
-int dsg_shard_lock(const char *dir, int k, int n, int wait, const volatile sig_atomic_t *stop,
-                   int *dir_fd, char *err, size_t errlen)
+int dsg_shard_lock(const char *dir, int k, int n, int wait, FILE *say,
+                   const volatile sig_atomic_t *stop, int *dir_fd, char *err, size_t errlen)
 {
     char part[1024];
     dsg_shard_dir(part, sizeof part, dir, k, n);
-    *dir_fd = dsg_lock_dir_shared(dir, DSG_LOCK_FILE, wait, stop, err, errlen);
+    *dir_fd = dsg_lock_dir_shared(dir, DSG_LOCK_FILE, wait, say, stop, err, errlen);
     if (*dir_fd < 0)
         return *dir_fd;
-    int fd = dsg_lock_dir(part, DSG_LOCK_FILE, wait, stop, err, errlen);
+    int fd = dsg_lock_dir(part, DSG_LOCK_FILE, wait, say, stop, err, errlen);
     if (fd < 0) {
         close(*dir_fd);
         *dir_fd = -1;
@@ -86,7 +86,8 @@ int dsg_shard_begin(const char *dir, int k, int n, char *err, size_t errlen)
     if (dsg_prepare_dir(part, err, errlen))
         return -1;
     snprintf(rows, sizeof rows, "%s/rows.bin", part);
-    if (unlink(rows) != 0 && errno != ENOENT) {
+    /* What a shard killed here left half-written goes with its rows. */
+    if (dsg_remove_temporaries(part) != 0 || (unlink(rows) != 0 && errno != ENOENT)) {
         snprintf(err, errlen, "%s: cannot remove the old rows: %s", rows, strerror(errno));
         return -1;
     }

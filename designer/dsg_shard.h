@@ -22,13 +22,14 @@ int dsg_shard_parse(const char *text, int *k, int *n);
 void dsg_shard_dir(char *buf, size_t len, const char *dir, int k, int n);
 
 /* Locks part k of n for this process: DIR's lock shared (no merge or whole run beside it;
- * its descriptor in *dir_fd) and the part's own exclusive. wait, stop: as dsg_lock_dir.
+ * its descriptor in *dir_fd) and the part's own exclusive. wait, say, stop: as dsg_lock_dir.
  * Returns the part lock's descriptor, or -2 / -1 as dsg_lock_dir (nothing held then). */
-int dsg_shard_lock(const char *dir, int k, int n, int wait, const volatile sig_atomic_t *stop,
-                   int *dir_fd, char *err, size_t errlen);
+int dsg_shard_lock(const char *dir, int k, int n, int wait, FILE *say,
+                   const volatile sig_atomic_t *stop, int *dir_fd, char *err, size_t errlen);
 
-/* Creates the part's directory and drops its old rows, so that a part that does not
- * finish is seen as such. Returns 0, or -1 with a message. */
+/* Creates the part's directory and drops its old rows (and the temporaries a killed shard
+ * left), so that a part that does not finish is seen as such. Returns 0, or -1 with a
+ * message. */
 int dsg_shard_begin(const char *dir, int k, int n, char *err, size_t errlen);
 
 /* Writes the part's rows: those with done[i] set, with failed[i]. Returns 0, or -1. */

@@ -321,9 +321,10 @@ static int run_command(int argc, char **argv)
         dsg_shard_dir(rec_dir, sizeof rec_dir, dir, a.shard, a.n_shards);
     int dir_lock = -1;
     int lock = a.n_shards
-                   ? dsg_shard_lock(dir, a.shard, a.n_shards, a.wait, &interrupted, &dir_lock, err,
-                                    sizeof err)
-                   : dsg_lock_dir(rec_dir, DSG_LOCK_FILE, a.wait, &interrupted, err, sizeof err);
+                   ? dsg_shard_lock(dir, a.shard, a.n_shards, a.wait, a.quiet ? NULL : stderr,
+                                    &interrupted, &dir_lock, err, sizeof err)
+                   : dsg_lock_dir(rec_dir, DSG_LOCK_FILE, a.wait, a.quiet ? NULL : stderr,
+                                  &interrupted, err, sizeof err);
     if (lock < 0) {
         fprintf(stderr, "gaitdesign: %s\n", interrupted ? "interrupted while waiting" : err);
         rc = interrupted ? 130 : 2;

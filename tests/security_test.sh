@@ -302,4 +302,32 @@ if [ -w /dev/full ]; then
     $([ $rc = 1 ] && grep -q "cannot write to stdout: No space left" f8.err && echo 0 || echo 1)
 fi
 
+# ---- 9. Litter, budget rows, --wait ----
+# What a shard killed with -9 leaves in its part: a temporary under its (dead) pid.
+rm -rf l9 && mkdir l9 && cp -a p3/shards l9/
+echo half >l9/shards/0-of-2/.gd-tmp-999999-rows.bin
+echo half >l9/shards/1-of-2/.gd-tmp-999999-w.csv
+"$gd" run tiny.yaml --out l9 --shard 0/2 --quiet >/dev/null 2>&1
+check "9: a re-run of the shard removes its part's temporaries" \
+  $([ ! -e l9/shards/0-of-2/.gd-tmp-999999-rows.bin ] && echo 0 || echo 1)
+"$gd" merge l9 --quiet >/dev/null 2>&1
+check "9: a merge removes the temporaries of the parts it joins" \
+  $([ ! -e l9/shards/1-of-2/.gd-tmp-999999-w.csv ] && echo 0 || echo 1)
+printf 'library: budget\nocp: { intervals: 20, time_budget: 1e-6 }\nanalysis: { resonance: { points: 0 }, floquet: false }\nanimation: { cycles: 0 }\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100 }\n' >budget.yaml
+"$gd" run budget.yaml --out b9 --quiet >/dev/null 2>&1
+cols=$(awk -F, 'NR == 1 { for (c = 1; c <= NF; c++) k[$c] = c }
+                NR == 2 { print $k["status"], $k["omega_opt"], $k["T_opt"], $k["effort_rms"] }' b9/summary.csv)
+check "9: a row over its time budget has no results ($cols)" \
+  $([ "$cols" = "ocp:time_budget nan nan nan" ] && echo 0 || echo 1)
+"$gd" run slow.yaml --out w9 --jobs 2 --quiet >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 100); do [ -s w9/.gaitdesign.lock ] && break; sleep 0.02; done
+"$gd" run tiny.yaml --out w9 --wait >/dev/null 2>w9.err &
+wpid=$!
+kill_workers $pid
+wait $pid
+wait $wpid
+check "9: --wait says whom it waits for (pid $pid)" \
+  $(grep -q "waiting for w9: in use by another run (pid $pid," w9.err && echo 0 || echo 1)
+
 finish security
