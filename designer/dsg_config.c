@@ -10,8 +10,8 @@
 
 #include "dsg_config_parts.h"
 
-static int load(const char *yaml, size_t len, const char *source, dsg_config *cfg, char *err,
-                size_t errlen)
+static int load(const char *yaml, size_t len, const char *source, FILE *progress, dsg_config *cfg,
+                char *err, size_t errlen)
 {
     memset(cfg, 0, sizeof *cfg);
     snprintf(cfg->source, sizeof cfg->source, "%s", source);
@@ -25,7 +25,8 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
     cfg->text_len = len;
     dsg_cfg_index ix = {0};
     dsg_cfg_index_build(yaml, len, &ix);
-    dsg_cfg_ctx c = {.source = source, .ix = &ix, .err = err, .errlen = errlen};
+    dsg_cfg_ctx c = {
+        .source = source, .ix = &ix, .err = err, .errlen = errlen, .progress = progress};
     dsg_cfg_schema schema;
     dsg_cfg_schema_init(&schema);
     dsg_cfg_cyaml_log logbuf = {0};
@@ -97,10 +98,16 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
 int dsg_config_load_data(const char *yaml, size_t len, const char *source, dsg_config *cfg,
                          char *err, size_t errlen)
 {
-    return load(yaml, len, source, cfg, err, errlen);
+    return load(yaml, len, source, NULL, cfg, err, errlen);
 }
 
 int dsg_config_load_file(const char *path, dsg_config *cfg, char *err, size_t errlen)
+{
+    return dsg_config_load_file_progress(path, NULL, cfg, err, errlen);
+}
+
+int dsg_config_load_file_progress(const char *path, FILE *progress, dsg_config *cfg, char *err,
+                                  size_t errlen)
 {
     memset(cfg, 0, sizeof *cfg);
     struct stat sb;
@@ -151,7 +158,7 @@ int dsg_config_load_file(const char *path, dsg_config *cfg, char *err, size_t er
         free(buf);
         return -1;
     }
-    int st = load(buf, len, path, cfg, err, errlen);
+    int st = load(buf, len, path, progress, cfg, err, errlen);
     free(buf);
     return st;
 }

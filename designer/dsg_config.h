@@ -9,6 +9,7 @@
 #define DSG_CONFIG_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "dyn_contact.h"
 #include "dyn_model.h"
@@ -100,6 +101,12 @@ typedef struct {
 
 /* Loads and validates a config file. Returns 0, or -1 with "FILE:LINE: key: reason" in err. */
 int dsg_config_load_file(const char *path, dsg_config *cfg, char *err, size_t errlen);
+
+/* The same, saying on progress (NULL: nothing) how far the expansion of a large library
+ * has come: a line every DSG_CONFIG_PROGRESS_STEP gaits. */
+int dsg_config_load_file_progress(const char *path, FILE *progress, dsg_config *cfg, char *err,
+                                  size_t errlen);
+#define DSG_CONFIG_PROGRESS_STEP 10000
 
 /* Same from a string in memory (the built-in library); `source` names it in messages. */
 int dsg_config_load_data(const char *yaml, size_t len, const char *source, dsg_config *cfg,

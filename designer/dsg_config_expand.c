@@ -280,6 +280,11 @@ static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi,
         }
         if (check_gait(c, (int)gi, g, &e) || push(c, out, &e))
             return -1;
+        if (c->progress && out->n % DSG_CONFIG_PROGRESS_STEP == 0) {
+            fprintf(c->progress, "expanding the library: %d gaits (entry %u of %u)\n", out->n,
+                    gi + 1, rc->gaits_count);
+            fflush(c->progress);
+        }
     }
     return 0;
 }

@@ -242,6 +242,7 @@ typedef struct {
     char *err;
     size_t errlen;
     dsg_cfg_names *names; /* while the gaits are expanded */
+    FILE *progress;       /* how far a large expansion has come (NULL: not said) */
 } dsg_cfg_ctx;
 
 /* "FILE:LINE: key 'PATH': reason" at the line of PATH, or of its nearest listed parent.

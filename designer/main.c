@@ -278,7 +278,8 @@ static int run_command(int argc, char **argv)
     dsg_config cfg;
     char err[1024];
     int st = a.config
-                 ? dsg_config_load_file(a.config, &cfg, err, sizeof err)
+                 ? dsg_config_load_file_progress(a.config, a.quiet ? NULL : stderr, &cfg, err,
+                                                 sizeof err)
                  : dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
                                         "<built-in configs/paper.yaml>", &cfg, err, sizeof err);
     if (st) {

@@ -257,10 +257,13 @@ check "7: a small file expanding to 200,000 gaits: exit 2 ($rc) naming the limit
     [ ! -e o7b ] && echo 0 || echo 1)
 # Loaded and run as a part that holds none of its 4,000 chains: the load alone.
 { big 2 100; echo 'limits: { max_gaits: 20000 }'; } >big2.yaml
-"$gd" run big2.yaml --out o7c --shard 99998/99999 --quiet >/dev/null 2>o7c.err
+"$gd" run big2.yaml --out o7c --shard 99998/99999 >/dev/null 2>o7c.err
 rc=$?
 check "7: limits: { max_gaits: 20000 } lets 20,000 gaits load (exit $rc)" \
   $([ $rc = 0 ] && echo 0 || echo 1)
+check "7: the expansion says how far it has come ($(head -1 o7c.err))" \
+  $(grep -q "^expanding the library: 10000 gaits" o7c.err && grep -q "^expanding the library: 20000 gaits" o7c.err &&
+    echo 0 || echo 1)
 { big 1 2; echo 'limits: { max_gaits: 0 }'; } >big0.yaml
 "$gd" analyze big0.yaml --out o7z --quiet >/dev/null 2>o7z.err
 rc=$?
