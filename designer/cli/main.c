@@ -1,4 +1,6 @@
 /* gaitdesign: natural gaits for a biped with compliant feet (SPEC 6 command line). */
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -198,22 +200,64 @@ static int publish(dsg_generation *gen, const dsg_config *cfg, const dsg_row *ro
         }
     if (!bad && record_run(gen->stage, cfg, rec))
         bad = 1;
-    if (!bad && dsg_generation_publish(gen, err, sizeof err)) {
+    int pst = bad ? 0 : dsg_generation_publish(gen, err, sizeof err);
+    if (pst) {
         fprintf(stderr, "gaitdesign: %s\n", err);
-        bad = 1;
+        bad = pst == -2 ? 2 : 1;
     }
     if (bad) {
         dsg_generation_abandon(gen);
         fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n",
                 gen->dir);
-        return 1;
+        return bad == 2 ? 2 : 1;
     }
     if (!quiet)
         fprintf(stderr, "published %s (generation %ld)\n", gen->dir, gen->number);
     return rc;
 }
 
+/* Descriptors 0-2 that the caller closed are opened on /dev/null, so that no file of the
+ * run (a lock, a temporary) gets one of them and receives the progress lines. */
+static void open_std_fds(void)
+{
+    for (int fd = 0; fd <= 2; fd++)
+        if (fcntl(fd, F_GETFD) < 0 && errno == EBADF) {
+            int got = open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+            if (got >= 0 && got != fd)
+                close(got); /* a lower one was closed too and is taken: not ours to move */
+        }
+}
+
+/* The command's status, made 1 when what it wrote on stdout did not all arrive (a full
+ * disk, a closed pipe): the results in DIR are published all the same (SIGPIPE is
+ * ignored, so a reader that went away costs the table, not the run). */
+static int check_stdout(int rc)
+{
+    int bad = fflush(stdout) != 0 || ferror(stdout);
+    int e = errno;
+    if (fclose(stdout) != 0 && !bad) {
+        bad = 1;
+        e = errno;
+    }
+    if (!bad)
+        return rc;
+    fprintf(stderr, "gaitdesign: cannot write to stdout: %s\n", strerror(e));
+    return rc == 0 ? 1 : rc;
+}
+
+static int run_command(int argc, char **argv);
+
 int main(int argc, char **argv)
+{
+    open_std_fds();
+    /* A closed reader of stdout is a write error (checked at the end), never a signal
+     * that kills a run, a merge or an analysis before it has published. A worker that
+     * has ended is an EPIPE on its pipe, handled there. */
+    signal(SIGPIPE, SIG_IGN);
+    return check_stdout(run_command(argc, argv));
+}
+
+static int run_command(int argc, char **argv)
 {
     if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
         usage(stdout);
@@ -235,7 +279,8 @@ int main(int argc, char **argv)
     dsg_config cfg;
     char err[1024];
     int st = a.config
-                 ? dsg_library_load_file(a.config, &cfg, err, sizeof err)
+                 ? dsg_library_load_file_progress(a.config, a.quiet ? NULL : stderr, &cfg, err,
+                                                  sizeof err)
                  : dsg_library_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
                                          "<built-in configs/paper.yaml>", &cfg, err, sizeof err);
     if (st) {
@@ -270,8 +315,6 @@ int main(int argc, char **argv)
     }
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
-    /* A worker that has ended is an EPIPE on its pipe, handled there, not a fatal signal. */
-    signal(SIGPIPE, SIG_IGN);
     /* One run per directory: a whole run or analysis locks DIR, a shard its part and DIR
      * shared (the parts of one library run side by side, never beside a merge). */
     char rec_dir[1100];
@@ -280,17 +323,28 @@ int main(int argc, char **argv)
         dsg_shard_dir(rec_dir, sizeof rec_dir, dir, a.shard, a.n_shards);
     int dir_lock = -1;
     int lock = a.n_shards
-                   ? dsg_shard_lock(dir, a.shard, a.n_shards, a.wait, &interrupted, &dir_lock, err,
-                                    sizeof err)
-                   : dsg_lock_dir(rec_dir, DSG_LOCK_FILE, a.wait, &interrupted, err, sizeof err);
+                   ? dsg_shard_lock(dir, a.shard, a.n_shards, a.wait, a.quiet ? NULL : stderr,
+                                    &interrupted, &dir_lock, err, sizeof err)
+                   : dsg_lock_dir(rec_dir, DSG_LOCK_FILE, a.wait, a.quiet ? NULL : stderr,
+                                  &interrupted, err, sizeof err);
     if (lock < 0) {
         fprintf(stderr, "gaitdesign: %s\n", interrupted ? "interrupted while waiting" : err);
         rc = interrupted ? 130 : 2;
         goto cleanup;
     }
-    /* A shard writes into its part, the merge publishes; a whole run builds a generation. */
+    /* A shard writes into its part, the merge publishes; a whole run builds a generation,
+     * an analysis too, in DIR/analyze when DIR holds a run's results (never over them). */
+    char gen_dir[1100];
+    snprintf(gen_dir, sizeof gen_dir, "%s", dir);
+    if (strcmp(a.command, "analyze") == 0 && dsg_holds_run_results(dir)) {
+        snprintf(gen_dir, sizeof gen_dir, "%s/%s", dir, DSG_ANALYZE_DIR);
+        if (!a.quiet)
+            fprintf(stderr, "%s holds the results of a run: the analysis goes to %s\n", dir,
+                    gen_dir);
+    }
     if (a.n_shards ? dsg_shard_begin(dir, a.shard, a.n_shards, err, sizeof err)
-                   : dsg_generation_begin(&gen, dir, err, sizeof err)) {
+                   : dsg_prepare_dir(gen_dir, err, sizeof err) ||
+                         dsg_generation_begin(&gen, gen_dir, err, sizeof err)) {
         fprintf(stderr, "gaitdesign: %s\n", err);
         goto cleanup;
     }

@@ -26,6 +26,9 @@
 
 enum { DSG_CFG_SWEEP_MAX = 16 };
 
+/* Mappings and sequences nested deeper than this are refused at once (a config has 5). */
+enum { DSG_CFG_MAX_DEPTH = 32 };
+
 /* The numbers of one gait a sweep may vary; NaN: not given. */
 typedef struct {
     double alpha; /* rad */
@@ -119,6 +122,15 @@ typedef struct {
     int *cycles;
 } raw_animation;
 
+/* limits: the largest library a config may expand to. */
+typedef struct {
+    int *max_gaits;
+} raw_limits;
+
+/* The gaits a library may expand to without limits: { max_gaits: N }, and the most N may
+ * be. */
+enum { DSG_CFG_MAX_GAITS = 10000, DSG_CFG_MAX_GAITS_LIMIT = 10000000 };
+
 typedef struct {
     char *integrator;
     double *rtol;
@@ -177,6 +189,7 @@ typedef struct {
     raw_gait *gaits;
     unsigned gaits_count;
     raw_shared_design *design;
+    raw_limits *limits;
 } raw_config;
 
 /* The schema, built at load time from the fixed fields and the sweepable-key table. */
@@ -184,7 +197,7 @@ typedef struct {
     cyaml_schema_field_t sweep_fields[DSG_CFG_SWEEP_MAX + 1];
     cyaml_schema_field_t gait_fields[DSG_CFG_SWEEP_MAX + 8];
     cyaml_schema_value_t gait_entry;
-    cyaml_schema_field_t top_fields[12];
+    cyaml_schema_field_t top_fields[13];
     cyaml_schema_value_t top;
 } dsg_cfg_schema;
 
@@ -204,7 +217,11 @@ typedef struct {
 typedef struct {
     dsg_cfg_key_line *v;
     int n, cap;
-    char nul_path[160]; /* the first scalar with a NUL character in it ("" if none) */
+    char nul_path[160];  /* the first scalar with a NUL character in it ("" if none) */
+    int *bucket, *next;  /* paths hashed: a bucket's entries in file order (NULL: none) */
+    size_t n_buckets;    /* a power of 2 */
+    int second_doc_line; /* line of a second YAML document (0: none) */
+    int too_deep_line;   /* line where the nesting passes DSG_CFG_MAX_DEPTH (0: never) */
     char *arena;
     size_t used, size;
 } dsg_cfg_index;
@@ -223,11 +240,19 @@ int dsg_cfg_index_line(const dsg_cfg_index *ix, const char *path);
 int dsg_cfg_index_last_line(const dsg_cfg_index *ix, const char *path);
 const char *dsg_cfg_index_text(const dsg_cfg_index *ix, const char *path);
 
+/* The names of the gaits expanded so far, hashed (dsg_config_expand.c). */
+typedef struct {
+    int *slot;  /* gait index, -1: empty */
+    size_t cap; /* a power of 2, at least twice the gaits */
+} dsg_cfg_names;
+
 typedef struct {
     const char *source;
     const dsg_cfg_index *ix;
     char *err;
     size_t errlen;
+    dsg_cfg_names *names; /* while the gaits are expanded */
+    FILE *progress;       /* how far a large expansion has come (NULL: not said) */
 } dsg_cfg_ctx;
 
 /* "FILE:LINE: key 'PATH': reason" at the line of PATH, or of its nearest listed parent.
@@ -271,6 +296,11 @@ int dsg_cfg_name_ok(const char *s);
 
 /* Every number as written parses whole (cyaml reads "1e3x" as 1000). */
 int dsg_cfg_check_number_texts(const dsg_cfg_ctx *c);
+
+/* Before the schema reads anything: one YAML document, nested at most DSG_CFG_MAX_DEPTH
+ * deep, integers in decimal digits (no leading zero), no hexadecimal number. Else -1
+ * with a message naming the file, the line and the key. */
+int dsg_cfg_check_document(const dsg_cfg_ctx *c);
 
 /* The library-wide sections into cfg: model, contact, ocp, control. */
 int dsg_cfg_build_model(const dsg_cfg_ctx *c, const raw_model *rm, dsg_config *cfg);

@@ -18,6 +18,13 @@ int dsg_library_load_file(const char *path, dsg_config *cfg, char *err, size_t e
     return checked(dsg_config_load_file(path, cfg, err, errlen), cfg, err, errlen);
 }
 
+int dsg_library_load_file_progress(const char *path, FILE *progress, dsg_config *cfg, char *err,
+                                   size_t errlen)
+{
+    return checked(dsg_config_load_file_progress(path, progress, cfg, err, errlen), cfg, err,
+                   errlen);
+}
+
 int dsg_library_load_data(const char *yaml, size_t len, const char *source, dsg_config *cfg,
                           char *err, size_t errlen)
 {

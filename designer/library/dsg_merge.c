@@ -31,18 +31,25 @@ static void merge_state_free(merge_state *s)
     free(s->missing);
 }
 
-/* The parts' rows over the analysis of every gait; returns the number of missing parts. */
-static int join_parts(const char *dir, const dsg_config *cfg, int n_shards, merge_state *s)
+/* The parts' rows over the analysis of every gait; returns the number of missing parts,
+ * or -1 when a part's rows are refused (err says which part and record). */
+static int join_parts(const char *dir, const dsg_config *cfg, int n_shards, merge_state *s,
+                      char *err, size_t errlen)
 {
     int n_missing = 0;
     for (int i = 0; i < cfg->n_gaits; i++)
         dsg_analyze_gait(cfg, i, &s->rows[i]);
     for (int k = 0; k < n_shards; k++) {
         char why[1400];
-        int st =
-            dsg_shard_load(dir, k, n_shards, cfg, s->rows, s->done, s->failed, why, sizeof why);
+        int st = dsg_shard_load(dir, k, n_shards, cfg, s->shard_of, s->rows, s->done, s->failed,
+                                why, sizeof why);
         if (st == 0)
             continue;
+        if (st < 0) {
+            snprintf(err, errlen, "%s: refused; re-run shard %d/%d, then merge again", why, k,
+                     n_shards);
+            return -1;
+        }
         int n_gaits = 0;
         for (int i = 0; i < cfg->n_gaits; i++) {
             if (s->shard_of[i] != k)
@@ -66,10 +73,13 @@ static int parts_idle(const char *dir, int n_shards, char *err, size_t errlen)
         dsg_shard_dir(part, sizeof part, dir, k, n_shards);
         if (access(part, F_OK) != 0)
             continue;
-        int fd = dsg_lock_dir(part, DSG_LOCK_FILE, 0, NULL, err, errlen);
+        int fd = dsg_lock_dir(part, DSG_LOCK_FILE, 0, NULL, NULL, err, errlen);
         if (fd < 0)
             return -1;
         close(fd);
+        /* Idle, and no shard can start while the merge holds DIR: what a killed one left
+         * half-written goes. */
+        dsg_remove_temporaries(part);
     }
     return 0;
 }
@@ -108,6 +118,21 @@ static int gather_files(const char *dir, const dsg_config *cfg, int n_shards, co
     return 0;
 }
 
+/* 1 when DIR's current generation is a run's or a merge's that had every gait: its
+ * run.yaml says "status: finished". */
+static int current_is_complete(const char *dir)
+{
+    char path[1400], text[8192];
+    snprintf(path, sizeof path, "%s/current/run.yaml", dir);
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return 0;
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = '\0';
+    return strstr(text, "\nstatus: finished\n") != NULL;
+}
+
 static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg, int wait,
                  int argc, char *const *argv)
 {
@@ -129,7 +154,7 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
     dsg_generation gen;
     /* Exclusive for the whole merge: a shard (which holds DIR's lock shared) cannot start
      * or write while the parts are joined and published. */
-    int lock = dsg_lock_dir(dir, DSG_LOCK_FILE, wait, NULL, err, sizeof err);
+    int lock = dsg_lock_dir(dir, DSG_LOCK_FILE, wait, msg, NULL, err, sizeof err);
     if (lock < 0 || parts_idle(dir, n_shards, err, sizeof err) ||
         dsg_generation_begin(&gen, dir, err, sizeof err)) {
         fprintf(stderr, "gaitdesign: %s\n", err);
@@ -138,7 +163,22 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
         merge_state_free(&s);
         return 2;
     }
-    int n_missing = join_parts(dir, cfg, n_shards, &s);
+    int n_missing = join_parts(dir, cfg, n_shards, &s, err, sizeof err);
+    if (n_missing > 0 && current_is_complete(dir)) {
+        snprintf(err, sizeof err,
+                 "%s holds a complete generation: a merge missing %d of %d shards is not "
+                 "published over it; re-run them, then merge again",
+                 dir, n_missing, n_shards);
+        n_missing = -1;
+    }
+    if (n_missing < 0) {
+        fprintf(stderr, "gaitdesign: %s\n", err);
+        dsg_generation_abandon(&gen);
+        fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n", dir);
+        close(lock);
+        merge_state_free(&s);
+        return 2;
+    }
     int n_failed = 0;
     for (int i = 0; i < cfg->n_gaits; i++)
         n_failed += s.failed[i] || !s.done[i];
@@ -161,15 +201,17 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
                           .status = n_missing ? "incomplete" : "finished",
                           .n_gaits = cfg->n_gaits,
                           .n_failed = n_failed};
+    int pst = 0;
     if (!bad && (dsg_write_config_copy(gen.stage, cfg, err, sizeof err) ||
                  dsg_write_run_record(gen.stage, cfg, &rec, err, sizeof err) ||
-                 dsg_generation_publish(&gen, err, sizeof err))) {
+                 (pst = dsg_generation_publish(&gen, err, sizeof err)) != 0)) {
         fprintf(stderr, "gaitdesign: %s\n", err);
         bad = 1;
     }
-    /* A merge that could not write its results failed (1), its input was good. */
+    /* A merge that could not write its results failed (1), its input was good; a foreign
+     * file in the way is bad input (2). */
     if (bad) {
-        rc = 1;
+        rc = pst == -2 ? 2 : 1;
         dsg_generation_abandon(&gen);
         fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n", dir);
     } else if (msg) {
