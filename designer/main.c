@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "dsg_analyze.h"
+#include "dsg_cli.h"
 #include "dsg_config.h"
 #include "dsg_design.h"
 #include "dsg_file_names.h"
@@ -53,19 +54,6 @@ static void on_hard_stop(int sig)
     _exit(130);
 }
 
-static void usage(FILE *f)
-{
-    fputs(
-        "usage: gaitdesign run [CONFIG] [--out DIR] [--jobs N] [--shard K/N | --merge] [--quiet]\n"
-        "       gaitdesign analyze [CONFIG] [--out DIR] [--quiet]\n"
-        "       gaitdesign merge DIR [--quiet]          (each also takes --wait)\n"
-        "CONFIG defaults to the built-in copy of configs/paper.yaml; DIR to\n"
-        "outputs/<library>. --shard K/N runs part K (0 <= K < N) of the library; merge\n"
-        "(or run --merge) joins the parts in DIR into its summary, plots and report.\n"
-        "One run at a time per DIR: another exits 2, or with --wait waits its turn.\n",
-        f);
-}
-
 typedef struct {
     const char *command;
     const char *config;
@@ -75,46 +63,75 @@ typedef struct {
     int wait;            /* --wait: for the output directory's lock */
     int shard, n_shards; /* n_shards 0: the whole library */
     int merge;           /* run --merge, or the merge command */
+    int help;            /* COMMAND --help: the help is printed, nothing run */
 } cli_args;
+
+/* The option argv[*i] of command cmd into a; -1 with a message that names the fix. */
+static int parse_option(int argc, char **argv, int *i, unsigned cmd, cli_args *a)
+{
+    const char *name = argv[*i];
+    const dsg_cli_option *o = dsg_cli_find(name);
+    if (!o) {
+        fprintf(stderr, "gaitdesign: %s has no option '%s' (gaitdesign help %s lists them)\n",
+                a->command, name, a->command);
+        return -1;
+    }
+    if (!(o->commands & cmd)) {
+        fprintf(stderr, "gaitdesign: %s has no %s (gaitdesign help %s lists its options)\n",
+                a->command, name, a->command);
+        return -1;
+    }
+    if (o->arg && *i + 1 >= argc) {
+        fprintf(stderr, "gaitdesign: %s needs a value: %s %s\n", name, name, o->arg);
+        return -1;
+    }
+    const char *v = o->arg ? argv[++*i] : NULL;
+    if (strcmp(name, "--out") == 0) {
+        a->out = v;
+    } else if (strcmp(name, "--jobs") == 0) {
+        char *end;
+        long j = strtol(v, &end, 10);
+        if (*end || end == v || j < 1 || j > 256) {
+            fprintf(stderr, "gaitdesign: --jobs takes a whole number from 1 to 256\n");
+            return -1;
+        }
+        a->jobs = (int)j;
+    } else if (strcmp(name, "--shard") == 0) {
+        if (dsg_shard_parse(v, &a->shard, &a->n_shards)) {
+            fprintf(stderr, "gaitdesign: --shard takes K/N with 0 <= K < N\n");
+            return -1;
+        }
+    } else if (strcmp(name, "--merge") == 0) {
+        a->merge = 1;
+    } else if (strcmp(name, "--wait") == 0) {
+        a->wait = 1;
+    } else if (strcmp(name, "--quiet") == 0) {
+        a->quiet = 1;
+    } else {
+        a->help = 1;
+    }
+    return 0;
+}
 
 static int parse_args(int argc, char **argv, cli_args *a)
 {
-    *a = (cli_args){.jobs = 1};
-    if (argc < 2)
-        return -1;
-    a->command = argv[1];
-    int is_run = strcmp(a->command, "run") == 0;
-    a->merge = strcmp(a->command, "merge") == 0;
-    if (!is_run && !a->merge && strcmp(a->command, "analyze") != 0) {
-        fprintf(stderr, "gaitdesign: unknown command '%s'\n", a->command);
+    *a = (cli_args){.jobs = dsg_cli_default_jobs()};
+    if (argc < 2) {
+        fprintf(stderr, "gaitdesign: which command? (gaitdesign --help lists them)\n");
         return -1;
     }
+    a->command = argv[1];
+    unsigned cmd = dsg_cli_command(a->command);
+    if (!cmd) {
+        fprintf(stderr, "gaitdesign: unknown command '%s' (gaitdesign --help lists them)\n",
+                a->command);
+        return -1;
+    }
+    a->merge = cmd == DSG_CMD_MERGE;
     for (int i = 2; i < argc; i++) {
-        if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
-            a->out = argv[++i];
-        } else if (strcmp(argv[i], "--jobs") == 0 && i + 1 < argc &&
-                   strcmp(a->command, "run") == 0) {
-            char *end;
-            long j = strtol(argv[++i], &end, 10);
-            if (*end || j < 1 || j > 256) {
-                fprintf(stderr, "gaitdesign: --jobs takes a whole number from 1 to 256\n");
+        if (argv[i][0] == '-' && argv[i][1]) {
+            if (parse_option(argc, argv, &i, cmd, a))
                 return -1;
-            }
-            a->jobs = (int)j;
-        } else if (strcmp(argv[i], "--shard") == 0 && i + 1 < argc && is_run) {
-            if (dsg_shard_parse(argv[++i], &a->shard, &a->n_shards)) {
-                fprintf(stderr, "gaitdesign: --shard takes K/N with 0 <= K < N\n");
-                return -1;
-            }
-        } else if (strcmp(argv[i], "--merge") == 0 && is_run) {
-            a->merge = 1;
-        } else if (strcmp(argv[i], "--wait") == 0) {
-            a->wait = 1;
-        } else if (strcmp(argv[i], "--quiet") == 0) {
-            a->quiet = 1;
-        } else if (argv[i][0] == '-') {
-            fprintf(stderr, "gaitdesign: unknown or incomplete option '%s'\n", argv[i]);
-            return -1;
         } else if (!a->config) {
             a->config = argv[i];
         } else {
@@ -122,14 +139,37 @@ static int parse_args(int argc, char **argv, cli_args *a)
             return -1;
         }
     }
+    if (a->help)
+        return 0;
     if (a->merge && a->n_shards) {
         fprintf(stderr, "gaitdesign: --shard runs a part, --merge joins them: give one\n");
         return -1;
     }
-    if (strcmp(a->command, "merge") == 0 && !a->config) {
+    if (cmd == DSG_CMD_MERGE && !a->config) {
         fprintf(stderr, "gaitdesign: merge needs the output directory of the shards\n");
         return -1;
     }
+    return 0;
+}
+
+/* --help, --version and help [COMMAND]: 0 or 2 when argv is one of them, else -1. */
+static int answer_help(int argc, char **argv)
+{
+    if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
+        dsg_cli_help(stdout, NULL);
+        return 0;
+    }
+    if (argc == 2 && strcmp(argv[1], "--version") == 0) {
+        dsg_cli_version(stdout);
+        return 0;
+    }
+    if (argc < 2 || strcmp(argv[1], "help") != 0)
+        return -1;
+    if (argc > 3 || (argc == 3 && !dsg_cli_command(argv[2]))) {
+        fprintf(stderr, "gaitdesign: help takes one of run, analyze, merge\n");
+        return 2;
+    }
+    dsg_cli_help(stdout, argc == 3 ? argv[2] : NULL);
     return 0;
 }
 
@@ -214,14 +254,15 @@ static int publish(dsg_generation *gen, const dsg_config *cfg, const dsg_row *ro
 
 int main(int argc, char **argv)
 {
-    if (argc == 2 && (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0)) {
-        usage(stdout);
-        return 0;
-    }
+    int h = answer_help(argc, argv);
+    if (h >= 0)
+        return h;
     cli_args a;
-    if (parse_args(argc, argv, &a)) {
-        usage(stderr);
+    if (parse_args(argc, argv, &a))
         return 2;
+    if (a.help) {
+        dsg_cli_help(stdout, a.command);
+        return 0;
     }
     if (strcmp(a.command, "merge") == 0)
         return dsg_merge_library(a.config, NULL, a.quiet ? NULL : stderr, a.wait, argc, argv);

@@ -15,6 +15,8 @@ endfunction()
 gd_test(test_dynamics)
 gd_test(test_config)
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gaitdesign>)
+add_test(NAME cli_help COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/help_test.sh $<TARGET_FILE:gaitdesign>
+                          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 gd_test(test_ocp)
 gd_test(test_sim)
 gd_test(test_track)
