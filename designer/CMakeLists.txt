@@ -15,7 +15,7 @@ add_custom_target(
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/gd_version.c
   COMMENT "Recording the git commit")
 
-add_library(gd_designer STATIC dsg_cli.c dsg_config.c dsg_config_schema.c dsg_config_lines.c
+add_library(gd_designer STATIC dsg_cli.c dsg_config.c dsg_config_schema.c dsg_config_lines.c dsg_config_words.c
             dsg_config_check.c dsg_config_expand.c dsg_config_design.c dsg_design.c dsg_io.c dsg_summary.c dsg_freq.c dsg_analyze.c dsg_optimise.c
             dsg_track.c dsg_reference.c dsg_outputs.c dsg_out_cycle.c dsg_out_track.c dsg_out_anim.c dsg_gait.c
             dsg_run.c dsg_gnuplot.c dsg_gp_live.c dsg_plot.c dsg_report.c dsg_finish.c dsg_resonance.c

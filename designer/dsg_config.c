@@ -28,6 +28,7 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
     dsg_cfg_ctx c = {.source = source, .ix = &ix, .err = err, .errlen = errlen};
     dsg_cfg_schema schema;
     dsg_cfg_schema_init(&schema);
+    c.schema = &schema;
     dsg_cfg_cyaml_log logbuf = {0};
     cyaml_config_t ycfg = {.log_fn = dsg_cfg_capture_log,
                            .log_ctx = &logbuf,

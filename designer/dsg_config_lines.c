@@ -267,6 +267,11 @@ void dsg_cfg_cyaml_message(const dsg_cfg_ctx *c, const dsg_cfg_cyaml_log *b, cya
         snprintf(dup, sizeof dup, "given twice (first on line %d)", first);
         reason = dup;
     }
+    char words[400];
+    if (!strstr(reason, "given twice")) {
+        dsg_cfg_in_words(c, path, key, reason, words, sizeof words);
+        reason = words;
+    }
     if (line == 0)
         line = 1; /* the top-level mapping starts the document */
     snprintf(c->err, c->errlen, "%s:%d: key '%s': %s", c->source, line,

@@ -181,6 +181,20 @@ typedef struct {
 /* Fills s; s->top is the schema of a whole config. */
 void dsg_cfg_schema_init(dsg_cfg_schema *s);
 
+/* The schema of the value at path ("gaits[3].sweep", "model.leg_mass"; any index stands for
+ * every entry), with *field (when field is not NULL) the field of its last key; NULL when
+ * the schema has no such place. */
+const cyaml_schema_value_t *dsg_cfg_schema_at(const dsg_cfg_schema *s, const char *path,
+                                              const cyaml_schema_field_t **field);
+
+/* Calls fn for every key the schema allows, depth first in the schema's order, with its
+ * path: "model.leg_mass", "gaits[].sweep.F_w" ("[]": every entry of a list). */
+typedef void (*dsg_cfg_schema_visit)(const char *path, const cyaml_schema_field_t *f, void *ctx);
+void dsg_cfg_schema_walk(const dsg_cfg_schema *s, dsg_cfg_schema_visit fn, void *ctx);
+
+/* The Levenshtein distance of a and b (at most 99: longer words count as far apart). */
+int dsg_cfg_edit_distance(const char *a, const char *b);
+
 /* ---- Line index and errors ---- */
 
 /* One indexed key; its texts live in the index's arena (a library of thousands of swept
@@ -218,6 +232,7 @@ typedef struct {
     const dsg_cfg_index *ix;
     char *err;
     size_t errlen;
+    const dsg_cfg_schema *schema; /* for messages that name the allowed keys and values */
 } dsg_cfg_ctx;
 
 /* "FILE:LINE: key 'PATH': reason" at the line of PATH, or of its nearest listed parent.
@@ -234,6 +249,12 @@ typedef struct {
 } dsg_cfg_cyaml_log;
 
 void dsg_cfg_capture_log(cyaml_log_t level, void *ctx, const char *fmt, va_list args);
+
+/* libcyaml's reason for the value at path (key: the unknown or missing key in the mapping
+ * at path, else "") in our words: the allowed keys or values, the nearest of them, the
+ * shape expected (dsg_config_words.c). */
+void dsg_cfg_in_words(const dsg_cfg_ctx *c, const char *path, const char *key, const char *reason,
+                      char *out, size_t len);
 
 /* Turns a failed cyaml load into "FILE:LINE: key 'PATH': reason" in c->err. */
 void dsg_cfg_cyaml_message(const dsg_cfg_ctx *c, const dsg_cfg_cyaml_log *b, cyaml_err_t e);

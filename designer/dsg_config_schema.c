@@ -1,5 +1,8 @@
 /* The raw schema of a config (SPEC 7) for libcyaml: the fixed sections as static tables,
  * the gait fields and the sweep: map from the sweepable-key table. */
+#include <stdio.h>
+#include <string.h>
+
 #include "dsg_config_parts.h"
 
 static const cyaml_strval_t gait_type_strings[] = {
@@ -129,4 +132,72 @@ void dsg_cfg_schema_init(dsg_cfg_schema *s)
         s->top_fields[i] = top[i];
     s->top =
         (cyaml_schema_value_t){CYAML_VALUE_MAPPING(CYAML_FLAG_POINTER, raw_config, s->top_fields)};
+}
+
+/* The value schema under one field or sequence step of path ("gaits[0].sweep"). */
+static const cyaml_schema_value_t *step(const cyaml_schema_value_t *v, const char *key, size_t n,
+                                        const cyaml_schema_field_t **field)
+{
+    if (!v || v->type != CYAML_MAPPING)
+        return NULL;
+    for (const cyaml_schema_field_t *f = v->mapping.fields; f->key; f++)
+        if (strlen(f->key) == n && strncmp(f->key, key, n) == 0) {
+            *field = f;
+            return &f->value;
+        }
+    return NULL;
+}
+
+const cyaml_schema_value_t *dsg_cfg_schema_at(const dsg_cfg_schema *s, const char *path,
+                                              const cyaml_schema_field_t **field)
+{
+    const cyaml_schema_value_t *v = &s->top;
+    const cyaml_schema_field_t *f = NULL;
+    const char *p = path;
+    while (v && *p) {
+        if (*p == '[') {
+            /* A sequence entry: the entry's schema, whatever its index. */
+            if (v->type != CYAML_SEQUENCE && v->type != CYAML_SEQUENCE_FIXED)
+                return NULL;
+            v = v->sequence.entry;
+            p += strcspn(p, "]");
+            p += *p == ']';
+            continue;
+        }
+        p += *p == '.';
+        size_t n = strcspn(p, ".[");
+        v = step(v, p, n, &f);
+        p += n;
+    }
+    if (field)
+        *field = f;
+    return v;
+}
+
+static void walk(const cyaml_schema_value_t *v, char *path, size_t len, dsg_cfg_schema_visit fn,
+                 void *ctx)
+{
+    size_t at = strlen(path);
+    if (v->type == CYAML_SEQUENCE || v->type == CYAML_SEQUENCE_FIXED) {
+        if (v->sequence.entry->type == CYAML_MAPPING) {
+            snprintf(path + at, len - at, "[]");
+            walk(v->sequence.entry, path, len, fn, ctx);
+            path[at] = '\0';
+        }
+        return;
+    }
+    if (v->type != CYAML_MAPPING)
+        return;
+    for (const cyaml_schema_field_t *f = v->mapping.fields; f->key; f++) {
+        snprintf(path + at, len - at, "%s%s", at ? "." : "", f->key);
+        fn(path, f, ctx);
+        walk(&f->value, path, len, fn, ctx);
+        path[at] = '\0';
+    }
+}
+
+void dsg_cfg_schema_walk(const dsg_cfg_schema *s, dsg_cfg_schema_visit fn, void *ctx)
+{
+    char path[160] = "";
+    walk(&s->top, path, sizeof path, fn, ctx);
 }

@@ -19,6 +19,18 @@ bad alpha alpha 'library: x\ngaits:\n  - { name: w, type: walking, alpha: 1.7, F
 bad delta delta 'library: x\ngaits:\n  - { name: j, type: jogging, alpha: 0.4, delta: 1.2, gamma: 5e4 }\n'
 bad sweptmass 'sweep.leg_mass\[1\]' 'library: x\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100, sweep: { leg_mass: [5, -5] } }\n'
 bad match match_area 'library: x\ngaits:\n  - { name: j, type: jogging, alpha: 0.4, delta: 0.3, match_area: ghost }\n'
+# The message names the fix, in our words (exit 2, file, line and key as above).
+said() { # name, text the message must hold, yaml
+  printf '%b' "$3" >"$tmp/$1.yaml"
+  (cd "$tmp" && "$gd" analyze "$1.yaml" --out "$tmp/out_$1" --quiet) >"$tmp/$1.log" 2>&1
+  local rc=$?
+  grep -qF "$2" "$tmp/$1.log"
+  local named=$?
+  check "bad config $1 exits 2 ($rc) saying: $2" $([ $rc = 2 ] && [ $named = 0 ] && echo 0 || echo 1)
+}
+said misspelt "misspelt.yaml:2: key 'model.leg_stifness': unknown key 'leg_stifness'; did you mean \`leg_stiffness\`?" 'library: x\nmodel: { leg_stifness: 100 }\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100 }\n'
+said enumtypo "enumtypo.yaml:3: key 'gaits[0].type': 'running' is not one of walking, jogging, free" 'library: x\ngaits:\n  - { name: w, type: running, alpha: 0.4, F_w: 100 }\n'
+said sweepscalar "sweepscalar.yaml:3: key 'gaits[0].sweep.F_w': expected a list of values, got a single value: write \`F_w: [100]\`" 'library: x\ngaits:\n  - { name: w, type: walking, alpha: 0.4, sweep: {F_w: 100} }\n'
 
 (cd "$tmp" && "$gd" analyze nothere.yaml --quiet) >"$tmp/nf.log" 2>&1
 check "a missing config file exits 2" $([ $? = 2 ] && echo 0 || echo 1)

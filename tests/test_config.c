@@ -10,6 +10,7 @@
 #include <cmocka.h>
 
 #include "dsg_config.h"
+#include "dsg_config_parts.h"
 #include "dyn_freq.h"
 
 /* Two models are the same robot: every matrix entry, the damping and the leg length. */
@@ -363,6 +364,59 @@ static void expect_said(const said_case *cases, size_t n)
     }
 }
 
+/* The Levenshtein distances of the textbook pairs (kitten/sitting: two substitutions and an
+ * insertion). */
+static void test_edit_distance(void **state)
+{
+    (void)state;
+    assert_int_equal(dsg_cfg_edit_distance("kitten", "sitting"), 3);
+    assert_int_equal(dsg_cfg_edit_distance("flaw", "lawn"), 2);
+    assert_int_equal(dsg_cfg_edit_distance("", "abc"), 3);
+    assert_int_equal(dsg_cfg_edit_distance("leg_stifness", "leg_stiffness"), 1);
+    assert_int_equal(dsg_cfg_edit_distance("F_W", "F_w"), 0); /* case does not count */
+}
+
+/* libcyaml's reasons in our words: the allowed values, the nearest key, the shape wanted. */
+static void test_parser_errors_in_our_words(void **state)
+{
+    (void)state;
+    static const said_case cases[] = {
+        /* an enum typo: the allowed values, and the nearest one */
+        {"library: x\ngaits:\n  - { name: w, type: running, alpha: 0.4, F_w: 100 }\n",
+         "gaits[0].type", 3, "'running' is not one of walking, jogging, free"},
+        {"library: x\ngaits:\n  - { name: w, type: joging, alpha: 0.4, F_w: 100 }\n",
+         "gaits[0].type", 3, "did you mean `jogging`?"},
+        {"library: x\nocp: { hessian: exakt }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "ocp.hessian", 2, "not one of exact, limited-memory; did you mean `exact`?"},
+        /* a sweep given a scalar */
+        {"library: x\ngaits:\n  - name: w\n    type: walking\n    alpha: 0.4\n"
+         "    sweep: { F_w: 100 }\n",
+         "gaits[0].sweep.F_w", 6,
+         "expected a list of values, got a single value: write `F_w: [100]`"},
+        /* misspelt keys: the nearest key allowed at that place */
+        {"library: x\nmodel: { leg_stifness: 3 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 "
+         "}\n",
+         "model.leg_stifness", 2, "unknown key 'leg_stifness'; did you mean `leg_stiffness`?"},
+        {"library: x\ngaits:\n  - { name: w, type: walking, alpha: 0.4, Fw: 100 }\n", "gaits[0].Fw",
+         3, "did you mean `F_w`?"},
+        {"library: x\nocp: { perod_max: 3 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "ocp.perod_max", 2, "did you mean `period_max`?"},
+        {"library: x\nanimaton: { cycles: 1 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "animaton", 2, "did you mean `animation`?"},
+        /* three edits away: no guess, the keys of the place instead */
+        {"library: x\nsim: { rtolerance: 1e-6 }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "sim.rtolerance", 2, "unknown key 'rtolerance'; the keys here are integrator, rtol"},
+        /* other shapes and types */
+        {"library: x\nmodel: 3\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n", "model", 2,
+         "expected a mapping of keys"},
+        {"library: x\ngaits:\n  - { name: w, type: walking, alpha: wide, F_w: 100 }\n",
+         "gaits[0].alpha", 3, "'wide' is not a number"},
+        {"library: x\ngaits:\n  - { name: w, type: walking, F_w: 100 }\n", "gaits[0].alpha", 3,
+         "missing: this place needs `alpha`"},
+    };
+    expect_said(cases, sizeof cases / sizeof cases[0]);
+}
+
 /* Gait names whose files would be another gait's, the library's, or outside DIR. */
 static void test_colliding_names_refused(void **state)
 {
@@ -437,6 +491,8 @@ int main(void)
         cmocka_unit_test(test_invalid_configs),
         cmocka_unit_test(test_colliding_names_refused),
         cmocka_unit_test(test_messages_name_the_cause),
+        cmocka_unit_test(test_edit_distance),
+        cmocka_unit_test(test_parser_errors_in_our_words),
         cmocka_unit_test(test_scalar_alias_loads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,0 +1,163 @@
+/* libcyaml's reasons in the words of a config's author: the keys or values allowed where
+ * one was wrong, with the nearest of them ("did you mean"), and what a list or a mapping
+ * should look like. */
+#include <ctype.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dsg_config_parts.h"
+
+int dsg_cfg_edit_distance(const char *a, const char *b)
+{
+    enum { MAX = 64 };
+    size_t na = strlen(a), nb = strlen(b);
+    if (na >= MAX || nb >= MAX)
+        return 99;
+    int row[MAX + 1];
+    for (size_t j = 0; j <= nb; j++)
+        row[j] = (int)j;
+    for (size_t i = 1; i <= na; i++) {
+        int diag = row[0];
+        row[0] = (int)i;
+        for (size_t j = 1; j <= nb; j++) {
+            int same = tolower((unsigned char)a[i - 1]) == tolower((unsigned char)b[j - 1]);
+            int best = diag + !same;
+            if (row[j] + 1 < best)
+                best = row[j] + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            diag = row[j];
+            row[j] = best;
+        }
+    }
+    return row[nb];
+}
+
+/* The word of list[0..n) nearest to w within edit distance 2, NULL when none is. */
+static const char *nearest(const char *w, const char *const *list, int n)
+{
+    const char *best = NULL;
+    int best_d = 3;
+    for (int i = 0; i < n; i++) {
+        int d = dsg_cfg_edit_distance(w, list[i]);
+        if (d < best_d) {
+            best_d = d;
+            best = list[i];
+        }
+    }
+    return best;
+}
+
+enum { WORDS_MAX = 40 };
+
+/* Appends "; did you mean `x`?" or "; WHAT: a, b, c" to out. */
+static void suggest(char *out, size_t len, const char *w, const char *const *list, int n,
+                    const char *what)
+{
+    size_t at = strlen(out);
+    const char *near = nearest(w, list, n);
+    if (near) {
+        snprintf(out + at, len - at, "; did you mean `%s`?", near);
+        return;
+    }
+    at += (size_t)snprintf(out + at, len - at, "; %s", what);
+    for (int i = 0; i < n && at < len; i++)
+        at += (size_t)snprintf(out + at, len - at, "%s%s", i ? ", " : " ", list[i]);
+}
+
+static void unknown_key(const dsg_cfg_ctx *c, const char *map_path, const char *key, char *out,
+                        size_t len)
+{
+    snprintf(out, len, "unknown key '%s'", key);
+    const cyaml_schema_value_t *v = dsg_cfg_schema_at(c->schema, map_path, NULL);
+    if (!v || v->type != CYAML_MAPPING)
+        return;
+    const char *keys[WORDS_MAX];
+    int n = 0;
+    for (const cyaml_schema_field_t *f = v->mapping.fields; f->key && n < WORDS_MAX; f++)
+        keys[n++] = f->key;
+    suggest(out, len, key, keys, n, map_path[0] ? "the keys here are" : "the sections are");
+}
+
+static void bad_enum(const dsg_cfg_ctx *c, const char *path, const char *value, char *out,
+                     size_t len)
+{
+    const cyaml_schema_field_t *f = NULL;
+    const cyaml_schema_value_t *v = dsg_cfg_schema_at(c->schema, path, &f);
+    snprintf(out, len, "'%s' is not allowed", value);
+    if (!v || v->type != CYAML_ENUM)
+        return;
+    const char *names[WORDS_MAX];
+    int n = 0;
+    for (uint32_t i = 0; i < v->enumeration.count && n < WORDS_MAX; i++)
+        names[n++] = v->enumeration.strings[i].str;
+    snprintf(out, len, "'%s' is not one of", value);
+    for (int i = 0; i < n; i++) {
+        size_t at = strlen(out);
+        snprintf(out + at, len - at, "%s%s", i ? ", " : " ", names[i]);
+    }
+    const char *near = nearest(value, names, n);
+    if (near) {
+        size_t at = strlen(out);
+        snprintf(out + at, len - at, "; did you mean `%s`?", near);
+    }
+}
+
+/* "Expecting SEQUENCE, got event: SCALAR": what the place wants, in words. */
+static void wrong_shape(const dsg_cfg_ctx *c, const char *path, const char *reason, char *out,
+                        size_t len)
+{
+    const char *got = strstr(reason, "got event: ");
+    got = got ? got + strlen("got event: ") : "";
+    const char *was = strncmp(got, "SCALAR", 6) == 0     ? "a single value"
+                      : strncmp(got, "MAPPING", 7) == 0  ? "a mapping"
+                      : strncmp(got, "SEQUENCE", 8) == 0 ? "a list"
+                                                         : "something else";
+    const char *key = strrchr(path, '.');
+    key = key ? key + 1 : path;
+    const char *text = c->ix ? dsg_cfg_index_text(c->ix, path) : NULL;
+    if (strstr(reason, "Expecting SEQUENCE") && strstr(path, ".sweep.") && text && text[0])
+        snprintf(out, len, "expected a list of values, got %s: write `%s: [%s]` or `%s: [a, b, c]`",
+                 was, key, text, key);
+    else if (strstr(reason, "Expecting SEQUENCE") && strstr(path, ".sweep."))
+        snprintf(out, len, "expected a list of values, got %s: write `%s: [a, b, c]`", was, key);
+    else if (strstr(reason, "Expecting SEQUENCE"))
+        snprintf(out, len, "expected a list (`[a, b]` or `- a` lines), got %s", was);
+    else if (strstr(reason, "Expecting MAPPING"))
+        snprintf(out, len, "expected a mapping of keys (`{ key: value }`), got %s", was);
+    else
+        snprintf(out, len, "expected a single value, got %s", was);
+}
+
+void dsg_cfg_in_words(const dsg_cfg_ctx *c, const char *map_path, const char *key,
+                      const char *reason, char *out, size_t len)
+{
+    const char *colon = strrchr(reason, ':');
+    const char *what = colon ? colon + 2 - (colon[1] != ' ') : "";
+    char value[96];
+    snprintf(value, sizeof value, "%s", what);
+    if (value[0] == '\'' && value[strlen(value) - 1] == '\'') {
+        memmove(value, value + 1, strlen(value));
+        value[strlen(value) - 1] = '\0';
+    }
+    unsigned a = 0, b = 0;
+    if (strstr(reason, "Unexpected key") && c->schema)
+        unknown_key(c, map_path, key, out, len);
+    else if (strstr(reason, "Invalid ENUM value") && c->schema)
+        bad_enum(c, map_path, value, out, len);
+    else if (strstr(reason, "Expecting "))
+        wrong_shape(c, map_path, reason, out, len);
+    else if (strstr(reason, "Invalid FLOAT value"))
+        snprintf(out, len, "'%s' is not a number", value);
+    else if (strstr(reason, "Invalid INT value") || strstr(reason, "Invalid UINT value"))
+        snprintf(out, len, "'%s' is not a whole number", value);
+    else if (strstr(reason, "Missing required"))
+        snprintf(out, len, "missing: this place needs `%s`", key);
+    else if (sscanf(reason, "Insufficient entries (%u of %u min)", &a, &b) == 2)
+        snprintf(out, len, "has %u entries; it needs at least %u", a, b);
+    else if (sscanf(reason, "Excessive entries (%u max)", &b) == 1)
+        snprintf(out, len, "has too many entries; at most %u", b);
+    else
+        snprintf(out, len, "%s", reason);
+}
