@@ -9,6 +9,7 @@
 #define DSG_CONFIG_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "dyn_contact.h"
 #include "dyn_model.h"
@@ -95,6 +96,7 @@ typedef struct {
     char *text; /* the config exactly as read (NUL-terminated), for DIR/config.yaml */
     size_t text_len;
     const volatile sig_atomic_t *stop; /* the run's stop flag (set by main, not the file) */
+    FILE *progress; /* a long solve says so here every 5 s (set by main; NULL: quiet) */
     dsg_shared_design shared_design;
 } dsg_config;
 

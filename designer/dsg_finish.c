@@ -16,14 +16,17 @@ int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *ro
     for (int i = 0; i < cfg->n_gaits; i++)
         n_files += (rows[i].outputs & 1u) != 0;
     if (msg)
-        fprintf(msg, "wrote summary.csv and the files of %d gaits\n", n_files);
+        fprintf(msg, "wrote summary.csv and the files of %d gait%s\n", n_files,
+                n_files == 1 ? "" : "s");
     /* Plots are a view of the results: a failure is reported, not fatal. */
     char perr[1024] = "";
     int ps = dsg_plot_library(dir, cfg, rows, done, live, jobs, msg, perr, sizeof perr);
     if (ps < 0)
         fprintf(stderr, "gaitdesign: plots not drawn: %s\n", perr);
     else if (ps == 0 && msg)
-        fprintf(msg, "drew the plots and animations (*.png, *.gif, script plots.gp)\n");
+        fprintf(msg, "drew the plots%s (*.png%s, script plots.gp)\n",
+                cfg->animation_cycles > 0 ? " and animations" : "",
+                cfg->animation_cycles > 0 ? ", *.gif" : "");
     dsg_report_input in = {.config_text = cfg->text,
                            .config_len = cfg->text_len,
                            .plots = ps == 0   ? DSG_PLOTS_DRAWN

@@ -55,15 +55,22 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
     row->sim_steps = r.stats.steps;
     row->sim_rhs = r.stats.rhs_evals;
     row->sim_jac = r.stats.jac_evals;
-    /* A natural oscillation that has not settled on one periodic orbit (1 %) is not the
-     * gait: its frequency is reported, but as a failure. */
+    /* A natural oscillation that has not settled on one periodic orbit (1 %) is a
+     * measurement to take with care, not a failed gait: the optimum and the tracking do not
+     * rest on it. */
     if (s == DYN_SIM_OK && !isnan(row->omega_nl) && row->nl_spread < 0.01)
         return 0;
-    if (s == DYN_SIM_OK)
-        snprintf(row->status, sizeof row->status, "sim:no_steady_oscillation");
+    if (s == DYN_SIM_OK && !isnan(row->omega_nl))
+        snprintf(row->warnings, sizeof row->warnings,
+                 "omega_nl unsettled: its cycles spread %.3g %% (nl_spread; limit 1 %%): it is "
+                 "their mean",
+                 100.0 * row->nl_spread);
+    else if (s == DYN_SIM_OK)
+        snprintf(row->warnings, sizeof row->warnings,
+                 "no steady natural oscillation in %d cycles: omega_nl not measured", nl.cycles);
     else
         dsg_sim_status(row->status, sizeof row->status, "", s, r.stats.message);
-    return 1;
+    return s != DYN_SIM_OK;
 }
 
 void dsg_sim_status(char *buf, size_t len, const char *prefix, dyn_sim_status s,

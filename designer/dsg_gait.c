@@ -7,10 +7,25 @@
 #include "dsg_design.h"
 #include "dsg_floquet.h"
 #include "dsg_freq.h"
+#include "dsg_hint.h"
 #include "dsg_optimise.h"
 #include "dsg_outputs.h"
 #include "dsg_resonance.h"
 #include "dsg_track.h"
+
+/* The line a long solve prints (ocp_options.progress): gait, stage, iteration, time. */
+typedef struct {
+    FILE *f;
+    const char *gait;
+} solve_news;
+
+static void say_still_solving(void *ctx, int stage, int n_stages, int iteration, double elapsed_ms)
+{
+    const solve_news *n = ctx;
+    fprintf(n->f, "  %s: still solving: optimum, stage %d of %d, iteration %d, %.1f s\n", n->gait,
+            stage + 1, n_stages, iteration, 1e-3 * elapsed_ms);
+    fflush(n->f);
+}
 
 int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_warm *warm,
                  dsg_row *row, ocp_warm *warm_out)
@@ -21,7 +36,15 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
     gait_cfg.ocp.stop = cfg_in->stop;
     gait_cfg.ocp.deadline_ms =
         cfg_in->ocp.time_budget > 0.0 ? ocp_clock_ms() + 1e3 * cfg_in->ocp.time_budget : 0.0;
+    solve_news news = {.f = cfg_in->progress, .gait = cfg_in->gaits[gi].name};
+    if (news.f) {
+        gait_cfg.ocp.progress = say_still_solving;
+        gait_cfg.ocp.progress_ctx = &news;
+        gait_cfg.ocp.progress_ms = 5000.0;
+    }
+    const int gi_config = gi; /* gi of cfg_in: a design's view calls its gait 0 */
     if (strcmp(row->status, "ok") != 0) {
+        dsg_row_hint(cfg_in, gi, NULL, row);
         dsg_remove_gait_outputs(dir, row->gait);
         return 1;
     }
@@ -47,6 +70,11 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
         row->iterations += it;
         row->solve_ms += ms;
     }
+    /* A bound that makes the problem infeasible: the hint says what the gait needs. */
+    dsg_need need = {NAN, NAN};
+    if (failed && !cfg->gaits[gi].design.active && dsg_hint_wants_torque(row) &&
+        !ocp_halted(&cfg->ocp))
+        dsg_torque_needed(cfg, gi, row, &need.peak, &need.rms);
     /* A failed solve keeps its status; the simulation still reports. */
     char keep[sizeof row->status];
     snprintf(keep, sizeof keep, "%s", row->status);
@@ -85,6 +113,9 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
         snprintf(row->status, sizeof row->status, "%s", keep);
         dsg_remove_gait_outputs(dir, row->gait);
     }
+    dsg_row_hint(cfg_in, gi_config, &need, row);
+    if (!solved)
+        dsg_row_blank_failed_solve(row);
     dyn_track_run_free(&start);
     dsg_resonance_curve_free(&curve);
     dsg_floquet_free(&fl);

@@ -6,6 +6,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "dsg_answer.h"
 #include "dsg_design.h"
 #include "dsg_finish.h"
 #include "dsg_freq.h"
@@ -141,7 +142,7 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
     int n_failed = 0;
     for (int i = 0; i < cfg->n_gaits; i++)
         n_failed += s.failed[i] || !s.done[i];
-    dsg_print_summary(stdout, s.rows, cfg->n_gaits);
+    dsg_print_results(stdout, cfg, s.rows, cfg->n_gaits);
     int rc = n_failed || n_missing ? 1 : 0, bad = 0;
     if (gather_files(dir, cfg, n_shards, &s, gen.stage, err, sizeof err) ||
         gather_design(dir, n_shards, gen.stage, err, sizeof err) ||

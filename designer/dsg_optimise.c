@@ -1,5 +1,6 @@
 #include "dsg_optimise.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -37,4 +38,27 @@ int dsg_optimise_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_r
     row->defect_exact = res->defect_exact;
     snprintf(row->status, sizeof row->status, "%s", res->status_text);
     return strcmp(res->status_text, "ok") != 0;
+}
+
+int dsg_torque_needed(const dsg_config *cfg, int gi, const dsg_row *row, double *peak, double *rms)
+{
+    *peak = *rms = NAN;
+    ocp_options opt = cfg->ocp;
+    opt.u_max = 1e9; /* the bound lifted: the largest the config accepts */
+    opt.max_iter = cfg->gaits[gi].max_iter;
+    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
+    ocp_result res;
+    memset(&res, 0, sizeof res);
+    char err[256];
+    int st = ocp_solve(&prob, &opt, NULL, &res, err, sizeof err);
+    /* On the period bracket the torque still answers the question. */
+    if (!st && (strcmp(res.status_text, "ok") == 0 ||
+                strcmp(res.status_text, "ocp:period_at_bound") == 0)) {
+        *rms = res.effort_rms;
+        *peak = 0.0;
+        for (int p = 0; p < res.n_points; p++)
+            *peak = fmax(*peak, fmax(fabs(res.u[p][0]), fabs(res.u[p][1])));
+    }
+    ocp_result_free(&res);
+    return isnan(*peak) ? -1 : 0;
 }

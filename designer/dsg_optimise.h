@@ -16,4 +16,9 @@ ocp_problem dsg_ocp_problem(const dsg_config *cfg, int gi, const dsg_row *row);
 int dsg_optimise_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row *row,
                       ocp_result *res);
 
+/* The torque gait gi needs without its bound u_max: the optimum's peak |u| and its RMS
+ * (N m) from one cold solve with the bound lifted (for the hint of a gait whose u_max made
+ * the problem infeasible). Returns 0, or -1 (both NaN) when that solve failed too. */
+int dsg_torque_needed(const dsg_config *cfg, int gi, const dsg_row *row, double *peak, double *rms);
+
 #endif

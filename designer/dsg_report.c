@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "dsg_answer.h"
 #include "dsg_file_names.h"
 #include "dsg_io.h"
 #include "dsg_outputs.h"
@@ -83,7 +84,8 @@ static const char style[] =
     "figure{margin:0;max-width:500px}figure img{max-width:100%;height:auto;border:1px solid "
     "#eee}figcaption{font-size:12px;color:#555}"
     "img[data-loaded=no]{min-width:200px;min-height:60px;background:#fde2e1}"
-    ".reason{color:#a40000;font-weight:bold}"
+    ".reason{color:#a40000;font-weight:bold}.hint{color:#5a3d00;background:#fff3cd;padding:.3em}"
+    ".warning{color:#5a3d00}"
     "pre{background:#f7f7f7;border:1px solid #ddd;padding:.8em;overflow-x:auto}"
     "ul.files{columns:3;font-size:13px}";
 
@@ -163,6 +165,145 @@ static void summary_table(FILE *f, const dsg_config *cfg, const dsg_row *rows, c
     fputs("</tbody></table></div>\n", f);
 }
 
+/* A number of the headline in a cell named for its column, "-" when there is none. */
+static void answer_cell(FILE *f, const char *col, const char *fmt, double v)
+{
+    fprintf(f, "<td class=\"num\" data-col=\"%s\">", col);
+    if (isfinite(v))
+        fprintf(f, fmt, v);
+    else
+        fputs("-", f);
+    fputs("</td>", f);
+}
+
+/* The answer first (dsg_answer): per gait the shifts, the optimum, the cost of missing it,
+ * the tracking and the stability in words. */
+static void headline_table(FILE *f, const dsg_config *cfg, const dsg_row *rows, const int *done)
+{
+    fputs("<div class=\"scroll\"><table id=\"headline\">\n<thead><tr><th>gait</th><th>type</th>"
+          "<th>omega_lin<br><span class=\"unit\">rad/s</span></th>"
+          "<th>omega_ql<br><span class=\"unit\">rad/s</span></th>"
+          "<th>shift<br><span class=\"unit\">%</span></th>"
+          "<th>omega_nl<br><span class=\"unit\">rad/s</span></th>"
+          "<th>shift<br><span class=\"unit\">%</span></th>"
+          "<th>omega_opt<br><span class=\"unit\">rad/s</span></th>"
+          "<th>effort<br><span class=\"unit\">N m RMS</span></th>"
+          "<th>at omega_lin<br><span class=\"unit\">+% effort</span></th>"
+          "<th>tracked period<br><span class=\"unit\">s</span></th>"
+          "<th>tracking error<br><span class=\"unit\">% of alpha</span></th>"
+          "<th>tracked loop<br><span class=\"unit\">|multiplier|</span></th>"
+          "<th>status</th></tr></thead>\n<tbody>\n",
+          f);
+    char text[sizeof rows->track_status + 8];
+    for (int i = 0; i < cfg->n_gaits; i++) {
+        const dsg_row *r = &rows[i];
+        dsg_answer a;
+        dsg_answer_of(r, &a);
+        fputs("<tr class=\"answer-row\" id=\"answer-", f);
+        esc(f, r->gait);
+        fputs("\"><td class=\"text\"><a href=\"#g-", f);
+        esc(f, r->gait);
+        fputs("\">", f);
+        esc(f, r->gait);
+        fputs("</a></td><td class=\"text\">", f);
+        esc(f, r->type);
+        fputs("</td>", f);
+        answer_cell(f, "omega_lin", "%.4f", r->omega_lin);
+        answer_cell(f, "omega_ql", "%.4f", r->omega_ql);
+        answer_cell(f, "shift_ql", "%+.2f", a.shift_ql);
+        answer_cell(f, "omega_nl", "%.4f", r->omega_nl);
+        answer_cell(f, "shift_nl", "%+.2f", a.shift_nl);
+        answer_cell(f, "omega_opt", "%.4f", r->omega_opt);
+        answer_cell(f, "effort", "%.3f", r->effort_rms);
+        answer_cell(f, "at_lin", "%+.1f", a.excess_lin);
+        answer_cell(f, "track_period", "%.4f", r->track_period);
+        answer_cell(f, "track_err", "%.4f", a.err_pct);
+        fputs("<td class=\"text\" data-col=\"stability\">", f);
+        if (isnan(a.multiplier))
+            fputs("-", f);
+        else
+            fprintf(f, "%s (%.2f)", a.stability, a.multiplier);
+        fputs("</td><td class=\"text\" data-col=\"status\">", f);
+        esc(f, done[i] ? dsg_row_outcome(r, text, sizeof text) : "not run");
+        fputs("</td></tr>\n", f);
+    }
+    fputs("</tbody></table></div>\n<p class=\"meta\">Shifts against omega_lin; at omega_lin: "
+          "the effort a gait forced at omega_lin costs above the optimum's. ",
+          f);
+    esc(f, dsg_stability_meaning);
+    fputs(".</p>\n", f);
+}
+
+static int has_design(const dsg_config *cfg)
+{
+    for (int i = 0; i < cfg->n_gaits; i++)
+        if (cfg->gaits[i].design.active)
+            return 1;
+    return 0;
+}
+
+/* Co-design (SPEC 9.1): per designed gait and free key the value, its bounds, whether it
+ * ended on one, and the saving against the config's robot. */
+static void design_section(FILE *f, const dsg_config *cfg, const dsg_row *rows, const int *done)
+{
+    fputs("<h2 id=\"design-h\">Design</h2>\n<p>The robot parameters the optimiser chose for "
+          "each designed gait at its demanded period, within their bounds, and the effort "
+          "saved against the config's robot at that period (full precision in ",
+          f);
+    link_to(f, "summary.csv", NULL);
+    fputs(").</p>\n<table id=\"design\">\n<thead><tr><th>gait</th><th>period<br><span "
+          "class=\"unit\">s</span></th><th>parameter</th><th>value</th><th>unit</th>"
+          "<th>lower</th><th>upper</th><th>on a bound</th><th>effort<br><span class=\"unit\">N "
+          "m RMS</span></th><th>config's robot<br><span class=\"unit\">N m RMS</span></th>"
+          "<th>saved<br><span class=\"unit\">%</span></th></tr></thead>\n<tbody>\n",
+          f);
+    for (int i = 0; i < cfg->n_gaits; i++) {
+        const dsg_design *d = &cfg->gaits[i].design;
+        const dsg_row *r = &rows[i];
+        for (int k = 0; d->active && k < d->n_free; k++) {
+            const ocp_free *fr = &d->free[k];
+            const char *name = ocp_key_name(fr->key);
+            int on = done[i] && strstr(r->design_at_bound, name) != NULL;
+            fputs("<tr class=\"design-row\" data-gait=\"", f);
+            esc(f, r->gait);
+            fprintf(f, "\" data-key=\"%s\"><td class=\"text\">", name);
+            esc(f, r->gait);
+            fputs("</td>", f);
+            answer_cell(f, "period", "%.4g", r->design_period);
+            fprintf(f, "<td class=\"text\">%s</td>", name);
+            answer_cell(f, "value", "%.4g", r->design_value[fr->key]);
+            fprintf(f, "<td class=\"text\">%s</td>",
+                    fr->key == OCP_KEY_F_W     ? "N"
+                    : fr->key == OCP_KEY_GAMMA ? "N/m"
+                    : fr->key == OCP_KEY_DELTA ? ""
+                                               : "N m/rad");
+            answer_cell(f, "lower", "%g", fr->lo);
+            answer_cell(f, "upper", "%g", fr->hi);
+            fprintf(f, "<td class=\"text\" data-col=\"on_bound\">%s</td>", on ? "yes" : "no");
+            answer_cell(f, "effort", "%.4g", r->effort_rms);
+            answer_cell(f, "effort_config", "%.4g", r->effort_config);
+            answer_cell(f, "saving", "%.1f", r->design_saving);
+            fputs("</tr>\n", f);
+        }
+    }
+    fputs("</tbody></table>\n", f);
+}
+
+/* What to do about a failed gait, and its warnings. */
+static void notes(FILE *f, const dsg_row *r, int done)
+{
+    if (done && r->hint[0]) {
+        fputs("<p class=\"hint\">What to do: ", f);
+        esc(f, r->hint);
+        fputs("</p>\n", f);
+    }
+    if (done && r->warnings[0]) {
+        fputs("<p class=\"warning\">Warning: ", f);
+        esc(f, r->warnings);
+        fputs("</p>\n", f);
+    }
+}
+
 /* One gait: its images and files in the order of the outputs table. */
 static void gait_section(FILE *f, const dsg_row *r, int done, int drawn)
 {
@@ -179,6 +320,7 @@ static void gait_section(FILE *f, const dsg_row *r, int done, int drawn)
         esc(f, done ? r->status : "not run");
         fputs("</p>\n", f);
     }
+    notes(f, r, done);
     if (isfinite(r->T_opt))
         fprintf(f,
                 "<p>omega_opt %.6g rad/s (T_opt %.6g s), omega_ql %.6g rad/s, omega_nl %.6g "
@@ -255,11 +397,19 @@ int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows
               "<code>gnuplot plots.gp</code> in this directory draws them.</p>\n",
               f);
     }
-    fputs("<p><a href=\"#summary-h\">Summary</a> &middot; <a href=\"#figure1\">Figure 1</a> "
+    int design = has_design(cfg);
+    fputs("<p><a href=\"#answer-h\">Answer</a> &middot; ", f);
+    if (design)
+        fputs("<a href=\"#design-h\">Design</a> &middot; ", f);
+    fputs("<a href=\"#summary-h\">Summary</a> &middot; <a href=\"#figure1\">Figure 1</a> "
           "&middot; <a href=\"#gaits\">Gaits</a> &middot; <a href=\"#sweeps\">Sweeps</a> "
           "&middot; <a href=\"#files\">Files</a> &middot; <a href=\"#config\">Config</a></p>\n",
           f);
 
+    fputs("<h2 id=\"answer-h\">Answer</h2>\n", f);
+    headline_table(f, cfg, rows, done);
+    if (design)
+        design_section(f, cfg, rows, done);
     fputs("<h2 id=\"summary-h\">Summary</h2>\n<p>One row per gait, as in ", f);
     link_to(f, "summary.csv", NULL);
     fputs(" (full precision there); failed rows are marked and say why in "
@@ -276,6 +426,10 @@ int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows
             fputs(" (", f);
             esc(f, done[i] ? rows[i].status : "not run");
             fputs(")", f);
+            if (done[i] && rows[i].hint[0]) {
+                fputs(": ", f);
+                esc(f, rows[i].hint);
+            }
             first = 0;
         }
         fputs("</p>\n", f);

@@ -11,6 +11,7 @@
 
 #include "dsg_freq.h"
 #include "dsg_gait.h"
+#include "dsg_hint.h"
 #include "dsg_optimise.h"
 
 dsg_run_options dsg_run_options_default(void)
@@ -351,6 +352,7 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
             if (w[k].chain >= 0 && !(o->interrupted && *o->interrupted)) {
                 for (int i = end[w[k].chain] - w[k].remaining + 1; i <= end[w[k].chain]; i++) {
                     snprintf(rows[i].status, sizeof rows[i].status, "worker:crashed");
+                    dsg_row_hint(cfg, i, NULL, &rows[i]);
                     done[i] = 1;
                     failed++;
                     note_failed(o, i, 1);

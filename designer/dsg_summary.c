@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dsg_answer.h"
 #include "dsg_io.h"
 
 /* The entries by type: name, unit, dsg_row member, printed format, ... */
@@ -81,6 +82,8 @@ const dsg_summary_column dsg_summary_columns[] = {
     NUM("floquet_track_max", "", floquet_track_max, NULL, 0),
     TEXT("floquet_unstable", floquet_unstable, NULL, 0, NULL),
     TEXT("floquet_no_orbit", floquet_no_orbit, NULL, 0, NULL),
+    TEXT("hint", hint, NULL, 0, NULL),
+    TEXT("warnings", warnings, NULL, 0, NULL),
 };
 const int dsg_n_summary_columns = (int)(sizeof dsg_summary_columns / sizeof dsg_summary_columns[0]);
 
@@ -175,7 +178,7 @@ int dsg_write_summary(const char *dir, const dsg_row *rows, int n_rows, char *er
 
 static double shift_percent(const dsg_row *r)
 {
-    return 100.0 * (r->omega_ql - r->omega_lin) / r->omega_lin;
+    return dsg_shift_percent(r->omega_ql, r->omega_lin);
 }
 
 void dsg_print_analysis_head(FILE *out, const dsg_config *cfg, const dsg_row *first)
@@ -213,6 +216,11 @@ const char *dsg_row_outcome(const dsg_row *row, char *buf, size_t len)
 void dsg_print_summary(FILE *out, const dsg_row *rows, int n_rows)
 {
     char text[sizeof rows->track_status + 8];
+    /* The gait column as wide as its longest name (22 at least). */
+    int name_w = 22;
+    for (int i = 0; i < n_rows; i++)
+        if ((int)strlen(rows[i].gait) > name_w)
+            name_w = (int)strlen(rows[i].gait);
     for (int i = -1; i < n_rows; i++) {
         const char *sep = "";
         for (int k = 0; k < dsg_n_summary_columns; k++) {
@@ -221,9 +229,10 @@ void dsg_print_summary(FILE *out, const dsg_row *rows, int n_rows)
                 continue;
             fputs(sep, out);
             sep = " ";
+            int is_name = c->field == offsetof(dsg_row, gait);
             if (i < 0) {
                 int left = c->print[1] == '-';
-                int width = atoi(c->print + 1 + left);
+                int width = is_name ? name_w : atoi(c->print + 1 + left);
                 fprintf(out, left ? "%-*s" : "%*s", width, c->name);
                 continue;
             }
@@ -234,11 +243,23 @@ void dsg_print_summary(FILE *out, const dsg_row *rows, int n_rows)
                 fprintf(out, c->print, *(const int *)p);
             else if (c->type == DSG_COL_LONG)
                 fprintf(out, c->print, *(const long *)p);
+            else if (is_name)
+                fprintf(out, "%-*s", name_w, (const char *)p);
             else if (c->field == offsetof(dsg_row, status))
                 fprintf(out, c->print, dsg_row_outcome(&rows[i], text, sizeof text));
             else
                 fprintf(out, c->print, (const char *)p);
         }
         fputc('\n', out);
+    }
+}
+
+void dsg_print_notes(FILE *out, const dsg_row *rows, int n_rows)
+{
+    for (int i = 0; i < n_rows; i++) {
+        if (rows[i].hint[0])
+            fprintf(out, "%s: what to do: %s\n", rows[i].gait, rows[i].hint);
+        if (rows[i].warnings[0])
+            fprintf(out, "%s: warning: %s\n", rows[i].gait, rows[i].warnings);
     }
 }

@@ -65,8 +65,10 @@ typedef struct {
     double floquet_ff_max, floquet_nl_max, floquet_track_max;
     char floquet_unstable[32];
     char floquet_no_orbit[32];
-    double wall_ms;   /* wall time of the whole gait (optimiser and simulations) */
-    char status[192]; /* "ok" or a short reason */
+    double wall_ms;     /* wall time of the whole gait (optimiser and simulations) */
+    char status[192];   /* "ok" or a short reason */
+    char hint[320];     /* what to change when the gait failed ("" when it did not) */
+    char warnings[200]; /* measurements that did not settle, the gait still ok ("" none) */
 } dsg_row;
 
 typedef enum { DSG_COL_NUM, DSG_COL_INT, DSG_COL_LONG, DSG_COL_TEXT } dsg_col_type;
@@ -112,7 +114,10 @@ void dsg_put_csv_line(FILE *f, int analysis_only, const dsg_row *row);
 void dsg_print_analysis_head(FILE *out, const dsg_config *cfg, const dsg_row *first);
 void dsg_print_analysis_row(FILE *out, const dsg_config *cfg, int gi, const dsg_row *row);
 
-/* Readable tables on a stream. */
+/* The columns with a print format, readable, on a stream (the solver's table). */
 void dsg_print_summary(FILE *out, const dsg_row *rows, int n_rows);
+
+/* One line per hint ("GAIT: what to do: ...") and per warning ("GAIT: warning: ..."). */
+void dsg_print_notes(FILE *out, const dsg_row *rows, int n_rows);
 
 #endif

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "dsg_analyze.h"
+#include "dsg_answer.h"
 #include "dsg_cli.h"
 #include "dsg_config.h"
 #include "dsg_design.h"
@@ -205,7 +206,7 @@ static void print_shard_summary(const dsg_config *cfg, const dsg_row *rows, cons
     for (int i = 0; i < cfg->n_gaits; i++)
         if (done[i])
             mine[n++] = rows[i];
-    dsg_print_summary(stdout, mine, n);
+    dsg_print_results(stdout, cfg, mine, n);
     free(mine);
 }
 
@@ -339,6 +340,7 @@ int main(int argc, char **argv)
     signal(SIGALRM, on_hard_stop);
     have_hard_stop = timer_create(CLOCK_MONOTONIC, &ev, &hard_stop) == 0;
     cfg.stop = &interrupted;
+    cfg.progress = a.quiet ? NULL : stderr;
 
     /* analyze streams its rows (dsg_analyze_library); a run keeps them. */
     int analyze = strcmp(a.command, "analyze") == 0;
@@ -428,7 +430,7 @@ int main(int argc, char **argv)
             }
             rec.status = unwritten ? "incomplete" : "finished";
         } else {
-            dsg_print_summary(stdout, rows, cfg.n_gaits);
+            dsg_print_results(stdout, &cfg, rows, cfg.n_gaits);
             int fs = dsg_finish_library(out, &cfg, rows, done, &plotter, a.jobs,
                                         a.quiet ? NULL : stderr, err, sizeof err);
             if (fs) {

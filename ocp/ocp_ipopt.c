@@ -261,6 +261,14 @@ static Bool cb_iter(Index alg_mod, Index iter_count, Number obj_value, Number in
     (void)ls_trials;
     ocp_eval *E = ud;
     E->last_iter = iter_count;
+    if (E->opt && E->opt->progress && E->opt->progress_ms > 0.0) {
+        double now = ocp_clock_ms();
+        if (now >= E->next_ms) {
+            E->opt->progress(E->opt->progress_ctx, E->stage, E->opt->n_stages, iter_count,
+                             now - E->t0_ms);
+            E->next_ms = now + E->opt->progress_ms;
+        }
+    }
     if (E->stop && *E->stop)
         E->halted = 1;
     else if (E->deadline_ms > 0.0 && ocp_clock_ms() > E->deadline_ms)

@@ -103,6 +103,9 @@ typedef struct {
     const volatile sig_atomic_t *stop; /* from ocp_options */
     double deadline_ms;                /* from ocp_options, 0: none */
     int halted;                        /* the callback ended the solve: 1 stop flag, 2 deadline */
+    const ocp_options *opt;            /* its progress callback; NULL: none */
+    int stage;                         /* of the continuation, for the progress callback */
+    double t0_ms, next_ms;             /* the solve's start, the next progress line's time */
 } ocp_eval;
 
 /* The problem (ocp_problem.c). */

@@ -391,6 +391,9 @@ static int solve_spec(const ocp_nlp_spec *spec, const ocp_options *opt, const oc
         }
     }
     double t0 = ocp_clock_ms();
+    E.opt = opt;
+    E.t0_ms = t0;
+    E.next_ms = t0 + opt->progress_ms;
     /* A warm start from a solved neighbour skips the wide stages. */
     int first = have_warm ? opt->n_stages - 1 : 0, from_coarse = 0;
     if (!st && !have_warm && opt->coarse_intervals >= 2 && L.method->refine_multipliers &&
@@ -411,6 +414,7 @@ static int solve_spec(const ocp_nlp_spec *spec, const ocp_options *opt, const oc
     for (;;) {
         for (int s = first; s < opt->n_stages && !st; s++) {
             E.smooth = opt->schedule[s];
+            E.stage = s;
             void *ip = ocp_ipopt_create(&L, opt->u_max);
             if (!ip) {
                 snprintf(err, errlen, "Ipopt refused the problem (N = %d)", opt->intervals);

@@ -53,6 +53,12 @@ typedef struct {
     const volatile sig_atomic_t *stop;
     double deadline_ms;
     double time_budget; /* s of solving per gait (ocp.time_budget): the caller's deadline */
+    /* A long solve says so: called from Ipopt's iterations at most every progress_ms (ms;
+     * 0 or a NULL progress: never) with the stage (from 0, of n_stages), the iteration and
+     * the ms since the solve began. */
+    void (*progress)(void *ctx, int stage, int n_stages, int iteration, double elapsed_ms);
+    void *progress_ctx;
+    double progress_ms;
 } ocp_options;
 
 /* Problem data: the plant, its contact and the natural oscillation used as initial guess. */

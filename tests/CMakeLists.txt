@@ -53,6 +53,7 @@ add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_t
 # in the Release pass; the sanitizer pass (`ctest -LE "valgrind|faults"`) has the rest.
 set_tests_properties(reliability PROPERTIES LABELS faults)
 add_test(NAME failure_paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failure_test.sh $<TARGET_FILE:gaitdesign>)
+add_test(NAME failure_hints COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hint_test.sh $<TARGET_FILE:gaitdesign>)
 
 # Shards and their merge (SPEC 9.6) against one run of the same library.
 add_test(NAME shards_merge COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shard_test.sh $<TARGET_FILE:gaitdesign>
@@ -81,7 +82,8 @@ endif()
 add_executable(test_report test_report.c)
 target_include_directories(test_report PRIVATE ${CMOCKA_INCLUDE_DIR})
 target_link_libraries(test_report PRIVATE gd_designer ${CMOCKA_LIBRARY})
-target_compile_definitions(test_report PRIVATE GD_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/report_test")
+target_compile_definitions(test_report PRIVATE GD_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/report_test"
+                                               GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME test_report COMMAND test_report $<TARGET_FILE:gaitdesign>)
 # Label presentation: what it checks is the page and the GIF files gnuplot drew; the C code
 # behind them runs in the sanitizer pass in cli_contract, test_pipeline and the unit tests.

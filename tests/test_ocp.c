@@ -322,6 +322,62 @@ static void test_failures_reported(void **state)
     dsg_config_free(&fx.cfg);
 }
 
+/* The progress callback of a long solve: with a period shorter than an iteration it is
+ * called at every iteration past the first, stage by stage, the iteration counting up
+ * within a stage and the elapsed time never going back; with a period longer than the
+ * solve, never. */
+typedef struct {
+    int calls, last_stage, last_iter, order_ok, n_stages;
+    double last_ms;
+} progress_log;
+
+static void log_progress(void *ctx, int stage, int n_stages, int iteration, double elapsed_ms)
+{
+    progress_log *p = ctx;
+    if (p->calls &&
+        (stage < p->last_stage || (stage == p->last_stage && iteration <= p->last_iter) ||
+         elapsed_ms < p->last_ms))
+        p->order_ok = 0;
+    p->calls++;
+    p->last_stage = stage;
+    p->last_iter = iteration;
+    p->last_ms = elapsed_ms;
+    p->n_stages = n_stages;
+}
+
+static void test_progress_of_a_long_solve(void **state)
+{
+    (void)state;
+    fixture fx;
+    assert_int_equal(load(&fx, free_yaml), 0);
+    ocp_options o = fx.cfg.ocp;
+    o.coarse_intervals = 0; /* every stage on the mesh that reports */
+    progress_log log = {.order_ok = 1};
+    o.progress = log_progress;
+    o.progress_ctx = &log;
+    o.progress_ms = 1e-9;
+    ocp_result res;
+    assert_int_equal(solve(&fx, 0, o, &res), 0);
+    int iterations = res.iterations;
+    printf("progress: %d calls over %d iterations in %d stages\n", log.calls, iterations,
+           res.n_stages_run);
+    assert_string_equal(res.status_text, "ok");
+    assert_true(log.order_ok);
+    assert_int_equal(log.n_stages, o.n_stages);
+    assert_int_equal(log.last_stage, res.n_stages_run - 1);
+    /* Ipopt calls back at iteration 0 of each stage too: one call per iteration and stage. */
+    assert_int_equal(log.calls, iterations + res.n_stages_run);
+    ocp_result_free(&res);
+
+    progress_log none = {.order_ok = 1};
+    o.progress_ctx = &none;
+    o.progress_ms = 1e9;
+    assert_int_equal(solve(&fx, 0, o, &res), 0);
+    assert_int_equal(none.calls, 0);
+    ocp_result_free(&res);
+    dsg_config_free(&fx.cfg);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -333,6 +389,7 @@ int main(void)
         cmocka_unit_test(test_builtin_gaits),
         cmocka_unit_test(test_coarse_fallback),
         cmocka_unit_test(test_failures_reported),
+        cmocka_unit_test(test_progress_of_a_long_solve),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -361,6 +361,123 @@ static void test_builtin_page_loads_in_chromium(void **state)
     assert_memory_equal(head, "\x89PNG\r\n\x1a\n", 8);
 }
 
+/* The text of the cell data-col="col" in the row that starts at marker (id="..."), "" when
+ * there is none. */
+static void cell(const char *dom, const char *marker, const char *col, char *out, size_t len)
+{
+    out[0] = '\0';
+    const char *row = strstr(dom, marker);
+    const char *end = row ? strstr(row, "</tr>") : NULL;
+    char key[128];
+    snprintf(key, sizeof key, "data-col=\"%s\">", col);
+    const char *c = row ? strstr(row, key) : NULL;
+    if (!c || c > end)
+        return;
+    c += strlen(key);
+    snprintf(out, len, "%.*s", (int)strcspn(c, "<"), c);
+}
+
+/* A column of summary.csv for gait `name`, as a number (NaN when absent). */
+static double summary_value(const char *dir, const char *name, const char *col)
+{
+    char *s = slurp(dir, "summary.csv", NULL);
+    assert_non_null(s);
+    int k = column(s, col);
+    double v = NAN;
+    for (char *line = strchr(s, '\n'); k >= 0 && line && line[1]; line = strchr(line + 1, '\n')) {
+        char g[DSG_NAME_MAX], t[128];
+        field(line + 1, 0, g, sizeof g);
+        if (strcmp(g, name) != 0)
+            continue;
+        field(line + 1, k, t, sizeof t);
+        v = strtod(t, NULL);
+    }
+    free(s);
+    return v;
+}
+
+/* The page leads with the answer: its headline table comes before the summary, one row per
+ * gait, whose omega_opt and shift are summary.csv's to the digits shown and whose tracked
+ * loop reads "stable" with its multiplier below 1. */
+static void test_headline_leads_the_page(void **state)
+{
+    (void)state;
+    need_chromium();
+    char *dom = dump_dom(builtin, NULL);
+    assert_non_null(dom);
+    const char *answer = strstr(dom, "id=\"headline\""), *summary = strstr(dom, "id=\"summary\"");
+    assert_non_null(answer);
+    assert_non_null(summary);
+    assert_true(answer < summary);
+    gait_line g[16] = {0};
+    int n = read_summary(builtin, g, 16);
+    assert_int_equal(count(dom, "<tr class=\"answer-row\""), n);
+    for (int i = 0; i < n; i++) {
+        char marker[DSG_NAME_MAX + 16], got[64], want[64], opt[64], shift[64];
+        snprintf(marker, sizeof marker, "id=\"answer-%s\"", g[i].name);
+        cell(dom, marker, "omega_opt", opt, sizeof opt);
+        snprintf(want, sizeof want, "%.4f", summary_value(builtin, g[i].name, "omega_opt"));
+        assert_string_equal(opt, want);
+        double lin = summary_value(builtin, g[i].name, "omega_lin");
+        double ql = summary_value(builtin, g[i].name, "omega_ql");
+        cell(dom, marker, "shift_ql", shift, sizeof shift);
+        snprintf(want, sizeof want, "%+.2f", 100.0 * (ql - lin) / lin);
+        assert_string_equal(shift, want);
+        cell(dom, marker, "stability", got, sizeof got);
+        double mu = summary_value(builtin, g[i].name, "floquet_track_max");
+        printf("%-10s omega_opt %s, shift %s %%, tracked loop %s\n", g[i].name, opt, shift, got);
+        snprintf(want, sizeof want, "stable (%.2f)", mu);
+        assert_true(mu < 1.0);
+        assert_string_equal(got, want);
+    }
+    free(dom);
+}
+
+/* A design run's page has a Design section: per designed gait and free key the value of
+ * summary.csv, its bounds from the config, whether it ended on one, and the saving. A
+ * screenshot goes to GD_TEST_DIR/report_codesign.png. */
+static void test_design_section(void **state)
+{
+    (void)state;
+    need_chromium();
+    char dir[2048], shot[2100];
+    snprintf(dir, sizeof dir, "%s/codesign", GD_TEST_DIR);
+    snprintf(shot, sizeof shot, "%s/report_codesign.png", GD_TEST_DIR);
+    assert_int_equal(run_gaitdesign(GD_SOURCE_DIR "/configs/codesign.yaml", dir, NULL), 0);
+    char *dom = dump_dom(dir, shot);
+    assert_non_null(dom);
+    assert_non_null(strstr(dom, "<h2 id=\"design-h\">Design</h2>"));
+    assert_int_equal(count(dom, "<tr class=\"design-row\""), 4);
+    static const char *const gaits[] = {"walk_F100", "jog_F100"};
+    static const char *const keys[] = {"leg_stiffness", "hip_stiffness"};
+    static const double lo[] = {20, 0}, hi[] = {400, 400}; /* configs/codesign.yaml */
+    for (int i = 0; i < 2; i++)
+        for (int k = 0; k < 2; k++) {
+            char marker[128], col[64], got[64], want[64];
+            snprintf(marker, sizeof marker, "data-gait=\"%s\" data-key=\"%s\"", gaits[i], keys[k]);
+            snprintf(col, sizeof col, "design_%s", keys[k]);
+            double v = summary_value(dir, gaits[i], col);
+            cell(dom, marker, "value", got, sizeof got);
+            snprintf(want, sizeof want, "%.4g", v);
+            printf("%s %s: %s (summary.csv %.10g)\n", gaits[i], keys[k], got, v);
+            assert_string_equal(got, want);
+            cell(dom, marker, "lower", got, sizeof got);
+            snprintf(want, sizeof want, "%g", lo[k]);
+            assert_string_equal(got, want);
+            cell(dom, marker, "upper", got, sizeof got);
+            snprintf(want, sizeof want, "%g", hi[k]);
+            assert_string_equal(got, want);
+            cell(dom, marker, "on_bound", got, sizeof got);
+            int on = fabs(v - lo[k]) < 1e-6 * (hi[k] - lo[k]) ||
+                     fabs(v - hi[k]) < 1e-6 * (hi[k] - lo[k]);
+            assert_string_equal(got, on ? "yes" : "no");
+            cell(dom, marker, "saving", got, sizeof got);
+            snprintf(want, sizeof want, "%.1f", summary_value(dir, gaits[i], "design_saving"));
+            assert_string_equal(got, want);
+        }
+    free(dom);
+}
+
 /* Each gait's animation: a GIF89a of the configured size with cycles x 25 x T_opt frames
  * (rounded), each shown 4/100 s (real time at 25 frames/s); the start scenario's with one
  * frame per row of its frame file, also at 25 frames/s. */
@@ -526,6 +643,8 @@ int main(int argc, char **argv)
     mkdir(GD_TEST_DIR, 0777);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_builtin_page_loads_in_chromium),
+        cmocka_unit_test(test_headline_leads_the_page),
+        cmocka_unit_test(test_design_section),
         cmocka_unit_test(test_gifs_valid),
         cmocka_unit_test(test_failed_gait_marked),
         cmocka_unit_test(test_without_gnuplot),
