@@ -87,7 +87,7 @@ void dsg_print_answers(FILE *out, const dsg_config *cfg, const dsg_row *rows, in
     fprintf(out, "%-*s %-7s %9s %9s %7s %9s %7s %9s %8s %7s %8s %9s %-15s %s\n", w, "gait", "type",
             "omega_lin", "omega_ql", "shift", "omega_nl", "shift", "omega_opt", "effort", "at_lin",
             "T_track", "err/alpha", "tracked loop", "status");
-    fprintf(out, "%-*s %-7s %9s %9s %7s %9s %7s %9s %8s %7s %8s %9s %-15s\n", w, "", "", "rad/s",
+    fprintf(out, "%-*s %-7s %9s %9s %7s %9s %7s %9s %8s %7s %8s %9s %s\n", w, "", "", "rad/s",
             "rad/s", "%", "rad/s", "%", "rad/s", "N m RMS", "+%", "s", "% RMS", "|multiplier|");
     char text[sizeof rows->track_status + 8];
     for (int i = 0; i < n_rows; i++) {

@@ -62,8 +62,8 @@ typedef struct {
 
 /* The failures whose hint needs no number. */
 static const status_hint fixed_hints[] = {
-    {"ocp:time_budget", "the solve ran past ocp.time_budget (stage: optimum): raise it; or 0 "
-                        "for no limit"},
+    {"ocp:time_budget", "the solve ran past ocp.time_budget (stage: optimum): raise it (s of "
+                        "solving per gait)"},
     {"ocp:stopped", "the run was interrupted: run it again"},
     {"ocp:setup_failed", "the optimiser could not be set up (stage: optimum): out of memory; "
                          "or ocp.intervals too large"},

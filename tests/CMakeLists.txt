@@ -29,6 +29,10 @@ add_test(NAME design_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/design_conf
                                $<TARGET_FILE:gaitdesign>)
 gd_test(test_floquet)
 gd_test(test_reference)
+gd_test(test_readme)
+add_test(NAME readme_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.sh $<TARGET_FILE:gaitdesign>
+                                ${PROJECT_SOURCE_DIR})
+target_compile_definitions(test_readme PRIVATE GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Every seed and every input the fuzzer ever crashed on loads or fails cleanly.
 gd_test(test_corpus)
