@@ -16,7 +16,7 @@
 #include "dyn_sim.h"
 #include "ocp_solve.h"
 
-enum { DSG_NAME_MAX = 128, DSG_MAX_SMOOTHING = 8 };
+enum { DSG_NAME_MAX = 128, DSG_MAX_SMOOTHING = 8, DSG_SWEPT_MAX = 16 };
 
 /* Co-design of a gait (SPEC 9.1): the demanded period and the robot parameters the optimiser
  * chooses; `shared` when they come from the library's design (solved before the gaits). */
@@ -47,7 +47,10 @@ typedef struct {
     int sweep_total;          /* gaits the entry expands to (1 when not swept) */
     char sweep_key[16];       /* the fastest-varying swept key, "" when not swept */
     double sweep_value;       /* its value for this gait */
-    dsg_design design;        /* co-design; design.active 0 without */
+    int n_swept;              /* every swept key, slowest-varying first (the last: sweep_key) */
+    char swept_key[DSG_SWEPT_MAX][16];
+    double swept_value[DSG_SWEPT_MAX];
+    dsg_design design; /* co-design; design.active 0 without */
 } dsg_gait;
 
 /* Gains of the entrainment controller (SPEC 5.2); NaN: the controller's default. */
@@ -106,6 +109,9 @@ int dsg_config_load_file(const char *path, dsg_config *cfg, char *err, size_t er
 /* Same from a string in memory (the built-in library); `source` names it in messages. */
 int dsg_config_load_data(const char *yaml, size_t len, const char *source, dsg_config *cfg,
                          char *err, size_t errlen);
+
+/* The unit of a sweepable key as an axis writes it ("N", "rad"; "" for none). */
+const char *dsg_config_key_unit(const char *key);
 
 /* Releases what a successful load allocated. */
 void dsg_config_free(dsg_config *cfg);

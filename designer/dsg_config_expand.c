@@ -28,6 +28,7 @@ const dsg_cfg_sweep_key dsg_cfg_sweep_keys[] = {
 const int dsg_cfg_n_sweep_keys = sizeof dsg_cfg_sweep_keys / sizeof dsg_cfg_sweep_keys[0];
 _Static_assert(sizeof dsg_cfg_sweep_keys / sizeof dsg_cfg_sweep_keys[0] <= DSG_CFG_SWEEP_MAX,
                "raise DSG_CFG_SWEEP_MAX");
+_Static_assert((int)DSG_SWEPT_MAX >= (int)DSG_CFG_SWEEP_MAX, "raise DSG_SWEPT_MAX");
 
 /* The value of sweepable key k in v (its slot), read and written. */
 static double value_of(const dsg_cfg_values *v, int k)
@@ -40,6 +41,27 @@ static double value_of(const dsg_cfg_values *v, int k)
 static void set_value(dsg_cfg_values *v, int k, double x)
 {
     memcpy((char *)v + dsg_cfg_sweep_keys[k].slot, &x, sizeof x);
+}
+
+const char *dsg_config_key_unit(const char *key)
+{
+    static const struct {
+        const char *key, *unit;
+    } units[] = {{"alpha", "rad"},
+                 {"F_w", "N"},
+                 {"gamma", "N/m"},
+                 {"u_max", "N m"},
+                 {"leg_mass", "kg"},
+                 {"leg_length", "m"},
+                 {"leg_stiffness", "N m/rad"},
+                 {"hip_stiffness", "N m/rad"},
+                 {"damping", "1/s"},
+                 {"walking_gamma", "N/m"},
+                 {"design_period", "s"}};
+    for (size_t i = 0; i < sizeof units / sizeof units[0]; i++)
+        if (strcmp(units[i].key, key) == 0)
+            return units[i].unit;
+    return "";
 }
 
 int dsg_cfg_sweep_key_find(const char *key)
@@ -77,6 +99,9 @@ typedef struct {
     int sweep_total;
     int last_key; /* fastest-varying swept key, -1 when not swept */
     double sweep_value;
+    int n_swept;                       /* the swept keys, slowest-varying first */
+    int swept_k[DSG_CFG_SWEEP_MAX];    /* their index in dsg_cfg_sweep_keys */
+    double swept_v[DSG_CFG_SWEEP_MAX]; /* this gait's values of them */
 } expanded;
 
 typedef struct {
@@ -263,6 +288,11 @@ static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi,
         }
         if (nk)
             e.sweep_value = val_of[keys[nk - 1]];
+        e.n_swept = nk;
+        for (int kk = 0; kk < nk; kk++) {
+            e.swept_k[kk] = keys[kk];
+            e.swept_v[kk] = val_of[keys[kk]];
+        }
         size_t off = 0;
         for (int kk = 0; kk < nk; kk++) {
             char val[32];
@@ -378,6 +408,12 @@ static int resolve_gait(const dsg_cfg_ctx *c, const raw_gait *g, const expanded 
     if (e->last_key >= 0) {
         snprintf(out->sweep_key, sizeof out->sweep_key, "%s", dsg_cfg_sweep_keys[e->last_key].key);
         out->sweep_value = e->sweep_value;
+    }
+    out->n_swept = e->n_swept;
+    for (int kk = 0; kk < e->n_swept; kk++) {
+        snprintf(out->swept_key[kk], sizeof out->swept_key[kk], "%s",
+                 dsg_cfg_sweep_keys[e->swept_k[kk]].key);
+        out->swept_value[kk] = e->swept_v[kk];
     }
     if (gait_model(c, e, cfg, out))
         return -1;

@@ -55,11 +55,13 @@ static void plot_track(dsg_gp_script *s, const char *png, const char *csv, const
     dsg_gp_quoted(f, csv);
     fprintf(f,
             " using 1:3 with linespoints lw 2 title 'cycle period'\n"
-            "set xlabel 'cycle'\nset ylabel 'RMS |q - q_ref| (rad)'\nset logscale y\n"
+            "set xlabel 'cycle (count)'\nset ylabel 'RMS |q - q_ref| (rad)'\nset logscale y\n"
+            "set format y '%%g'\n"
             "plot %.10g with lines dt 2 lw 1 title '2%% of alpha', ",
             0.02 * r->alpha);
     dsg_gp_quoted(f, csv);
     fputs(" using 1:4 with linespoints lw 2 title 'tracking error'\nunset logscale y\n"
+          "set format y '% h'\n"
           "unset multiplot\n",
           f);
 }

@@ -5,6 +5,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "dsg_answer.h"
 #include "dsg_gnuplot.h"
 #include "dsg_io.h"
 #include "dsg_outputs.h"
@@ -31,6 +32,20 @@ static void figure_title(FILE *f, const char *title, int stride, int n)
         snprintf(t, sizeof t, "%s", title);
     dsg_gp_quoted(f, t);
     fputc('\n', f);
+}
+
+/* The colour of gait i in every figure: one per walking gait and its equal-area partners
+ * (the gaits whose match_area names it), then one per other gait; the palette (script_
+ * terminals) repeats after eight. */
+static int pair_colour(const dsg_config *cfg, int i)
+{
+    int head = cfg->gaits[i].match[0] ? dsg_gait_named(cfg, cfg->gaits[i].match) : i;
+    if (head < 0)
+        head = i;
+    int colour = 1;
+    for (int j = 0; j < head; j++)
+        colour += !cfg->gaits[j].match[0] || dsg_gait_named(cfg, cfg->gaits[j].match) < 0;
+    return colour;
 }
 
 /* A gait whose images are drawn: solved, with its cycle file (a failed solve has none). */
@@ -93,7 +108,8 @@ static int write_frequencies(const char *dir, const dsg_config *cfg, const dsg_r
     return dsg_afile_commit(&af, err, errlen);
 }
 
-/* Sweep data: the frequencies against the fastest-varying swept value, per entry. */
+/* Sweep data: every swept key (slowest-varying first), then the frequencies and the effort,
+ * one row per gait of the entry. */
 static int write_sweep(const char *dir, const dsg_config *cfg, const dsg_row *rows, int first,
                        int last, char *err, size_t errlen)
 {
@@ -102,17 +118,18 @@ static int write_sweep(const char *dir, const dsg_config *cfg, const dsg_row *ro
     dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, file, err, errlen))
         return -1;
-    fprintf(af.f, "%s,omega_lin,omega_ql,omega_nl,omega_opt,effort_rms\n",
-            cfg->gaits[first].sweep_key);
+    const dsg_gait *head = &cfg->gaits[first];
+    for (int k = 0; k < head->n_swept; k++)
+        fprintf(af.f, "%s,", head->swept_key[k]);
+    fputs("omega_lin,omega_ql,omega_nl,omega_opt,effort_rms\n", af.f);
     for (int i = first; i <= last; i++) {
         const dsg_row *r = &rows[i];
-        const double v[] = {cfg->gaits[i].sweep_value,
-                            r->omega_lin,
-                            r->omega_ql,
-                            r->omega_nl,
-                            r->omega_opt,
-                            r->effort_rms};
-        for (int k = 0; k < 6; k++) {
+        for (int k = 0; k < cfg->gaits[i].n_swept; k++) {
+            dsg_put_num(af.f, cfg->gaits[i].swept_value[k]);
+            fputc(',', af.f);
+        }
+        const double v[] = {r->omega_lin, r->omega_ql, r->omega_nl, r->omega_opt, r->effort_rms};
+        for (int k = 0; k < 5; k++) {
             if (k)
                 fputc(',', af.f);
             dsg_put_num(af.f, v[k]);
@@ -198,7 +215,7 @@ static void script_figure1(dsg_gp_script *l, const dsg_config *cfg, const dsg_ro
             snprintf(csv, sizeof csv, "%s.csv", cfg->gaits[i].name);
             fputs(first ? "" : ", \\\n     ", f);
             dsg_gp_quoted(f, csv);
-            fprintf(f, " using 1:2 with lines lw 2 dt %d title ",
+            fprintf(f, " using 1:2 with lines lw 2 lc %d dt %d title ", pair_colour(cfg, i),
                     cfg->gaits[i].contact.type == DYN_GAIT_JOGGING ? 2 : 1);
             dsg_gp_quoted(f, cfg->gaits[i].name);
             first = 0;
@@ -220,19 +237,18 @@ static void script_figure1(dsg_gp_script *l, const dsg_config *cfg, const dsg_ro
     figure_title(f, "Normal contact force of the exact model (equal areas per colour)", stride,
                  n_contact);
     fputs("set xlabel 'q (rad)'\nset ylabel 'phi (N)'\nset key outside right\nplot ", f);
-    int first = 1, colour = 0;
+    int first = 1;
     for (int i = 0; i < cfg->n_gaits; i++) {
         const dsg_gait *g = &cfg->gaits[i];
         if (g->contact.type != DYN_GAIT_WALKING || group++ % stride != 0)
             continue;
-        colour++;
         for (int j = 0; j < cfg->n_gaits; j++) {
             const dsg_gait *h = &cfg->gaits[j];
             if (j != i && strcmp(h->match, g->name) != 0)
                 continue;
             fputs(first ? "" : ", \\\n     ", f);
             fprintf(f, "'contact_forces.csv' using 1:%d with lines lw 2 lc %d dt %d title ", j + 2,
-                    colour, j == i ? 1 : 2);
+                    pair_colour(cfg, i), j == i ? 1 : 2);
             dsg_gp_quoted(f, h->name);
             first = 0;
         }
@@ -243,7 +259,8 @@ static void script_figure1(dsg_gp_script *l, const dsg_config *cfg, const dsg_ro
         if (h->contact.type != DYN_GAIT_JOGGING || h->match[0] || group++ % stride != 0)
             continue;
         fputs(first ? "" : ", \\\n     ", f);
-        fprintf(f, "'contact_forces.csv' using 1:%d with lines lw 2 dt 3 title ", j + 2);
+        fprintf(f, "'contact_forces.csv' using 1:%d with lines lw 2 lc %d dt 3 title ", j + 2,
+                pair_colour(cfg, j));
         dsg_gp_quoted(f, h->name);
         first = 0;
     }
@@ -251,12 +268,12 @@ static void script_figure1(dsg_gp_script *l, const dsg_config *cfg, const dsg_ro
         fputs("0 notitle", f);
     fputs("\nunset title\n", f);
 
-    /* 1(c): grouped bars, on a range that shows the differences. */
+    /* 1(c): grouped bars from zero, so that a bar's height is its frequency (a range cut
+     * to the differences made a 6 % shift look like 75 %). */
     double lo, hi;
     frequency_range(cfg, rows, &lo, &hi);
     if (!isfinite(lo))
         return;
-    double pad = 0.15 * (hi - lo) + 1e-3 * hi;
     fputs("\n# Figure 1(c): the four natural frequencies of each gait\n", f);
     dsg_gp_output(l, "fig1c_frequencies.png");
     fprintf(f,
@@ -264,8 +281,8 @@ static void script_figure1(dsg_gp_script *l, const dsg_config *cfg, const dsg_ro
             "set style data histograms\nset style histogram clustered gap 1\n"
             "set style fill solid 0.8 border -1\nset boxwidth 0.9\n"
             "set xtics rotate by -30\nset xlabel ''\nset ylabel 'omega (rad/s)'\n"
-            "set yrange [%.6g:%.6g]\nset key outside right\nplot ",
-            lo - pad, hi + pad);
+            "set yrange [0:%.6g]\nset key outside right\nplot ",
+            1.08 * hi);
     /* Only the frequencies some gait has (gnuplot rejects an all-NaN histogram column). */
     static const char *const names[4] = {"omega_lin", "omega_ql", "omega_nl", "omega_opt"};
     int first_col = 1;
@@ -313,28 +330,82 @@ static void script_gait(dsg_gp_script *l, const dsg_row *r)
             script_image(l, r, k);
 }
 
-static void script_sweep(dsg_gp_script *l, const dsg_gait *g)
+/* An axis label for a swept key: its name and unit. */
+static void key_label(FILE *f, const char *key)
+{
+    char t[64];
+    const char *unit = dsg_config_key_unit(key);
+    snprintf(t, sizeof t, unit[0] ? "%s (%s)" : "%s", key, unit);
+    dsg_gp_quoted(f, t);
+}
+
+/* The frequencies of a sweep against its fastest-varying key (the last of its columns),
+ * one colour per value of the other swept keys (rows of one value are consecutive: the
+ * rows of another value are NaN in its curve, which breaks the line, never joins it). */
+static void script_sweep(dsg_gp_script *l, const dsg_config *cfg, int head)
 {
     FILE *f = l->f;
+    const dsg_gait *g = &cfg->gaits[head];
+    int nk = g->n_swept, x = nk; /* x: the column of the fastest key */
     char png[DSG_NAME_MAX + 32], csv[DSG_NAME_MAX + 32];
     snprintf(png, sizeof png, "sweep_%s.png", g->base);
     snprintf(csv, sizeof csv, "sweep_%s.csv", g->base);
-    fprintf(f, "\n# sweep %s: the frequencies against %s\n", g->base, g->sweep_key);
+    fprintf(f, "\n# sweep %s: the frequencies against %s, a colour per value of the others\n",
+            g->base, g->sweep_key);
     dsg_gp_output(l, png);
     fputs("set title ", f);
     dsg_gp_quoted(f, g->base);
     fputs("\nset xlabel ", f);
-    dsg_gp_quoted(f, g->sweep_key);
+    key_label(f, g->sweep_key);
     fputs("\nset ylabel 'omega (rad/s)'\nset key outside right\nplot ", f);
-    dsg_gp_quoted(f, csv);
-    fputs(" using 1:2 with linespoints lw 2 title 'omega_lin', '' using 1:3 with linespoints "
-          "lw 2 title 'omega_ql', \\\n     '' using 1:4 with linespoints lw 2 title "
-          "'omega_nl', '' using 1:5 with linespoints lw 2 title 'omega_opt'\nunset title\n",
-          f);
+    static const char *const freq[4] = {"omega_lin", "omega_ql", "omega_nl", "omega_opt"};
+    static const int dash[4] = {3, 2, 4, 1};
+    int n = g->sweep_total, per = 1, first = 1;
+    /* Rows per value of the other keys: the run of the fastest key. */
+    while (per < n && nk > 1) {
+        const dsg_gait *a = &cfg->gaits[head], *b = &cfg->gaits[head + per];
+        int same = 1;
+        for (int k = 0; k < nk - 1; k++)
+            same &= a->swept_value[k] == b->swept_value[k];
+        if (!same)
+            break;
+        per++;
+    }
+    if (nk <= 1)
+        per = n;
+    int blocks = n / per, stride = figure_stride(4 * blocks);
+    for (int b = 0; b < blocks; b += stride) {
+        const dsg_gait *a = &cfg->gaits[head + b * per];
+        char sel[512] = "", who[256] = "";
+        size_t ns = 0, nw = 0;
+        for (int k = 0; k < nk - 1; k++) {
+            ns += (size_t)snprintf(sel + ns, sizeof sel - ns, "$%d == %.17g && ", k + 1,
+                                   a->swept_value[k]);
+            nw += (size_t)snprintf(who + nw, sizeof who - nw, ", %s %g", a->swept_key[k],
+                                   a->swept_value[k]);
+            if (ns >= sizeof sel || nw >= sizeof who)
+                break;
+        }
+        for (int q = 0; q < 4; q++) {
+            fputs(first ? "" : ", \\\n     ", f);
+            dsg_gp_quoted(f, csv);
+            if (nk > 1)
+                fprintf(f, " using (%s1 ? $%d : NaN):%d with linespoints lw 2 lc %d dt %d title ",
+                        sel, x, x + 1 + q, b / stride + 1, dash[q]);
+            else
+                fprintf(f, " using %d:%d with linespoints lw 2 lc %d title ", x, x + 1 + q, q + 1);
+            char t[320];
+            snprintf(t, sizeof t, "%s%s", freq[q], who);
+            dsg_gp_quoted(f, t);
+            first = 0;
+        }
+    }
+    fputs("\nunset title\n", f);
 }
 
 /* All gaits' resonance curves on one page, each normalised by its own optimum. */
-static void script_resonance_library(dsg_gp_script *l, const dsg_row *rows, const int *done, int n)
+static void script_resonance_library(dsg_gp_script *l, const dsg_config *cfg, const dsg_row *rows,
+                                     const int *done, int n)
 {
     FILE *f = l->f;
     int k = dsg_output_index("_resonance.csv"), first = 1, n_curves = 0;
@@ -351,29 +422,36 @@ static void script_resonance_library(dsg_gp_script *l, const dsg_row *rows, cons
             dsg_gp_output(l, "resonance.png");
             figure_title(f, "Minimum effort at a fixed period, normalised by the optimum", stride,
                          n_curves);
-            fputs("set xlabel 'omega / omega_opt'\nset ylabel 'effort / effort_rms'\n"
-                  "set logscale y\nset key outside right\nplot ",
+            fputs("set xlabel 'omega / omega_opt (ratio)'\nset ylabel 'effort / effort_rms "
+                  "(ratio)'\nset logscale y\nset format y '%g'\nset key outside right\nplot ",
                   f);
         }
         char csv[DSG_NAME_MAX + 64];
         dsg_output_file(csv, sizeof csv, rows[i].gait, k);
         fputs(first ? "" : ", \\\n     ", f);
         dsg_gp_quoted(f, csv);
-        fprintf(f, " using ($1/%.10g):($3/%.10g) with lines lw 2 dt %d title ", rows[i].omega_opt,
-                rows[i].effort_rms, strcmp(rows[i].type, "jogging") == 0 ? 2 : 1);
+        fprintf(f, " using ($1/%.10g):($3/%.10g) with lines lw 2 lc %d dt %d title ",
+                rows[i].omega_opt, rows[i].effort_rms, pair_colour(cfg, i),
+                strcmp(rows[i].type, "jogging") == 0 ? 2 : 1);
         dsg_gp_quoted(f, rows[i].gait);
         first = 0;
     }
     if (!first)
-        fputs("\nunset title\nunset logscale y\n", f);
+        fputs("\nunset title\nunset logscale y\nset format y '% h'\n", f);
 }
 
 /* The terminals and defaults every drawing starts from. */
 static void script_terminals(FILE *f)
 {
+    /* Okabe and Ito's colour-blind-safe palette, without its yellow (unreadable on white). */
     fputs("png_terminal = \"set terminal pngcairo size 1000,650 noenhanced font 'sans,11'\"\n"
           "defaults = \"set datafile separator ','; set grid; set style data lines\"\n"
-          "@png_terminal\n@defaults\n",
+          "@png_terminal\n@defaults\n"
+          "set linetype 1 lc rgb '#0072B2'\nset linetype 2 lc rgb '#D55E00'\n"
+          "set linetype 3 lc rgb '#009E73'\nset linetype 4 lc rgb '#CC79A7'\n"
+          "set linetype 5 lc rgb '#E69F00'\nset linetype 6 lc rgb '#56B4E9'\n"
+          "set linetype 7 lc rgb '#000000'\nset linetype 8 lc rgb '#999999'\n"
+          "set linetype cycle 8\n",
           f);
 }
 
@@ -384,8 +462,8 @@ static void script_library(dsg_gp_script *l, const dsg_config *cfg, const dsg_ro
     script_figure1(l, cfg, rows, done);
     for (int i = 0; i < cfg->n_gaits; i++)
         if (cfg->gaits[i].sweep_total > 1 && cfg->gaits[i].sweep_index == 0)
-            script_sweep(l, &cfg->gaits[i]);
-    script_resonance_library(l, rows, done, cfg->n_gaits);
+            script_sweep(l, cfg, i);
+    script_resonance_library(l, cfg, rows, done, cfg->n_gaits);
 }
 
 int dsg_plot_begin(dsg_plotter *p, const char *dir, const dsg_config *cfg)

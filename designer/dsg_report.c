@@ -453,8 +453,9 @@ int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows
         char png[DSG_NAME_MAX + 32], csv[DSG_NAME_MAX + 32], cap[2 * DSG_NAME_MAX + 96];
         snprintf(png, sizeof png, "sweep_%s.png", g->base);
         snprintf(csv, sizeof csv, "sweep_%s.csv", g->base);
-        snprintf(cap, sizeof cap, "sweep %s: the four frequencies against %s (%d gaits)", g->base,
-                 g->sweep_key, g->sweep_total);
+        snprintf(cap, sizeof cap, "sweep %s: the four frequencies against %s (%d gaits%s)", g->base,
+                 g->sweep_key, g->sweep_total,
+                 g->n_swept > 1 ? "; a colour per value of the other swept keys" : "");
         fputs("<h3>", f);
         esc(f, g->base);
         fputs("</h3>\n", f);

@@ -86,7 +86,7 @@ static int parse_option(int argc, char **argv, int *i, unsigned cmd, cli_args *a
         fprintf(stderr, "gaitdesign: %s needs a value: %s %s\n", name, name, o->arg);
         return -1;
     }
-    const char *v = o->arg ? argv[++*i] : NULL;
+    const char *v = o->arg ? argv[++*i] : ""; /* "" for a flag: never read as a value */
     if (strcmp(name, "--out") == 0) {
         a->out = v;
     } else if (strcmp(name, "--jobs") == 0) {

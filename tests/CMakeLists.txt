@@ -58,6 +58,7 @@ add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_t
 set_tests_properties(reliability PROPERTIES LABELS faults)
 add_test(NAME failure_paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failure_test.sh $<TARGET_FILE:gaitdesign>)
 add_test(NAME failure_hints COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hint_test.sh $<TARGET_FILE:gaitdesign>)
+add_test(NAME plots_honest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.sh $<TARGET_FILE:gaitdesign>)
 
 # Shards and their merge (SPEC 9.6) against one run of the same library.
 add_test(NAME shards_merge COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shard_test.sh $<TARGET_FILE:gaitdesign>

@@ -33,8 +33,9 @@ for c in run analyze merge; do
   check "$c --help lists each of its options with its default (missing:$missing)" \
     $([ -z "$missing" ] && echo 0 || echo 1)
 done
-grep -q "default: the number of CPUs ($(nproc) here)" "$tmp/run.txt"
-check "--jobs defaults to the number of CPUs ($(nproc))" $?
+cpus=$(nproc)
+grep -q "default: the number of CPUs ($cpus here)" "$tmp/run.txt"
+check "--jobs defaults to the number of CPUs ($cpus)" $?
 "$gd" help bogus >/dev/null 2>"$tmp/hb.err"
 check "help of an unknown command exits 2" $([ $? = 2 ] && echo 0 || echo 1)
 

@@ -68,4 +68,13 @@ check "an unsettled omega_nl (nl_spread $spread > 0.01) with a good optimum: exi
   $([ $rc = 0 ] && [ "$(col unsettled/summary.csv status)" = ok ] && awk -v s="$spread" 'BEGIN { exit !(s > 0.01) }' && echo 0 || echo 1)
 grep -qF "omega_nl unsettled: its cycles spread $pct % (nl_spread; limit 1 %)" <<<"$warn" && grep -qF "walk: warning: $warn" unsettled.out
 check "it is a warning in the warnings column and under the table" $?
+# A gait name longer than the old 22-character column: both printed tables stay aligned
+# (every line's status starts where its header's does).
+long=walk_with_a_name_of_thirty_two_c
+printf "library: long\n${light}ocp: { period_min: 0.3, period_max: 0.5 }\ngaits:\n  - { name: $long, type: walking, alpha: 0.4, F_w: 100 }\n  - { name: w, type: free, alpha: 0.4 }\n" >long.yaml
+"$gd" run long.yaml --out long --quiet >long.out 2>&1
+aligned=$(awk '/^gait / { at = index($0, "status"); n++; next }
+  at && /^(walk_with_a_name_of_thirty_two_c|w) +(walking|free) / { if (substr($0, at, 2) != "oc" && substr($0, at, 2) != "ok") bad++ }
+  /^$/ { at = 0 } END { print (n == 2 && bad == 0) ? "yes" : "no" }' long.out)
+check "a 32-character gait name keeps both printed tables aligned" $([ "$aligned" = yes ] && echo 0 || echo 1)
 finish hints
