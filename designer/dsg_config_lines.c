@@ -246,6 +246,10 @@ void dsg_cfg_cyaml_message(const dsg_cfg_ctx *c, const dsg_cfg_cyaml_log *b, cya
                  b->trace[i]);
     }
     const char *reason = b->first[0] ? b->first : cyaml_strerror(e);
+    /* A list of the wrong length is the list's fault, not its last entry's. */
+    size_t pl = strlen(path);
+    if ((strstr(reason, "entries") || strstr(reason, "Sequence")) && pl && path[pl - 1] == ']')
+        *strrchr(path, '[') = '\0';
     /* An unexpected or missing key names itself: append it to the path. */
     const char *colon = strrchr(reason, ':');
     char key[96] = "";

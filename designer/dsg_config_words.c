@@ -154,6 +154,13 @@ void dsg_cfg_in_words(const dsg_cfg_ctx *c, const char *map_path, const char *ke
         snprintf(out, len, "'%s' is not a whole number", value);
     else if (strstr(reason, "Missing required"))
         snprintf(out, len, "missing: this place needs `%s`", key);
+    else if (sscanf(reason, "STRING length > %u", &b) == 1)
+        snprintf(out, len, "is too long: at most %u characters", b);
+    else if (sscanf(reason, "STRING length < %u", &b) == 1)
+        snprintf(out, len, "is too short: at least %u character%s", b, b == 1 ? "" : "s");
+    else if (strncmp(reason, "libyaml: ", 9) == 0)
+        snprintf(out, len, "the YAML does not parse here: %s (a bracket or quote left open?)",
+                 reason + 9);
     else if (sscanf(reason, "Insufficient entries (%u of %u min)", &a, &b) == 2)
         snprintf(out, len, "has %u entries; it needs at least %u", a, b);
     else if (sscanf(reason, "Excessive entries (%u max)", &b) == 1)

@@ -413,6 +413,12 @@ static void test_parser_errors_in_our_words(void **state)
          "gaits[0].alpha", 3, "'wide' is not a number"},
         {"library: x\ngaits:\n  - { name: w, type: walking, F_w: 100 }\n", "gaits[0].alpha", 3,
          "missing: this place needs `alpha`"},
+        /* lists of the wrong length name the list */
+        {"library: x\nmodel: { J: [1, 2] }\ngaits:\n  - { name: w, type: free, alpha: 0.4 }\n",
+         "model.J", 2, "has 2 entries; it needs at least 4"},
+        {"library: x\ngaits: []\n", "gaits", 2, "has 0 entries; it needs at least 1"},
+        {"library: x\ngaits:\n  - { name: \"\", type: free, alpha: 0.4 }\n", "gaits[0].name", 3,
+         "is too short: at least 1 character"},
     };
     expect_said(cases, sizeof cases / sizeof cases[0]);
 }
