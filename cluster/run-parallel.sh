@@ -17,6 +17,8 @@ n=$3
 jobs=${4:-0}
 shift $(($# < 4 ? 3 : 4))
 gd=${GAITDESIGN:-gaitdesign}
+# One gait at a time per shard (--jobs defaults to every CPU): parallel runs the shards side
+# by side.
 seq 0 $((n - 1)) | parallel --will-cite --halt never -j "$jobs" "$@" \
-  "$gd" run "$config" --out "$out" --shard {}/"$n" --quiet
+  "$gd" run "$config" --out "$out" --shard {}/"$n" --jobs 1 --quiet
 exec "$gd" merge "$out"
