@@ -99,7 +99,8 @@ typedef struct {
     char *text; /* the config exactly as read (NUL-terminated), for DIR/config.yaml */
     size_t text_len;
     const volatile sig_atomic_t *stop; /* the run's stop flag (set by main, not the file) */
-    FILE *progress; /* a long solve says so here every 5 s (set by main; NULL: quiet) */
+    FILE *progress;                    /* a long solve says so here (set by main; NULL: quiet) */
+    double progress_ms;                /* every so many ms of one solve (main: 5000) */
     dsg_shared_design shared_design;
 } dsg_config;
 

@@ -37,10 +37,10 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
     gait_cfg.ocp.deadline_ms =
         cfg_in->ocp.time_budget > 0.0 ? ocp_clock_ms() + 1e3 * cfg_in->ocp.time_budget : 0.0;
     solve_news news = {.f = cfg_in->progress, .gait = cfg_in->gaits[gi].name};
-    if (news.f) {
+    if (news.f && cfg_in->progress_ms > 0.0) {
         gait_cfg.ocp.progress = say_still_solving;
         gait_cfg.ocp.progress_ctx = &news;
-        gait_cfg.ocp.progress_ms = 5000.0;
+        gait_cfg.ocp.progress_ms = cfg_in->progress_ms;
     }
     const int gi_config = gi; /* gi of cfg_in: a design's view calls its gait 0 */
     if (strcmp(row->status, "ok") != 0) {

@@ -341,6 +341,7 @@ int main(int argc, char **argv)
     have_hard_stop = timer_create(CLOCK_MONOTONIC, &ev, &hard_stop) == 0;
     cfg.stop = &interrupted;
     cfg.progress = a.quiet ? NULL : stderr;
+    cfg.progress_ms = 5000.0;
 
     /* analyze streams its rows (dsg_analyze_library); a run keeps them. */
     int analyze = strcmp(a.command, "analyze") == 0;

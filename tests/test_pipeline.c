@@ -219,10 +219,70 @@ static void test_weak_spring_gait(void **state)
     dsg_config_free(&cfg);
 }
 
+/* A long solve says so: with an interval shorter than an iteration every line names the
+ * gait, the stage (1 of 2), an iteration counting up and the seconds; with one longer than
+ * the solve there is none. */
+static int count_progress(const char *yaml, double every_ms, int *ordered)
+{
+    dsg_config cfg;
+    char err[512], dir[] = "/tmp/gd-test-progress-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    assert_int_equal(dsg_config_load_data(yaml, strlen(yaml), "progress", &cfg, err, sizeof err),
+                     0);
+    FILE *log = tmpfile();
+    assert_non_null(log);
+    cfg.progress = log;
+    cfg.progress_ms = every_ms;
+    dsg_row r;
+    assert_int_equal(dsg_analyze_gait(&cfg, 0, &r), 0);
+    assert_int_equal(dsg_run_gait(&cfg, 0, dir, NULL, &r, NULL), 0);
+    rewind(log);
+    char line[256];
+    int n = 0, last_stage = 0, last_it = -1;
+    *ordered = 1;
+    while (fgets(line, sizeof line, log)) {
+        int stage, of, it;
+        double s;
+        if (sscanf(line, "  free: still solving: optimum, stage %d of %d, iteration %d, %lf s",
+                   &stage, &of, &it, &s) != 4) {
+            printf("not a progress line: %s", line);
+            *ordered = 0;
+            continue;
+        }
+        if (of != 2 || stage < last_stage || (stage == last_stage && it <= last_it) || s < 0)
+            *ordered = 0;
+        last_stage = stage;
+        last_it = it;
+        n++;
+    }
+    fclose(log);
+    dsg_config_free(&cfg);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+    return n;
+}
+
+static void test_long_solve_says_so(void **state)
+{
+    (void)state;
+    static const char yaml[] = "library: progress\n"
+                               "analysis: { resonance: { points: 0 }, floquet: false }\n"
+                               "animation: { cycles: 0 }\n"
+                               "ocp: { coarse_intervals: 0 }\n"
+                               "gaits:\n  - { name: free, type: free, alpha: 0.4 }\n";
+    int ordered;
+    int often = count_progress(yaml, 1e-6, &ordered);
+    printf("progress lines: %d at every iteration, in order: %s\n", often, ordered ? "yes" : "no");
+    assert_true(often >= 2);
+    assert_true(ordered);
+    assert_int_equal(count_progress(yaml, 1e9, &ordered), 0);
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_builtin_targets),
-                                       cmocka_unit_test(test_integrators_agree),
-                                       cmocka_unit_test(test_weak_spring_gait)};
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_builtin_targets), cmocka_unit_test(test_integrators_agree),
+        cmocka_unit_test(test_weak_spring_gait), cmocka_unit_test(test_long_solve_says_so)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
