@@ -23,7 +23,7 @@ add_custom_target(
   COMMENT "Recording the git commit")
 
 gd_room(gd_dsg_config config config/dsg_config.c config/dsg_config_schema.c
-        config/dsg_config_lines.c config/dsg_config_keys.c config/dsg_config_check.c config/dsg_config_expand.c
+        config/dsg_config_lines.c config/dsg_config_words.c config/dsg_config_keys.c config/dsg_config_check.c config/dsg_config_expand.c
         config/dsg_config_design.c ${CMAKE_CURRENT_BINARY_DIR}/builtin_paper.c)
 target_link_libraries(gd_dsg_config PUBLIC gd_ocp gd_dynamics PkgConfig::CYAML PkgConfig::LIBYAML)
 
@@ -37,7 +37,7 @@ target_link_libraries(gd_dsg_plots PUBLIC gd_dsg_config)
 
 gd_room(gd_dsg_gait gait gait/dsg_summary.c gait/dsg_freq.c gait/dsg_optimise.c
         gait/dsg_design.c gait/dsg_track.c gait/dsg_reference.c gait/dsg_resonance.c
-        gait/dsg_floquet.c)
+        gait/dsg_floquet.c gait/dsg_hint.c gait/dsg_answer.c)
 target_link_libraries(gd_dsg_gait PUBLIC gd_dsg_store gd_runtime)
 
 gd_room(gd_dsg_outputs outputs outputs/dsg_outputs.c outputs/dsg_out_cycle.c
@@ -56,5 +56,7 @@ add_library(gd_designer INTERFACE)
 target_link_libraries(gd_designer INTERFACE gd_dsg_library)
 
 # The binary stays at build/designer/gaitdesign, where the README and the scripts call it.
-add_executable(gaitdesign cli/main.c)
+add_executable(gaitdesign cli/main.c cli/dsg_cli.c)
 target_link_libraries(gaitdesign PRIVATE gd_designer)
+install(TARGETS gaitdesign RUNTIME DESTINATION bin)
+install(FILES ${PROJECT_SOURCE_DIR}/man/gaitdesign.1 DESTINATION share/man/man1)

@@ -15,6 +15,8 @@ endfunction()
 gd_test(test_dynamics)
 gd_test(test_config)
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gaitdesign>)
+add_test(NAME cli_help COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/help_test.sh $<TARGET_FILE:gaitdesign>
+                          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 gd_test(test_ocp)
 gd_test(test_sim)
 gd_test(test_track)
@@ -37,6 +39,10 @@ target_link_libraries(test_runtime PRIVATE Threads::Threads)
 # loop on its own integrator.
 add_test(NAME runtime_sil COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/runtime_test.sh
                                   $<TARGET_FILE:gaitdesign> ${PROJECT_SOURCE_DIR})
+gd_test(test_readme)
+add_test(NAME readme_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.sh $<TARGET_FILE:gaitdesign>
+                                ${PROJECT_SOURCE_DIR})
+target_compile_definitions(test_readme PRIVATE GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Every seed and every input the fuzzer ever crashed on loads or fails cleanly.
 gd_test(test_corpus)
@@ -68,6 +74,8 @@ set_tests_properties(reliability PROPERTIES LABELS faults)
 add_test(NAME security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh $<TARGET_FILE:gaitdesign>)
 set_tests_properties(security PROPERTIES LABELS faults)
 add_test(NAME failure_paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failure_test.sh $<TARGET_FILE:gaitdesign>)
+add_test(NAME failure_hints COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hint_test.sh $<TARGET_FILE:gaitdesign>)
+add_test(NAME plots_honest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.sh $<TARGET_FILE:gaitdesign>)
 
 # Shards and their merge (SPEC 9.6) against one run of the same library.
 add_test(NAME shards_merge COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shard_test.sh $<TARGET_FILE:gaitdesign>
@@ -96,7 +104,8 @@ endif()
 add_executable(test_report test_report.c)
 target_include_directories(test_report PRIVATE ${CMOCKA_INCLUDE_DIR})
 target_link_libraries(test_report PRIVATE gd_designer ${CMOCKA_LIBRARY})
-target_compile_definitions(test_report PRIVATE GD_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/report_test")
+target_compile_definitions(test_report PRIVATE GD_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/report_test"
+                                               GD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME test_report COMMAND test_report $<TARGET_FILE:gaitdesign>)
 # Label presentation: what it checks is the page and the GIF files (libgd) it shows; the C code
 # behind them runs in the sanitizer pass in cli_contract, test_pipeline and the unit tests.

@@ -3,7 +3,8 @@
 # read from its `rooms` block, hold on the tree:
 #   - a file includes headers of its own room, of rooms before it in its layer's line, and of
 #     lower layers only (designer -> ocp -> dynamics; runtime includes nothing of ours);
-#   - an `_impl.h` header is included from its own folder only (tests included);
+#   - an `_impl.h` header is included from its own folder only (and by the white-box unit
+#     tests under tests/, which may look inside a room);
 #   - no two object files call each other, directly or round a loop (nm of BUILD_DIR's
 #     libraries; tsort finds the loop).
 # Before checking the tree it checks itself: a forbidden edge planted into a copy must fail.
@@ -28,7 +29,7 @@ check() {
               rank[room] = NR * 100 + (++n); lay[room] = NR } }
         END {
             if (NR == 0) { print "README.md has no rooms block under ## Layout"; exit 1 }
-            cmd = "cd " tree " && find dynamics ocp designer runtime -name \"*.[ch]\" 2>/dev/null"
+            cmd = "cd " tree " && find dynamics ocp designer runtime -name \"*.[ch]\" -o -name \"*.cpp\" 2>/dev/null"
             while ((cmd | getline f) > 0) files[f] = 1
             close(cmd)
             for (f in files) { h = f; sub(/.*\//, "", h); dir = f; sub(/\/[^\/]*$/, "", dir)
@@ -48,7 +49,7 @@ check() {
                     if (!(h in where)) continue
                     to = where[h]
                     while (!(to in rank) && to ~ /\//) sub(/\/[^\/]*$/, "", to)
-                    if (h ~ /_impl\.h$/ && to != dir) {
+                    if (h ~ /_impl\.h$/ && to != dir && dir !~ /^tests/) {
                         printf "%s includes %s: a private header of %s\n", f, h, to; bad = 1; continue }
                     if (dir ~ /^tests/) continue
                     if (!(dir in rank)) { printf "%s: folder %s is in no room of the rules\n", f, dir; bad = 1; continue }

@@ -29,6 +29,7 @@ static int load(const char *yaml, size_t len, const char *source, FILE *progress
         .source = source, .ix = &ix, .err = err, .errlen = errlen, .progress = progress};
     dsg_cfg_schema schema;
     dsg_cfg_schema_init(&schema);
+    c.schema = &schema;
     dsg_cfg_cyaml_log logbuf = {0};
     cyaml_config_t ycfg = {.log_fn = dsg_cfg_capture_log,
                            .log_ctx = &logbuf,

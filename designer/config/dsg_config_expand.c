@@ -33,6 +33,9 @@ typedef struct {
     int sweep_total;
     int last_key; /* fastest-varying swept key, -1 when not swept */
     double sweep_value;
+    int n_swept;                       /* the swept keys, slowest-varying first */
+    int swept_k[DSG_CFG_SWEEP_MAX];    /* their index in dsg_cfg_sweep_keys */
+    double swept_v[DSG_CFG_SWEEP_MAX]; /* this gait's values of them */
 } expanded;
 
 typedef struct {
@@ -224,6 +227,11 @@ static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi,
         }
         if (nk)
             e.sweep_value = val_of[keys[nk - 1]];
+        e.n_swept = nk;
+        for (int kk = 0; kk < nk; kk++) {
+            e.swept_k[kk] = keys[kk];
+            e.swept_v[kk] = val_of[keys[kk]];
+        }
         size_t off = 0;
         for (int kk = 0; kk < nk; kk++) {
             char val[32];
@@ -372,6 +380,12 @@ static int resolve_gait(const dsg_cfg_ctx *c, const raw_gait *g, const expanded 
     if (e->last_key >= 0) {
         snprintf(out->sweep_key, sizeof out->sweep_key, "%s", dsg_cfg_sweep_keys[e->last_key].key);
         out->sweep_value = e->sweep_value;
+    }
+    out->n_swept = e->n_swept;
+    for (int kk = 0; kk < e->n_swept; kk++) {
+        snprintf(out->swept_key[kk], sizeof out->swept_key[kk], "%s",
+                 dsg_cfg_sweep_keys[e->swept_k[kk]].key);
+        out->swept_value[kk] = e->swept_v[kk];
     }
     if (gait_model(c, e, cfg, out))
         return -1;

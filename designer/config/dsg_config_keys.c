@@ -28,6 +28,28 @@ const dsg_cfg_sweep_key dsg_cfg_sweep_keys[] = {
 const int dsg_cfg_n_sweep_keys = sizeof dsg_cfg_sweep_keys / sizeof dsg_cfg_sweep_keys[0];
 _Static_assert(sizeof dsg_cfg_sweep_keys / sizeof dsg_cfg_sweep_keys[0] <= DSG_CFG_SWEEP_MAX,
                "raise DSG_CFG_SWEEP_MAX");
+_Static_assert((int)DSG_SWEPT_MAX >= (int)DSG_CFG_SWEEP_MAX, "raise DSG_SWEPT_MAX");
+
+const char *dsg_config_key_unit(const char *key)
+{
+    static const struct {
+        const char *key, *unit;
+    } units[] = {{"alpha", "rad"},
+                 {"F_w", "N"},
+                 {"gamma", "N/m"},
+                 {"u_max", "N m"},
+                 {"leg_mass", "kg"},
+                 {"leg_length", "m"},
+                 {"leg_stiffness", "N m/rad"},
+                 {"hip_stiffness", "N m/rad"},
+                 {"damping", "1/s"},
+                 {"walking_gamma", "N/m"},
+                 {"design_period", "s"}};
+    for (size_t i = 0; i < sizeof units / sizeof units[0]; i++)
+        if (strcmp(units[i].key, key) == 0)
+            return units[i].unit;
+    return "";
+}
 
 int dsg_cfg_sweep_key_find(const char *key)
 {

@@ -69,8 +69,10 @@ typedef struct {
      * 2000 ... 62.5 Hz at which the start scenario still settles (Hz) and the longest
      * measurement delay of the ladder 0 ... 16 ms at 1 kHz (s); NaN where none does. */
     double ctl_rate_min, ctl_delay_max;
-    double wall_ms;   /* wall time of the whole gait (optimiser and simulations) */
-    char status[192]; /* "ok" or a short reason */
+    double wall_ms;     /* wall time of the whole gait (optimiser and simulations) */
+    char status[192];   /* "ok" or a short reason */
+    char hint[320];     /* what to change when the gait failed ("" when it did not) */
+    char warnings[200]; /* measurements that did not settle, the gait still ok ("" none) */
 } dsg_row;
 
 typedef enum { DSG_COL_NUM, DSG_COL_INT, DSG_COL_LONG, DSG_COL_TEXT } dsg_col_type;
@@ -116,7 +118,13 @@ void dsg_put_csv_line(FILE *f, int analysis_only, const dsg_row *row);
 void dsg_print_analysis_head(FILE *out, const dsg_config *cfg, const dsg_row *first);
 void dsg_print_analysis_row(FILE *out, const dsg_config *cfg, int gi, const dsg_row *row);
 
-/* Readable tables on a stream. */
+/* The columns with a print format, readable, on a stream (the solver's table). */
 void dsg_print_summary(FILE *out, const dsg_row *rows, int n_rows);
+
+/* 100 (omega - omega_lin) / omega_lin: one formula for every shift printed. */
+double dsg_shift_percent(double omega, double omega_lin);
+
+/* One line per hint ("GAIT: what to do: ...") and per warning ("GAIT: warning: ..."). */
+void dsg_print_notes(FILE *out, const dsg_row *rows, int n_rows);
 
 #endif

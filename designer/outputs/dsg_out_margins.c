@@ -55,14 +55,15 @@ static void plot_margins(dsg_gp_script *s, const char *png, const char *csv, con
     FILE *f = s->f;
     fprintf(f, "\n# %s: the sampled controller's margins\n", r->gait);
     dsg_gp_multiplot(s, png, 2, r->gait);
-    fputs("set logscale y\nset yrange [*:3]\nset ylabel 'share of the settling limit'\n"
+    fputs("set logscale y\nset format y '%g'\nset yrange [*:3]\n"
+          "set ylabel 'share of the settling limit (1: the limit)'\n"
           "set key inside left top\n"
           "set logscale x 2\nset xlabel 'loop rate (Hz), no delay'\n",
           f);
     plot_ladder(f, csv, "rate", "$2", r->alpha);
     fputs("unset logscale x\nset xlabel 'measurement delay (ms) at 1 kHz'\n", f);
     plot_ladder(f, csv, "delay", "1e3 * $2", r->alpha);
-    fputs("unset multiplot\nunset logscale\nset autoscale y\n", f);
+    fputs("unset multiplot\nunset logscale\nset autoscale y\nset format y\n", f);
 }
 
 const dsg_gait_output dsg_output_margins_png = {.suffix = "_margins.png",
