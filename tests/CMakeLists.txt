@@ -95,7 +95,7 @@ set_tests_properties(test_report PROPERTIES TIMEOUT 600 LABELS presentation)
 # ctest -j starts the tests in decreasing COST where it has no timings of its own yet (a
 # fresh clone): the long ones first, so that the short ones fill the other cores at the
 # end instead of a long one running alone. Rough seconds on a 2-core machine.
-foreach(t_cost reliability:220 valgrind_run:170 test_report:70 test_floquet:20 shards_merge:25
+foreach(t_cost reliability:220 valgrind_run:170 test_report:70 security:40 test_floquet:20 shards_merge:25
         failure_paths:25 test_ocp:16 test_pipeline:12 cli_contract:8)
   string(REPLACE ":" ";" t_cost ${t_cost})
   list(GET t_cost 0 t)
