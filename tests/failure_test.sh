@@ -146,8 +146,10 @@ check "no temporary file left ($left)" $([ "$left" = 0 ] && echo 0 || echo 1)
 if command -v gnuplot >/dev/null; then
   real=$(command -v gnuplot)
   mkdir -p badgp/complains badgp/cut
-  printf '#!/bin/sh\n{ echo no_such_command; cat; } | %s\n' "$real" >badgp/complains/gnuplot
-  printf '#!/bin/sh\ndd bs=1 count=1500 2>/dev/null | %s\n' "$real" >badgp/cut/gnuplot
+  # gnuplot stays the run's own child (exec), as an installed one is: a wrapper's pipeline
+  # would leave it an orphan, still drawing after the run has gone.
+  printf '#!/bin/bash\nexec %s < <(echo no_such_command; cat)\n' "$real" >badgp/complains/gnuplot
+  printf '#!/bin/bash\nexec %s < <(dd bs=1 count=1500 2>/dev/null)\n' "$real" >badgp/cut/gnuplot
   chmod +x badgp/complains/gnuplot badgp/cut/gnuplot
   printf 'library: p\nocp: { intervals: 20 }\nanalysis: { resonance: { points: 3 }, floquet: false }\ngaits:\n  - { name: w, type: walking, alpha: 0.4, F_w: 100 }\n  - { name: j, type: jogging, alpha: 0.4, delta: 0.3, match_area: w }\n' >plots.yaml
   for how in complains cut; do

@@ -69,10 +69,10 @@ typedef struct {
      * 2000 ... 62.5 Hz at which the start scenario still settles (Hz) and the longest
      * measurement delay of the ladder 0 ... 16 ms at 1 kHz (s); NaN where none does. */
     double ctl_rate_min, ctl_delay_max;
-    double wall_ms;     /* wall time of the whole gait (optimiser and simulations) */
-    char status[192];   /* "ok" or a short reason */
     char hint[320];     /* what to change when the gait failed ("" when it did not) */
     char warnings[200]; /* measurements that did not settle, the gait still ok ("" none) */
+    double wall_ms;     /* wall time of the whole gait (optimiser and simulations) */
+    char status[192];   /* "ok" or a short reason (last: the shard test forges it there) */
 } dsg_row;
 
 typedef enum { DSG_COL_NUM, DSG_COL_INT, DSG_COL_LONG, DSG_COL_TEXT } dsg_col_type;
