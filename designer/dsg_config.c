@@ -68,6 +68,8 @@ static int load(const char *yaml, size_t len, const char *source, dsg_config *cf
     if (!status)
         status = dsg_cfg_build_control(&c, rc->control, &cfg->control);
     if (!status)
+        status = dsg_cfg_build_actuation(&c, rc->actuation, cfg);
+    if (!status)
         status = dsg_cfg_build_resonance(&c, rc->analysis, &cfg->resonance);
     if (!status)
         status = dsg_cfg_build_floquet(&c, rc->analysis, &cfg->floquet);

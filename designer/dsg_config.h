@@ -10,6 +10,7 @@
 
 #include <stddef.h>
 
+#include "dyn_actuation.h"
 #include "dyn_contact.h"
 #include "dyn_model.h"
 #include "dyn_sim.h"
@@ -37,7 +38,9 @@ typedef struct {
     dyn_contact contact;
     dyn_model model;          /* the gait's robot: the library's, or its own (SPEC 9.6) */
     double walking_gamma;     /* N/m, the walking contact's stiffness when gamma is not given */
-    double u_max;             /* N m, torque bound of the optimiser */
+    double u_max;             /* N m, torque box of the optimiser: actuation.u_max, else 500 */
+    dyn_actuation actuation;  /* SPEC 10.1: the library's, type and u_max as the gait gives */
+    double leg_mass, gravity; /* kg, m/s^2: the gait's robot's (for the cost of transport) */
     int max_iter;             /* Ipopt iterations per continuation stage */
     char match[DSG_NAME_MAX]; /* walking gait whose area a jogging gait matches, or "" */
     int entry;                /* index of its entry under gaits: in the config */
@@ -85,6 +88,7 @@ typedef struct {
     double walking_gamma;  /* N/m */
     ocp_options ocp;       /* defaults of the optimiser (per-gait u_max, max_iter aside) */
     dsg_control control;
+    dyn_actuation actuation; /* actuation: (SPEC 10.1), a gait may change type and u_max */
     dsg_resonance_band resonance;
     int animation_cycles; /* animation.cycles: of the optimal gait per animation, 0: none */
     int floquet; /* 1: the Floquet multipliers of every gait (SPEC 9.3; analysis.floquet) */

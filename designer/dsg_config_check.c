@@ -70,11 +70,12 @@ int dsg_cfg_check_file_names(const dsg_cfg_ctx *c, const dsg_config *cfg)
 
 /* The numeric keys besides the sweepable ones (dsg_cfg_sweep_keys). */
 static const char *const numeric_keys[] = {
-    "leg_mass",    "leg_length", "gravity", "leg_stiffness", "hip_stiffness", "damping",
-    "J",           "K",          "G",       "walking_gamma", "intervals",     "coarse_intervals",
-    "u_max",       "max_iter",   "tol",     "period_min",    "period_max",    "sigma_v",
-    "sigma_f",     "kp",         "kd",      "k_phase",       "k_freq",        "k_effort",
-    "time_budget", "period",     "omega",   "weight"};
+    "leg_mass",    "leg_length", "gravity", "leg_stiffness", "hip_stiffness",   "damping",
+    "J",           "K",          "G",       "walking_gamma", "intervals",       "coarse_intervals",
+    "u_max",       "max_iter",   "tol",     "period_min",    "period_max",      "sigma_v",
+    "sigma_f",     "kp",         "kd",      "k_phase",       "k_freq",          "k_effort",
+    "time_budget", "period",     "omega",   "weight",        "torque_constant", "resistance",
+    "gear_ratio"};
 
 static int is_numeric_key(const char *name)
 {
@@ -239,13 +240,16 @@ int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o)
         o->method = (ocp_method)*ro->method;
     if (ro->hessian)
         o->hessian = (ocp_hessian)*ro->hessian;
-    if (dsg_cfg_need_finite(c, "ocp.u_max", ro->u_max, &o->u_max) ||
-        dsg_cfg_need_finite(c, "ocp.tol", ro->tol, &o->tol) ||
+    if (ro->u_max)
+        return dsg_cfg_fail(c, "ocp.u_max",
+                            "is now actuation.u_max (N m, the bound of every actuator, "
+                            "also in the simulations): write actuation: { u_max: %g }",
+                            *ro->u_max);
+    if (dsg_cfg_need_finite(c, "ocp.tol", ro->tol, &o->tol) ||
         dsg_cfg_need_finite(c, "ocp.period_min", ro->period_min, &o->period_min) ||
         dsg_cfg_need_finite(c, "ocp.period_max", ro->period_max, &o->period_max))
         return -1;
-    if (dsg_cfg_need_range(c, "ocp.u_max", o->u_max, 0.0, 1, 1e9) ||
-        dsg_cfg_need_range(c, "ocp.tol", o->tol, 0.0, 1, 1.0) ||
+    if (dsg_cfg_need_range(c, "ocp.tol", o->tol, 0.0, 1, 1.0) ||
         (ro->period_min && dsg_cfg_need_range(c, "ocp.period_min", o->period_min, 0.0, 1, 1e6)) ||
         (ro->period_max && dsg_cfg_need_range(c, "ocp.period_max", o->period_max, 0.0, 1, 1e6)))
         return -1;
@@ -274,6 +278,36 @@ int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o)
             o->schedule[k] = (dyn_smoothing){.sigma_v = sv, .sigma_f = sf};
         }
     }
+    return 0;
+}
+
+int dsg_cfg_build_actuation(const dsg_cfg_ctx *c, const raw_actuation *ra, dsg_config *cfg)
+{
+    cfg->actuation = dyn_actuation_default();
+    if (!ra)
+        return 0;
+    dyn_actuation *a = &cfg->actuation;
+    if (ra->type)
+        a->type = (dyn_actuation_type)*ra->type;
+    if (ra->u_max) {
+        if (dsg_cfg_check_key(c, "actuation.u_max", dsg_cfg_sweep_key_find("u_max"), *ra->u_max))
+            return -1;
+        a->u_max = *ra->u_max;
+    }
+    const raw_motor *m = ra->motor;
+    if (!m)
+        return 0;
+    a->motor.gear_ratio = 1.0;
+    if (dsg_cfg_need_finite(c, "actuation.motor.torque_constant", m->torque_constant,
+                            &a->motor.torque_constant) ||
+        dsg_cfg_need_finite(c, "actuation.motor.resistance", m->resistance, &a->motor.resistance) ||
+        dsg_cfg_need_finite(c, "actuation.motor.gear_ratio", m->gear_ratio, &a->motor.gear_ratio))
+        return -1;
+    if (dsg_cfg_need_range(c, "actuation.motor.torque_constant", a->motor.torque_constant, 0.0, 1,
+                           1e6) ||
+        dsg_cfg_need_range(c, "actuation.motor.resistance", a->motor.resistance, 0.0, 0, 1e9) ||
+        dsg_cfg_need_range(c, "actuation.motor.gear_ratio", a->motor.gear_ratio, 0.0, 1, 1e6))
+        return -1;
     return 0;
 }
 

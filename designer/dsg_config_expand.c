@@ -336,6 +336,8 @@ static int matched_contact(const dsg_cfg_ctx *c, const raw_gait *g, const expand
 static int gait_model(const dsg_cfg_ctx *c, const expanded *e, const dsg_config *cfg, dsg_gait *out)
 {
     out->model = cfg->model;
+    out->leg_mass = isnan(e->v.leg_mass) ? cfg->physical.leg_mass : e->v.leg_mass;
+    out->gravity = cfg->physical.gravity;
     out->walking_gamma = isnan(e->v.walking_gamma) ? cfg->walking_gamma : e->v.walking_gamma;
     int first = -1;
     for (int k = 0; k < dsg_cfg_n_sweep_keys && first < 0; k++)
@@ -368,7 +370,15 @@ static int resolve_contact(const dsg_cfg_ctx *c, const raw_gait *g, const expand
 static int resolve_gait(const dsg_cfg_ctx *c, const raw_gait *g, const expanded *e,
                         const dsg_config *cfg, dsg_gait *out)
 {
-    *out = (dsg_gait){.u_max = isnan(e->v.u_max) ? cfg->ocp.u_max : e->v.u_max,
+    /* SPEC 10.1: the gait's u_max over the library's; without either the optimiser keeps
+     * its box of ocp_options_default (far above any torque a built-in gait needs). */
+    dyn_actuation act = cfg->actuation;
+    if (!isnan(e->v.u_max))
+        act.u_max = e->v.u_max;
+    if (g->actuation)
+        act.type = (dyn_actuation_type)*g->actuation;
+    *out = (dsg_gait){.u_max = isfinite(act.u_max) ? act.u_max : cfg->ocp.u_max,
+                      .actuation = act,
                       .max_iter = e->max_iter >= 0 ? e->max_iter : cfg->ocp.max_iter,
                       .entry = e->entry,
                       .sweep_index = e->sweep_index,

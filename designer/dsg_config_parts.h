@@ -96,6 +96,16 @@ typedef struct {
 } raw_control;
 
 typedef struct {
+    double *torque_constant, *resistance, *gear_ratio;
+} raw_motor;
+
+typedef struct {
+    int *type;
+    double *u_max;
+    raw_motor *motor;
+} raw_actuation;
+
+typedef struct {
     double *from, *to;
     int *points;
 } raw_resonance;
@@ -150,6 +160,7 @@ typedef struct {
     int *type;
     double *value[DSG_CFG_SWEEP_MAX]; /* the gait's own sweepable keys */
     int *max_iter;
+    int *actuation; /* the gait's own actuation type (dyn_actuation_type) */
     char *match_area;
     raw_sweep *sweep;
     raw_design *design;
@@ -161,6 +172,7 @@ typedef struct {
     raw_contact *contact;
     raw_ocp *ocp;
     raw_control *control;
+    raw_actuation *actuation;
     raw_analysis *analysis;
     raw_animation *animation;
     raw_sim *sim;
@@ -174,7 +186,7 @@ typedef struct {
     cyaml_schema_field_t sweep_fields[DSG_CFG_SWEEP_MAX + 1];
     cyaml_schema_field_t gait_fields[DSG_CFG_SWEEP_MAX + 8];
     cyaml_schema_value_t gait_entry;
-    cyaml_schema_field_t top_fields[12];
+    cyaml_schema_field_t top_fields[16];
     cyaml_schema_value_t top;
 } dsg_cfg_schema;
 
@@ -267,6 +279,8 @@ int dsg_cfg_build_model(const dsg_cfg_ctx *c, const raw_model *rm, dsg_config *c
 int dsg_cfg_build_contact(const dsg_cfg_ctx *c, const raw_contact *rc, dsg_config *cfg);
 int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o);
 int dsg_cfg_build_control(const dsg_cfg_ctx *c, const raw_control *rc, dsg_control *o);
+/* actuation: (SPEC 10.1) into cfg->actuation: legs, unbounded, no motor when absent. */
+int dsg_cfg_build_actuation(const dsg_cfg_ctx *c, const raw_actuation *ra, dsg_config *cfg);
 /* animation.cycles (SPEC 9.5): cycles of the optimal gait per animation, 0: none. */
 int dsg_cfg_build_animation(const dsg_cfg_ctx *c, const raw_animation *ra, int *cycles);
 

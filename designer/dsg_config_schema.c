@@ -33,6 +33,19 @@ static const cyaml_schema_field_t control_fields[] = {
     CYAML_FIELD_FLOAT_PTR("k_effort", OPT, raw_control, k_effort),
     CYAML_FIELD_END};
 
+static const cyaml_strval_t actuation_strings[] = {{"legs", DYN_ACT_LEGS}, {"hip", DYN_ACT_HIP}};
+
+static const cyaml_schema_field_t motor_fields[] = {
+    CYAML_FIELD_FLOAT_PTR("torque_constant", CYAML_FLAG_POINTER, raw_motor, torque_constant),
+    CYAML_FIELD_FLOAT_PTR("resistance", CYAML_FLAG_POINTER, raw_motor, resistance),
+    CYAML_FIELD_FLOAT_PTR("gear_ratio", OPT, raw_motor, gear_ratio), CYAML_FIELD_END};
+
+static const cyaml_schema_field_t actuation_fields[] = {
+    CYAML_FIELD_ENUM_PTR("type", OPT | CYAML_FLAG_STRICT, raw_actuation, type, actuation_strings,
+                         CYAML_ARRAY_LEN(actuation_strings)),
+    CYAML_FIELD_FLOAT_PTR("u_max", OPT, raw_actuation, u_max),
+    CYAML_FIELD_MAPPING_PTR("motor", OPT, raw_actuation, motor, motor_fields), CYAML_FIELD_END};
+
 static const cyaml_schema_field_t sim_fields[] = {
     CYAML_FIELD_STRING_PTR("integrator", OPT, raw_sim, integrator, 1, 15),
     CYAML_FIELD_FLOAT_PTR("rtol", OPT, raw_sim, rtol), CYAML_FIELD_END};
@@ -101,6 +114,9 @@ void dsg_cfg_schema_init(dsg_cfg_schema *s)
                                       .value = {CYAML_VALUE_FLOAT(flags, double)}};
     }
     *f++ = (cyaml_schema_field_t)CYAML_FIELD_INT_PTR("max_iter", OPT, raw_gait, max_iter);
+    *f++ = (cyaml_schema_field_t)CYAML_FIELD_ENUM_PTR("actuation", OPT | CYAML_FLAG_STRICT,
+                                                      raw_gait, actuation, actuation_strings,
+                                                      CYAML_ARRAY_LEN(actuation_strings));
     *f++ = (cyaml_schema_field_t)CYAML_FIELD_STRING_PTR("match_area", OPT, raw_gait, match_area, 1,
                                                         60);
     *f++ = (cyaml_schema_field_t)CYAML_FIELD_MAPPING_PTR("sweep", OPT, raw_gait, sweep,
@@ -118,6 +134,7 @@ void dsg_cfg_schema_init(dsg_cfg_schema *s)
         CYAML_FIELD_MAPPING_PTR("contact", OPT, raw_config, contact, contact_fields),
         CYAML_FIELD_MAPPING_PTR("ocp", OPT, raw_config, ocp, ocp_fields),
         CYAML_FIELD_MAPPING_PTR("control", OPT, raw_config, control, control_fields),
+        CYAML_FIELD_MAPPING_PTR("actuation", OPT, raw_config, actuation, actuation_fields),
         CYAML_FIELD_MAPPING_PTR("analysis", OPT, raw_config, analysis, analysis_fields),
         CYAML_FIELD_MAPPING_PTR("sim", OPT, raw_config, sim, sim_fields),
         CYAML_FIELD_MAPPING_PTR("animation", OPT, raw_config, animation, animation_fields),

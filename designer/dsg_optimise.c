@@ -8,7 +8,8 @@ ocp_problem dsg_ocp_problem(const dsg_config *cfg, int gi, const dsg_row *row)
     return (ocp_problem){.model = &cfg->gaits[gi].model,
                          .contact = &cfg->gaits[gi].contact,
                          .omega_guess = row->omega_ql,
-                         .mode = {row->mode_ql[0], row->mode_ql[1]}};
+                         .mode = {row->mode_ql[0], row->mode_ql[1]},
+                         .actuation = cfg->gaits[gi].actuation.type};
 }
 
 int dsg_optimise_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row *row,

@@ -318,8 +318,10 @@ void *ocp_ipopt_create(const ocp_nlp *L, double u_max)
                     su[OCP_NZ * p + OCP_VQ1 + i] = M_PI / 2;
                     sl[OCP_NZ * p + OCP_VV1 + i] = -1e20;
                     su[OCP_NZ * p + OCP_VV1 + i] = 1e20;
-                    sl[OCP_NZ * p + OCP_VU1 + i] = -u_max;
-                    su[OCP_NZ * p + OCP_VU1 + i] = u_max;
+                    /* A hip motor's second control is fixed at 0 (ocp_problem). */
+                    int none = i == 1 && S->prob->actuation == DYN_ACT_HIP;
+                    sl[OCP_NZ * p + OCP_VU1 + i] = none ? 0.0 : -u_max;
+                    su[OCP_NZ * p + OCP_VU1 + i] = none ? 0.0 : u_max;
                 }
             }
             double x0[4], xN[4];

@@ -152,13 +152,16 @@ void ocp_eval_points(ocp_eval *E, const double *x)
             const double tau[2] = {d[0].tau, d[1].tau}, tau_q[2] = {d[0].tau_q, d[1].tau_q},
                          tau_v[2] = {d[0].tau_v, d[1].tau_v};
             double f_x[4][4], f_u[4][2];
-            dyn_model_field(m, z, tau, z + OCP_VU1, f);
+            const double *u = z + OCP_VU1, u_hip[2] = {u[0], -u[0]};
+            int hip = S->prob->actuation == DYN_ACT_HIP;
+            dyn_model_field(m, z, tau, hip ? u_hip : u, f);
             dyn_model_field_jac(m, tau_q, tau_v, f_x, f_u);
             for (int r = 0; r < 4; r++) {
                 for (int k = 0; k < 4; k++)
                     fz[6 * r + k] = f_x[r][k];
-                fz[6 * r + OCP_VU1] = f_u[r][0];
-                fz[6 * r + OCP_VU2] = f_u[r][1];
+                /* f_u B: for hip the motor's column, u2 (fixed at 0) acts nowhere. */
+                fz[6 * r + OCP_VU1] = hip ? f_u[r][0] - f_u[r][1] : f_u[r][0];
+                fz[6 * r + OCP_VU2] = hip ? 0.0 : f_u[r][1];
             }
             for (int i = 0; i < 2; i++) {
                 tq[3 * i + 0] = d[i].tau_qq;
@@ -237,6 +240,11 @@ void ocp_natural_guess(const ocp_nlp *nlp, const dyn_smoothing *s, double *x)
             }
             double u[2];
             dyn_model_inverse(&S->model, q, dq, ddq, tau, u);
+            if (prob->actuation == DYN_ACT_HIP) {
+                /* The motor torque closest to the inverse dynamics' (least squares). */
+                u[0] = 0.5 * (u[0] - u[1]);
+                u[1] = 0.0;
+            }
             for (int i = 0; i < 2; i++) {
                 zp[OCP_VQ1 + i] = q[i];
                 zp[OCP_VV1 + i] = dq[i];

@@ -313,6 +313,7 @@ static int store_results(ocp_eval *E, const ocp_options *opt, const double *x, d
         r->omega_opt = 2.0 * M_PI / T;
         r->effort_rms = sqrt(fmax(r->objective, 0.0));
         r->method = opt->method;
+        r->actuation = S->prob->actuation;
         r->intervals = opt->intervals;
         r->n_points = S->P;
         r->n_free = S->np - 1;
@@ -335,8 +336,10 @@ static int store_results(ocp_eval *E, const ocp_options *opt, const double *x, d
                 r->x[p][k] = z[k];
                 r->f[p][k] = S->f[4 * p + k];
             }
-            r->u[p][0] = z[OCP_VU1];
-            r->u[p][1] = z[OCP_VU2];
+            const double uh[1] = {z[OCP_VU1]};
+            dyn_actuation act = {.type = S->prob->actuation};
+            dyn_actuation_joint(&act, S->prob->actuation == DYN_ACT_HIP ? uh : z + OCP_VU1,
+                                r->u[p]);
         }
     }
     return 0;

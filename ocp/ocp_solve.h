@@ -7,6 +7,7 @@
 #include <signal.h>
 #include <stddef.h>
 
+#include "dyn_actuation.h"
 #include "dyn_contact.h"
 #include "dyn_model.h"
 
@@ -35,7 +36,7 @@ typedef struct {
     int intervals; /* N, mesh intervals over one step */
     ocp_method method;
     ocp_hessian hessian;
-    double u_max;                           /* N m, |u_i| <= u_max */
+    double u_max;                           /* N m, |u_k| <= u_max for every actuator */
     int max_iter;                           /* Ipopt iterations per continuation stage */
     double tol;                             /* Ipopt tol */
     double stage_tol;                       /* Ipopt tol of the stages before the last */
@@ -66,6 +67,10 @@ typedef struct {
     double leg_stiffness, hip_stiffness;
     int n_free; /* the gait's own free parameters (co-design), none by default */
     ocp_free free[OCP_N_KEYS];
+    /* SPEC 10.1: legs (the default) or one hip motor; for hip the point's control u1 is the
+     * motor torque and u2 is fixed at 0 (Ipopt takes it out of the problem), the joint
+     * torques B u1 = (u1, -u1). */
+    dyn_actuation_type actuation;
 } ocp_problem;
 
 /* Primal and dual point of a solve, to warm-start another of the same size. */
@@ -96,7 +101,8 @@ typedef struct {
     ocp_method method;
     int intervals;
     int n_points;
-    double *t, (*x)[4], (*u)[2], (*f)[4];
+    double *t, (*x)[4], (*u)[2], (*f)[4]; /* u: the joint torques B u */
+    dyn_actuation_type actuation;
     ocp_warm warm;
 } ocp_result;
 

@@ -16,10 +16,11 @@ model:
   damping: 0.2
 contact:
   walking_gamma: 20000
+actuation:
+  u_max: 500
 ocp:
   intervals: 20
   coarse_intervals: 10
-  u_max: 500
   max_iter: 100
   tol: 1e-8
   period_min: 0.3

@@ -411,6 +411,47 @@ static void test_messages_name_the_cause(void **state)
     expect_said(cases, sizeof cases / sizeof cases[0]);
 }
 
+/* ocp.u_max is refused with a message naming its successor, actuation.u_max (SPEC 10.1);
+ * the actuation keys are checked where they are written. */
+static void test_actuation_keys_refused(void **state)
+{
+    (void)state;
+    static const said_case cases[] = {
+        {"library: x\nocp:\n  intervals: 40\n  u_max: 200\ngaits:\n"
+         "  - { name: f, type: free, alpha: 0.4 }\n",
+         "ocp.u_max", 4, "actuation.u_max"},
+        {"library: x\nactuation: { type: hip, u_max: -1 }\ngaits:\n"
+         "  - { name: f, type: free, alpha: 0.4 }\n",
+         "actuation.u_max", 2, "must lie in"},
+        {"library: x\nactuation:\n  motor: { torque_constant: 0, resistance: 1 }\ngaits:\n"
+         "  - { name: f, type: free, alpha: 0.4 }\n",
+         "actuation.motor.torque_constant", 3, "must lie in"},
+    };
+    expect_said(cases, sizeof cases / sizeof cases[0]);
+}
+
+/* The library's actuation, a gait's own type and u_max over it. */
+static void test_actuation_per_gait(void **state)
+{
+    (void)state;
+    static const char yaml[] =
+        "library: x\nactuation: { type: hip, u_max: 30 }\ngaits:\n"
+        "  - { name: a, type: free, alpha: 0.4 }\n"
+        "  - { name: b, type: free, alpha: 0.4, actuation: legs, u_max: 7 }\n"
+        "  - { name: c, type: free, alpha: 0.4, sweep: { u_max: [5, 6] } }\n";
+    dsg_config cfg;
+    char err[512];
+    assert_int_equal(dsg_config_load_data(yaml, strlen(yaml), "t", &cfg, err, sizeof err), 0);
+    assert_int_equal(cfg.n_gaits, 4);
+    assert_int_equal(cfg.gaits[0].actuation.type, DYN_ACT_HIP);
+    assert_true(cfg.gaits[0].actuation.u_max == 30.0 && cfg.gaits[0].u_max == 30.0);
+    assert_int_equal(cfg.gaits[1].actuation.type, DYN_ACT_LEGS);
+    assert_true(cfg.gaits[1].actuation.u_max == 7.0 && cfg.gaits[1].u_max == 7.0);
+    assert_int_equal(cfg.gaits[3].actuation.type, DYN_ACT_HIP);
+    assert_true(cfg.gaits[3].actuation.u_max == 6.0);
+    dsg_config_free(&cfg);
+}
+
 /* A scalar alias stands for its anchor's value. */
 static void test_scalar_alias_loads(void **state)
 {
@@ -438,6 +479,8 @@ int main(void)
         cmocka_unit_test(test_colliding_names_refused),
         cmocka_unit_test(test_messages_name_the_cause),
         cmocka_unit_test(test_scalar_alias_loads),
+        cmocka_unit_test(test_actuation_keys_refused),
+        cmocka_unit_test(test_actuation_per_gait),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -106,6 +106,36 @@ static void test_free_gait_analytic(void **state)
     dsg_config_free(&fx.cfg);
 }
 
+/* SPEC 10.1: without contact and with J = j I the optimum is the antisymmetric cosine, whose
+ * joint torques are (u, -u): one hip motor applies them alone, so its RMS is the legs'
+ * (two actuators, sum of squares) over sqrt(2), at the same period. */
+static void test_hip_free_gait_is_legs_over_sqrt2(void **state)
+{
+    (void)state;
+    fixture legs, hip;
+    assert_int_equal(load(&legs, free_yaml), 0);
+    assert_int_equal(load(&hip, "library: t\nactuation: { type: hip }\ngaits:\n"
+                                "  - { name: free, type: free, alpha: 0.4 }\n"),
+                     0);
+    ocp_result rl, rh;
+    assert_int_equal(solve(&legs, 0, legs.cfg.ocp, &rl), 0);
+    assert_int_equal(solve(&hip, 0, hip.cfg.ocp, &rh), 0);
+    assert_string_equal(rh.status_text, "ok");
+    double de = fabs(rh.effort_rms - rl.effort_rms / sqrt(2.0)) / rh.effort_rms;
+    double dT = fabs(rh.T_opt - rl.T_opt) / rl.T_opt;
+    printf("hip effort %.12f, legs / sqrt 2 %.12f (rel %.2e); T %.12f vs %.12f (rel %.2e)\n",
+           rh.effort_rms, rl.effort_rms / sqrt(2.0), de, rh.T_opt, rl.T_opt, dT);
+    assert_true(de < 1e-8);
+    assert_true(dT < 1e-8);
+    /* The joint torques it reports are B u = (u, -u). */
+    for (int p = 0; p < rh.n_points; p++)
+        assert_true(rh.u[p][1] == -rh.u[p][0]);
+    ocp_result_free(&rl);
+    ocp_result_free(&rh);
+    dsg_config_free(&legs.cfg);
+    dsg_config_free(&hip.cfg);
+}
+
 /* The free gait's NLP is homogeneous in the amplitude (states and torques scale with alpha,
  * the objective with alpha^2): its optimal period must not depend on alpha at all. */
 static void test_free_gait_amplitude_independent(void **state)
@@ -160,11 +190,14 @@ static void test_mesh_convergence(void **state)
     dsg_config_free(&fx.cfg);
 }
 
-/* Ipopt's second-order derivative checker at the natural-oscillation guess. */
-static void derivative_check(int gi, double sigma_v, double sigma_f)
+/* Ipopt's second-order derivative checker at the natural-oscillation guess of gait gi of the
+ * built-in library, with the library's actuation: and ocp: replaced by `head` (NULL: none). */
+static void derivative_check_with(const char *head, int gi, double sigma_v, double sigma_f)
 {
     fixture fx;
-    assert_int_equal(load(&fx, (const char *)dsg_builtin_paper_yaml), 0);
+    char yaml[4096];
+    snprintf(yaml, sizeof yaml, "%s%s", head ? head : "", (const char *)dsg_builtin_paper_yaml);
+    assert_int_equal(load(&fx, yaml), 0);
     char path[] = "/tmp/gd-dercheck-XXXXXX";
     int fd = mkstemp(path);
     assert_true(fd >= 0);
@@ -196,6 +229,20 @@ static void derivative_check(int gi, double sigma_v, double sigma_f)
     assert_true(checked);
     assert_true(clean);
     dsg_config_free(&fx.cfg);
+}
+
+static void derivative_check(int gi, double sigma_v, double sigma_f)
+{
+    derivative_check_with(NULL, gi, sigma_v, sigma_f);
+}
+
+static const char hip_head[] = "actuation: { type: hip }\n";
+
+static void test_derivative_checker_hip(void **state)
+{
+    (void)state;
+    derivative_check_with(hip_head, 0, 0.05, 1.0);
+    derivative_check_with(hip_head, 1, 0.05, 1.0);
 }
 
 static void test_derivative_checker_walking(void **state)
@@ -326,7 +373,9 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_free_gait_analytic),
+        cmocka_unit_test(test_hip_free_gait_is_legs_over_sqrt2),
         cmocka_unit_test(test_free_gait_amplitude_independent),
+        cmocka_unit_test(test_derivative_checker_hip),
         cmocka_unit_test(test_mesh_convergence),
         cmocka_unit_test(test_derivative_checker_walking),
         cmocka_unit_test(test_derivative_checker_jogging),
