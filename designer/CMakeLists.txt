@@ -16,7 +16,7 @@ add_custom_target(
   COMMENT "Recording the git commit")
 
 add_library(gd_designer STATIC dsg_config.c dsg_config_schema.c dsg_config_lines.c
-            dsg_config_check.c dsg_config_expand.c dsg_config_design.c dsg_design.c dsg_io.c dsg_summary.c dsg_freq.c dsg_analyze.c dsg_optimise.c
+            dsg_config_check.c dsg_config_expand.c dsg_config_design.c dsg_design.c dsg_energy.c dsg_io.c dsg_summary.c dsg_freq.c dsg_analyze.c dsg_optimise.c
             dsg_track.c dsg_reference.c dsg_outputs.c dsg_out_cycle.c dsg_out_track.c dsg_out_anim.c dsg_gait.c
             dsg_run.c dsg_gnuplot.c dsg_gp_live.c dsg_plot.c dsg_report.c dsg_finish.c dsg_resonance.c
             dsg_out_resonance.c dsg_floquet.c dsg_out_floquet.c dsg_provenance.c dsg_shard.c dsg_merge.c dsg_file_names.c dsg_generation.c

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "dsg_design.h"
+#include "dsg_energy.h"
 #include "dsg_floquet.h"
 #include "dsg_freq.h"
 #include "dsg_optimise.h"
@@ -51,6 +52,8 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
     char keep[sizeof row->status];
     snprintf(keep, sizeof keep, "%s", row->status);
     int solved = strcmp(keep, "ok") == 0;
+    if (solved)
+        dsg_energy_optimal(&cfg->gaits[gi], &res, row);
     failed |= dsg_natural_gait(cfg, gi, row);
     dyn_track_run start = {0};
     int tracked = 0;

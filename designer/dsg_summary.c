@@ -81,6 +81,15 @@ const dsg_summary_column dsg_summary_columns[] = {
     NUM("floquet_track_max", "", floquet_track_max, NULL, 0),
     TEXT("floquet_unstable", floquet_unstable, NULL, 0, NULL),
     TEXT("floquet_no_orbit", floquet_no_orbit, NULL, 0, NULL),
+    TEXT("actuation", actuation, NULL, 0, NULL),
+    NUM("u_peak", "N m", u_peak, NULL, 0),
+    NUM("u_at_bound", "", u_at_bound, NULL, 0),
+    NUM("work_pos", "J", work_pos, NULL, 0),
+    NUM("power_mean", "W", power_mean, NULL, 0),
+    NUM("cot", "", cot, "%9.5f", 0),
+    NUM("energy_elec", "J", energy_elec, NULL, 0),
+    NUM("cot_elec", "", cot_elec, NULL, 0),
+    NUM("track_work_pos", "J", track_work_pos, NULL, 0),
 };
 const int dsg_n_summary_columns = (int)(sizeof dsg_summary_columns / sizeof dsg_summary_columns[0]);
 
@@ -113,6 +122,7 @@ void dsg_row_init(dsg_row *row, const dsg_config *cfg, int gi)
     snprintf(row->gait, sizeof row->gait, "%s", g->name);
     snprintf(row->type, sizeof row->type, "%s", dyn_gait_type_name(ct->type));
     snprintf(row->match, sizeof row->match, "%s", g->match);
+    snprintf(row->actuation, sizeof row->actuation, "%s", dyn_actuation_name(g->actuation.type));
     row->alpha = ct->alpha;
     row->delta = ct->delta;
     row->gamma = ct->gamma;

@@ -65,6 +65,13 @@ typedef struct {
     double floquet_ff_max, floquet_nl_max, floquet_track_max;
     char floquet_unstable[32];
     char floquet_no_orbit[32];
+    /* SPEC 10.1, 10.2: the actuation, and the energy of the optimal cycle: largest |actuator
+     * torque| (N m), fraction of the cycle on u_max, positive actuator work per cycle (J),
+     * its mean power (W), the mechanical cost of transport, with a motor the electrical
+     * energy per cycle (J) and its cost of transport; the positive work per tracked cycle. */
+    char actuation[8];
+    double u_peak, u_at_bound, work_pos, power_mean, cot, energy_elec, cot_elec;
+    double track_work_pos;
     double wall_ms;   /* wall time of the whole gait (optimiser and simulations) */
     char status[192]; /* "ok" or a short reason */
 } dsg_row;

@@ -5,6 +5,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "dsg_energy.h"
 #include "dsg_freq.h"
 
 enum {
@@ -91,6 +92,7 @@ static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
     }
     dyn_track_tail(start, TRACK_TAIL, &row->track_period, &row->track_err_rms,
                    &row->track_effort_rms);
+    row->track_work_pos = dsg_energy_tracked(g, start, TRACK_TAIL);
     row->track_settle_cycles = dyn_track_settled_from(start, 0, SETTLE_ERR * alpha);
     if (row->track_settle_cycles < 0)
         snprintf(row->track_status, sizeof row->track_status, "unsettled");

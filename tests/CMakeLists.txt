@@ -14,6 +14,7 @@ endfunction()
 
 gd_test(test_dynamics)
 gd_test(test_config)
+gd_test(test_energy)
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gaitdesign>)
 gd_test(test_ocp)
 gd_test(test_sim)

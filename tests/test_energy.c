@@ -1,0 +1,251 @@
+/* The energy of a gait (SPEC 10.2): the quadrature against the closed form of the free gait
+ * (net work = damping dissipation, positive work), and the summary's work_pos and cot
+ * against a second quadrature of the exported cycle <gait>.csv. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "dsg_config.h"
+#include "dsg_energy.h"
+#include "dsg_freq.h"
+#include "dsg_optimise.h"
+#include "dsg_outputs.h"
+#include "dyn_actuation.h"
+
+/* The free optimum of SPEC 4 on J = j I: q = alpha (1, -1) cos(w t), w^2 = omega_lin^2 -
+ * mu^2 / 2, and u = J q'' + mu J q' + (K + G) q = j alpha (1, -1) (mu^2/2 cos - mu w sin). */
+typedef struct {
+    double j, mu, alpha, w;
+} free_gait;
+
+static void free_state(const free_gait *f, double t, double dq[2], double tau[2])
+{
+    double th = f->w * t, s = sin(th), c = cos(th);
+    double v = -f->alpha * f->w * s,
+           u = f->j * f->alpha * (0.5 * f->mu * f->mu * c - f->mu * f->w * s);
+    dq[0] = v;
+    dq[1] = -v;
+    tau[0] = u;
+    tau[1] = -u;
+}
+
+/* Leg power P = j alpha^2 w mu sin(th) (w sin(th) - mu/2 cos(th)) is negative for th in
+ * (0, th0), th0 = atan(mu / (2 w)), and again half a cycle later; over each such piece it
+ * gives j alpha^2 mu (w (th0/2 - sin(2 th0)/4) - mu/4 sin^2(th0)) < 0. Per leg the net work
+ * per cycle is pi j alpha^2 mu w; the positive work is the net less both negative pieces. */
+static double free_negative_piece(const free_gait *f)
+{
+    double th0 = atan(f->mu / (2.0 * f->w));
+    return f->j * f->alpha * f->alpha * f->mu *
+           (f->w * (0.5 * th0 - 0.25 * sin(2.0 * th0)) - 0.25 * f->mu * pow(sin(th0), 2));
+}
+
+static double free_work_pos(const free_gait *f)
+{
+    return 2.0 * (M_PI * f->j * f->alpha * f->alpha * f->mu * f->w - 2.0 * free_negative_piece(f));
+}
+
+static dyn_energy free_cycle(const free_gait *f, dyn_actuation_type type, int n)
+{
+    dyn_actuation a = dyn_actuation_default();
+    a.type = type;
+    dyn_energy e;
+    dyn_energy_begin(&e, &a);
+    double T = 2.0 * M_PI / f->w;
+    for (int k = 0; k <= n; k++) {
+        double t = T * k / n, dq[2], tau[2], u[2], applied[2];
+        free_state(f, t, dq, tau);
+        dyn_actuation_apply(&a, tau, u, applied, NULL);
+        dyn_energy_add(&e, t, dq, u);
+    }
+    return e;
+}
+
+static free_gait nominal_free(void)
+{
+    double j = 10.0 / 3.0, mu = 0.2,
+           wl2 = (200.0 + 49.05 + 100.0) / j; /* gait mode: k_s + 2 k_c + G */
+    return (free_gait){.j = j, .mu = mu, .alpha = 0.4, .w = sqrt(wl2 - 0.5 * mu * mu)};
+}
+
+/* Net actuator work per cycle = the energy the damping mu J dissipates, mu j alpha^2 w^2 T
+ * (the springs and the inertia give back what they take). */
+static void test_net_work_is_damping_dissipation(void **state)
+{
+    (void)state;
+    free_gait f = nominal_free();
+    double T = 2.0 * M_PI / f.w, want = f.mu * f.j * f.alpha * f.alpha * f.w * f.w * T;
+    for (int type = DYN_ACT_LEGS; type <= DYN_ACT_HIP; type++) {
+        dyn_energy e = free_cycle(&f, (dyn_actuation_type)type, 20000);
+        printf("%-4s net work %.10f J, mu j alpha^2 w^2 T %.10f J (rel %.2e)\n",
+               dyn_actuation_name((dyn_actuation_type)type), e.work_net, want,
+               fabs(e.work_net - want) / want);
+        assert_true(fabs(e.work_net - want) < 1e-6 * want);
+    }
+}
+
+/* work_pos = the closed form of the positive part (free_work_pos), legs and hip alike: the
+ * hip motor's power u (q1' - q2') is the two legs' summed, and both legs' have one sign. */
+static void test_work_pos_closed_form(void **state)
+{
+    (void)state;
+    free_gait f = nominal_free();
+    double want = free_work_pos(&f);
+    for (int type = DYN_ACT_LEGS; type <= DYN_ACT_HIP; type++) {
+        dyn_energy e = free_cycle(&f, (dyn_actuation_type)type, 20000);
+        printf("%-4s work_pos %.10f J, closed form %.10f J (rel %.2e; net %.10f)\n",
+               dyn_actuation_name((dyn_actuation_type)type), e.work_pos, want,
+               fabs(e.work_pos - want) / want, e.work_net);
+        assert_true(fabs(e.work_pos - want) < 1e-6 * want);
+    }
+}
+
+/* What the positive part leaves out: four negative pieces a cycle (two legs, two half
+ * cycles; for hip the motor's two), -4 free_negative_piece, 1e-7 of the work on the
+ * nominal robot, here to 1e-6 of itself. */
+static void test_negative_work_closed_form(void **state)
+{
+    (void)state;
+    free_gait f = nominal_free();
+    double want = -4.0 * free_negative_piece(&f);
+    for (int type = DYN_ACT_LEGS; type <= DYN_ACT_HIP; type++) {
+        /* The trapezoid's error on the pieces, about 1e-3 of them at 20000 samples a
+         * cycle, falls with the square of the samples. */
+        dyn_energy e = free_cycle(&f, (dyn_actuation_type)type, 2000000);
+        double got = e.work_pos - e.work_net;
+        printf("%-4s work_pos - net %.6e J, closed form %.6e J (rel %.2e)\n",
+               dyn_actuation_name((dyn_actuation_type)type), got, want, fabs(got - want) / want);
+        assert_true(fabs(got - want) < 1e-6 * want);
+    }
+}
+
+/* The positive part of the quadratic through (0, p0), (1, p1), (2, p2), integrated over
+ * [0, 2] exactly (times h): the test's own quadrature, piecewise quadratic. */
+static double quad_positive(double p0, double p1, double p2, double h)
+{
+    double c = p0, b = (-3.0 * p0 + 4.0 * p1 - p2) / 2.0, a = (p0 - 2.0 * p1 + p2) / 2.0;
+    double cut[4] = {0.0, 2.0, 2.0, 2.0};
+    int n = 1;
+    if (fabs(a) > 1e-300) {
+        double d = b * b - 4.0 * a * c;
+        if (d > 0.0) {
+            double r1 = (-b - sqrt(d)) / (2.0 * a), r2 = (-b + sqrt(d)) / (2.0 * a);
+            if (r1 > r2) {
+                double x = r1;
+                r1 = r2;
+                r2 = x;
+            }
+            if (r1 > 0.0 && r1 < 2.0)
+                cut[n++] = r1;
+            if (r2 > 0.0 && r2 < 2.0)
+                cut[n++] = r2;
+        }
+    } else if (fabs(b) > 0.0 && -c / b > 0.0 && -c / b < 2.0) {
+        cut[n++] = -c / b;
+    }
+    cut[n] = 2.0;
+    double total = 0.0;
+    for (int k = 0; k < n; k++) {
+        double s0 = cut[k], s1 = cut[k + 1], m = 0.5 * (s0 + s1);
+        if (a * m * m + b * m + c <= 0.0)
+            continue;
+#define ANTI(s) (a * (s) * (s) * (s) / 3.0 + b * (s) * (s) / 2.0 + c * (s))
+        total += ANTI(s1) - ANTI(s0);
+#undef ANTI
+    }
+    return total * h;
+}
+
+/* Positive actuator work of the cycle in a <gait>.csv (t,q1,q2,dq1,dq2,u1,u2,...). */
+static double csv_work_pos(const char *path, dyn_actuation_type type)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    char line[512];
+    assert_non_null(fgets(line, sizeof line, f));
+    enum { MAX_ROWS = 20000 };
+    static double t[MAX_ROWS], p[MAX_ROWS][2];
+    int n = 0;
+    while (n < MAX_ROWS && fgets(line, sizeof line, f)) {
+        double v[9];
+        assert_int_equal(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2],
+                                &v[3], &v[4], &v[5], &v[6], &v[7], &v[8]),
+                         9);
+        t[n] = v[0];
+        if (type == DYN_ACT_HIP) {
+            p[n][0] = 0.5 * (v[5] - v[6]) * (v[3] - v[4]);
+            p[n][1] = 0.0;
+        } else {
+            p[n][0] = v[5] * v[3];
+            p[n][1] = v[6] * v[4];
+        }
+        n++;
+    }
+    fclose(f);
+    assert_true(n > 2 && (n - 1) % 2 == 0);
+    double w = 0.0;
+    for (int i = 0; i + 2 < n; i += 2)
+        for (int k = 0; k < 2; k++)
+            w += quad_positive(p[i][k], p[i + 1][k], p[i + 2][k], t[i + 1] - t[i]);
+    return w;
+}
+
+static void check_exported(const char *yaml, int gi)
+{
+    dsg_config cfg;
+    char err[512];
+    assert_int_equal(dsg_config_load_data(yaml, strlen(yaml), "t", &cfg, err, sizeof err), 0);
+    dsg_row row;
+    assert_int_equal(dsg_analyze_gait(&cfg, gi, &row), 0);
+    ocp_result res;
+    assert_int_equal(dsg_optimise_gait(&cfg, gi, NULL, &row, &res), 0);
+    const dsg_gait *g = &cfg.gaits[gi];
+    dsg_energy_optimal(g, &res, &row);
+    char dir[] = "/tmp/gd-energy-XXXXXX", file[64], path[128];
+    assert_non_null(mkdtemp(dir));
+    snprintf(file, sizeof file, "%s.csv", g->name);
+    dsg_gait_result r = {.cfg = &cfg, .gi = gi, .row = &row, .opt = &res};
+    assert_int_equal(dsg_output_cycle_csv.write(&r, dir, file, err, sizeof err), 0);
+    snprintf(path, sizeof path, "%s/%s", dir, file);
+    double w = csv_work_pos(path, g->actuation.type);
+    double cot = w / (2.0 * 10.0 * 9.81 * 4.0 * 1.0 * sin(g->contact.alpha));
+    printf("%s (%s): work_pos %.10f J, from the CSV %.10f J (rel %.2e); cot %.10f, %.10f\n",
+           g->name, row.actuation, row.work_pos, w, fabs(row.work_pos - w) / w, row.cot, cot);
+    assert_true(fabs(row.work_pos - w) < 1e-6 * w);
+    assert_true(fabs(row.cot - cot) < 1e-6 * cot);
+    unlink(path);
+    rmdir(dir);
+    ocp_result_free(&res);
+    dsg_config_free(&cfg);
+}
+
+static const char walk_yaml[] = "library: t\ngaits:\n"
+                                "  - { name: walk, type: walking, alpha: 0.4, F_w: 100 }\n"
+                                "  - { name: hip, type: free, alpha: 0.4, actuation: hip }\n"
+                                "  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, "
+                                "gamma: 68416.8 }\n";
+
+static void test_work_pos_and_cot_match_exported_cycle(void **state)
+{
+    (void)state;
+    for (int gi = 0; gi < 3; gi++)
+        check_exported(walk_yaml, gi);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_net_work_is_damping_dissipation),
+        cmocka_unit_test(test_work_pos_closed_form),
+        cmocka_unit_test(test_negative_work_closed_form),
+        cmocka_unit_test(test_work_pos_and_cot_match_exported_cycle),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
