@@ -43,6 +43,7 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
                        .omega0 = row->omega_ql,
                        .cycles = 10,
                        .integrator = cfg->sim_integrator,
+                       .actuation = &g->actuation,
                        .rtol = cfg->sim_rtol,
                        .stop = cfg->stop};
     dyn_nl_result r;

@@ -65,6 +65,7 @@ static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
                              .t_end = TRACK_CYCLES * T,
                              .sample_dt = T / SAMPLES_PER_CYCLE,
                              .integrator = cfg->sim_integrator,
+                             .actuation = &g->actuation,
                              .rtol = cfg->sim_rtol,
                              .max_stuck = 2.0 * T,
                              .stop = cfg->stop};

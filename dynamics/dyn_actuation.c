@@ -62,6 +62,15 @@ void dyn_actuation_apply(const dyn_actuation *a, const double tau[2], double *u,
     dyn_actuation_joint(a, v, tau_out);
 }
 
+double dyn_actuation_sq(const dyn_actuation *a, const double tau[2])
+{
+    dyn_actuation free = *a;
+    double u[2] = {0.0, 0.0}, applied[2];
+    free.u_max = INFINITY;
+    dyn_actuation_apply(&free, tau, u, applied, NULL);
+    return u[0] * u[0] + (dyn_actuators(a) > 1 ? u[1] * u[1] : 0.0);
+}
+
 void dyn_actuation_rates(const dyn_actuation *a, const double dq[2], double *w)
 {
     if (a->type == DYN_ACT_HIP) {

@@ -38,6 +38,10 @@ void dyn_actuation_joint(const dyn_actuation *a, const double *u, double tau[2])
 void dyn_actuation_apply(const dyn_actuation *a, const double tau[2], double *u, double tau_out[2],
                          double *slope);
 
+/* Sum of the squared actuator torques (N^2 m^2) that apply the joint torques tau = B u (the
+ * least-squares u, unsaturated): the effort's measure. */
+double dyn_actuation_sq(const dyn_actuation *a, const double tau[2]);
+
 /* Actuator rates w = B^T q' (rad/s): q' for legs, q1' - q2' for hip. */
 void dyn_actuation_rates(const dyn_actuation *a, const double dq[2], double *w);
 

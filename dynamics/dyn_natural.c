@@ -113,6 +113,7 @@ dyn_sim_status dyn_measure_omega_nl(const dyn_nl_setup *p, dyn_nl_result *r)
                        .contact = c,
                        .feedback = dyn_natural_feedback,
                        .feedback_ctx = &fb,
+                       .actuation = p->actuation,
                        .ctrl_root = dyn_natural_root,
                        .on_ctrl_root = dyn_natural_turn,
                        .integrator = p->integrator,

@@ -43,6 +43,7 @@ typedef struct {
     double omega0;                        /* rad/s, expected frequency (omega_ql) */
     int cycles;                           /* periods measured (at least 10 by SPEC 3) */
     const dyn_sim_integrator *integrator; /* NULL: the default */
+    const dyn_actuation *actuation;       /* the feedback goes through it (NULL: B = I) */
     double rtol; /* relative tolerance, absolute rtol / 100 (0: DYN_NL_RTOL) */
     const volatile sig_atomic_t *stop; /* NULL, or set: end the simulation (DYN_SIM_STOPPED) */
 } dyn_nl_setup;

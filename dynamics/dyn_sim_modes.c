@@ -45,6 +45,31 @@ static void held_torque(const dyn_sim_modes *c, int i, double q, double v, doubl
     *dtau_v = -0.5 * (1.0 - th * th) / sigma * t_on;
 }
 
+/* The feedback's joint torques as the actuators apply them (SPEC 10.1): u <- B sat(B+ u), and
+ * its Jacobians by the chain rule, M = B d sat(B+ u)/du (zero on a saturated actuator). */
+static void through_actuators(const dyn_actuation *a, int nc, double u[2], double du[2][4],
+                              double *du_c)
+{
+    double ua[2], slope[4], M[2][2];
+    dyn_actuation_apply(a, u, ua, u, slope);
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+            double col[2] = {slope[j], dyn_actuators(a) > 1 ? slope[2 + j] : 0.0}, b[2];
+            dyn_actuation_joint(a, col, b);
+            M[i][j] = b[i];
+        }
+    double d[2][4], dc[2 * DYN_SIM_MAX_CTRL];
+    memcpy(d, du, sizeof d);
+    if (du_c)
+        memcpy(dc, du_c, 2 * (size_t)nc * sizeof *dc);
+    for (int i = 0; i < 2; i++) {
+        for (int k = 0; k < 4; k++)
+            du[i][k] = M[i][0] * d[0][k] + M[i][1] * d[1][k];
+        for (int k = 0; du_c && k < nc; k++)
+            du_c[i * nc + k] = M[i][0] * dc[k] + M[i][1] * dc[nc + k];
+    }
+}
+
 /* Total applied torque: feedback plus the disturbance, with the feedback's Jacobians. */
 static void applied(const dyn_sim_modes *c, double t, const double *x, double u[2], double du[2][4],
                     double *du_c)
@@ -56,6 +81,8 @@ static void applied(const dyn_sim_modes *c, double t, const double *x, double u[
         memset(du_c, 0, 2 * (size_t)s->n_ctrl * sizeof(double));
     if (s->feedback)
         s->feedback(s->feedback_ctx, t, x, x + 4, u, du, s->n_ctrl && du_c ? du_c : NULL);
+    if (s->feedback && s->actuation)
+        through_actuators(s->actuation, s->n_ctrl, u, du, s->n_ctrl && du_c ? du_c : NULL);
     if (c->dist_on)
         for (int i = 0; i < 2; i++)
             u[i] += s->dist_u[i];

@@ -273,7 +273,9 @@ static void track_sample(void *ctx, double t, const double x[4], const double *x
     row[10] = xc[XC_OMEGA];
     double e0 = x[0] - xr[0], e1 = x[1] - xr[1];
     run->sq_err[run->n_samples] = e0 * e0 + e1 * e1;
-    run->sq_u[run->n_samples] = u[0] * u[0] + u[1] * u[1];
+    /* The effort of the actuators (for hip the motor's, SPEC 10.1). */
+    run->sq_u[run->n_samples] =
+        c->actuation ? dyn_actuation_sq(c->actuation, u) : u[0] * u[0] + u[1] * u[1];
     run->n_samples++;
 }
 
@@ -354,7 +356,8 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                    .contact = sc->contact,
                    .run = run,
                    .ref_half = tr->ref_half ? &cache.half : NULL,
-                   .effort_norm = effort_norm(tr)};
+                   .effort_norm = effort_norm(tr),
+                   .actuation = sc->actuation};
     dyn_sim_setup s = {.model = sc->plant,
                        .contact = sc->contact,
                        .feedback = track_feedback,
@@ -365,6 +368,7 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                        /* A reference by half cycles: held between the events at its jumps. */
                        .ctrl_root = tr->ref_half ? dyn_track_ref_root : NULL,
                        .on_ctrl_root = tr->ref_half ? dyn_track_ref_restart : NULL,
+                       .actuation = sc->actuation,
                        .dist_t0 = sc->push_t0,
                        .dist_t1 = sc->push_t1,
                        .dist_u = {sc->push_u[0], sc->push_u[1]},

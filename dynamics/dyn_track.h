@@ -60,6 +60,7 @@ typedef struct {
     double push_u[2];        /* N m */
     double sample_dt;        /* s, spacing of the recorded samples */
     const dyn_sim_integrator *integrator; /* NULL: the default */
+    const dyn_actuation *actuation;       /* the torques go through it (NULL: B = I, unbounded) */
     double rtol;      /* relative tolerance, absolute rtol / 100 (0: DYN_TRACK_RTOL) */
     double max_stuck; /* s, a leg stuck longer is no gait: DYN_SIM_SLIDING (0: no limit) */
     const volatile sig_atomic_t *stop; /* NULL, or set: end the simulation (DYN_SIM_STOPPED) */
@@ -87,10 +88,11 @@ typedef struct {
 /* What the closed loop's callbacks need (must outlive the setup that points to it). */
 typedef struct {
     const dyn_tracker *tr;
-    const dyn_contact *contact; /* plant's, for the exported contact force */
-    dyn_track_run *run;         /* samples go there (NULL: none recorded) */
-    long *ref_half;             /* the half cycle the reference holds (NULL: none held) */
-    double effort_norm;         /* (N m s/rad)^2, mean |du/d omega|^2 over the reference */
+    const dyn_contact *contact;     /* plant's, for the exported contact force */
+    dyn_track_run *run;             /* samples go there (NULL: none recorded) */
+    long *ref_half;                 /* the half cycle the reference holds (NULL: none held) */
+    double effort_norm;             /* (N m s/rad)^2, mean |du/d omega|^2 over the reference */
+    const dyn_actuation *actuation; /* of the run's effort (NULL: B = I) */
 } dyn_track_loop;
 
 /* The closed loop of tr on plant and contact as a simulation setup: controller states

@@ -17,6 +17,7 @@
 #include "dsg_freq.h"
 #include "dsg_optimise.h"
 #include "dsg_outputs.h"
+#include "dsg_track.h"
 #include "dyn_actuation.h"
 
 /* The free optimum of SPEC 4 on J = j I: q = alpha (1, -1) cos(w t), w^2 = omega_lin^2 -
@@ -239,6 +240,53 @@ static void test_work_pos_and_cot_match_exported_cycle(void **state)
         check_exported(walk_yaml, gi);
 }
 
+/* u_max below the unconstrained peak (17.19 N m on walk_F100) but above the RMS it needs
+ * (15.45 N m): the optimum rides the bound for part of the cycle and costs no less effort,
+ * and the controller's torques, saturated in the simulation, never pass it. */
+static void test_u_max_bound_holds(void **state)
+{
+    (void)state;
+    static const char yaml[] = "library: t\ngaits:\n"
+                               "  - { name: free, type: walking, alpha: 0.4, F_w: 100 }\n"
+                               "  - { name: bound, type: walking, alpha: 0.4, F_w: 100, "
+                               "u_max: 16.5 }\n";
+    dsg_config cfg;
+    char err[512];
+    assert_int_equal(dsg_config_load_data(yaml, strlen(yaml), "t", &cfg, err, sizeof err), 0);
+    dsg_row row[2];
+    ocp_result res[2];
+    for (int gi = 0; gi < 2; gi++) {
+        assert_int_equal(dsg_analyze_gait(&cfg, gi, &row[gi]), 0);
+        assert_int_equal(dsg_optimise_gait(&cfg, gi, NULL, &row[gi], &res[gi]), 0);
+        dsg_energy_optimal(&cfg.gaits[gi], &res[gi], &row[gi]);
+        printf("%-5s effort %.9f N m, u_peak %.9f N m, on the bound %.4f of the cycle\n",
+               cfg.gaits[gi].name, row[gi].effort_rms, row[gi].u_peak, row[gi].u_at_bound);
+    }
+    double u_max = cfg.gaits[1].actuation.u_max;
+    assert_true(row[0].u_peak > u_max && row[0].u_at_bound == 0.0);
+    assert_true(row[1].u_at_bound > 0.0);
+    /* The bound holds at the collocation points; the quadratic control between them may
+     * bulge past it (by 0.13 % here, the u_peak the summary reports). */
+    for (int p = 0; p < res[1].n_points; p++)
+        for (int i = 0; i < 2; i++)
+            assert_true(fabs(res[1].u[p][i]) <= u_max * (1.0 + 1e-8));
+    assert_true(row[1].effort_rms >= row[0].effort_rms * (1.0 - 1e-12));
+    dyn_track_run start;
+    dsg_track_gait(&cfg, 1, &res[1], &row[1], &start);
+    assert_true(start.n_samples > 1000);
+    double peak = 0.0;
+    for (int k = 0; k < start.n_samples; k++)
+        for (int i = 0; i < 2; i++)
+            peak = fmax(peak, fabs(start.samples[(size_t)k * DYN_TRACK_COLS + 5 + i]));
+    printf("tracking (%s): largest torque %.12f N m of %d samples, u_max %g\n", row[1].track_status,
+           peak, start.n_samples, u_max);
+    assert_true(peak <= u_max);
+    dyn_track_run_free(&start);
+    for (int gi = 0; gi < 2; gi++)
+        ocp_result_free(&res[gi]);
+    dsg_config_free(&cfg);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -246,6 +294,7 @@ int main(void)
         cmocka_unit_test(test_work_pos_closed_form),
         cmocka_unit_test(test_negative_work_closed_form),
         cmocka_unit_test(test_work_pos_and_cot_match_exported_cycle),
+        cmocka_unit_test(test_u_max_bound_holds),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
