@@ -75,7 +75,7 @@ static const char *const numeric_keys[] = {
     "u_max",       "max_iter",   "tol",     "period_min",    "period_max",      "sigma_v",
     "sigma_f",     "kp",         "kd",      "k_phase",       "k_freq",          "k_effort",
     "time_budget", "period",     "omega",   "weight",        "torque_constant", "resistance",
-    "gear_ratio"};
+    "gear_ratio",  "sigma_p"};
 
 static int is_numeric_key(const char *name)
 {
@@ -240,6 +240,8 @@ int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o)
         o->method = (ocp_method)*ro->method;
     if (ro->hessian)
         o->hessian = (ocp_hessian)*ro->hessian;
+    if (ro->objective)
+        o->objective = (ocp_objective)*ro->objective;
     if (ro->u_max)
         return dsg_cfg_fail(c, "ocp.u_max",
                             "is now actuation.u_max (N m, the bound of every actuator, "
@@ -269,13 +271,20 @@ int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o)
         for (unsigned k = 0; k < ro->smoothing_count; k++) {
             char p[64];
             double sv = *ro->smoothing[k].sigma_v, sf = *ro->smoothing[k].sigma_f;
+            /* The power's width, unless given: a decade a stage, down to 0.1 W. */
+            double sp = ro->smoothing[k].sigma_p
+                            ? *ro->smoothing[k].sigma_p
+                            : 0.1 * pow(10.0, (double)(ro->smoothing_count - 1 - k));
             snprintf(p, sizeof p, "ocp.smoothing[%u].sigma_v", k);
             if (dsg_cfg_need_range(c, p, sv, 0.0, 1, 1e3))
                 return -1;
             snprintf(p, sizeof p, "ocp.smoothing[%u].sigma_f", k);
             if (dsg_cfg_need_range(c, p, sf, 0.0, 1, 1e6))
                 return -1;
-            o->schedule[k] = (dyn_smoothing){.sigma_v = sv, .sigma_f = sf};
+            snprintf(p, sizeof p, "ocp.smoothing[%u].sigma_p", k);
+            if (dsg_cfg_need_range(c, p, sp, 0.0, 1, 1e6))
+                return -1;
+            o->schedule[k] = (dyn_smoothing){.sigma_v = sv, .sigma_f = sf, .sigma_p = sp};
         }
     }
     return 0;
@@ -284,6 +293,10 @@ int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o)
 int dsg_cfg_build_actuation(const dsg_cfg_ctx *c, const raw_actuation *ra, dsg_config *cfg)
 {
     cfg->actuation = dyn_actuation_default();
+    if (!(ra && ra->motor) && cfg->ocp.objective == OCP_OBJECTIVE_ELECTRICAL)
+        return dsg_cfg_fail(c, "ocp.objective",
+                            "electrical needs actuation.motor: { torque_constant, resistance, "
+                            "gear_ratio }");
     if (!ra)
         return 0;
     dyn_actuation *a = &cfg->actuation;

@@ -77,13 +77,14 @@ typedef struct {
 } raw_contact;
 
 typedef struct {
-    double *sigma_v, *sigma_f;
+    double *sigma_v, *sigma_f, *sigma_p;
 } raw_stage;
 
 typedef struct {
     int *intervals, *coarse_intervals;
     int *method;
     int *hessian;
+    int *objective;
     double *u_max, *tol, *period_min, *period_max;
     int *max_iter;
     double *time_budget;

@@ -6,6 +6,8 @@ static const cyaml_strval_t gait_type_strings[] = {
     {"walking", DYN_GAIT_WALKING}, {"jogging", DYN_GAIT_JOGGING}, {"free", DYN_GAIT_FREE}};
 static const cyaml_strval_t method_strings[] = {{"hermite-simpson", OCP_HERMITE_SIMPSON},
                                                 {"trapezoidal", OCP_TRAPEZOIDAL}};
+static const cyaml_strval_t objective_strings[] = {{"effort", OCP_OBJECTIVE_EFFORT},
+                                                   {"electrical", OCP_OBJECTIVE_ELECTRICAL}};
 static const cyaml_strval_t hessian_strings[] = {{"exact", OCP_HESSIAN_EXACT},
                                                  {"limited-memory", OCP_HESSIAN_LIMITED_MEMORY}};
 
@@ -65,7 +67,8 @@ static const cyaml_schema_field_t contact_fields[] = {
 
 static const cyaml_schema_field_t stage_fields[] = {
     CYAML_FIELD_FLOAT_PTR("sigma_v", CYAML_FLAG_POINTER, raw_stage, sigma_v),
-    CYAML_FIELD_FLOAT_PTR("sigma_f", CYAML_FLAG_POINTER, raw_stage, sigma_f), CYAML_FIELD_END};
+    CYAML_FIELD_FLOAT_PTR("sigma_f", CYAML_FLAG_POINTER, raw_stage, sigma_f),
+    CYAML_FIELD_FLOAT_PTR("sigma_p", OPT, raw_stage, sigma_p), CYAML_FIELD_END};
 static const cyaml_schema_value_t stage_entry = {
     CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_stage, stage_fields)};
 
@@ -76,6 +79,8 @@ static const cyaml_schema_field_t ocp_fields[] = {
                          CYAML_ARRAY_LEN(method_strings)),
     CYAML_FIELD_ENUM_PTR("hessian", OPT | CYAML_FLAG_STRICT, raw_ocp, hessian, hessian_strings,
                          CYAML_ARRAY_LEN(hessian_strings)),
+    CYAML_FIELD_ENUM_PTR("objective", OPT | CYAML_FLAG_STRICT, raw_ocp, objective,
+                         objective_strings, CYAML_ARRAY_LEN(objective_strings)),
     CYAML_FIELD_FLOAT_PTR("u_max", OPT, raw_ocp, u_max),
     CYAML_FIELD_INT_PTR("max_iter", OPT, raw_ocp, max_iter),
     CYAML_FIELD_FLOAT_PTR("tol", OPT, raw_ocp, tol),

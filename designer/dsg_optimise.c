@@ -5,7 +5,10 @@
 
 ocp_problem dsg_ocp_problem(const dsg_config *cfg, int gi, const dsg_row *row)
 {
+    const dyn_motor *m = &cfg->gaits[gi].actuation.motor;
+    double kn = m->gear_ratio * m->torque_constant;
     return (ocp_problem){.model = &cfg->gaits[gi].model,
+                         .copper = kn > 0.0 ? m->resistance / (kn * kn) : 0.0,
                          .contact = &cfg->gaits[gi].contact,
                          .omega_guess = row->omega_ql,
                          .mode = {row->mode_ql[0], row->mode_ql[1]},

@@ -179,14 +179,18 @@ double dyn_contact_torque(const dyn_contact *c, double q, double v)
     return c->leg_length * sin(q) * dyn_contact_force(c, q);
 }
 
-/* softplus with width w (overflow-free form of SPEC 2), its slope and curvature. */
-static void softplus(double a, double w, double *f, double *df, double *ddf)
+void dyn_softplus(double a, double w, double *f, double *df, double *ddf)
 {
     double e = exp(-fabs(a) / w);
     *f = fmax(a, 0.0) + w * log1p(e);
     double s = a >= 0.0 ? 1.0 / (1.0 + e) : e / (1.0 + e);
     *df = s;
     *ddf = s * (1.0 - s) / w;
+}
+
+static void softplus(double a, double w, double *f, double *df, double *ddf)
+{
+    dyn_softplus(a, w, f, df, ddf);
 }
 
 void dyn_contact_smooth(const dyn_contact *c, const dyn_smoothing *s, double q, double v,

@@ -23,7 +23,12 @@ typedef struct {
 typedef struct {
     double sigma_v; /* rad/s, width of the tanh switch on the velocity */
     double sigma_f; /* N, width of the softplus on the force */
+    double sigma_p; /* W, width of the softplus on an actuator's power (electrical objective) */
 } dyn_smoothing;
+
+/* softplus of width w, max(a, 0) + w log1p(exp(-|a| / w)) (SPEC 2), its slope and
+ * curvature: the one smoothed max(., 0) of the contact and of the electrical objective. */
+void dyn_softplus(double a, double w, double *f, double *df, double *ddf);
 
 /* Smoothed torque on one leg and its derivatives in q (rad) and v = q' (rad/s). */
 typedef struct {

@@ -16,6 +16,27 @@ static void points_at(ocp_eval *E, const double *x, Bool new_x)
     E->points_valid = 1;
 }
 
+/* The electrical energy per cycle of gait S, T sum_p w_p g_p (SPEC 10.2: w_p integrates
+ * (2/T) int_0^{T/2}, the mirror step costs the same), with, when grad is not NULL, its
+ * gradient (times `scale`) added into grad. */
+static double electrical_energy(const ocp_eval *E, const ocp_seg *S, const double *x, double scale,
+                                double *grad)
+{
+    const ocp_nlp *L = E->nlp;
+    double T = ocp_period(L, (int)(S - L->seg), x), sum = 0.0;
+    for (int p = 0; p < S->P; p++) {
+        const double *z = x + S->x0 + OCP_NZ * p;
+        double gz[OCP_NZ], hz[OCP_NZ][OCP_NZ];
+        double g = ocp_electrical_point(S, z, E->smooth.sigma_p, gz, hz);
+        sum += S->w_obj[p] * g;
+        for (int i = 0; grad && i < OCP_NZ; i++)
+            grad[S->x0 + OCP_NZ * p + i] += scale * T * S->w_obj[p] * gz[i];
+    }
+    if (grad)
+        grad[L->ip0 + S->par[0]] += scale * L->par[S->par[0]].scale * sum;
+    return T * sum;
+}
+
 static Bool cb_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
 {
     (void)n;
@@ -23,6 +44,12 @@ static Bool cb_f(Index n, Number *x, Bool new_x, Number *obj, UserDataPtr ud)
     if (new_x)
         E->points_valid = 0;
     double total = 0.0;
+    if (E->nlp->objective == OCP_OBJECTIVE_ELECTRICAL) {
+        for (int g = 0; g < E->nlp->n_seg; g++)
+            total += E->nlp->seg[g].weight * electrical_energy(E, &E->nlp->seg[g], x, 0.0, NULL);
+        *obj = total;
+        return TRUE;
+    }
     for (int g = 0; g < E->nlp->n_seg; g++) {
         const ocp_seg *S = &E->nlp->seg[g];
         double s = 0.0;
@@ -42,6 +69,11 @@ static Bool cb_grad_f(Index n, Number *x, Bool new_x, Number *g, UserDataPtr ud)
     if (new_x)
         E->points_valid = 0;
     memset(g, 0, (size_t)n * sizeof *g);
+    if (E->nlp->objective == OCP_OBJECTIVE_ELECTRICAL) {
+        for (int s = 0; s < E->nlp->n_seg; s++)
+            electrical_energy(E, &E->nlp->seg[s], x, E->nlp->seg[s].weight, g);
+        return TRUE;
+    }
     for (int s = 0; s < E->nlp->n_seg; s++) {
         const ocp_seg *S = &E->nlp->seg[s];
         for (int p = 0; p < S->P; p++)
@@ -160,6 +192,33 @@ static double param_param_curvature(const ocp_nlp *L, int ga, int gb)
     return total * L->par[ga].scale * L->par[gb].scale;
 }
 
+/* Adds obj_factor times the Hessian of the electrical energy T sum_p w_p g_p: within a point
+ * T w_p d2 g_p, between T and a point w_p dg_p (times T's scale); T itself enters linearly.
+ * A gait's entries of one point come together (ocp_layout.c). */
+static void electrical_curvature(const ocp_eval *E, const double *x, double obj_factor,
+                                 double *values)
+{
+    const ocp_nlp *L = E->nlp;
+    for (int sg = 0, e = 0; sg < L->n_seg; sg++) {
+        const ocp_seg *S = &L->seg[sg];
+        double T = ocp_period(L, sg, x), sT = L->par[S->par[0]].scale;
+        double gz[OCP_NZ], hz[OCP_NZ][OCP_NZ];
+        int at = -1;
+        for (; e < S->hess_end; e++) {
+            const ocp_hess_entry *he = &L->hess[e];
+            int zz = he->kind == OCP_H_ZZ || he->kind == OCP_H_OBJ;
+            if (!zz && !(he->kind == OCP_H_PZ && he->lp == 0))
+                continue;
+            if (he->point != at) {
+                ocp_electrical_point(S, x + S->x0 + OCP_NZ * he->point, E->smooth.sigma_p, gz, hz);
+                at = he->point;
+            }
+            double w = obj_factor * S->weight * S->w_obj[he->point];
+            values[e] += zz ? w * T * hz[he->lr][he->lc] : w * sT * gz[he->lc];
+        }
+    }
+}
+
 static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Number *lambda,
                  Bool new_lambda, Index nele, Index *iRow, Index *jCol, Number *values,
                  UserDataPtr ud)
@@ -176,6 +235,7 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
             const ocp_seg *S = &L->seg[h->seg];
             switch (h->kind) {
             case OCP_H_ZZ:
+            case OCP_H_OBJ:
                 iRow[e] = S->x0 + OCP_NZ * h->point + h->lr;
                 jCol[e] = S->x0 + OCP_NZ * h->point + h->lc;
                 break;
@@ -220,8 +280,11 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
                 int which = he->lr < OCP_VV1 ? 0 : (he->lc < OCP_VV1 ? 1 : 2);
                 double t2 = S->tq[6 * he->point + 3 * k + which];
                 values[e] = h * t2 * (mu[2] * S->model.Jinv[0][k] + mu[3] * S->model.Jinv[1][k]);
-            } else if (he->kind == OCP_H_ZZ) {
-                values[e] = obj_factor * 2.0 * S->weight * S->w_obj[he->point];
+            } else if (he->kind == OCP_H_ZZ || he->kind == OCP_H_OBJ) {
+                /* The objective's curvature; the electrical one is added below. */
+                values[e] = L->objective == OCP_OBJECTIVE_ELECTRICAL
+                                ? 0.0
+                                : obj_factor * 2.0 * S->weight * S->w_obj[he->point];
             } else if (he->kind == OCP_H_PZ && he->lp == 0) {
                 const double *fz = S->fz + 24 * he->point;
                 double v = 0.0;
@@ -242,6 +305,8 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
     }
     for (; e < L->nnz_hess; e++)
         values[e] = param_param_curvature(L, L->hess[e].gp, L->hess[e].gq);
+    if (L->objective == OCP_OBJECTIVE_ELECTRICAL)
+        electrical_curvature(E, x, obj_factor, values);
     return TRUE;
 }
 

@@ -126,7 +126,7 @@ static int layout_hessian(ocp_nlp *nlp)
 {
     int cap = nlp->n_par * nlp->n_par;
     for (int g = 0; g < nlp->n_seg; g++)
-        cap += nlp->seg[g].P * (14 + 4 * nlp->seg[g].np) + nlp->seg[g].np;
+        cap += nlp->seg[g].P * (17 + 4 * nlp->seg[g].np) + nlp->seg[g].np;
     nlp->hess = malloc((size_t)cap * sizeof *nlp->hess);
     if (!nlp->hess)
         return -1;
@@ -144,6 +144,15 @@ static int layout_hessian(ocp_nlp *nlp)
             }
             nlp->hess[e++] = (ocp_hess_entry){.kind = OCP_H_ZZ, g, p, OCP_VU1, OCP_VU1};
             nlp->hess[e++] = (ocp_hess_entry){.kind = OCP_H_ZZ, g, p, OCP_VU2, OCP_VU2};
+            /* The electrical objective couples each torque to its actuator's rate. */
+            if (nlp->objective == OCP_OBJECTIVE_ELECTRICAL && S->prob->actuation == DYN_ACT_HIP) {
+                nlp->hess[e++] = (ocp_hess_entry){.kind = OCP_H_OBJ, g, p, OCP_VV2, OCP_VV1};
+                nlp->hess[e++] = (ocp_hess_entry){.kind = OCP_H_OBJ, g, p, OCP_VU1, OCP_VV1};
+                nlp->hess[e++] = (ocp_hess_entry){.kind = OCP_H_OBJ, g, p, OCP_VU1, OCP_VV2};
+            } else if (nlp->objective == OCP_OBJECTIVE_ELECTRICAL) {
+                nlp->hess[e++] = (ocp_hess_entry){.kind = OCP_H_OBJ, g, p, OCP_VU1, OCP_VV1};
+                nlp->hess[e++] = (ocp_hess_entry){.kind = OCP_H_OBJ, g, p, OCP_VU2, OCP_VV2};
+            }
             for (int c = 0; c < OCP_NZ; c++)
                 nlp->hess[e++] = (ocp_hess_entry){.kind = OCP_H_PZ, .seg = g, .point = p, .lc = c};
             for (int lp = 1; lp < S->np; lp++)
@@ -169,6 +178,7 @@ int ocp_nlp_build(ocp_nlp *nlp, const ocp_nlp_spec *spec, int N, const ocp_metho
     if (spec->n_seg < 1 || spec->n_par < 1 || N < 1)
         return -1;
     nlp->method = method;
+    nlp->objective = spec->objective;
     nlp->N = N;
     nlp->n_seg = spec->n_seg;
     nlp->n_par = spec->n_par;

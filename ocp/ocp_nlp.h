@@ -34,7 +34,8 @@ typedef enum {
     OCP_H_ZZ, /* point variables (lr, lc) of one point */
     OCP_H_PZ, /* local parameter lp and point variable lc of one point */
     OCP_H_PT, /* local parameter lp (> 0) and the gait's period, summed over its points */
-    OCP_H_PP  /* global parameters (gp, gq), summed over the gaits that have both */
+    OCP_H_PP, /* global parameters (gp, gq), summed over the gaits that have both */
+    OCP_H_OBJ /* point variables (lr, lc) of one point coupled by the electrical objective only */
 } ocp_hess_kind;
 
 typedef struct {
@@ -68,6 +69,7 @@ typedef struct {
 
 typedef struct {
     const ocp_method_type *method;
+    ocp_objective objective;
     int N; /* intervals per gait */
     int n_seg;
     ocp_seg *seg;
@@ -87,6 +89,7 @@ typedef struct {
     const double *weights;
     int n_par;
     const ocp_param *par; /* periods first (par[g] gait g's), then free parameters */
+    ocp_objective objective;
 } ocp_nlp_spec;
 
 /* Lays out the NLP of `spec` on N intervals of `method`. Returns 0, or -1 without memory. */
@@ -114,6 +117,12 @@ void ocp_eval_free(ocp_nlp *nlp);
 /* Evaluates every gait at x: the model and contact at the parameters, then the field and
  * its derivatives at every point. */
 void ocp_eval_points(ocp_eval *E, const double *x);
+
+/* The electrical objective's integrand at a point z of gait S (SPEC 10.2), W: the copper
+ * loss plus the softplus (width sigma_p) of each actuator's power, its gradient in the
+ * point's variables and its Hessian (lower triangle, [row][col] with row >= col). */
+double ocp_electrical_point(const ocp_seg *S, const double *z, double sigma_p, double grad[OCP_NZ],
+                            double hess[OCP_NZ][OCP_NZ]);
 
 /* The parameter of key `key` and gait's own value in its problem (its default guess). */
 double ocp_problem_base(const ocp_problem *prob, int key);

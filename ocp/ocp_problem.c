@@ -39,6 +39,35 @@ void ocp_eval_free(ocp_nlp *nlp)
     }
 }
 
+double ocp_electrical_point(const ocp_seg *S, const double *z, double sigma_p, double grad[OCP_NZ],
+                            double hess[OCP_NZ][OCP_NZ])
+{
+    memset(grad, 0, OCP_NZ * sizeof *grad);
+    memset(hess, 0, OCP_NZ * OCP_NZ * sizeof **hess);
+    double c = S->prob->copper, g = 0.0;
+    int hip = S->prob->actuation == DYN_ACT_HIP;
+    for (int k = 0; k < (hip ? 1 : 2); k++) {
+        int iu = OCP_VU1 + k;
+        double u = z[iu];
+        /* The actuator's rate: q_k' for legs, q1' - q2' for hip (d w / d v = dw[.]). */
+        double w = hip ? z[OCP_VV1] - z[OCP_VV2] : z[OCP_VV1 + k];
+        const double dw[2] = {hip ? 1.0 : (k == 0), hip ? -1.0 : (k == 1)};
+        double sp, s1, s2;
+        dyn_softplus(u * w, sigma_p, &sp, &s1, &s2);
+        g += c * u * u + sp;
+        grad[iu] += 2.0 * c * u + s1 * w;
+        hess[iu][iu] += 2.0 * c + s2 * w * w;
+        for (int a = 0; a < 2; a++) {
+            grad[OCP_VV1 + a] += s1 * u * dw[a];
+            /* d2 sp(u w) / du dv_a = (s2 u w + s1) dw_a; / dv_a dv_b = s2 u^2 dw_a dw_b. */
+            hess[iu][OCP_VV1 + a] += (s2 * u * w + s1) * dw[a];
+            for (int b = 0; b <= a; b++)
+                hess[OCP_VV1 + a][OCP_VV1 + b] += s2 * u * u * dw[a] * dw[b];
+        }
+    }
+    return g;
+}
+
 double ocp_problem_base(const ocp_problem *prob, int key)
 {
     switch (key) {

@@ -35,8 +35,8 @@ ocp_options ocp_options_default(void)
     /* Measured (see the README): the natural-oscillation guess is close enough that one
      * wide stage suffices before the narrow one; narrower than 0.005 rad/s, 0.1 N buys a
      * smaller exact-model defect (2e-7 against 2e-6) for 60% more time. */
-    o.schedule[0] = (dyn_smoothing){.sigma_v = 0.05, .sigma_f = 1.0};
-    o.schedule[1] = (dyn_smoothing){.sigma_v = 0.005, .sigma_f = 0.1};
+    o.schedule[0] = (dyn_smoothing){.sigma_v = 0.05, .sigma_f = 1.0, .sigma_p = 1.0};
+    o.schedule[1] = (dyn_smoothing){.sigma_v = 0.005, .sigma_f = 0.1, .sigma_p = 0.1};
     return o;
 }
 
@@ -299,7 +299,7 @@ static int store_results(ocp_eval *E, const ocp_options *opt, const double *x, d
         if (!ok && E->halted)
             snprintf(r->status_text, sizeof r->status_text, "%s",
                      E->halted == 1 ? "ocp:stopped" : "ocp:time_budget");
-        if (nlp->n_seg == 1) {
+        if (nlp->n_seg == 1 && nlp->objective == OCP_OBJECTIVE_EFFORT) {
             r->objective = obj;
         } else {
             double o = 0.0;
@@ -312,6 +312,8 @@ static int store_results(ocp_eval *E, const ocp_options *opt, const double *x, d
         r->T_opt = T;
         r->omega_opt = 2.0 * M_PI / T;
         r->effort_rms = sqrt(fmax(r->objective, 0.0));
+        if (nlp->objective == OCP_OBJECTIVE_ELECTRICAL)
+            r->objective = nlp->n_seg == 1 ? obj : NAN; /* J per cycle */
         r->method = opt->method;
         r->actuation = S->prob->actuation;
         r->intervals = opt->intervals;
@@ -511,7 +513,12 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
         }
         par[np++] = free_param(f, 0, ocp_problem_base(prob, f->key));
     }
-    ocp_nlp_spec spec = {.n_seg = 1, .probs = prob, .weights = NULL, .n_par = np, .par = par};
+    ocp_nlp_spec spec = {.n_seg = 1,
+                         .probs = prob,
+                         .weights = NULL,
+                         .n_par = np,
+                         .par = par,
+                         .objective = opt->objective};
     return solve_spec(&spec, opt, warm, res, err, errlen);
 }
 
@@ -545,8 +552,12 @@ int ocp_solve_shared(const ocp_problem *probs, const double *weights, int n, con
     for (int k = 0; k < n_shared && !st; k++)
         par[n + k] = free_param(&shared[k], -1, ocp_problem_base(&probs[0], shared[k].key));
     if (!st) {
-        ocp_nlp_spec spec = {
-            .n_seg = n, .probs = probs, .weights = weights, .n_par = n + n_shared, .par = par};
+        ocp_nlp_spec spec = {.n_seg = n,
+                             .probs = probs,
+                             .weights = weights,
+                             .n_par = n + n_shared,
+                             .par = par,
+                             .objective = opt->objective};
         st = solve_spec(&spec, opt, warm, res, err, errlen);
     } else {
         for (int g = 0; g < n; g++)

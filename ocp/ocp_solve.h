@@ -30,12 +30,16 @@ typedef struct {
 } ocp_free;
 
 typedef enum { OCP_HERMITE_SIMPSON, OCP_TRAPEZOIDAL } ocp_method;
+/* SPEC 10.2: the mean squared actuator torque, or the electrical energy per cycle (copper
+ * loss plus the positive mechanical work, its max(., 0) a softplus of width sigma_p). */
+typedef enum { OCP_OBJECTIVE_EFFORT, OCP_OBJECTIVE_ELECTRICAL } ocp_objective;
 typedef enum { OCP_HESSIAN_EXACT, OCP_HESSIAN_LIMITED_MEMORY } ocp_hessian;
 
 typedef struct {
     int intervals; /* N, mesh intervals over one step */
     ocp_method method;
     ocp_hessian hessian;
+    ocp_objective objective;
     double u_max;                           /* N m, |u_k| <= u_max for every actuator */
     int max_iter;                           /* Ipopt iterations per continuation stage */
     double tol;                             /* Ipopt tol */
@@ -71,6 +75,9 @@ typedef struct {
      * motor torque and u2 is fixed at 0 (Ipopt takes it out of the problem), the joint
      * torques B u1 = (u1, -u1). */
     dyn_actuation_type actuation;
+    /* Electrical objective: the copper loss R / (n k_t)^2 per squared actuator torque,
+     * W/(N m)^2. */
+    double copper;
 } ocp_problem;
 
 /* Primal and dual point of a solve, to warm-start another of the same size. */
@@ -87,7 +94,7 @@ typedef struct {
     int n_stages_run;
     int n_free;          /* free parameters (below) */
     double solve_ms;     /* wall time of all stages */
-    double objective;    /* mean squared torque over the cycle, N^2 m^2 */
+    double objective;    /* mean squared torque over the cycle, N^2 m^2 (electrical: J) */
     double effort_rms;   /* N m */
     double T_opt;        /* s, period */
     double omega_opt;    /* rad/s */

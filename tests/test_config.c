@@ -426,6 +426,9 @@ static void test_actuation_keys_refused(void **state)
         {"library: x\nactuation:\n  motor: { torque_constant: 0, resistance: 1 }\ngaits:\n"
          "  - { name: f, type: free, alpha: 0.4 }\n",
          "actuation.motor.torque_constant", 3, "must lie in"},
+        {"library: x\nocp:\n  objective: electrical\ngaits:\n"
+         "  - { name: f, type: free, alpha: 0.4 }\n",
+         "ocp.objective", 3, "needs actuation.motor"},
     };
     expect_said(cases, sizeof cases / sizeof cases[0]);
 }

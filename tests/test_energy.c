@@ -287,6 +287,53 @@ static void test_u_max_bound_holds(void **state)
     dsg_config_free(&cfg);
 }
 
+/* SPEC 10.2 electrical objective at the effort optimum's period, for a motor whose copper
+ * loss R (u / n k_t)^2 grows against the positive work: its exact energy_elec is no higher
+ * than the effort optimum's, and as the copper loss (the squared torque) dominates, the two
+ * optima meet. */
+static void test_electrical_optimum(void **state)
+{
+    (void)state;
+    static const double R[3] = {4.0, 40.0, 400.0}; /* ohm, k_t 0.1 N m/A, n 100 */
+    double gap[3];
+    for (int k = 0; k < 3; k++) {
+        char yaml[512];
+        snprintf(yaml, sizeof yaml,
+                 "library: t\nactuation: { motor: { torque_constant: 0.1, resistance: %g, "
+                 "gear_ratio: 100 } }\ngaits:\n"
+                 "  - { name: walk, type: walking, alpha: 0.4, F_w: 100 }\n",
+                 R[k]);
+        dsg_config cfg;
+        char err[512];
+        assert_int_equal(dsg_config_load_data(yaml, strlen(yaml), "t", &cfg, err, sizeof err), 0);
+        dsg_row row[2];
+        ocp_result res[2];
+        for (int e = 0; e < 2; e++) {
+            assert_int_equal(dsg_analyze_gait(&cfg, 0, &row[e]), 0);
+            if (e == 1) {
+                cfg.ocp.objective = OCP_OBJECTIVE_ELECTRICAL;
+                cfg.ocp.fixed_period = res[0].T_opt;
+            }
+            assert_int_equal(dsg_optimise_gait(&cfg, 0, NULL, &row[e], &res[e]), 0);
+            dsg_energy_optimal(&cfg.gaits[0], &res[e], &row[e]);
+        }
+        gap[k] = (row[0].energy_elec - row[1].energy_elec) / row[0].energy_elec;
+        double dq = 0.0;
+        for (int p = 0; p < res[0].n_points; p++)
+            dq = fmax(dq, fabs(res[1].x[p][0] - res[0].x[p][0]));
+        printf("R %5g ohm: energy_elec %.6f J (effort optimum %.6f J, %.3e lower), effort_rms "
+               "%.6f (%.6f), largest |dq1| %.2e rad, T %.9f\n",
+               R[k], row[1].energy_elec, row[0].energy_elec, gap[k], row[1].effort_rms,
+               row[0].effort_rms, dq, res[1].T_opt);
+        assert_true(row[1].energy_elec <= row[0].energy_elec);
+        for (int e = 0; e < 2; e++)
+            ocp_result_free(&res[e]);
+        dsg_config_free(&cfg);
+    }
+    assert_true(gap[1] < gap[0] && gap[2] < gap[1]);
+    assert_true(gap[2] < 2e-3);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -295,6 +342,7 @@ int main(void)
         cmocka_unit_test(test_negative_work_closed_form),
         cmocka_unit_test(test_work_pos_and_cot_match_exported_cycle),
         cmocka_unit_test(test_u_max_bound_holds),
+        cmocka_unit_test(test_electrical_optimum),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -192,7 +192,8 @@ static void test_mesh_convergence(void **state)
 
 /* Ipopt's second-order derivative checker at the natural-oscillation guess of gait gi of the
  * built-in library, with the library's actuation: and ocp: replaced by `head` (NULL: none). */
-static void derivative_check_with(const char *head, int gi, double sigma_v, double sigma_f)
+static void derivative_check_with(const char *head, ocp_objective obj, int gi, double sigma_v,
+                                  double sigma_f)
 {
     fixture fx;
     char yaml[4096];
@@ -205,7 +206,8 @@ static void derivative_check_with(const char *head, int gi, double sigma_v, doub
     ocp_options o = fx.cfg.ocp;
     o.intervals = 20;
     o.n_stages = 1;
-    o.schedule[0] = (dyn_smoothing){.sigma_v = sigma_v, .sigma_f = sigma_f};
+    o.schedule[0] = (dyn_smoothing){.sigma_v = sigma_v, .sigma_f = sigma_f, .sigma_p = 1.0};
+    o.objective = obj;
     o.max_iter = 0;
     o.derivative_test = 1;
     o.ipopt_output_file = path;
@@ -233,7 +235,7 @@ static void derivative_check_with(const char *head, int gi, double sigma_v, doub
 
 static void derivative_check(int gi, double sigma_v, double sigma_f)
 {
-    derivative_check_with(NULL, gi, sigma_v, sigma_f);
+    derivative_check_with(NULL, OCP_OBJECTIVE_EFFORT, gi, sigma_v, sigma_f);
 }
 
 static const char hip_head[] = "actuation: { type: hip }\n";
@@ -241,8 +243,24 @@ static const char hip_head[] = "actuation: { type: hip }\n";
 static void test_derivative_checker_hip(void **state)
 {
     (void)state;
-    derivative_check_with(hip_head, 0, 0.05, 1.0);
-    derivative_check_with(hip_head, 1, 0.05, 1.0);
+    derivative_check_with(hip_head, OCP_OBJECTIVE_EFFORT, 0, 0.05, 1.0);
+    derivative_check_with(hip_head, OCP_OBJECTIVE_EFFORT, 1, 0.05, 1.0);
+}
+
+/* A motor whose copper loss is of the order of the mechanical power (R (u / n k_t)^2 with
+ * u ~ 15 N m: 9 W), so that both parts of the objective are checked. */
+static const char motor_head[] =
+    "actuation: { motor: { torque_constant: 0.1, resistance: 0.4, gear_ratio: 100 } }\n";
+static const char hip_motor_head[] = "actuation: { type: hip, motor: { torque_constant: 0.1, "
+                                     "resistance: 0.4, gear_ratio: 100 } }\n";
+
+static void test_derivative_checker_electrical(void **state)
+{
+    (void)state;
+    for (int gi = 0; gi < 2; gi++) {
+        derivative_check_with(motor_head, OCP_OBJECTIVE_ELECTRICAL, gi, 0.05, 1.0);
+        derivative_check_with(hip_motor_head, OCP_OBJECTIVE_ELECTRICAL, gi, 0.05, 1.0);
+    }
 }
 
 static void test_derivative_checker_walking(void **state)
@@ -376,6 +394,7 @@ int main(void)
         cmocka_unit_test(test_hip_free_gait_is_legs_over_sqrt2),
         cmocka_unit_test(test_free_gait_amplitude_independent),
         cmocka_unit_test(test_derivative_checker_hip),
+        cmocka_unit_test(test_derivative_checker_electrical),
         cmocka_unit_test(test_mesh_convergence),
         cmocka_unit_test(test_derivative_checker_walking),
         cmocka_unit_test(test_derivative_checker_jogging),
