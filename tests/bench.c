@@ -98,6 +98,45 @@ static int bench_one(const dsg_config *cfg, int gi, const dsg_row *row, ocp_opti
     return 0;
 }
 
+/* SPEC 10.1, 10.2: a hip-motor and an electrical solve against today's legs/effort solve of
+ * the same gait in the same run (a hip motor solves the free gait only: docs/actuation.md). */
+static int bench_actuation(void)
+{
+    static const char yaml[] =
+        "library: b\nactuation: { motor: { torque_constant: 0.1, resistance: 4, gear_ratio: 100 "
+        "} }\ngaits:\n"
+        "  - { name: walk_F100, type: walking, alpha: 0.4, F_w: 100 }\n"
+        "  - { name: jog_F100, type: jogging, alpha: 0.4, delta: 0.3, match_area: walk_F100 }\n"
+        "  - { name: free, type: free, alpha: 0.4 }\n"
+        "  - { name: free_hip, type: free, alpha: 0.4, actuation: hip }\n";
+    dsg_config cfg;
+    char err[512];
+    if (dsg_config_load_data(yaml, sizeof yaml - 1, "bench", &cfg, err, sizeof err)) {
+        fprintf(stderr, "bench: %s\n", err);
+        return -1;
+    }
+    dsg_row rows[4];
+    for (int k = 0; k < 4; k++)
+        dsg_analyze_gait(&cfg, k, &rows[k]);
+    printf("\n| gait       | actuation      |     N | it per stage |  it   | median ms | ms / it |"
+           "    objective |     T_opt | stat |\n");
+    printf("|------------|----------------|-------|--------------|-------|-----------|---------|"
+           "--------------|-----------|------|\n");
+    int st = 0;
+    ocp_options elec = cfg.ocp;
+    elec.objective = OCP_OBJECTIVE_ELECTRICAL;
+    for (int k = 0; k < 2; k++) {
+        st |= bench_one(&cfg, k, &rows[k], cfg.ocp, "legs, effort");
+        st |= bench_one(&cfg, k, &rows[k], elec, "electrical");
+    }
+    st |= bench_one(&cfg, 2, &rows[2], cfg.ocp, "legs, effort");
+    st |= bench_one(&cfg, 3, &rows[3], cfg.ocp, "hip, effort");
+    st |= bench_one(&cfg, 2, &rows[2], elec, "electrical");
+    st |= bench_one(&cfg, 3, &rows[3], elec, "hip, elec.");
+    dsg_config_free(&cfg);
+    return st;
+}
+
 static double cpu_ms(void)
 {
     struct timespec ts;
@@ -896,6 +935,8 @@ int main(int argc, char **argv)
         return bench_memory(self) ? 1 : 0;
     if (argc > 1 && strcmp(argv[1], "plots") == 0)
         return bench_plots() ? 1 : 0;
+    if (argc > 1 && strcmp(argv[1], "actuation") == 0)
+        return bench_actuation() ? 1 : 0;
     dsg_config cfg;
     char err[512];
     if (dsg_config_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len, "built-in", &cfg,
@@ -943,6 +984,7 @@ int main(int argc, char **argv)
         o.hessian = OCP_HESSIAN_LIMITED_MEMORY;
         st |= bench_one(&cfg, gaits[k], &rows[k], o, "limited-memory");
     }
+    st |= bench_actuation();
 sim:
     printf(
         "\n| gait       | simulation       | integrator             | cycles |   CPU ms | cycles/s "
