@@ -59,6 +59,7 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
                                                 .contact = &g->contact,
                                                 .feedback = feed_forward,
                                                 .feedback_ctx = fl,
+                                                .actuation = &g->actuation,
                                                 .integrator = ORBIT_INTEGRATOR,
                                                 .rtol = o.rtol,
                                                 .atol = o.atol,
@@ -73,13 +74,14 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
     fl->ran[DSG_FLOQUET_FF] = st == 0;
 
     /* The natural oscillation, its gain held where the amplitude loop left it. */
-    dyn_sim_status ns =
-        dyn_natural_steady(&g->model, &g->contact, row->mode_ql, row->omega_ql, &fl->natural, x);
+    dyn_sim_status ns = dyn_natural_steady(&g->model, &g->contact, row->mode_ql, row->omega_ql,
+                                           &g->actuation, &fl->natural, x);
     if (ns == DYN_SIM_OK && isfinite(row->omega_nl)) {
         fl->setup[DSG_FLOQUET_NL] = (dyn_sim_setup){.model = &g->model,
                                                     .contact = &g->contact,
                                                     .feedback = dyn_natural_feedback,
                                                     .feedback_ctx = &fl->natural,
+                                                    .actuation = &g->actuation,
                                                     .integrator = ORBIT_INTEGRATOR,
                                                     .rtol = o.rtol,
                                                     .atol = o.atol,

@@ -34,6 +34,7 @@ void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const dsg_re
     tr->ref = dsg_reference_at;
     tr->ref_half = dsg_reference_half_at;
     tr->ref_ctx = (void *)ref;
+    tr->actuation = &cfg->gaits[gi].actuation;
 }
 
 /* Largest relative deviation of the last n periods from their mean. */
@@ -65,7 +66,6 @@ static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
                              .t_end = TRACK_CYCLES * T,
                              .sample_dt = T / SAMPLES_PER_CYCLE,
                              .integrator = cfg->sim_integrator,
-                             .actuation = &g->actuation,
                              .rtol = cfg->sim_rtol,
                              .max_stuck = 2.0 * T,
                              .stop = cfg->stop};

@@ -287,7 +287,8 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
 }
 
 dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, const double mode[2],
-                                  double omega0, dyn_natural_fb *fb, double x_end[4])
+                                  double omega0, const dyn_actuation *act, dyn_natural_fb *fb,
+                                  double x_end[4])
 {
     *fb = (dyn_natural_fb){.model = m,
                            .z = {1.0, mode[1] / mode[0]},
@@ -299,6 +300,7 @@ dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, cons
                        .contact = c,
                        .feedback = dyn_natural_feedback,
                        .feedback_ctx = fb,
+                       .actuation = act,
                        .ctrl_root = dyn_natural_root,
                        .on_ctrl_root = dyn_natural_turn,
                        .rtol = 1e-10,

@@ -42,9 +42,10 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
 
 /* The natural-oscillation loop of SPEC 5.1 run until steady (as for omega_nl), then its
  * gain held at the value reached, the mean applied over the last cycle: fb receives that
- * controller (kappa held, no adaptation) and x_end a state of the steady oscillation.
- * Returns the simulation status. */
+ * controller (kappa held, no adaptation) and x_end a state of the steady oscillation; the
+ * feedback goes through act (NULL: B = I, unbounded). Returns the simulation status. */
 dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, const double mode[2],
-                                  double omega0, dyn_natural_fb *fb, double x_end[4]);
+                                  double omega0, const dyn_actuation *act, dyn_natural_fb *fb,
+                                  double x_end[4]);
 
 #endif

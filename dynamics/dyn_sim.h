@@ -73,12 +73,9 @@ typedef struct {
     const dyn_model *model;
     const dyn_contact *contact;
     dyn_feedback_fn feedback; /* NULL: no actuation */
-    /* What the feedback's joint torques go through (SPEC 10.1): the least-squares actuator
-     * torques, saturated at u_max, applied as B u. NULL: B = I, unbounded. */
-    const dyn_actuation *actuation;
-    void *feedback_ctx; /* passed to every callback below */
-    int n_ctrl;         /* 0 .. DYN_SIM_MAX_CTRL controller states */
-    dyn_ctrl_fn ctrl;   /* their dynamics (needed when n_ctrl > 0) */
+    void *feedback_ctx;       /* passed to every callback below */
+    int n_ctrl;               /* 0 .. DYN_SIM_MAX_CTRL controller states */
+    dyn_ctrl_fn ctrl;         /* their dynamics (needed when n_ctrl > 0) */
     double ctrl_x0[DYN_SIM_MAX_CTRL];
     /* An event of the controller's own: a root function g(x, xc), smooth in the state, and
      * what to do when it crosses zero (dir +1 rising, -1 falling). Either may be NULL. */
@@ -103,6 +100,9 @@ typedef struct {
                       * without an event still ends */
     const volatile sig_atomic_t *stop; /* NULL, or set (by a signal): end with DYN_SIM_STOPPED
                                         * at the next step */
+    /* What the feedback's joint torques go through (SPEC 10.1): the least-squares actuator
+     * torques, saturated at u_max, applied as B u. NULL: B = I, unbounded. */
+    const dyn_actuation *actuation;
 } dyn_sim_setup;
 
 typedef struct {

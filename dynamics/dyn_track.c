@@ -315,11 +315,13 @@ void dyn_track_ref_restart(void *ctx, double t, const double x[4], const double 
 void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_contact *contact,
                      dyn_track_loop *loop, dyn_sim_setup *s)
 {
-    *loop = (dyn_track_loop){.tr = tr, .contact = contact, .effort_norm = effort_norm(tr)};
+    *loop = (dyn_track_loop){
+        .tr = tr, .contact = contact, .effort_norm = effort_norm(tr), .actuation = tr->actuation};
     *s = (dyn_sim_setup){.model = plant,
                          .contact = contact,
                          .feedback = track_feedback,
                          .feedback_ctx = loop,
+                         .actuation = tr->actuation,
                          .n_ctrl = N_XC,
                          .ctrl = track_oscillator,
                          .rtol = 1e-8,
@@ -357,7 +359,7 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                    .run = run,
                    .ref_half = tr->ref_half ? &cache.half : NULL,
                    .effort_norm = effort_norm(tr),
-                   .actuation = sc->actuation};
+                   .actuation = tr->actuation};
     dyn_sim_setup s = {.model = sc->plant,
                        .contact = sc->contact,
                        .feedback = track_feedback,
@@ -368,7 +370,7 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                        /* A reference by half cycles: held between the events at its jumps. */
                        .ctrl_root = tr->ref_half ? dyn_track_ref_root : NULL,
                        .on_ctrl_root = tr->ref_half ? dyn_track_ref_restart : NULL,
-                       .actuation = sc->actuation,
+                       .actuation = tr->actuation,
                        .dist_t0 = sc->push_t0,
                        .dist_t1 = sc->push_t1,
                        .dist_u = {sc->push_u[0], sc->push_u[1]},

@@ -38,6 +38,8 @@ typedef struct {
                                * the Gauss-Newton step taken per cycle */
     double freq_rate_max;     /* rad/s^2, bound of the adaptation rate |omega_c'| (0: none) */
     double amp_floor;         /* rad, floor of the measured phase radius (near rest) */
+    /* The torques go through it (NULL: B = I, unbounded). */
+    const dyn_actuation *actuation;
 } dyn_tracker;
 
 /* Default gains: PD about as stiff as the gait mode itself (J omega^2 = 349 N m/rad on the
@@ -60,7 +62,6 @@ typedef struct {
     double push_u[2];        /* N m */
     double sample_dt;        /* s, spacing of the recorded samples */
     const dyn_sim_integrator *integrator; /* NULL: the default */
-    const dyn_actuation *actuation;       /* the torques go through it (NULL: B = I, unbounded) */
     double rtol;      /* relative tolerance, absolute rtol / 100 (0: DYN_TRACK_RTOL) */
     double max_stuck; /* s, a leg stuck longer is no gait: DYN_SIM_SLIDING (0: no limit) */
     const volatile sig_atomic_t *stop; /* NULL, or set: end the simulation (DYN_SIM_STOPPED) */

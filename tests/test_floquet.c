@@ -342,7 +342,7 @@ static void test_natural_orbit_closes_far_from_its_start(void **state)
     dyn_natural_fb fb;
     double x[DYN_SIM_NX] = {0};
     assert_int_equal(
-        dyn_natural_steady(&gg->model, &gg->contact, g->row.mode_ql, g->row.omega_ql, &fb, x),
+        dyn_natural_steady(&gg->model, &gg->contact, g->row.mode_ql, g->row.omega_ql, NULL, &fb, x),
         DYN_SIM_OK);
     fb.kappa = fb.kappa_i = 0.9 * fb.kappa;
     dyn_sim_setup s = g->fl.setup[DSG_FLOQUET_NL];
@@ -391,9 +391,9 @@ static void test_natural_gain_held_at_its_cycle_mean(void **state)
     const dsg_gait *gg = &g->cfg.gaits[g->gi];
     adapting a = {0};
     double x[DYN_SIM_NX] = {0};
-    assert_int_equal(
-        dyn_natural_steady(&gg->model, &gg->contact, g->row.mode_ql, g->row.omega_ql, &a.fb, x),
-        DYN_SIM_OK);
+    assert_int_equal(dyn_natural_steady(&gg->model, &gg->contact, g->row.mode_ql, g->row.omega_ql,
+                                        NULL, &a.fb, x),
+                     DYN_SIM_OK);
     double held = a.fb.kappa;
     dyn_sim_setup s = {.model = &gg->model,
                        .contact = &gg->contact,
