@@ -11,20 +11,37 @@ static void actuator_torques(const dyn_actuation *a, const double tau[2], double
     dyn_actuation_apply(&free, tau, u, applied, NULL);
 }
 
-void dsg_energy_optimal(const dsg_gait *g, const ocp_result *res, dsg_row *row)
+/* The quadrature over the solved cycle res of actuation a into e. */
+static void optimal_cycle(const dyn_actuation *a, const ocp_result *res, dyn_energy *e)
 {
-    if (!(res->T_opt > 0.0) || !res->u)
-        return;
-    dyn_energy e;
-    dyn_energy_begin(&e, &g->actuation);
+    dyn_energy_begin(e, a);
     /* Both steps of the cycle, every collocation interval cut into equal pieces. */
     int n = 2 * res->intervals * DSG_ENERGY_SAMPLES;
     for (int k = 0; k <= n; k++) {
         double t = res->T_opt * k / n, x[4], tau[2], u[2];
         ocp_sample(res, k == n ? res->T_opt * (1.0 - 1e-15) : t, x, tau);
-        actuator_torques(&g->actuation, tau, u);
-        dyn_energy_add(&e, t, x + 2, u);
+        actuator_torques(a, tau, u);
+        dyn_energy_add(e, t, x + 2, u);
     }
+}
+
+double dsg_energy_work_pos(dyn_actuation_type type, const ocp_result *res)
+{
+    if (!(res->T_opt > 0.0) || !res->u)
+        return NAN;
+    dyn_actuation a = dyn_actuation_default();
+    a.type = type;
+    dyn_energy e;
+    optimal_cycle(&a, res, &e);
+    return e.work_pos;
+}
+
+void dsg_energy_optimal(const dsg_gait *g, const ocp_result *res, dsg_row *row)
+{
+    if (!(res->T_opt > 0.0) || !res->u)
+        return;
+    dyn_energy e;
+    optimal_cycle(&g->actuation, res, &e);
     double alpha = g->contact.alpha, l = g->model.leg_length;
     row->u_peak = e.u_peak;
     row->u_at_bound = e.t_bound / e.duration;

@@ -16,6 +16,9 @@ enum { DSG_ENERGY_SAMPLES = 64 };
  * work_pos, power_mean, cot, and energy_elec, cot_elec with a motor. */
 void dsg_energy_optimal(const dsg_gait *g, const ocp_result *res, dsg_row *row);
 
+/* The positive actuator work per cycle of a solved cycle (J), NaN when unsolved. */
+double dsg_energy_work_pos(dyn_actuation_type type, const ocp_result *res);
+
 /* track_work_pos: the positive work per cycle over the last n cycles of a tracked run (J),
  * NaN when it has fewer. */
 double dsg_energy_tracked(const dsg_gait *g, const dyn_track_run *run, int n);

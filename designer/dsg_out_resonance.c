@@ -12,7 +12,9 @@ static void put_point(FILE *f, int k, const void *curve)
     const dsg_resonance_point *p = &((const dsg_resonance_curve *)curve)->pts[k];
     const double v[3] = {p->omega, p->T, p->effort_rms};
     dsg_put_nums(f, v, 3);
-    fprintf(f, ",%s,%d", p->status_text, p->iterations);
+    fprintf(f, ",%s,%d,", p->status_text, p->iterations);
+    const double e[2] = {p->work_pos, p->cot};
+    dsg_put_nums(f, e, 2);
 }
 
 static int write_resonance(const dsg_gait_result *r, const char *dir, const char *file, char *err,
@@ -21,8 +23,8 @@ static int write_resonance(const dsg_gait_result *r, const char *dir, const char
     const dsg_resonance_curve *c = r->resonance;
     if (!c || c->n == 0)
         return 1;
-    return dsg_write_rows(dir, file, "omega,T,effort_rms,status,iterations", c->n, put_point, c,
-                          err, errlen);
+    return dsg_write_rows(dir, file, "omega,T,effort_rms,status,iterations,work_pos,cot", c->n,
+                          put_point, c, err, errlen);
 }
 
 const dsg_gait_output dsg_output_resonance_csv = {

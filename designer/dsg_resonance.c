@@ -1,5 +1,6 @@
 #include "dsg_resonance.h"
 
+#include "dsg_energy.h"
 #include "dsg_optimise.h"
 
 #include <math.h>
@@ -90,7 +91,8 @@ static int solve_at(const ocp_problem *prob, const ocp_options *opt, double omeg
 {
     ocp_options o = *opt;
     o.fixed_period = 2.0 * M_PI / omega;
-    *pt = (dsg_resonance_point){.omega = omega, .T = o.fixed_period, .effort_rms = NAN};
+    *pt = (dsg_resonance_point){
+        .omega = omega, .T = o.fixed_period, .effort_rms = NAN, .work_pos = NAN, .cot = NAN};
     const char *halt = ocp_halted(opt);
     if (halt) {
         snprintf(pt->status_text, sizeof pt->status_text, "%s", halt);
@@ -123,6 +125,7 @@ static int solve_at(const ocp_problem *prob, const ocp_options *opt, double omeg
     snprintf(pt->status_text, sizeof pt->status_text, "%s", res.status_text);
     if (ok) {
         pt->effort_rms = res.effort_rms;
+        pt->work_pos = dsg_energy_work_pos(prob->actuation, &res);
         if (out && ocp_warm_copy(out, &res.warm)) {
             ocp_result_free(&res);
             snprintf(err, errlen, "out of memory for a warm start");
@@ -254,7 +257,8 @@ int dsg_resonance_solve_with(int order, const ocp_problem *prob, const ocp_optio
     double step = n > 1 ? fabs(omega[n - 1] - omega[0]) / (n - 1) : 0.01 * optimum->omega_opt;
     for (int e = 0; e < n_extra && !st; e++) {
         if (!isfinite(extra[e])) {
-            extra_pts[e] = (dsg_resonance_point){.omega = extra[e], .T = NAN, .effort_rms = NAN};
+            extra_pts[e] = (dsg_resonance_point){
+                .omega = extra[e], .T = NAN, .effort_rms = NAN, .work_pos = NAN, .cot = NAN};
             snprintf(extra_pts[e].status_text, sizeof extra_pts[e].status_text, "no_frequency");
             continue;
         }
@@ -313,6 +317,10 @@ int dsg_resonance_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg
             snprintf(row->status, sizeof row->status, "resonance:setup_failed");
             st = 1;
         } else {
+            /* The curve in cost of transport: what the natural frequency is worth in energy. */
+            for (int k = 0; k < curve->n; k++)
+                curve->pts[k].cot = dyn_energy_cot(curve->pts[k].work_pos, g->leg_mass, g->gravity,
+                                                   g->model.leg_length, g->contact.alpha);
             row->effort_at_lin = at[0].effort_rms;
             row->effort_at_ql = at[1].effort_rms;
             row->effort_at_nl = at[2].effort_rms;

@@ -14,6 +14,7 @@ typedef struct {
     double omega;         /* rad/s, 2 pi / T */
     double T;             /* s */
     double effort_rms;    /* N m; NaN when the solve failed */
+    double work_pos, cot; /* J per cycle and the cost of transport (SPEC 10.2); NaN: failed */
     int iterations;       /* Ipopt iterations, retries included */
     double solve_ms;      /* wall time of the solve */
     char status_text[64]; /* "ok" or "ipopt:<status>" */
