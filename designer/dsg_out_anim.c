@@ -9,6 +9,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "dsg_io.h"
 #include "dsg_outputs.h"
@@ -215,6 +216,12 @@ static void plot_anim(dsg_gp_script *s, const char *gif, const char *csv, const 
     const char *clock = track ? "sprintf('t = %5.2f s   cycle %2d   oscillator phase %.2f', $2, "
                                 "$22 + 1, $3)"
                               : "sprintf('t = %5.2f s   phase %.2f of the cycle', $2, $3)";
+    /* One hip motor (SPEC 10.1) is one bar: its torque u, acting on leg 1 (u1 = u, u2 = -u). */
+    int hip = strcmp(r->actuation, "hip") == 0;
+    const char *bar2 = hip ? "(NaN)" : "21";
+    const char *label1 =
+        hip ? "sprintf('hip motor u %+6.1f N m', $6)" : "sprintf('hip torque u1 %+6.1f N m', $6)";
+    const char *label2 = hip ? "''" : "sprintf('hip torque u2 %+6.1f N m', $7)";
     /* Legs (rigid part; spring loaded on the ground, or free and dashed; foot), hip, force
      * arrows from the ground to the foot, torque bars from x = 0. gd draws a point symbol
      * with the last line's thickness: a 1-pixel line under the hip comes first, so that a
@@ -253,16 +260,14 @@ static void plot_anim(dsg_gp_script *s, const char *gif, const char *csv, const 
         "sprintf('phi2 %%.0f N', $9) : '') with labels right tc rgb '#2e8b57', \\\n"
         "    '' every ::i::i using (0):(%.6g):20:(0) with vectors nohead lw 8 lc rgb '#1f5fa8', "
         "\\\n"
-        "    '' every ::i::i using (0):(%.6g):21:(0) with vectors nohead lw 8 lc rgb '#c0392b', "
+        "    '' every ::i::i using (0):(%.6g):%s:(0) with vectors nohead lw 8 lc rgb '#c0392b', "
         "\\\n"
-        "    '' every ::i::i using (%.6g):(%.6g):(sprintf('hip torque u1 %%+6.1f N m', $6)) with "
-        "labels left tc rgb '#1f5fa8', \\\n"
-        "    '' every ::i::i using (%.6g):(%.6g):(sprintf('hip torque u2 %%+6.1f N m', $7)) with "
-        "labels left tc rgb '#c0392b', \\\n"
+        "    '' every ::i::i using (%.6g):(%.6g):(%s) with labels left tc rgb '#1f5fa8', \\\n"
+        "    '' every ::i::i using (%.6g):(%.6g):(%s) with labels left tc rgb '#c0392b', \\\n"
         "    '' every ::i::i using (%.6g):(%.6g):(%s) with labels left\n"
         "}\n",
-        0.01 * l, 0.04 * l, 0.04 * l, 0.04 * l, 0.04 * l, 0.20 * l, 0.11 * l, tx, 0.20 * l, tx,
-        0.11 * l, tx, 0.30 * l, clock);
+        0.01 * l, 0.04 * l, 0.04 * l, 0.04 * l, 0.04 * l, 0.20 * l, 0.11 * l, bar2, tx, 0.20 * l,
+        label1, tx, 0.11 * l, label2, tx, 0.30 * l, clock);
     fputs("set output\nreset\n@png_terminal\n@defaults\n", f);
 }
 
