@@ -69,12 +69,12 @@ typedef struct {
     double period;              /* s; > 0: the demanded period, T fixed (else opt's) */
     /* The model's k_s and k_c (N m/rad): a free stiffness changes K by its difference. */
     double leg_stiffness, hip_stiffness;
-    int n_free; /* the gait's own free parameters (co-design), none by default */
-    ocp_free free[OCP_N_KEYS];
     /* SPEC 10.1: legs (the default) or one hip motor; for hip the point's control u1 is the
      * motor torque and u2 is fixed at 0 (Ipopt takes it out of the problem), the joint
      * torques B u1 = (u1, -u1). */
     dyn_actuation_type actuation;
+    int n_free; /* the gait's own free parameters (co-design), none by default */
+    ocp_free free[OCP_N_KEYS];
     /* Electrical objective: the copper loss R / (n k_t)^2 per squared actuator torque,
      * W/(N m)^2. */
     double copper;

@@ -115,7 +115,11 @@ static int bench_actuation(void)
         fprintf(stderr, "bench: %s\n", err);
         return -1;
     }
-    dsg_row rows[4];
+    dsg_row *rows = calloc(4, sizeof *rows); /* (a row is large) */
+    if (!rows) {
+        dsg_config_free(&cfg);
+        return -1;
+    }
     for (int k = 0; k < 4; k++)
         dsg_analyze_gait(&cfg, k, &rows[k]);
     printf("\n| gait       | actuation      |     N | it per stage |  it   | median ms | ms / it |"
@@ -133,6 +137,7 @@ static int bench_actuation(void)
     st |= bench_one(&cfg, 3, &rows[3], cfg.ocp, "hip, effort");
     st |= bench_one(&cfg, 2, &rows[2], elec, "electrical");
     st |= bench_one(&cfg, 3, &rows[3], elec, "hip, elec.");
+    free(rows);
     dsg_config_free(&cfg);
     return st;
 }
