@@ -5,7 +5,8 @@ function(gd_room name dir)
   target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${dir})
 endfunction()
 
-gd_room(gd_dyn_model model model/dyn_model.c model/dyn_contact.c model/dyn_freq.c)
+gd_room(gd_dyn_model model model/dyn_model.c model/dyn_contact.c model/dyn_freq.c
+        model/dyn_actuation.c)
 target_link_libraries(gd_dyn_model PUBLIC ${LAPACK_LIBRARIES} ${MATH_LIBRARY})
 
 gd_room(gd_dyn_sim sim sim/dyn_sim.c sim/dyn_sim_modes.c sim/dyn_sim_sampler.c sim/dyn_sim_bdf.c sim/dyn_sim_erk.c

@@ -34,8 +34,8 @@ ocp_options ocp_options_default(void)
     /* Measured (see the README): the natural-oscillation guess is close enough that one
      * wide stage suffices before the narrow one; narrower than 0.005 rad/s, 0.1 N buys a
      * smaller exact-model defect (2e-7 against 2e-6) for 60% more time. */
-    o.schedule[0] = (dyn_smoothing){.sigma_v = 0.05, .sigma_f = 1.0};
-    o.schedule[1] = (dyn_smoothing){.sigma_v = 0.005, .sigma_f = 0.1};
+    o.schedule[0] = (dyn_smoothing){.sigma_v = 0.05, .sigma_f = 1.0, .sigma_p = 1.0};
+    o.schedule[1] = (dyn_smoothing){.sigma_v = 0.005, .sigma_f = 0.1, .sigma_p = 0.1};
     return o;
 }
 
@@ -287,7 +287,7 @@ int ocp_store_results(ocp_eval *E, const ocp_options *opt, const double *x, doub
         if (!ok && E->halted)
             snprintf(r->status_text, sizeof r->status_text, "%s",
                      E->halted == 1 ? "ocp:stopped" : "ocp:time_budget");
-        if (nlp->n_seg == 1) {
+        if (nlp->n_seg == 1 && nlp->objective == OCP_OBJECTIVE_EFFORT) {
             r->objective = obj;
         } else {
             double o = 0.0;
@@ -300,7 +300,10 @@ int ocp_store_results(ocp_eval *E, const ocp_options *opt, const double *x, doub
         r->T_opt = T;
         r->omega_opt = 2.0 * M_PI / T;
         r->effort_rms = sqrt(fmax(r->objective, 0.0));
+        if (nlp->objective == OCP_OBJECTIVE_ELECTRICAL)
+            r->objective = nlp->n_seg == 1 ? obj : NAN; /* J per cycle */
         r->method = opt->method;
+        r->actuation = S->prob->actuation;
         r->intervals = opt->intervals;
         r->n_points = S->P;
         r->n_free = S->np - 1;
@@ -323,8 +326,10 @@ int ocp_store_results(ocp_eval *E, const ocp_options *opt, const double *x, doub
                 r->x[p][k] = z[k];
                 r->f[p][k] = S->f[4 * p + k];
             }
-            r->u[p][0] = z[OCP_VU1];
-            r->u[p][1] = z[OCP_VU2];
+            const double uh[1] = {z[OCP_VU1]};
+            dyn_actuation act = {.type = S->prob->actuation};
+            dyn_actuation_joint(&act, S->prob->actuation == DYN_ACT_HIP ? uh : z + OCP_VU1,
+                                r->u[p]);
         }
     }
     return 0;
@@ -500,7 +505,12 @@ int ocp_solve(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *w
         }
         par[np++] = free_param(f, 0, ocp_problem_base(prob, f->key));
     }
-    ocp_nlp_spec spec = {.n_seg = 1, .probs = prob, .weights = NULL, .n_par = np, .par = par};
+    ocp_nlp_spec spec = {.n_seg = 1,
+                         .probs = prob,
+                         .weights = NULL,
+                         .n_par = np,
+                         .par = par,
+                         .objective = opt->objective};
     return solve_spec(&spec, opt, warm, res, err, errlen);
 }
 
@@ -534,8 +544,12 @@ int ocp_solve_shared(const ocp_problem *probs, const double *weights, int n, con
     for (int k = 0; k < n_shared && !st; k++)
         par[n + k] = free_param(&shared[k], -1, ocp_problem_base(&probs[0], shared[k].key));
     if (!st) {
-        ocp_nlp_spec spec = {
-            .n_seg = n, .probs = probs, .weights = weights, .n_par = n + n_shared, .par = par};
+        ocp_nlp_spec spec = {.n_seg = n,
+                             .probs = probs,
+                             .weights = weights,
+                             .n_par = n + n_shared,
+                             .par = par,
+                             .objective = opt->objective};
         st = solve_spec(&spec, opt, warm, res, err, errlen);
     } else {
         for (int g = 0; g < n; g++)

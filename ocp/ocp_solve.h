@@ -7,6 +7,7 @@
 #include <signal.h>
 #include <stddef.h>
 
+#include "dyn_actuation.h"
 #include "dyn_contact.h"
 #include "dyn_model.h"
 #include "ocp_clock.h"
@@ -30,13 +31,17 @@ typedef struct {
 } ocp_free;
 
 typedef enum { OCP_HERMITE_SIMPSON, OCP_TRAPEZOIDAL } ocp_method;
+/* SPEC 10.2: the mean squared actuator torque, or the electrical energy per cycle (copper
+ * loss plus the positive mechanical work, its max(., 0) a softplus of width sigma_p). */
+typedef enum { OCP_OBJECTIVE_EFFORT, OCP_OBJECTIVE_ELECTRICAL } ocp_objective;
 typedef enum { OCP_HESSIAN_EXACT, OCP_HESSIAN_LIMITED_MEMORY } ocp_hessian;
 
 typedef struct {
     int intervals; /* N, mesh intervals over one step */
     ocp_method method;
     ocp_hessian hessian;
-    double u_max;                           /* N m, |u_i| <= u_max */
+    ocp_objective objective;
+    double u_max;                           /* N m, |u_k| <= u_max for every actuator */
     int max_iter;                           /* Ipopt iterations per continuation stage */
     double tol;                             /* Ipopt tol */
     double stage_tol;                       /* Ipopt tol of the stages before the last */
@@ -71,8 +76,15 @@ typedef struct {
     double period;              /* s; > 0: the demanded period, T fixed (else opt's) */
     /* The model's k_s and k_c (N m/rad): a free stiffness changes K by its difference. */
     double leg_stiffness, hip_stiffness;
+    /* SPEC 10.1: legs (the default) or one hip motor; for hip the point's control u1 is the
+     * motor torque and u2 is fixed at 0 (Ipopt takes it out of the problem), the joint
+     * torques B u1 = (u1, -u1). */
+    dyn_actuation_type actuation;
     int n_free; /* the gait's own free parameters (co-design), none by default */
     ocp_free free[OCP_N_KEYS];
+    /* Electrical objective: the copper loss R / (n k_t)^2 per squared actuator torque,
+     * W/(N m)^2. */
+    double copper;
 } ocp_problem;
 
 /* Primal and dual point of a solve, to warm-start another of the same size. */
@@ -89,7 +101,7 @@ typedef struct {
     int n_stages_run;
     int n_free;          /* free parameters (below) */
     double solve_ms;     /* wall time of all stages */
-    double objective;    /* mean squared torque over the cycle, N^2 m^2 */
+    double objective;    /* mean squared torque over the cycle, N^2 m^2 (electrical: J) */
     double effort_rms;   /* N m */
     double T_opt;        /* s, period */
     double omega_opt;    /* rad/s */
@@ -103,7 +115,8 @@ typedef struct {
     ocp_method method;
     int intervals;
     int n_points;
-    double *t, (*x)[4], (*u)[2], (*f)[4];
+    double *t, (*x)[4], (*u)[2], (*f)[4]; /* u: the joint torques B u */
+    dyn_actuation_type actuation;
     ocp_warm warm;
 } ocp_result;
 

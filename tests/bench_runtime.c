@@ -40,7 +40,7 @@ int bench_runtime(const dsg_config *cfg, int gi, dsg_row *row)
     dyn_tracker tr;
     dsg_tracker(cfg, gi, row, &ref, &tr);
     struct gaitctl_gait g;
-    dsg_track_runtime_gait(&tr, &ref, 0.0, &g);
+    dsg_track_runtime_gait(&tr, &ref, &g);
     static double x[STREAM][4];
     double w = 0.97 * res.omega_opt, alpha = cfg->gaits[gi].contact.alpha;
     for (int k = 0; k < STREAM; k++) {

@@ -29,7 +29,7 @@ awk -v n="$need" -v r="$rms" 'BEGIN { split(n, v, " "); d = v[2] / r - 1; if (d 
   printf "needs peak %s N m, RMS %s N m; the unbounded gait: RMS %s N m\n", v[1], v[2], r;
   exit !(v[1] > 5 && d < 1e-3) }'
 check "its hint: the torque the gait needs (RMS as the gait solved without the bound) against u_max 5" $?
-grep -q "raise the gait's u_max (or ocp.u_max)" <<<"$hint"
+grep -q "raise the gait's u_max (or actuation.u_max)" <<<"$hint"
 check "its hint names the key to change" $?
 grep -qF "walk: what to do: $hint" umax.out
 check "the hint is printed under the table" $?

@@ -20,7 +20,7 @@ int solved_walk_setup(void **state)
         dsg_reference_init(&s->ref, &s->res, err, sizeof err))
         return -1;
     dsg_tracker(&s->cfg, 0, &s->row, &s->ref, &s->tr);
-    dsg_track_runtime_gait(&s->tr, &s->ref, 0.0, &s->g);
+    dsg_track_runtime_gait(&s->tr, &s->ref, &s->g);
     *state = s;
     return 0;
 }

@@ -108,6 +108,36 @@ static void test_free_gait_analytic(void **state)
     dsg_config_free(&fx.cfg);
 }
 
+/* SPEC 10.1: without contact and with J = j I the optimum is the antisymmetric cosine, whose
+ * joint torques are (u, -u): one hip motor applies them alone, so its RMS is the legs'
+ * (two actuators, sum of squares) over sqrt(2), at the same period. */
+static void test_hip_free_gait_is_legs_over_sqrt2(void **state)
+{
+    (void)state;
+    fixture legs, hip;
+    assert_int_equal(load(&legs, free_yaml), 0);
+    assert_int_equal(load(&hip, "library: t\nactuation: { type: hip }\ngaits:\n"
+                                "  - { name: free, type: free, alpha: 0.4 }\n"),
+                     0);
+    ocp_result rl, rh;
+    assert_int_equal(solve(&legs, 0, legs.cfg.ocp, &rl), 0);
+    assert_int_equal(solve(&hip, 0, hip.cfg.ocp, &rh), 0);
+    assert_string_equal(rh.status_text, "ok");
+    double de = fabs(rh.effort_rms - rl.effort_rms / sqrt(2.0)) / rh.effort_rms;
+    double dT = fabs(rh.T_opt - rl.T_opt) / rl.T_opt;
+    printf("hip effort %.12f, legs / sqrt 2 %.12f (rel %.2e); T %.12f vs %.12f (rel %.2e)\n",
+           rh.effort_rms, rl.effort_rms / sqrt(2.0), de, rh.T_opt, rl.T_opt, dT);
+    assert_true(de < 1e-8);
+    assert_true(dT < 1e-8);
+    /* The joint torques it reports are B u = (u, -u). */
+    for (int p = 0; p < rh.n_points; p++)
+        assert_true(rh.u[p][1] == -rh.u[p][0]);
+    ocp_result_free(&rl);
+    ocp_result_free(&rh);
+    dsg_config_free(&legs.cfg);
+    dsg_config_free(&hip.cfg);
+}
+
 /* The free gait's NLP is homogeneous in the amplitude (states and torques scale with alpha,
  * the objective with alpha^2): its optimal period must not depend on alpha at all. */
 static void test_free_gait_amplitude_independent(void **state)
@@ -162,11 +192,15 @@ static void test_mesh_convergence(void **state)
     dsg_config_free(&fx.cfg);
 }
 
-/* Ipopt's second-order derivative checker at the natural-oscillation guess. */
-static void derivative_check(int gi, double sigma_v, double sigma_f)
+/* Ipopt's second-order derivative checker at the natural-oscillation guess of gait gi of the
+ * built-in library, with the library's actuation: and ocp: replaced by `head` (NULL: none). */
+static void derivative_check_with(const char *head, ocp_objective obj, int gi, double sigma_v,
+                                  double sigma_f)
 {
     fixture fx;
-    assert_int_equal(load(&fx, (const char *)dsg_builtin_paper_yaml), 0);
+    char yaml[4096];
+    snprintf(yaml, sizeof yaml, "%s%s", head ? head : "", (const char *)dsg_builtin_paper_yaml);
+    assert_int_equal(load(&fx, yaml), 0);
     char path[] = "/tmp/gd-dercheck-XXXXXX";
     int fd = mkstemp(path);
     assert_true(fd >= 0);
@@ -174,7 +208,8 @@ static void derivative_check(int gi, double sigma_v, double sigma_f)
     ocp_options o = fx.cfg.ocp;
     o.intervals = 20;
     o.n_stages = 1;
-    o.schedule[0] = (dyn_smoothing){.sigma_v = sigma_v, .sigma_f = sigma_f};
+    o.schedule[0] = (dyn_smoothing){.sigma_v = sigma_v, .sigma_f = sigma_f, .sigma_p = 1.0};
+    o.objective = obj;
     o.max_iter = 0;
     o.derivative_test = 1;
     o.ipopt_output_file = path;
@@ -198,6 +233,36 @@ static void derivative_check(int gi, double sigma_v, double sigma_f)
     assert_true(checked);
     assert_true(clean);
     dsg_config_free(&fx.cfg);
+}
+
+static void derivative_check(int gi, double sigma_v, double sigma_f)
+{
+    derivative_check_with(NULL, OCP_OBJECTIVE_EFFORT, gi, sigma_v, sigma_f);
+}
+
+static const char hip_head[] = "actuation: { type: hip }\n";
+
+static void test_derivative_checker_hip(void **state)
+{
+    (void)state;
+    derivative_check_with(hip_head, OCP_OBJECTIVE_EFFORT, 0, 0.05, 1.0);
+    derivative_check_with(hip_head, OCP_OBJECTIVE_EFFORT, 1, 0.05, 1.0);
+}
+
+/* A motor whose copper loss is of the order of the mechanical power (R (u / n k_t)^2 with
+ * u ~ 15 N m: 9 W), so that both parts of the objective are checked. */
+static const char motor_head[] =
+    "actuation: { motor: { torque_constant: 0.1, resistance: 0.4, gear_ratio: 100 } }\n";
+static const char hip_motor_head[] = "actuation: { type: hip, motor: { torque_constant: 0.1, "
+                                     "resistance: 0.4, gear_ratio: 100 } }\n";
+
+static void test_derivative_checker_electrical(void **state)
+{
+    (void)state;
+    for (int gi = 0; gi < 2; gi++) {
+        derivative_check_with(motor_head, OCP_OBJECTIVE_ELECTRICAL, gi, 0.05, 1.0);
+        derivative_check_with(hip_motor_head, OCP_OBJECTIVE_ELECTRICAL, gi, 0.05, 1.0);
+    }
 }
 
 static void test_derivative_checker_walking(void **state)
@@ -430,7 +495,10 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_free_gait_analytic),
+        cmocka_unit_test(test_hip_free_gait_is_legs_over_sqrt2),
         cmocka_unit_test(test_free_gait_amplitude_independent),
+        cmocka_unit_test(test_derivative_checker_hip),
+        cmocka_unit_test(test_derivative_checker_electrical),
         cmocka_unit_test(test_mesh_convergence),
         cmocka_unit_test(test_derivative_checker_walking),
         cmocka_unit_test(test_derivative_checker_jogging),

@@ -10,12 +10,13 @@
 
 /* The numeric keys besides the sweepable ones (dsg_cfg_sweep_keys). */
 static const char *const numeric_keys[] = {
-    "leg_mass",    "leg_length", "gravity", "leg_stiffness", "hip_stiffness", "damping",
-    "J",           "K",          "G",       "walking_gamma", "intervals",     "coarse_intervals",
-    "u_max",       "max_iter",   "tol",     "period_min",    "period_max",    "sigma_v",
-    "sigma_f",     "kp",         "kd",      "k_phase",       "k_freq",        "k_effort",
-    "time_budget", "period",     "omega",   "weight",        "rate",          "delay",
-    "angle",       "velocity",   "quantum", "seed"};
+    "leg_mass",    "leg_length", "gravity", "leg_stiffness", "hip_stiffness",   "damping",
+    "J",           "K",          "G",       "walking_gamma", "intervals",       "coarse_intervals",
+    "u_max",       "max_iter",   "tol",     "period_min",    "period_max",      "sigma_v",
+    "sigma_f",     "kp",         "kd",      "k_phase",       "k_freq",          "k_effort",
+    "time_budget", "period",     "omega",   "weight",        "torque_constant", "resistance",
+    "gear_ratio",  "sigma_p",    "rate",    "delay",         "angle",           "velocity",
+    "quantum",     "seed"};
 
 static int is_numeric_key(const char *name)
 {
@@ -277,13 +278,18 @@ int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o)
         o->method = (ocp_method)*ro->method;
     if (ro->hessian)
         o->hessian = (ocp_hessian)*ro->hessian;
-    if (dsg_cfg_need_finite(c, "ocp.u_max", ro->u_max, &o->u_max) ||
-        dsg_cfg_need_finite(c, "ocp.tol", ro->tol, &o->tol) ||
+    if (ro->objective)
+        o->objective = (ocp_objective)*ro->objective;
+    if (ro->u_max)
+        return dsg_cfg_fail(c, "ocp.u_max",
+                            "is now actuation.u_max (N m, the bound of every actuator, "
+                            "also in the simulations): write actuation: { u_max: %g }",
+                            *ro->u_max);
+    if (dsg_cfg_need_finite(c, "ocp.tol", ro->tol, &o->tol) ||
         dsg_cfg_need_finite(c, "ocp.period_min", ro->period_min, &o->period_min) ||
         dsg_cfg_need_finite(c, "ocp.period_max", ro->period_max, &o->period_max))
         return -1;
-    if (dsg_cfg_need_range(c, "ocp.u_max", o->u_max, 0.0, 1, 1e9) ||
-        dsg_cfg_need_range(c, "ocp.tol", o->tol, 0.0, 1, 1.0) ||
+    if (dsg_cfg_need_range(c, "ocp.tol", o->tol, 0.0, 1, 1.0) ||
         (ro->period_min && dsg_cfg_need_range(c, "ocp.period_min", o->period_min, 0.0, 1, 1e6)) ||
         (ro->period_max && dsg_cfg_need_range(c, "ocp.period_max", o->period_max, 0.0, 1, 1e6)))
         return -1;
@@ -303,15 +309,56 @@ int dsg_cfg_build_ocp(const dsg_cfg_ctx *c, const raw_ocp *ro, ocp_options *o)
         for (unsigned k = 0; k < ro->smoothing_count; k++) {
             char p[64];
             double sv = *ro->smoothing[k].sigma_v, sf = *ro->smoothing[k].sigma_f;
+            /* The power's width, unless given: a decade a stage, down to 0.1 W. */
+            double sp = ro->smoothing[k].sigma_p
+                            ? *ro->smoothing[k].sigma_p
+                            : 0.1 * pow(10.0, (double)(ro->smoothing_count - 1 - k));
             snprintf(p, sizeof p, "ocp.smoothing[%u].sigma_v", k);
             if (dsg_cfg_need_range(c, p, sv, 0.0, 1, 1e3))
                 return -1;
             snprintf(p, sizeof p, "ocp.smoothing[%u].sigma_f", k);
             if (dsg_cfg_need_range(c, p, sf, 0.0, 1, 1e6))
                 return -1;
-            o->schedule[k] = (dyn_smoothing){.sigma_v = sv, .sigma_f = sf};
+            snprintf(p, sizeof p, "ocp.smoothing[%u].sigma_p", k);
+            if (dsg_cfg_need_range(c, p, sp, 0.0, 1, 1e6))
+                return -1;
+            o->schedule[k] = (dyn_smoothing){.sigma_v = sv, .sigma_f = sf, .sigma_p = sp};
         }
     }
+    return 0;
+}
+
+int dsg_cfg_build_actuation(const dsg_cfg_ctx *c, const raw_actuation *ra, dsg_config *cfg)
+{
+    cfg->actuation = dyn_actuation_default();
+    if (!(ra && ra->motor) && cfg->ocp.objective == OCP_OBJECTIVE_ELECTRICAL)
+        return dsg_cfg_fail(c, "ocp.objective",
+                            "electrical needs actuation.motor: { torque_constant, resistance, "
+                            "gear_ratio }");
+    if (!ra)
+        return 0;
+    dyn_actuation *a = &cfg->actuation;
+    if (ra->type)
+        a->type = (dyn_actuation_type)*ra->type;
+    if (ra->u_max) {
+        if (dsg_cfg_check_key(c, "actuation.u_max", dsg_cfg_sweep_key_find("u_max"), *ra->u_max))
+            return -1;
+        a->u_max = *ra->u_max;
+    }
+    const raw_motor *m = ra->motor;
+    if (!m)
+        return 0;
+    a->motor.gear_ratio = 1.0;
+    if (dsg_cfg_need_finite(c, "actuation.motor.torque_constant", m->torque_constant,
+                            &a->motor.torque_constant) ||
+        dsg_cfg_need_finite(c, "actuation.motor.resistance", m->resistance, &a->motor.resistance) ||
+        dsg_cfg_need_finite(c, "actuation.motor.gear_ratio", m->gear_ratio, &a->motor.gear_ratio))
+        return -1;
+    if (dsg_cfg_need_range(c, "actuation.motor.torque_constant", a->motor.torque_constant, 0.0, 1,
+                           1e6) ||
+        dsg_cfg_need_range(c, "actuation.motor.resistance", a->motor.resistance, 0.0, 0, 1e9) ||
+        dsg_cfg_need_range(c, "actuation.motor.gear_ratio", a->motor.gear_ratio, 0.0, 1, 1e6))
+        return -1;
     return 0;
 }
 

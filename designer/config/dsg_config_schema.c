@@ -9,6 +9,8 @@ static const cyaml_strval_t gait_type_strings[] = {
     {"walking", DYN_GAIT_WALKING}, {"jogging", DYN_GAIT_JOGGING}, {"free", DYN_GAIT_FREE}};
 static const cyaml_strval_t method_strings[] = {{"hermite-simpson", OCP_HERMITE_SIMPSON},
                                                 {"trapezoidal", OCP_TRAPEZOIDAL}};
+static const cyaml_strval_t objective_strings[] = {{"effort", OCP_OBJECTIVE_EFFORT},
+                                                   {"electrical", OCP_OBJECTIVE_ELECTRICAL}};
 static const cyaml_strval_t hessian_strings[] = {{"exact", OCP_HESSIAN_EXACT},
                                                  {"limited-memory", OCP_HESSIAN_LIMITED_MEMORY}};
 
@@ -45,6 +47,19 @@ static const cyaml_schema_field_t control_fields[] = {
     CYAML_FIELD_INT_PTR("seed", OPT, raw_control, seed),
     CYAML_FIELD_END};
 
+static const cyaml_strval_t actuation_strings[] = {{"legs", DYN_ACT_LEGS}, {"hip", DYN_ACT_HIP}};
+
+static const cyaml_schema_field_t motor_fields[] = {
+    CYAML_FIELD_FLOAT_PTR("torque_constant", CYAML_FLAG_POINTER, raw_motor, torque_constant),
+    CYAML_FIELD_FLOAT_PTR("resistance", CYAML_FLAG_POINTER, raw_motor, resistance),
+    CYAML_FIELD_FLOAT_PTR("gear_ratio", OPT, raw_motor, gear_ratio), CYAML_FIELD_END};
+
+static const cyaml_schema_field_t actuation_fields[] = {
+    CYAML_FIELD_ENUM_PTR("type", OPT | CYAML_FLAG_STRICT, raw_actuation, type, actuation_strings,
+                         CYAML_ARRAY_LEN(actuation_strings)),
+    CYAML_FIELD_FLOAT_PTR("u_max", OPT, raw_actuation, u_max),
+    CYAML_FIELD_MAPPING_PTR("motor", OPT, raw_actuation, motor, motor_fields), CYAML_FIELD_END};
+
 static const cyaml_schema_field_t sim_fields[] = {
     CYAML_FIELD_STRING_PTR("integrator", OPT, raw_sim, integrator, 1, 15),
     CYAML_FIELD_FLOAT_PTR("rtol", OPT, raw_sim, rtol), CYAML_FIELD_END};
@@ -67,7 +82,8 @@ static const cyaml_schema_field_t contact_fields[] = {
 
 static const cyaml_schema_field_t stage_fields[] = {
     CYAML_FIELD_FLOAT_PTR("sigma_v", CYAML_FLAG_POINTER, raw_stage, sigma_v),
-    CYAML_FIELD_FLOAT_PTR("sigma_f", CYAML_FLAG_POINTER, raw_stage, sigma_f), CYAML_FIELD_END};
+    CYAML_FIELD_FLOAT_PTR("sigma_f", CYAML_FLAG_POINTER, raw_stage, sigma_f),
+    CYAML_FIELD_FLOAT_PTR("sigma_p", OPT, raw_stage, sigma_p), CYAML_FIELD_END};
 static const cyaml_schema_value_t stage_entry = {
     CYAML_VALUE_MAPPING(CYAML_FLAG_DEFAULT, raw_stage, stage_fields)};
 
@@ -78,6 +94,8 @@ static const cyaml_schema_field_t ocp_fields[] = {
                          CYAML_ARRAY_LEN(method_strings)),
     CYAML_FIELD_ENUM_PTR("hessian", OPT | CYAML_FLAG_STRICT, raw_ocp, hessian, hessian_strings,
                          CYAML_ARRAY_LEN(hessian_strings)),
+    CYAML_FIELD_ENUM_PTR("objective", OPT | CYAML_FLAG_STRICT, raw_ocp, objective,
+                         objective_strings, CYAML_ARRAY_LEN(objective_strings)),
     CYAML_FIELD_FLOAT_PTR("u_max", OPT, raw_ocp, u_max),
     CYAML_FIELD_INT_PTR("max_iter", OPT, raw_ocp, max_iter),
     CYAML_FIELD_FLOAT_PTR("tol", OPT, raw_ocp, tol),
@@ -116,6 +134,9 @@ void dsg_cfg_schema_init(dsg_cfg_schema *s)
                                       .value = {CYAML_VALUE_FLOAT(flags, double)}};
     }
     *f++ = (cyaml_schema_field_t)CYAML_FIELD_INT_PTR("max_iter", OPT, raw_gait, max_iter);
+    *f++ = (cyaml_schema_field_t)CYAML_FIELD_ENUM_PTR("actuation", OPT | CYAML_FLAG_STRICT,
+                                                      raw_gait, actuation, actuation_strings,
+                                                      CYAML_ARRAY_LEN(actuation_strings));
     *f++ = (cyaml_schema_field_t)CYAML_FIELD_STRING_PTR("match_area", OPT, raw_gait, match_area, 1,
                                                         60);
     *f++ = (cyaml_schema_field_t)CYAML_FIELD_MAPPING_PTR("sweep", OPT, raw_gait, sweep,
@@ -133,6 +154,7 @@ void dsg_cfg_schema_init(dsg_cfg_schema *s)
         CYAML_FIELD_MAPPING_PTR("contact", OPT, raw_config, contact, contact_fields),
         CYAML_FIELD_MAPPING_PTR("ocp", OPT, raw_config, ocp, ocp_fields),
         CYAML_FIELD_MAPPING_PTR("control", OPT, raw_config, control, control_fields),
+        CYAML_FIELD_MAPPING_PTR("actuation", OPT, raw_config, actuation, actuation_fields),
         CYAML_FIELD_MAPPING_PTR("analysis", OPT, raw_config, analysis, analysis_fields),
         CYAML_FIELD_MAPPING_PTR("sim", OPT, raw_config, sim, sim_fields),
         CYAML_FIELD_MAPPING_PTR("animation", OPT, raw_config, animation, animation_fields),

@@ -50,6 +50,7 @@ static dyn_sim_setup orbit_setup(const dsg_config *cfg, const dsg_gait *g, dyn_f
                            .contact = &g->contact,
                            .feedback = fb,
                            .feedback_ctx = ctx,
+                           .actuation = &g->actuation,
                            .integrator = ORBIT_INTEGRATOR,
                            .rtol = o->rtol,
                            .atol = o->atol,
@@ -77,8 +78,8 @@ static int open_loop(const dsg_config *cfg, const dsg_gait *g, const ocp_result 
 static int natural_loop(const dsg_config *cfg, const dsg_gait *g, const dsg_row *row,
                         dsg_floquet *fl, double *x, char *err, size_t errlen)
 {
-    dyn_sim_status ns =
-        dyn_natural_steady(&g->model, &g->contact, row->mode_ql, row->omega_ql, &fl->natural, x);
+    dyn_sim_status ns = dyn_natural_steady(&g->model, &g->contact, row->mode_ql, row->omega_ql,
+                                           &g->actuation, &fl->natural, x);
     if (ns != DYN_SIM_OK || !isfinite(row->omega_nl))
         return 0;
     fl->setup[DSG_FLOQUET_NL] =

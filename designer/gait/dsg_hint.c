@@ -45,7 +45,7 @@ static void torque_hint(const dsg_config *cfg, int gi, const dsg_need *need, con
     if (need && need->peak > u_max * (1.0 + 1e-9)) {
         snprintf(h, n,
                  "u_max %.4g N m is below the torque this gait needs (peak %.4g N m; RMS %.4g N m "
-                 "without the bound): raise the gait's u_max (or ocp.u_max) above %.4g",
+                 "without the bound): raise the gait's u_max (or actuation.u_max) above %.4g",
                  u_max, need->peak, need->rms, need->peak);
         return;
     }

@@ -5,6 +5,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "dsg_energy.h"
 #include "dsg_freq.h"
 
 enum {
@@ -126,10 +127,10 @@ void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const dsg_re
     tr->ref = dsg_reference_at;
     tr->ref_half = dsg_reference_half_at;
     tr->ref_ctx = (void *)ref;
+    tr->actuation = &cfg->gaits[gi].actuation;
 }
 
-void dsg_track_runtime_gait(const dyn_tracker *tr, const dsg_reference *ref, double u_max,
-                            struct gaitctl_gait *g)
+void dsg_track_runtime_gait(const dyn_tracker *tr, const dsg_reference *ref, struct gaitctl_gait *g)
 {
     *g = (struct gaitctl_gait){.n = ref->n,
                                .coef = (const double(*)[GAITCTL_CHANNELS][4])ref->coef,
@@ -143,8 +144,13 @@ void dsg_track_runtime_gait(const dyn_tracker *tr, const dsg_reference *ref, dou
                                .effort_norm = dyn_track_effort_norm(tr),
                                .freq_rate_max = tr->freq_rate_max,
                                .amp_floor = tr->amp_floor,
-                               .actuation = GAITCTL_LEGS,
-                               .u_max = u_max};
+                               .actuation = GAITCTL_LEGS};
+    /* The gait's actuation (SPEC 10.1): the runtime applies what the simulations apply. */
+    const dyn_actuation *a = tr->actuation;
+    if (a) {
+        g->actuation = a->type == DYN_ACT_HIP ? GAITCTL_HIP : GAITCTL_LEGS;
+        g->u_max = isfinite(a->u_max) ? a->u_max : 0.0;
+    }
     g->zJz = dyn_gait_direction(tr->design, tr->z, g->Jz);
     for (int i = 0; i < 2; i++)
         for (int k = 0; k < 2; k++)
@@ -170,7 +176,7 @@ int dsg_track_settles(const dsg_config *cfg, int gi, const ocp_result *res, cons
     dyn_tracker tr;
     dsg_tracker(cfg, gi, row, &ref, &tr);
     struct gaitctl_gait g;
-    dsg_track_runtime_gait(&tr, &ref, cfg->gaits[gi].u_max, &g);
+    dsg_track_runtime_gait(&tr, &ref, &g);
     dyn_track_sampling sm = {.gait = &g, .rate = rate, .delay = delay};
     double worst, err_rms;
     int ok = settles(&tr, dsg_track_start_scenario(cfg, gi, res, row), &sm, res->T_opt,
@@ -281,6 +287,7 @@ static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
     }
     dyn_track_tail(start, TRACK_TAIL, &row->track_period, &row->track_err_rms,
                    &row->track_effort_rms);
+    row->track_work_pos = dsg_energy_tracked(g, start, TRACK_TAIL);
     row->track_settle_cycles = dyn_track_settled_from(start, 0, SETTLE_ERR * alpha);
     if (row->track_settle_cycles < 0)
         snprintf(row->track_status, sizeof row->track_status, "unsettled");
@@ -305,7 +312,7 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
     dyn_tracker tr;
     dsg_tracker(cfg, gi, row, &ref, &tr);
     struct gaitctl_gait g;
-    dsg_track_runtime_gait(&tr, &ref, cfg->gaits[gi].u_max, &g);
+    dsg_track_runtime_gait(&tr, &ref, &g);
     const dsg_control *k = &cfg->control;
     dyn_track_sampling sm = {.gait = &g,
                              .rate = k->rate,

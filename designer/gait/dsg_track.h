@@ -32,9 +32,9 @@ typedef struct {
 void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const dsg_reference *ref,
                  dyn_tracker *tr);
 
-/* The tracker tr on the reference ref as the runtime's gait (runtime/gaitctl.h): g points
- * into ref's splines (ref must outlive g); u_max (N m, 0: none) bounds every actuator. */
-void dsg_track_runtime_gait(const dyn_tracker *tr, const dsg_reference *ref, double u_max,
+/* The tracker tr on the reference ref as the runtime's gait (runtime/gaitctl.h), with the
+ * tracker's actuation and its bound: g points into ref's splines (ref must outlive g). */
+void dsg_track_runtime_gait(const dyn_tracker *tr, const dsg_reference *ref,
                             struct gaitctl_gait *g);
 
 /* The start scenario of gait gi (solved as res, analysed into row): from q = (0.1, -0.1) at

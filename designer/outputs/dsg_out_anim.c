@@ -141,9 +141,13 @@ static int write_gif(frames_fn *frames, const dsg_gait_result *r, int track, con
     else
         snprintf(title, sizeof title, "%s (%s): optimal gait, T = %.4f s", r->row->gait,
                  r->row->type, r->opt->T_opt);
-    /* Two actuators, one per leg (u1, u2). */
-    dsg_anim_style style = {
-        .title = title, .leg_length = c->leg_length, .eps = c->eps, .track = track, .actuators = 2};
+    /* Two actuators, one per leg (u1, u2), or one hip motor (u = u1 = -u2; SPEC 10.1). */
+    int hip = r->cfg->gaits[r->gi].actuation.type == DYN_ACT_HIP;
+    dsg_anim_style style = {.title = title,
+                            .leg_length = c->leg_length,
+                            .eps = c->eps,
+                            .track = track,
+                            .actuators = hip ? 1 : 2};
     st = n > 0 ? dsg_anim_gif(dir, file, rows, n, &style, err, errlen) : 1;
     free(rows);
     return st;

@@ -63,7 +63,7 @@ static int write_ctl(const dsg_gait_result *r, const char *dir, const char *file
     dyn_tracker tr;
     dsg_tracker(r->cfg, r->gi, r->row, &ref, &tr);
     struct gaitctl_gait g;
-    dsg_track_runtime_gait(&tr, &ref, gait->u_max, &g);
+    dsg_track_runtime_gait(&tr, &ref, &g);
     char id[DSG_NAME_MAX];
     dsg_ctl_id(id, sizeof id, gait->name);
     dsg_afile af = {0};

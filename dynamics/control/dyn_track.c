@@ -274,7 +274,9 @@ static void track_sample(void *ctx, double t, const double x[4], const double *x
     row[10] = xc[XC_OMEGA];
     double e0 = x[0] - xr[0], e1 = x[1] - xr[1];
     run->sq_err[run->n_samples] = e0 * e0 + e1 * e1;
-    run->sq_u[run->n_samples] = u[0] * u[0] + u[1] * u[1];
+    /* The effort of the actuators (for hip the motor's, SPEC 10.1). */
+    run->sq_u[run->n_samples] =
+        c->actuation ? dyn_actuation_sq(c->actuation, u) : u[0] * u[0] + u[1] * u[1];
     run->n_samples++;
 }
 
@@ -314,12 +316,15 @@ void dyn_track_ref_restart(void *ctx, double t, const double x[4], const double 
 void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_contact *contact,
                      dyn_track_loop *loop, dyn_sim_setup *s)
 {
-    *loop =
-        (dyn_track_loop){.tr = tr, .contact = contact, .effort_norm = dyn_track_effort_norm(tr)};
+    *loop = (dyn_track_loop){.tr = tr,
+                             .contact = contact,
+                             .effort_norm = dyn_track_effort_norm(tr),
+                             .actuation = tr->actuation};
     *s = (dyn_sim_setup){.model = plant,
                          .contact = contact,
                          .feedback = track_feedback,
                          .feedback_ctx = loop,
+                         .actuation = tr->actuation,
                          .n_ctrl = N_XC,
                          .ctrl = track_oscillator,
                          .rtol = 1e-8,
@@ -362,6 +367,7 @@ static dyn_sim_setup scenario_setup(const dyn_track_scenario *sc, track_ctx *c, 
         /* A reference by half cycles: held between the events at its jumps. */
         .ctrl_root = held_half ? dyn_track_ref_root : NULL,
         .on_ctrl_root = held_half ? dyn_track_ref_restart : NULL,
+        .actuation = c->actuation,
         .dist_t0 = sc->push_t0,
         .dist_t1 = sc->push_t1,
         .dist_u = {sc->push_u[0], sc->push_u[1]},
@@ -433,7 +439,8 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                    .contact = sc->contact,
                    .run = run,
                    .ref_half = ref_half ? &cache.half : NULL,
-                   .effort_norm = dyn_track_effort_norm(tr)};
+                   .effort_norm = dyn_track_effort_norm(tr),
+                   .actuation = tr->actuation};
     dyn_sim_setup s = scenario_setup(sc, &c, ref_half != NULL);
     if (sc->sampling && dyn_track_sampled_setup(&c, sc, &s, err, errlen)) {
         dyn_track_run_free(run);

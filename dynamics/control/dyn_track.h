@@ -39,6 +39,8 @@ typedef struct {
                                * the Gauss-Newton step taken per cycle */
     double freq_rate_max;     /* rad/s^2, bound of the adaptation rate |omega_c'| (0: none) */
     double amp_floor;         /* rad, floor of the measured phase radius (near rest) */
+    /* The torques go through it (NULL: B = I, unbounded). */
+    const dyn_actuation *actuation;
 } dyn_tracker;
 
 /* Default gains: PD about as stiff as the gait mode itself (J omega^2 = 349 N m/rad on the
@@ -106,10 +108,11 @@ typedef struct {
 /* What the closed loop's callbacks need (must outlive the setup that points to it). */
 typedef struct {
     const dyn_tracker *tr;
-    const dyn_contact *contact; /* plant's, for the exported contact force */
-    dyn_track_run *run;         /* samples go there (NULL: none recorded) */
-    long *ref_half;             /* the half cycle the reference holds (NULL: none held) */
-    double effort_norm;         /* (N m s/rad)^2, mean |du/d omega|^2 over the reference */
+    const dyn_contact *contact;     /* plant's, for the exported contact force */
+    dyn_track_run *run;             /* samples go there (NULL: none recorded) */
+    long *ref_half;                 /* the half cycle the reference holds (NULL: none held) */
+    double effort_norm;             /* (N m s/rad)^2, mean |du/d omega|^2 over the reference */
+    const dyn_actuation *actuation; /* of the run's effort (NULL: B = I) */
     /* Sampled (dyn_track_scenario.sampling): the runtime's state, the joint torques (N m)
      * and the oscillator's drive held since the last sample at t_held (s). */
     const dyn_track_sampling *sampling;

@@ -9,6 +9,7 @@
 #include <signal.h>
 #include <stddef.h>
 
+#include "dyn_actuation.h"
 #include "dyn_contact.h"
 #include "dyn_model.h"
 
@@ -104,6 +105,9 @@ typedef struct {
                       * without an event still ends */
     const volatile sig_atomic_t *stop; /* NULL, or set (by a signal): end with DYN_SIM_STOPPED
                                         * at the next step */
+    /* What the feedback's joint torques go through (SPEC 10.1): the least-squares actuator
+     * torques, saturated at u_max, applied as B u. NULL: B = I, unbounded. */
+    const dyn_actuation *actuation;
 } dyn_sim_setup;
 
 typedef struct {
