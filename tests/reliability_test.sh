@@ -203,8 +203,14 @@ lap "kill -9"
 # too) once every gait is done and the last images are drawn.
 "$gd" run g100.yaml --out gp --quiet >/dev/null 2>&1
 before=$(gen_sums gp)
+# Every gnuplot of these runs reads its script half a second late (it stays the run's own
+# child: exec), so that the last figures take longer to draw than the poll below takes to
+# see them, however loaded the machine (without it the run could publish first).
+mkdir -p slowgp
+printf '#!/bin/bash\nexec %s < <(sleep 0.5; cat)\n' "$(command -v gnuplot)" >slowgp/gnuplot
+chmod +x slowgp/gnuplot
 for how in parent group; do
-  setsid "$gd" run g150.yaml --out gp >/dev/null 2>gp.err &
+  PATH="$tmp/slowgp:$PATH" setsid "$gd" run g150.yaml --out gp >/dev/null 2>gp.err &
   pid=$!
   [ $how = parent ] || poll grep -q '^wrote summary' gp.err
   poll plotting
