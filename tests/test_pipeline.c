@@ -85,15 +85,11 @@ static FILE *gait_file(const library *L, int i, const char *suffix, char *head, 
     return f;
 }
 
-#define FOR_GAITS(L, i, r)                                                                         \
-    library *L = *state;                                                                           \
-    for (int i = 0; i < L->cfg.n_gaits; i++)                                                       \
-        for (const dsg_row *r = &L->rows[i]; r; r = NULL)
-
 static void test_every_gait_and_its_tracking_ok(void **state)
 {
-    FOR_GAITS(L, i, r)
-    {
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
         assert_string_equal(r->status, "ok");
         assert_string_equal(r->track_status, "ok");
     }
@@ -103,14 +99,18 @@ static void test_every_gait_and_its_tracking_ok(void **state)
  * the smoothed one. */
 static void test_omega_nl_within_1pc_of_omega_opt(void **state)
 {
-    FOR_GAITS(L, i, r)
-    assert_true(fabs(r->omega_nl - r->omega_opt) / r->omega_opt < 0.01);
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
+        assert_true(fabs(r->omega_nl - r->omega_opt) / r->omega_opt < 0.01);
+    }
 }
 
 static void test_amp_nl_within_5pc_of_alpha(void **state)
 {
-    FOR_GAITS(L, i, r)
-    {
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
         double a = L->cfg.gaits[i].contact.alpha;
         assert_true(fabs(r->amp_nl - a) / a < 0.05);
     }
@@ -118,33 +118,48 @@ static void test_amp_nl_within_5pc_of_alpha(void **state)
 
 static void test_tracked_period_within_half_pc_of_T_opt(void **state)
 {
-    FOR_GAITS(L, i, r)
-    assert_true(fabs(r->track_period - r->T_opt) / r->T_opt < 0.005);
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
+        assert_true(fabs(r->track_period - r->T_opt) / r->T_opt < 0.005);
+    }
 }
 
 static void test_tracking_error_under_2pc_of_alpha(void **state)
 {
-    FOR_GAITS(L, i, r)
-    assert_true(r->track_err_rms < 0.02 * L->cfg.gaits[i].contact.alpha);
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
+        assert_true(r->track_err_rms < 0.02 * L->cfg.gaits[i].contact.alpha);
+    }
 }
 
 /* A natural gait needs almost no feedback: the tracked torque is the optimum's. */
 static void test_tracked_effort_within_5pc_of_optimum(void **state)
 {
-    FOR_GAITS(L, i, r)
-    assert_true(fabs(r->track_effort_rms - r->effort_rms) / r->effort_rms < 0.05);
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
+        assert_true(fabs(r->track_effort_rms - r->effort_rms) / r->effort_rms < 0.05);
+    }
 }
 
 static void test_start_scenario_settles(void **state)
 {
-    FOR_GAITS(L, i, r)
-    assert_true(r->track_settle_cycles >= 0);
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
+        assert_true(r->track_settle_cycles >= 0);
+    }
 }
 
 static void test_push_recovered_within_5_cycles(void **state)
 {
-    FOR_GAITS(L, i, r)
-    assert_true(isfinite(r->track_push_cycles) && r->track_push_cycles <= 5.0);
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
+        assert_true(isfinite(r->track_push_cycles) && r->track_push_cycles <= 5.0);
+    }
 }
 
 /* The mismatched plant has a stronger contact: the loop moves to where that plant's torque
@@ -152,8 +167,9 @@ static void test_push_recovered_within_5_cycles(void **state)
  * force; jogging's hardly does). */
 static void test_mismatch_moves_the_walking_period(void **state)
 {
-    FOR_GAITS(L, i, r)
-    {
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
         assert_true(isfinite(r->track_mis_period));
         if (L->cfg.gaits[i].contact.type == DYN_GAIT_WALKING)
             assert_true(fabs(r->track_mis_period - r->T_opt) / r->T_opt > 0.005);
@@ -163,14 +179,17 @@ static void test_mismatch_moves_the_walking_period(void **state)
 /* ... and more damping, which it pays for in torque. */
 static void test_mismatch_costs_torque(void **state)
 {
-    FOR_GAITS(L, i, r)
-    assert_true(isfinite(r->track_mis_effort_rms) && r->track_mis_effort_rms > r->effort_rms);
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
+        assert_true(isfinite(r->track_mis_effort_rms) && r->track_mis_effort_rms > r->effort_rms);
+    }
 }
 
 static void test_track_csv_has_its_header(void **state)
 {
-    FOR_GAITS(L, i, r)
-    {
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
         char line[256];
         FILE *f = gait_file(L, i, "_track.csv", line, sizeof line);
         fclose(f);
@@ -181,15 +200,19 @@ static void test_track_csv_has_its_header(void **state)
 /* The entrainment loop contracts at least by half a cycle. */
 static void test_tracked_loop_contracts_by_half(void **state)
 {
-    FOR_GAITS(L, i, r)
-    assert_true(r->floquet_track_max <= 0.5);
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
+        assert_true(r->floquet_track_max <= 0.5);
+    }
 }
 
 /* From the 10th cycle of the start on, every period is within 0.2 % of T_opt. */
 static void test_periods_from_the_10th_cycle_within_0_2pc(void **state)
 {
-    FOR_GAITS(L, i, r)
-    {
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
         char line[256];
         FILE *f = gait_file(L, i, "_track_cycles.csv", line, sizeof line);
         int cycle, late = 0;
@@ -211,8 +234,9 @@ static void test_periods_from_the_10th_cycle_within_0_2pc(void **state)
  * autonomous cycle) is 1. */
 static void test_trivial_multipliers_are_one(void **state)
 {
-    FOR_GAITS(L, i, r)
-    {
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
         char line[256], name[16];
         FILE *f = gait_file(L, i, "_floquet.csv", line, sizeof line);
         int index, trivial = 0;
@@ -232,8 +256,11 @@ static void test_trivial_multipliers_are_one(void **state)
 /* Every orbit of the built-in library closes (walk_F150's nl once did not). */
 static void test_every_orbit_closes(void **state)
 {
-    FOR_GAITS(L, i, r)
-    assert_string_equal(r->floquet_no_orbit, "");
+    library *L = *state;
+    for (int i = 0; i < L->cfg.n_gaits; i++) {
+        const dsg_row *r = &L->rows[i];
+        assert_string_equal(r->floquet_no_orbit, "");
+    }
 }
 
 /* The simulated figures of one solved gait with the config's integrator. */
