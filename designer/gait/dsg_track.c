@@ -23,7 +23,9 @@ static const double STEADY_SPREAD = 1e-3; /* relative spread of periods of a ste
 static const double MARGIN_RATES[] = {2000.0, 1000.0, 500.0, 250.0, 125.0, 62.5};
 static const double MARGIN_DELAYS[] = {0.0, 0.5e-3, 1e-3, 2e-3, 4e-3, 8e-3, 16e-3};
 static const double MARGIN_PERIOD = 2e-3; /* of T_opt: every period from the 10th cycle */
-enum { MARGIN_CYCLES = 22 };              /* simulated: the 10th cycle and ten more */
+/* Simulated: the 10th cycle and five more, the error judged over the last five (each rung
+ * is a full start scenario: its length is the margins' cost). */
+enum { MARGIN_CYCLES = 16, MARGIN_TAIL = 5 };
 
 dyn_track_scenario dsg_track_start_scenario(const dsg_config *cfg, int gi, const ocp_result *res,
                                             const dsg_row *row)
@@ -44,7 +46,7 @@ dyn_track_scenario dsg_track_start_scenario(const dsg_config *cfg, int gi, const
 }
 
 /* Whether the start scenario settles with the controller sampled as sm: every period from
- * the 10th cycle within MARGIN_PERIOD of T_opt, and the tracking error RMS of the last ten
+ * the 10th cycle within MARGIN_PERIOD of T_opt, and the tracking error RMS of the last five
  * cycles under SETTLE_ERR of alpha. */
 static int settles(const dyn_tracker *tr, dyn_track_scenario sc, const dyn_track_sampling *sm,
                    double T, double alpha, double *worst, double *err_rms)
@@ -56,44 +58,72 @@ static int settles(const dyn_tracker *tr, dyn_track_scenario sc, const dyn_track
     *worst = *err_rms = NAN;
     if (dyn_track_simulate(tr, &sc, &run, err, sizeof err))
         return 0;
-    int ran = run.stats.status == DYN_SIM_OK && run.n_cycles >= 20;
+    int ran = run.stats.status == DYN_SIM_OK && run.n_cycles >= MARGIN_CYCLES - 2;
     for (int k = 9; ran && k < run.n_cycles; k++)
         *worst = fmax(k == 9 ? 0.0 : *worst, fabs(run.period[k] - T) / T);
     double period, effort;
-    dyn_track_tail(&run, 10, &period, err_rms, &effort);
+    dyn_track_tail(&run, MARGIN_TAIL, &period, err_rms, &effort);
     dyn_track_run_free(&run);
     return ran && *worst < MARGIN_PERIOD && *err_rms < SETTLE_ERR * alpha;
 }
 
-/* The last rung of a ladder before the first that fails (NaN: the first fails). The rate
- * ladder's 1 kHz rung is the delay ladder's first: passed in as known (-1: unknown). */
-static double ladder(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_track_sampling sm,
-                     double T, double alpha, const double *rungs, int n, int delays, dsg_margins *m,
-                     int *at_1khz)
+/* One ladder of the margins as it runs: the loop, its scenario and sampling, the rungs
+ * (easiest first: rates falling, delays rising) and the record of the rungs run. */
+typedef struct {
+    const dyn_tracker *tr;
+    const dyn_track_scenario *sc;
+    dyn_track_sampling sm;
+    double T, alpha;
+    const double *rungs;
+    int n, delays;
+    dsg_margins *m;
+} margin_ladder;
+
+/* Whether rung k settles: run once, recorded in m (a delay of 0 at 1 kHz is the rate
+ * ladder's 1 kHz rung when that one ran). */
+static int rung_settles(const margin_ladder *L, int k)
 {
-    double last = NAN;
-    for (int k = 0; k < n && m->n < DSG_MARGIN_RUNGS; k++) {
-        if (delays)
-            sm.delay = rungs[k];
-        else
-            sm.rate = rungs[k];
-        int shared = delays ? rungs[k] == 0.0 : rungs[k] == 1000.0;
-        dsg_margin_rung *r = &m->rung[m->n];
-        if (shared && *at_1khz >= 0) {
-            *r = m->rung[*at_1khz];
-        } else {
-            r->settled = settles(tr, *sc, &sm, T, alpha, &r->worst_period, &r->err_rms);
-            if (shared)
-                *at_1khz = m->n;
-        }
-        r->delay = delays;
-        r->value = rungs[k];
-        m->n++;
-        if (!r->settled)
-            break;
-        last = rungs[k];
+    dsg_margins *m = L->m;
+    for (int j = 0; j < m->n; j++) {
+        const dsg_margin_rung *r = &m->rung[j];
+        if ((r->delay == L->delays && r->value == L->rungs[k]) ||
+            (L->delays && L->rungs[k] == 0.0 && !r->delay && r->value == L->sm.rate))
+            return r->settled;
     }
-    return last;
+    if (m->n >= DSG_MARGIN_RUNGS)
+        return 0;
+    dyn_track_sampling sm = L->sm;
+    if (L->delays)
+        sm.delay = L->rungs[k];
+    else
+        sm.rate = L->rungs[k];
+    dsg_margin_rung *r = &m->rung[m->n++];
+    r->delay = L->delays;
+    r->value = L->rungs[k];
+    r->settled = settles(L->tr, *L->sc, &sm, L->T, L->alpha, &r->worst_period, &r->err_rms);
+    return r->settled;
+}
+
+/* The last rung before the first that fails (NaN: the first fails). A loop that settles at
+ * a rung settles at every easier one, so the ladder is bisected: its answer in about log2
+ * of its rungs' runs. hardest_first tries the last rung first (the built-in gaits all
+ * settle at the slowest rate: one run). */
+static double ladder(const margin_ladder *L, int hardest_first)
+{
+    int lo = -1, hi = L->n; /* rungs <= lo settle, rungs >= hi fail */
+    if (hardest_first) {
+        if (rung_settles(L, L->n - 1))
+            return L->rungs[L->n - 1];
+        hi = L->n - 1;
+    }
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (rung_settles(L, mid))
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo >= 0 ? L->rungs[lo] : NAN;
 }
 
 /* ctl_rate_min and ctl_delay_max of the tracker tr (SPEC 10.3): no noise, the runtime's
@@ -103,14 +133,19 @@ static void track_margins(const dsg_config *cfg, int gi, const ocp_result *res,
                           dsg_margins *m)
 {
     dyn_track_scenario sc = dsg_track_start_scenario(cfg, gi, res, row);
-    dyn_track_sampling sm = {.gait = g, .rate = 1000.0};
-    double alpha = cfg->gaits[gi].contact.alpha;
-    int at_1khz = -1;
-    row->ctl_rate_min = ladder(tr, &sc, sm, res->T_opt, alpha, MARGIN_RATES,
-                               (int)(sizeof MARGIN_RATES / sizeof MARGIN_RATES[0]), 0, m, &at_1khz);
-    row->ctl_delay_max =
-        ladder(tr, &sc, sm, res->T_opt, alpha, MARGIN_DELAYS,
-               (int)(sizeof MARGIN_DELAYS / sizeof MARGIN_DELAYS[0]), 1, m, &at_1khz);
+    margin_ladder L = {.tr = tr,
+                       .sc = &sc,
+                       .sm = {.gait = g, .rate = 1000.0},
+                       .T = res->T_opt,
+                       .alpha = cfg->gaits[gi].contact.alpha,
+                       .rungs = MARGIN_RATES,
+                       .n = (int)(sizeof MARGIN_RATES / sizeof MARGIN_RATES[0]),
+                       .m = m};
+    row->ctl_rate_min = ladder(&L, 1);
+    L.rungs = MARGIN_DELAYS;
+    L.n = (int)(sizeof MARGIN_DELAYS / sizeof MARGIN_DELAYS[0]);
+    L.delays = 1;
+    row->ctl_delay_max = ladder(&L, 0);
 }
 
 void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const dsg_reference *ref,

@@ -19,7 +19,7 @@ typedef struct {
     int settled;         /* by the criterion of dsg_track_settles */
     double worst_period; /* largest |period - T_opt| / T_opt from the 10th cycle (NaN: the
                           * scenario did not run its cycles) */
-    double err_rms;      /* rad, tracking error of the last ten cycles */
+    double err_rms;      /* rad, tracking error of the last five cycles */
 } dsg_margin_rung;
 
 typedef struct {
@@ -45,7 +45,7 @@ dyn_track_scenario dsg_track_start_scenario(const dsg_config *cfg, int gi, const
 
 /* 1 when gait gi's start scenario settles with the controller sampled at rate (Hz) on
  * measurements delay (s) old, by the margins' criterion of SPEC 10.3 (every period from the
- * 10th cycle within 0.2 % of T_opt, the last ten cycles' tracking error under 2 % of alpha);
+ * 10th cycle within 0.2 % of T_opt, the last five cycles' tracking error under 2 % of alpha);
  * 0 when it does not, -1 when it cannot be set up. */
 int dsg_track_settles(const dsg_config *cfg, int gi, const ocp_result *res, const dsg_row *row,
                       double rate, double delay);
