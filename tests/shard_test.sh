@@ -39,6 +39,9 @@ for _ in $(seq 200); do [ -f "$tmp/n3/shards/1-of-3/rows.bin" ] || break; sleep 
 kill -9 $bg 2>/dev/null
 wait $bg 2>/dev/null
 bg=
+# Its workers end with it (PDEATHSIG), a moment later: until then they hold DIR's shared lock
+# and a merge is refused as "in use" (seen under ASan), which is not what is checked here.
+for _ in $(seq 200); do pgrep -f -- "--out $tmp/n3 --shard 1/3" >/dev/null || break; sleep 0.05; done
 # Over the complete generation of the first merge it publishes nothing (exit 2); the same
 # parts alone in a directory of their own are merged, the missing part named.
 "$gd" merge "$tmp/n3" --quiet >/dev/null 2>"$tmp/over.err"
