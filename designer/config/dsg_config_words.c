@@ -137,7 +137,8 @@ void dsg_cfg_in_words(const dsg_cfg_ctx *c, const char *map_path, const char *ke
     const char *what = colon ? colon + 2 - (colon[1] != ' ') : "";
     char value[96];
     snprintf(value, sizeof value, "%s", what);
-    if (value[0] == '\'' && value[strlen(value) - 1] == '\'') {
+    size_t vl = strlen(value);
+    if (vl >= 2 && value[0] == '\'' && value[vl - 1] == '\'') {
         memmove(value, value + 1, strlen(value));
         value[strlen(value) - 1] = '\0';
     }

@@ -1,0 +1,5 @@
+library: x
+ga
+  -  x
+gaits:
+  - { name: walking, alpha: 1.7, F_w: 100 }
