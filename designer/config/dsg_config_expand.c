@@ -254,21 +254,13 @@ static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi,
 
 /* The names of the gaits resolved so far are hashed (c->names, open addressing, at most
  * half full), so that expanding n gaits takes time linear in n (a search of cfg->gaits per
- * gait was quadratic: 40,000 gaits took 10 s). */
-static size_t name_hash(const char *s)
-{
-    uint64_t h = 14695981039346656037ull;
-    for (; *s; s++)
-        h = (h ^ (unsigned char)*s) * 1099511628211ull;
-    return (size_t)h;
-}
-
+ * gait was quadratic: 40,000 gaits took 10 s); dsg_cfg_hash is the line index's. */
 static int find_gait(const dsg_cfg_ctx *c, const dsg_config *cfg, const char *name)
 {
     const dsg_cfg_names *t = c->names;
     if (!t || !t->slot)
         return -1;
-    for (size_t i = name_hash(name) & (t->cap - 1); t->slot[i] >= 0; i = (i + 1) & (t->cap - 1))
+    for (size_t i = dsg_cfg_hash(name) & (t->cap - 1); t->slot[i] >= 0; i = (i + 1) & (t->cap - 1))
         if (strcmp(cfg->gaits[t->slot[i]].name, name) == 0)
             return t->slot[i];
     return -1;
@@ -279,7 +271,7 @@ static void add_gait_name(const dsg_cfg_ctx *c, const dsg_config *cfg, int gi)
     dsg_cfg_names *t = c->names;
     if (!t || !t->slot)
         return;
-    size_t i = name_hash(cfg->gaits[gi].name) & (t->cap - 1);
+    size_t i = dsg_cfg_hash(cfg->gaits[gi].name) & (t->cap - 1);
     while (t->slot[i] >= 0)
         i = (i + 1) & (t->cap - 1);
     t->slot[i] = gi;

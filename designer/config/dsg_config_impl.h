@@ -286,6 +286,9 @@ typedef struct {
 
 /* "FILE:LINE: key 'PATH': reason" at the line of PATH, or of its nearest listed parent.
  * Returns -1. */
+/* FNV-1a of a string: the hash of the line index's paths and of the gaits' names. */
+size_t dsg_cfg_hash(const char *s);
+
 /* The line of path in the file: its own, else its nearest parent's, else 1. */
 int dsg_cfg_path_line(const dsg_cfg_ctx *c, const char *path);
 

@@ -184,7 +184,7 @@ int dsg_cfg_index_last_line(const dsg_cfg_index *ix, const char *path)
     return 0;
 }
 
-static size_t path_hash(const char *s)
+size_t dsg_cfg_hash(const char *s)
 {
     uint64_t h = 14695981039346656037ull;
     for (; *s; s++)
@@ -212,7 +212,7 @@ static void index_hash(dsg_cfg_index *ix)
         ix->bucket[b] = -1;
     /* Last to first at each bucket's head: each chain in file order. */
     for (int i = ix->n - 1; i >= 0; i--) {
-        size_t b = path_hash(dsg_cfg_index_path(ix, i)) & (nb - 1);
+        size_t b = dsg_cfg_hash(dsg_cfg_index_path(ix, i)) & (nb - 1);
         ix->next[i] = ix->bucket[b];
         ix->bucket[b] = i;
     }
@@ -227,7 +227,7 @@ static int index_find(const dsg_cfg_index *ix, const char *path)
                 return i;
         return -1;
     }
-    for (int i = ix->bucket[path_hash(path) & (ix->n_buckets - 1)]; i >= 0; i = ix->next[i])
+    for (int i = ix->bucket[dsg_cfg_hash(path) & (ix->n_buckets - 1)]; i >= 0; i = ix->next[i])
         if (strcmp(dsg_cfg_index_path(ix, i), path) == 0)
             return i;
     return -1;
