@@ -75,10 +75,38 @@ if(NOT CMOCKA_LIBRARY OR NOT CMOCKA_INCLUDE_DIR)
 endif()
 find_library(MATH_LIBRARY m REQUIRED)
 
+# Every object can go into the shared library, which exports the public API alone.
+include(GNUInstallDirs)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_C_VISIBILITY_PRESET hidden)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+
 add_subdirectory(runtime)
 add_subdirectory(dynamics)
 add_subdirectory(ocp)
 add_subdirectory(designer)
+
+include(cmake/install.cmake)
+
+# The Python module, on when Debian's python3-dev and python3-numpy are there.
+if(EXISTS /usr/bin/python3 AND NOT DEFINED Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 QUIET COMPONENTS Interpreter Development.Module NumPy)
+# (Not in the sanitizer builds: a module under ASan needs the interpreter preloaded with it.)
+set(gd_python_default OFF)
+if(Python3_NumPy_FOUND AND NOT GD_SANITIZE AND NOT GD_FUZZ)
+  set(gd_python_default ON)
+endif()
+option(GD_PYTHON "Build the Python module (python3-dev, python3-numpy)" ${gd_python_default})
+if(GD_PYTHON)
+  if(NOT Python3_NumPy_FOUND OR NOT Python3_Development.Module_FOUND)
+    gd_missing("Python's headers and numpy (GD_PYTHON)" "python3-dev python3-numpy")
+  endif()
+  find_package(Threads REQUIRED)
+  add_subdirectory(python)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

@@ -27,7 +27,7 @@ gd_room(gd_dsg_config config config/dsg_config.c config/dsg_config_schema.c
         config/dsg_config_design.c ${CMAKE_CURRENT_BINARY_DIR}/builtin_paper.c)
 target_link_libraries(gd_dsg_config PUBLIC gd_ocp gd_dynamics PkgConfig::CYAML PkgConfig::LIBYAML)
 
-gd_room(gd_dsg_store store store/dsg_io.c store/dsg_generation.c store/dsg_provenance.c
+gd_room(gd_dsg_store store store/dsg_io.c store/dsg_sink.c store/dsg_generation.c store/dsg_provenance.c
         ${CMAKE_CURRENT_BINARY_DIR}/gd_version.c)
 add_dependencies(gd_dsg_store gd_version_file)
 target_link_libraries(gd_dsg_store PUBLIC gd_dsg_config)
@@ -49,14 +49,46 @@ gd_room(gd_dsg_report report report/dsg_plot.c report/dsg_report.c)
 target_link_libraries(gd_dsg_report PUBLIC gd_dsg_outputs)
 
 gd_room(gd_dsg_library library library/dsg_library_load.c library/dsg_gait.c library/dsg_run.c
-        library/dsg_finish.c library/dsg_analyze.c library/dsg_shard.c library/dsg_merge.c)
+        library/dsg_finish.c library/dsg_analyze.c library/dsg_shard.c library/dsg_merge.c
+        library/dsg_publish.c)
 target_link_libraries(gd_dsg_library PUBLIC gd_dsg_report)
 
 add_library(gd_designer INTERFACE)
 target_link_libraries(gd_designer INTERFACE gd_dsg_library)
 
-# The binary stays at build/designer/gaitdesign, where the README and the scripts call it.
+# The public API (include/gaitdesign.h): its functions are the only symbols the shared
+# library exports (every object is built with hidden visibility).
+gd_room(gd_dsg_api api api/gd_config_api.c api/gd_run.c api/gd_results.c api/gd_tables.c)
+target_include_directories(gd_dsg_api PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_compile_definitions(gd_dsg_api PRIVATE GD_BUILDING_LIBRARY)
+target_link_libraries(gd_dsg_api PUBLIC gd_dsg_library)
+
+# libgaitdesign.so.0 and libgaitdesign.a: every room in one library.
+set(gd_rooms gd_runtime gd_dyn_model gd_dyn_sim gd_dyn_control gd_dyn_stability gd_ocp
+    gd_dsg_config gd_dsg_store gd_dsg_plots gd_dsg_gait gd_dsg_outputs gd_dsg_report
+    gd_dsg_library gd_dsg_api)
+set(gd_objects "")
+foreach(room IN LISTS gd_rooms)
+  list(APPEND gd_objects $<TARGET_OBJECTS:${room}>)
+endforeach()
+add_library(gaitdesign_shared SHARED ${gd_objects})
+add_library(gaitdesign_static STATIC ${gd_objects})
+foreach(lib gaitdesign_shared gaitdesign_static)
+  set_target_properties(${lib} PROPERTIES OUTPUT_NAME gaitdesign LINKER_LANGUAGE CXX)
+  target_include_directories(${lib} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                               $<INSTALL_INTERFACE:include>)
+endforeach()
+set_target_properties(gaitdesign_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
+                                                   EXPORT_NAME gaitdesign)
+set_target_properties(gaitdesign_static PROPERTIES EXPORT_NAME gaitdesign_static)
+target_link_libraries(gaitdesign_shared PRIVATE PkgConfig::IPOPT PkgConfig::CYAML PkgConfig::LIBYAML
+                      PkgConfig::GD SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial
+                      SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense ${LAPACK_LIBRARIES}
+                      ${MATH_LIBRARY})
+target_link_options(gaitdesign_shared PRIVATE -Wl,--no-undefined)
+
+# The binary stays at build/designer/gaitdesign, where the README and the scripts call it;
+# it is the API's first user and links the shared library.
 add_executable(gaitdesign cli/main.c cli/dsg_cli.c)
-target_link_libraries(gaitdesign PRIVATE gd_designer)
-install(TARGETS gaitdesign RUNTIME DESTINATION bin)
-install(FILES ${PROJECT_SOURCE_DIR}/man/gaitdesign.1 DESTINATION share/man/man1)
+target_link_libraries(gaitdesign PRIVATE gaitdesign_shared)
+set_target_properties(gaitdesign PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

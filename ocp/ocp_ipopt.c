@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ocp_mumps_lock.h"
 #include "ocp_nlp_impl.h"
 
 /* Ipopt evaluates g, its Jacobian and the Hessian at the same x: evaluate the points once
@@ -554,12 +555,17 @@ int ocp_ipopt_solve(void *ip, ocp_eval *E, double *x, double *g, double *obj, do
 {
     E->last_iter = 0;
     E->points_valid = 0;
-    return IpoptSolve(ip, x, g, obj, lambda, z_L, z_U, E);
+    ocp_mumps_enter();
+    int st = IpoptSolve(ip, x, g, obj, lambda, z_L, z_U, E);
+    ocp_mumps_leave();
+    return st;
 }
 
 void ocp_ipopt_free(void *ip)
 {
+    ocp_mumps_enter();
     FreeIpoptProblem(ip);
+    ocp_mumps_leave();
 }
 
 int ocp_ipopt_solved(int s)

@@ -2,6 +2,7 @@
 // the one C++ file of the tool. The C interface builds a new application at every
 // IpoptSolve (its set-up and MUMPS' symbolic analysis again at every point of a curve);
 // this one keeps it, ReOptimizeTNLP with warm_start_same_structure from the second solve.
+#include "ocp_mumps_lock.h"
 #include "ocp_reopt_impl.h"
 
 #include <IpIpoptApplication.hpp>
@@ -162,7 +163,9 @@ extern "C" ocp_reopt *ocp_reopt_new(const ocp_reopt_nlp *nlp)
 
 extern "C" void ocp_reopt_free(ocp_reopt *r)
 {
+    ocp_mumps_enter();
     delete r;
+    ocp_mumps_leave();
 }
 
 extern "C" void ocp_reopt_num_option(ocp_reopt *r, const char *key, double v)
@@ -192,6 +195,7 @@ extern "C" int ocp_reopt_solve(ocp_reopt *r, double *x, double *g, double *obj, 
     t.obj = *obj;
     Ipopt::ApplicationReturnStatus st;
     t.last_iter = 0;
+    ocp_mumps_enter();
     try {
         if (r->have_structure) {
             r->app->Options()->SetStringValue("warm_start_same_structure", "yes");
@@ -203,6 +207,7 @@ extern "C" int ocp_reopt_solve(ocp_reopt *r, double *x, double *g, double *obj, 
     } catch (...) {
         st = Ipopt::Unrecoverable_Exception;
     }
+    ocp_mumps_leave();
     // The structure exists once a solve has factored the KKT matrix (a start that already
     // is the solution stops before); one that ran into an error is set up again.
     r->have_structure = st > Ipopt::Not_Enough_Degrees_Of_Freedom && t.last_iter > 0;

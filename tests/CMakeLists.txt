@@ -129,3 +129,10 @@ endforeach()
 add_test(NAME layout_rules COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layout_test.sh
          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(layout_rules PROPERTIES LABELS layout)
+
+# The public API through the shared library alone (include/gaitdesign.h).
+add_executable(test_api test_api.c)
+target_include_directories(test_api PRIVATE ${CMOCKA_INCLUDE_DIR})
+target_link_libraries(test_api PRIVATE gaitdesign_shared ${CMOCKA_LIBRARY} Threads::Threads)
+target_compile_definitions(test_api PRIVATE GD_GAITDESIGN="$<TARGET_FILE:gaitdesign>")
+add_test(NAME test_api COMMAND test_api)

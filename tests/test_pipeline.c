@@ -50,7 +50,8 @@ static int library_setup(void **state)
            "amp%", "period%", "err/a%", "effort%", "settle", "push", "mis_T", "track");
     for (int i = 0; i < L->cfg.n_gaits; i++) {
         dsg_row *r = &L->rows[i];
-        if (dsg_analyze_gait(&L->cfg, i, r) || dsg_run_gait(&L->cfg, i, L->dir, NULL, r, NULL))
+        if (dsg_analyze_gait(&L->cfg, i, r) ||
+            dsg_run_gait(&L->cfg, i, L->dir, NULL, NULL, r, NULL))
             return -1;
         double a = L->cfg.gaits[i].contact.alpha;
         printf("%-10s %9.5f %9.5f %7.3f %8.4f %8.4f %8.4f %6d %7.3f %9.6f %s\n",
@@ -380,7 +381,7 @@ static int count_progress(const char *yaml, double every_ms, int *ordered)
     cfg.progress_ms = every_ms;
     dsg_row r;
     assert_int_equal(dsg_analyze_gait(&cfg, 0, &r), 0);
-    assert_int_equal(dsg_run_gait(&cfg, 0, dir, NULL, &r, NULL), 0);
+    assert_int_equal(dsg_run_gait(&cfg, 0, dir, NULL, NULL, &r, NULL), 0);
     rewind(log);
     char line[256];
     int n = 0, last_stage = 0, last_it = -1;

@@ -3,7 +3,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "dsg_provenance.h"
+#include "gaitdesign.h"
 
 enum { ALL = DSG_CMD_RUN | DSG_CMD_ANALYZE | DSG_CMD_MERGE };
 
@@ -121,5 +121,5 @@ void dsg_cli_help(FILE *f, const char *command)
 
 void dsg_cli_version(FILE *f)
 {
-    fprintf(f, "gaitdesign %s (commit %s)\n", dsg_tool_version, dsg_tool_commit);
+    fprintf(f, "gaitdesign %s (commit %s)\n", gd_version(), gd_commit());
 }

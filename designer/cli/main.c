@@ -9,22 +9,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "dsg_analyze.h"
-#include "dsg_answer.h"
 #include "dsg_cli.h"
-#include "dsg_config.h"
-#include "dsg_design.h"
-#include "dsg_file_names.h"
-#include "dsg_finish.h"
-#include "dsg_freq.h"
-#include "dsg_generation.h"
-#include "dsg_io.h"
-#include "dsg_library_load.h"
-#include "dsg_merge.h"
-#include "dsg_provenance.h"
-#include "dsg_run.h"
-#include "dsg_shard.h"
-#include "dsg_summary.h"
+#include "gaitdesign.h"
 
 /* Set by SIGINT/SIGTERM: the work in progress stops (Ipopt at its next iteration, a
  * simulation at its next step) and the run keeps the previous results. */
@@ -101,7 +87,7 @@ static int parse_option(int argc, char **argv, int *i, unsigned cmd, cli_args *a
         }
         a->jobs = (int)j;
     } else if (strcmp(name, "--shard") == 0) {
-        if (dsg_shard_parse(v, &a->shard, &a->n_shards)) {
+        if (gd_shard_parse(v, &a->shard, &a->n_shards)) {
             fprintf(stderr, "gaitdesign: --shard takes K/N with 0 <= K < N\n");
             return -1;
         }
@@ -177,84 +163,20 @@ static int answer_help(int argc, char **argv)
     return 0;
 }
 
-/* The shard's gaits that did not finish, after an interrupt (all gaits: n_shards 0). */
-static void name_unfinished(const dsg_config *cfg, const int *done, const int *shard_of, int k)
+/* The exit status of SPEC 6 for what the library returned. */
+static int exit_status(int code)
 {
-    int n_done = 0, n_mine = 0;
-    for (int i = 0; i < cfg->n_gaits; i++) {
-        n_mine += !shard_of || shard_of[i] == k;
-        n_done += done[i];
+    switch (code) {
+    case GD_OK:
+        return 0;
+    case GD_FAILED:
+    case GD_EIO:
+        return 1;
+    case GD_ESTOPPED:
+        return 130;
+    default: /* bad input, a directory in use, misuse, out of memory */
+        return 2;
     }
-    if (n_done == n_mine) {
-        fprintf(stderr,
-                "gaitdesign: interrupted after all %d gaits had finished, before their "
-                "results were published\n",
-                n_mine);
-        return;
-    }
-    fprintf(stderr, "gaitdesign: interrupted after %d of %d gaits; not finished:", n_done, n_mine);
-    for (int i = 0; i < cfg->n_gaits; i++)
-        if (!done[i] && (!shard_of || shard_of[i] == k))
-            fprintf(stderr, " %s", cfg->gaits[i].name);
-    fputc('\n', stderr);
-}
-
-/* The rows of a shard's gaits, in order, for its table on stdout. */
-static void print_shard_summary(const dsg_config *cfg, const dsg_row *rows, const int *done)
-{
-    dsg_row *mine = malloc((size_t)(cfg->n_gaits ? cfg->n_gaits : 1) * sizeof *mine);
-    if (!mine)
-        return;
-    int n = 0;
-    for (int i = 0; i < cfg->n_gaits; i++)
-        if (done[i])
-            mine[n++] = rows[i];
-    dsg_print_results(stdout, cfg, mine, n);
-    free(mine);
-}
-
-/* DIR/config.yaml and DIR/run.yaml; a failure is reported and makes the exit status 2. */
-static int record_run(const char *dir, const dsg_config *cfg, const dsg_run_record *rec)
-{
-    char err[1024];
-    if (dsg_write_config_copy(dir, cfg, err, sizeof err) ||
-        dsg_write_run_record(dir, cfg, rec, err, sizeof err)) {
-        fprintf(stderr, "gaitdesign: %s\n", err);
-        return -1;
-    }
-    return 0;
-}
-
-/* Publishes a whole run's generation (SPEC 9.7) when every file was written (unwritten: a
- * file of the library was not), else nothing: a failed write never replaces the previous
- * results, and the run failed (exit 1: SPEC 6 keeps 2 for bad input). Returns the exit
- * status. */
-static int publish(dsg_generation *gen, const dsg_config *cfg, const dsg_row *rows, int n_rows,
-                   const dsg_run_record *rec, int rc, int unwritten, int quiet)
-{
-    char err[1400];
-    int bad = unwritten;
-    for (int i = 0; i < n_rows; i++)
-        if (strncmp(rows[i].status, "io:", 3) == 0) {
-            fprintf(stderr, "gaitdesign: %s: %s\n", rows[i].gait, rows[i].status + 3);
-            bad = 1;
-        }
-    if (!bad && record_run(gen->stage, cfg, rec))
-        bad = 1;
-    int pst = bad ? 0 : dsg_generation_publish(gen, err, sizeof err);
-    if (pst) {
-        fprintf(stderr, "gaitdesign: %s\n", err);
-        bad = pst == -2 ? 2 : 1;
-    }
-    if (bad) {
-        dsg_generation_abandon(gen);
-        fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n",
-                gen->dir);
-        return bad == 2 ? 2 : 1;
-    }
-    if (!quiet)
-        fprintf(stderr, "published %s (generation %ld)\n", gen->dir, gen->number);
-    return rc;
 }
 
 /* Descriptors 0-2 that the caller closed are opened on /dev/null, so that no file of the
@@ -298,6 +220,34 @@ int main(int argc, char **argv)
     return check_stdout(run_command(argc, argv));
 }
 
+/* The library's options for the command line's arguments. */
+static gd_run_options run_options(const cli_args *a, int argc, char **argv)
+{
+    gd_run_options o;
+    gd_run_options_init(&o);
+    o.jobs = a->jobs;
+    o.wait = a->wait;
+    o.shard = a->shard;
+    o.n_shards = a->n_shards;
+    o.messages = a->quiet ? NULL : stderr;
+    o.errors = stderr;
+    o.table = stdout;
+    o.stop = &interrupted;
+    o.argc = argc;
+    o.argv = argv;
+    return o;
+}
+
+/* A first signal stops the run; what has not stopped 0.8 s later is ended (on_hard_stop). */
+static void catch_signals(void)
+{
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    struct sigevent ev = {.sigev_notify = SIGEV_SIGNAL, .sigev_signo = SIGALRM};
+    signal(SIGALRM, on_hard_stop);
+    have_hard_stop = timer_create(CLOCK_MONOTONIC, &ev, &hard_stop) == 0;
+}
+
 static int run_command(int argc, char **argv)
 {
     int h = answer_help(argc, argv);
@@ -310,211 +260,27 @@ static int run_command(int argc, char **argv)
         dsg_cli_help(stdout, a.command);
         return 0;
     }
+    gd_run_options o = run_options(&a, argc, argv);
+    char err[2048];
     if (strcmp(a.command, "merge") == 0)
-        return dsg_merge_library(a.config, NULL, a.quiet ? NULL : stderr, a.wait, argc, argv);
-    dsg_run_record rec = {.argc = argc,
-                          .argv = argv,
-                          .shard = a.shard,
-                          .n_shards = a.n_shards,
-                          .start = time(NULL),
-                          .status = "running"};
-    dsg_config cfg;
-    char err[1024];
-    int st = a.config
-                 ? dsg_library_load_file_progress(a.config, a.quiet ? NULL : stderr, &cfg, err,
-                                                  sizeof err)
-                 : dsg_library_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
-                                         "<built-in configs/paper.yaml>", &cfg, err, sizeof err);
+        return exit_status(gd_merge(a.config, NULL, &o, err, sizeof err));
+    gd_config *cfg;
+    int st = a.config ? gd_config_from_file_progress(a.config, o.messages, &cfg, err, sizeof err)
+                      : gd_config_builtin(&cfg, err, sizeof err);
     if (st) {
         fprintf(stderr, "gaitdesign: %s\n", err);
-        return 2;
+        return exit_status(st);
     }
-    /* From here on every exit goes through `cleanup`, which releases what the run holds. */
-    int rc = 2;
-    dsg_row *rows = NULL;
-    int *done = NULL, *gait_failed = NULL, *shard_of = NULL;
-    dsg_generation gen = {0};
-    dsg_plotter plotter = {0};
-    rec.n_gaits = cfg.n_gaits;
     char dir[1024];
-    if (a.out)
-        snprintf(dir, sizeof dir, "%s", a.out);
-    else
-        snprintf(dir, sizeof dir, "outputs/%s", cfg.library);
-    /* The temporary path of every file (staging directory or shard part, pid, name) must
-     * fit, or a name would be cut short: refused before any work. */
-    size_t need = strlen(a.out ? a.out : dir) + 64 + dsg_file_names_longest(&cfg);
-    if (need >= sizeof((dsg_afile *)0)->tmp) {
-        fprintf(stderr,
-                "gaitdesign: the output directory is too long for the files of this run "
-                "(%zu characters with its longest file name; at most %zu): %.60s...\n",
-                need, sizeof((dsg_afile *)0)->tmp - 1, dir);
-        goto cleanup;
-    }
+    snprintf(dir, sizeof dir, a.out ? "%s" : "outputs/%s", a.out ? a.out : gd_config_library(cfg));
+    o.out = dir;
     if (a.merge) {
-        rc = dsg_merge_library(dir, &cfg, a.quiet ? NULL : stderr, a.wait, argc, argv);
-        goto cleanup;
-    }
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
-    /* One run per directory: a whole run or analysis locks DIR, a shard its part and DIR
-     * shared (the parts of one library run side by side, never beside a merge). */
-    char rec_dir[1100];
-    snprintf(rec_dir, sizeof rec_dir, "%s", dir);
-    if (a.n_shards)
-        dsg_shard_dir(rec_dir, sizeof rec_dir, dir, a.shard, a.n_shards);
-    int dir_lock = -1;
-    int lock = a.n_shards
-                   ? dsg_shard_lock(dir, a.shard, a.n_shards, a.wait, a.quiet ? NULL : stderr,
-                                    &interrupted, &dir_lock, err, sizeof err)
-                   : dsg_lock_dir(rec_dir, DSG_LOCK_FILE, a.wait, a.quiet ? NULL : stderr,
-                                  &interrupted, err, sizeof err);
-    if (lock < 0) {
-        fprintf(stderr, "gaitdesign: %s\n", interrupted ? "interrupted while waiting" : err);
-        rc = interrupted ? 130 : 2;
-        goto cleanup;
-    }
-    /* A shard writes into its part, the merge publishes; a whole run builds a generation,
-     * an analysis too, in DIR/analyze when DIR holds a run's results (never over them). */
-    char gen_dir[1100];
-    snprintf(gen_dir, sizeof gen_dir, "%s", dir);
-    if (strcmp(a.command, "analyze") == 0 && dsg_holds_run_results(dir)) {
-        snprintf(gen_dir, sizeof gen_dir, "%s/%s", dir, DSG_ANALYZE_DIR);
-        if (!a.quiet)
-            fprintf(stderr, "%s holds the results of a run: the analysis goes to %s\n", dir,
-                    gen_dir);
-    }
-    if (a.n_shards ? dsg_shard_begin(dir, a.shard, a.n_shards, err, sizeof err)
-                   : dsg_prepare_dir(gen_dir, err, sizeof err) ||
-                         dsg_generation_begin(&gen, gen_dir, err, sizeof err)) {
-        fprintf(stderr, "gaitdesign: %s\n", err);
-        goto cleanup;
-    }
-    const char *out = a.n_shards ? rec_dir : gen.stage;
-    struct sigevent ev = {.sigev_notify = SIGEV_SIGNAL, .sigev_signo = SIGALRM};
-    signal(SIGALRM, on_hard_stop);
-    have_hard_stop = timer_create(CLOCK_MONOTONIC, &ev, &hard_stop) == 0;
-    cfg.stop = &interrupted;
-    cfg.progress = a.quiet ? NULL : stderr;
-    cfg.progress_ms = 5000.0;
-
-    /* analyze streams its rows (dsg_analyze_library); a run keeps them. */
-    int analyze = strcmp(a.command, "analyze") == 0;
-    size_t n = (size_t)(cfg.n_gaits && !analyze ? cfg.n_gaits : 1);
-    rows = calloc(n, sizeof *rows);
-    done = calloc(n, sizeof *done);
-    gait_failed = calloc(n, sizeof *gait_failed);
-    shard_of = a.n_shards ? calloc(n, sizeof *shard_of) : NULL;
-    dsg_run_options ro = dsg_run_options_default();
-    if (!rows || !done || !gait_failed || (a.n_shards && !shard_of) ||
-        (shard_of && dsg_shard_of_gaits(&cfg, &ro, a.n_shards, shard_of))) {
-        fprintf(stderr, "gaitdesign: out of memory\n");
-        dsg_generation_abandon(&gen);
-        goto cleanup;
-    }
-    if (shard_of) {
-        rec.n_gaits = 0;
-        for (int i = 0; i < cfg.n_gaits; i++)
-            rec.n_gaits += shard_of[i] == a.shard;
-    }
-    int failed = 0;
-    int unwritten = 0; /* a file could not be written: nothing is published, exit 1 */
-    for (int i = 0; !analyze && i < cfg.n_gaits; i++)
-        if (dsg_analyze_gait(&cfg, i, &rows[i]))
-            failed = 1;
-    if (analyze) {
-        rc = dsg_analyze_library(&cfg, out, stdout, err, sizeof err);
-        if (rc < 0) {
-            fprintf(stderr, "gaitdesign: %s\n", err);
-            unwritten = 1;
-            rc = 1;
-        }
-        rec.status = "finished";
+        st = gd_merge(dir, cfg, &o, err, sizeof err);
     } else {
-        /* A shared design couples its gaits: solved before they run (SPEC 9.1). */
-        int ds = dsg_design_shared(&cfg, rows, out, err, sizeof err);
-        if (ds < 0) {
-            fprintf(stderr, "gaitdesign: %s\n", err);
-            dsg_generation_abandon(&gen);
-            rc = 1;
-            goto cleanup;
-        }
-        failed |= ds;
-        ro.jobs = a.jobs;
-        ro.shard = a.shard;
-        ro.n_shards = a.n_shards;
-        ro.gait_failed = gait_failed;
-        ro.progress = a.quiet ? NULL : stderr;
-        ro.interrupted = &interrupted;
-        /* A whole run draws each gait's images as soon as the gait has finished. */
-        if (!a.n_shards && dsg_plot_begin(&plotter, out, &cfg) == 0) {
-            ro.on_gait = dsg_plot_on_gait;
-            ro.on_gait_ctx = &plotter;
-        }
-        /* A shard says at once that it started (the merge names a part that never ends); a
-         * whole run records itself with its results. */
-        int nf = a.n_shards && record_run(rec_dir, &cfg, &rec)
-                     ? -2
-                     : dsg_run_library(&cfg, out, &ro, rows, done, err, sizeof err);
-        if (nf < 0) {
-            if (nf == -1)
-                fprintf(stderr, "gaitdesign: %s\n", err);
-            dsg_plot_abort(&plotter);
-            dsg_generation_abandon(&gen);
-            rc = 1;
-            goto cleanup;
-        }
-        failed |= nf > 0;
-        for (int i = 0; i < cfg.n_gaits; i++)
-            rec.n_failed += gait_failed[i];
-        if (interrupted) {
-            name_unfinished(&cfg, done, shard_of, a.shard);
-            rec.status = "interrupted";
-            rc = 130;
-        } else if (a.n_shards) {
-            print_shard_summary(&cfg, rows, done);
-            if (dsg_shard_save(dir, a.shard, a.n_shards, &cfg, rows, done, gait_failed, err,
-                               sizeof err)) {
-                fprintf(stderr, "gaitdesign: %s\n", err);
-                unwritten = 1;
-                rc = 1;
-            } else {
-                if (!a.quiet)
-                    fprintf(stderr, "wrote the rows of shard %d/%d to %s\n", a.shard, a.n_shards,
-                            rec_dir);
-                rc = failed;
-            }
-            rec.status = unwritten ? "incomplete" : "finished";
-        } else {
-            dsg_print_results(stdout, &cfg, rows, cfg.n_gaits);
-            int fs = dsg_finish_library(out, &cfg, rows, done, &plotter, a.jobs,
-                                        a.quiet ? NULL : stderr, err, sizeof err);
-            if (fs) {
-                fprintf(stderr, "gaitdesign: %s\n", err);
-                unwritten = 1;
-            }
-            rc = failed;
-            rec.status = unwritten ? "incomplete" : "finished";
-        }
+        catch_signals();
+        st = strcmp(a.command, "analyze") == 0 ? gd_analyze(cfg, &o, NULL, err, sizeof err)
+                                               : gd_run(cfg, &o, NULL, err, sizeof err);
     }
-    rec.end = time(NULL);
-    if (a.n_shards) {
-        if (record_run(rec_dir, &cfg, &rec) && rc != 130)
-            rc = 1;
-    } else if (rc == 130 || interrupted) {
-        dsg_plot_abort(&plotter);
-        dsg_generation_abandon(&gen);
-        fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n", dir);
-        rc = 130;
-    } else {
-        rc = publish(&gen, &cfg, rows, analyze ? 0 : cfg.n_gaits, &rec, rc, unwritten, a.quiet);
-    }
-cleanup:
-    dsg_plot_abort(&plotter);
-    free(rows);
-    free(done);
-    free(gait_failed);
-    free(shard_of);
-    dsg_config_free(&cfg);
-    return rc;
+    gd_config_free(cfg);
+    return exit_status(st);
 }

@@ -207,11 +207,11 @@ int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row
 const char *const dsg_design_files[] = {"design.csv", "design_gaits.csv", NULL};
 
 /* DIR/design.csv: key,value,lower,upper,at_bound per free key. */
-static int write_design_csv(const char *dir, const dsg_shared_design *s, const ocp_result *r,
-                            char *err, size_t errlen)
+static int write_design_csv(const char *dir, dsg_sink *sink, const dsg_shared_design *s,
+                            const ocp_result *r, char *err, size_t errlen)
 {
     dsg_afile af = {0};
-    if (dsg_afile_open(&af, dir, dsg_design_files[0], err, errlen))
+    if (dsg_afile_open_to(&af, sink, dir, dsg_design_files[0], err, errlen))
         return -1;
     fputs("key,value,lower,upper,at_bound\n", af.f);
     for (int k = 0; k < s->n_free; k++) {
@@ -224,13 +224,13 @@ static int write_design_csv(const char *dir, const dsg_shared_design *s, const o
 }
 
 /* DIR/design_gaits.csv: gait,period,weight,effort_design,effort_config,omega_ql_design. */
-static int write_design_gaits_csv(const char *dir, const dsg_config *cfg, const ocp_result *res,
-                                  const double *effort_config, const double *omega_ql, char *err,
-                                  size_t errlen)
+static int write_design_gaits_csv(const char *dir, dsg_sink *sink, const dsg_config *cfg,
+                                  const ocp_result *res, const double *effort_config,
+                                  const double *omega_ql, char *err, size_t errlen)
 {
     const dsg_shared_design *s = &cfg->shared_design;
     dsg_afile af = {0};
-    if (dsg_afile_open(&af, dir, dsg_design_files[1], err, errlen))
+    if (dsg_afile_open_to(&af, sink, dir, dsg_design_files[1], err, errlen))
         return -1;
     fputs("gait,period,weight,effort_design,effort_config,omega_ql_design\n", af.f);
     for (int k = 0; k < s->n_gaits; k++) {
@@ -243,7 +243,8 @@ static int write_design_gaits_csv(const char *dir, const dsg_config *cfg, const 
     return dsg_afile_commit(&af, err, errlen);
 }
 
-int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, char *err, size_t errlen)
+int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, dsg_sink *sink, char *err,
+                      size_t errlen)
 {
     dsg_shared_design *s = &cfg->shared_design;
     int n = s->n_gaits;
@@ -303,8 +304,9 @@ int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, char *err
         }
     }
     int st = 0;
-    if (!fail && (write_design_csv(dir, s, &res[0], err, errlen) ||
-                  write_design_gaits_csv(dir, cfg, res, effort_config, omega_ql, err, errlen)))
+    if (!fail &&
+        (write_design_csv(dir, sink, s, &res[0], err, errlen) ||
+         write_design_gaits_csv(dir, sink, cfg, res, effort_config, omega_ql, err, errlen)))
         st = -1;
     for (int k = 0; k < n; k++)
         ocp_result_free(&res[k]);

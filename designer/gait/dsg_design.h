@@ -4,6 +4,7 @@
 #define DSG_DESIGN_H
 
 #include "dsg_config.h"
+#include "dsg_sink.h"
 #include "dsg_summary.h"
 #include "ocp_solve.h"
 
@@ -30,10 +31,11 @@ int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row
 
 /* The library's shared design (cfg->shared_design), solved before the gaits from their
  * analysed rows: the shared values go into the gaits' design (for dsg_design_gait), and
- * DIR/design.csv and DIR/design_gaits.csv are written. An infeasible design sets its gaits'
- * row status. Returns 0, 1 when the design failed, -1 with a message when a file could not
- * be written. */
-int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, char *err, size_t errlen);
+ * DIR/design.csv and DIR/design_gaits.csv are written (into sink instead, when not NULL). An
+ * infeasible design sets its gaits' row status. Returns 0, 1 when the design failed, -1 with a
+ * message when a file could not be written. */
+int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, dsg_sink *sink, char *err,
+                      size_t errlen);
 
 /* The files a shared design writes: design.csv, design_gaits.csv (NULL-terminated). */
 extern const char *const dsg_design_files[];

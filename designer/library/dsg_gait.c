@@ -28,8 +28,17 @@ static void say_still_solving(void *ctx, int stage, int n_stages, int iteration,
     fflush(n->f);
 }
 
-int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_warm *warm,
-                 dsg_row *row, ocp_warm *warm_out)
+/* A failed gait leaves nothing behind: no file of an earlier run in dir, no table. */
+static void drop_outputs(const char *dir, dsg_sink *sink, const char *gait)
+{
+    if (sink)
+        dsg_sink_free(sink);
+    else
+        dsg_remove_gait_outputs(dir, gait);
+}
+
+int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, dsg_sink *sink,
+                 const ocp_warm *warm, dsg_row *row, ocp_warm *warm_out)
 {
     /* The gait's solves share one time budget and stop with the run. */
     dsg_config gait_cfg = *cfg_in;
@@ -46,7 +55,7 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
     const int gi_config = gi; /* gi of cfg_in: a design's view calls its gait 0 */
     if (strcmp(row->status, "ok") != 0) {
         dsg_row_hint(cfg_in, gi, NULL, row);
-        dsg_remove_gait_outputs(dir, row->gait);
+        drop_outputs(dir, sink, row->gait);
         return 1;
     }
     ocp_result res;
@@ -108,15 +117,16 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
                              .track = tracked ? &start : NULL,
                              .resonance = &curve,
                              .floquet = have_floquet ? &fl : NULL,
-                             .margins = margins.n ? &margins : NULL};
+                             .margins = margins.n ? &margins : NULL,
+                             .sink = sink};
         if (dsg_write_gait_outputs(&r, dir, row)) {
-            dsg_remove_gait_outputs(dir, row->gait);
+            drop_outputs(dir, sink, row->gait);
             row->outputs = 0;
             failed = 1;
         }
     } else {
         snprintf(row->status, sizeof row->status, "%s", keep);
-        dsg_remove_gait_outputs(dir, row->gait);
+        drop_outputs(dir, sink, row->gait);
     }
     dsg_row_hint(cfg_in, gi_config, &need, row);
     if (!solved)

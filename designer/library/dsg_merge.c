@@ -14,6 +14,7 @@
 #include "dsg_library_load.h"
 #include "dsg_outputs.h"
 #include "dsg_provenance.h"
+#include "dsg_publish.h"
 #include "dsg_run.h"
 #include "dsg_shard.h"
 #include "dsg_summary.h"
@@ -202,22 +203,9 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
                           .status = n_missing ? "incomplete" : "finished",
                           .n_gaits = cfg->n_gaits,
                           .n_failed = n_failed};
-    int pst = 0;
-    if (!bad && (dsg_write_config_copy(gen.stage, cfg, err, sizeof err) ||
-                 dsg_write_run_record(gen.stage, cfg, &rec, err, sizeof err) ||
-                 (pst = dsg_generation_publish(&gen, err, sizeof err)) != 0)) {
-        fprintf(stderr, "gaitdesign: %s\n", err);
-        bad = 1;
-    }
-    /* A merge that could not write its results failed (1), its input was good; a foreign
-     * file in the way is bad input (2). */
-    if (bad) {
-        rc = pst == -2 ? 2 : 1;
-        dsg_generation_abandon(&gen);
-        fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n", dir);
-    } else if (msg) {
-        fprintf(msg, "published %s (generation %ld)\n", dir, gen.number);
-    }
+    int pst = dsg_publish(&gen, cfg, &rec, bad, stderr, msg);
+    if (pst)
+        rc = pst;
     close(lock);
     if (msg && n_missing)
         fprintf(msg, "merged %d of %d shards: re-run the missing ones, then merge again\n",

@@ -86,16 +86,19 @@ static void progress_line(const dsg_run_options *o, const dsg_config *cfg, int i
 /* The gaits of one chain, in order; warm starts pass along it. Calls report after each. */
 typedef void (*report_fn)(void *ctx, int gait, const dsg_row *row, int failed);
 
-static void run_chain(const dsg_config *cfg, const char *dir, const int *from, int first, int last,
-                      dsg_row *rows, volatile sig_atomic_t *stop, report_fn report, void *ctx)
+static void run_chain(const dsg_config *cfg, const char *dir, const dsg_run_options *o,
+                      const int *from, int first, int last, dsg_row *rows, report_fn report,
+                      void *ctx)
 {
+    volatile sig_atomic_t *stop = o->interrupted;
     ocp_warm warm = {0};
     int have = 0;
     for (int i = first; i <= last && !(stop && *stop); i++) {
         double t0 = now_ms();
         ocp_warm next = {0};
         int use = from[i] == i - 1 && have;
-        int failed = dsg_run_gait(cfg, i, dir, use ? &warm : NULL, &rows[i], &next);
+        int failed = dsg_run_gait(cfg, i, dir, o->sinks ? &o->sinks[i] : NULL, use ? &warm : NULL,
+                                  &rows[i], &next);
         rows[i].wall_ms = now_ms() - t0;
         ocp_warm_free(&warm);
         warm = next;
@@ -181,6 +184,7 @@ typedef struct {
 
 typedef struct {
     int fd;
+    dsg_sink *sinks; /* the gaits' files in memory, sent after their rows, or NULL */
 } worker_ctx;
 
 static int write_all(int fd, const void *buf, size_t n)
@@ -217,22 +221,77 @@ static int read_all(int fd, void *buf, size_t n)
 /* A worker is a process of its own: it ends with _exit (no atexit handlers or stdio
  * buffers of the parent run twice), and when its parent has gone there is nobody to
  * report to. */
+/* A gait's files in memory after its row: their count, then each one's name and data
+ * lengths and bytes. */
+static int send_sink(int fd, const dsg_sink *s)
+{
+    int n = s ? s->n : 0;
+    if (write_all(fd, &n, sizeof n))
+        return -1;
+    for (int k = 0; k < n; k++) {
+        const dsg_blob *b = &s->blobs[k];
+        size_t len[2] = {strlen(b->name), b->len};
+        if (write_all(fd, len, sizeof len) || write_all(fd, b->name, len[0]) ||
+            write_all(fd, b->data, len[1]))
+            return -1;
+    }
+    return 0;
+}
+
+static int receive_blob(int fd, dsg_sink *s)
+{
+    size_t len[2];
+    if (read_all(fd, len, sizeof len) != 1 || len[0] == 0 || len[0] > 4096 ||
+        len[1] > ((size_t)1 << 32))
+        return -1;
+    char *name = malloc(len[0] + 1), *data = malloc(len[1] + 1);
+    int ok = name && data && read_all(fd, name, len[0]) == 1 &&
+             (len[1] == 0 || read_all(fd, data, len[1]) == 1);
+    if (ok) {
+        name[len[0]] = data[len[1]] = '\0';
+        ok = dsg_sink_take(s, name, data, len[1]) == 0;
+        data = NULL;
+    }
+    free(name);
+    free(data);
+    return ok ? 0 : -1;
+}
+
+/* Reads what send_sink sent into s (NULL: read and dropped). Returns 0, or -1. */
+static int receive_sink(int fd, dsg_sink *s)
+{
+    int n;
+    if (read_all(fd, &n, sizeof n) != 1 || n < 0 || n > 4096)
+        return -1;
+    dsg_sink dropped = {0};
+    for (int k = 0; k < n; k++)
+        if (receive_blob(fd, s ? s : &dropped)) {
+            dsg_sink_free(&dropped);
+            return -1;
+        }
+    dsg_sink_free(&dropped);
+    return 0;
+}
+
 static void worker_report(void *ctx, int gait, const dsg_row *row, int failed)
 {
     worker_ctx *w = ctx;
     row_msg m = {.gait = gait, .failed = failed, .row = *row};
-    if (write_all(w->fd, &m, sizeof m))
+    if (write_all(w->fd, &m, sizeof m) || send_sink(w->fd, w->sinks ? &w->sinks[gait] : NULL))
         _exit(3);
+    if (w->sinks)
+        dsg_sink_free(&w->sinks[gait]);
 }
 
-static void worker_main(const dsg_config *cfg, const char *dir, const int *from, const int *start,
-                        const int *end, dsg_row *rows, int cmd_fd, int res_fd,
-                        volatile sig_atomic_t *stop)
+static void worker_main(const dsg_config *cfg, const char *dir, const dsg_run_options *o,
+                        const int *from, const int *start, const int *end, dsg_row *rows,
+                        int cmd_fd, int res_fd)
 {
-    worker_ctx w = {.fd = res_fd};
+    worker_ctx w = {.fd = res_fd, .sinks = o->sinks};
     int chain;
-    while (!(stop && *stop) && read_all(cmd_fd, &chain, sizeof chain) == 1 && chain >= 0)
-        run_chain(cfg, dir, from, start[chain], end[chain], rows, stop, worker_report, &w);
+    while (!(o->interrupted && *o->interrupted) && read_all(cmd_fd, &chain, sizeof chain) == 1 &&
+           chain >= 0)
+        run_chain(cfg, dir, o, from, start[chain], end[chain], rows, worker_report, &w);
     _exit(0);
 }
 
@@ -286,7 +345,7 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
                 close(w[k].cmd);
                 close(w[k].res);
             }
-            worker_main(cfg, dir, from, start, end, rows, c[0], r[1], o->interrupted);
+            worker_main(cfg, dir, o, from, start, end, rows, c[0], r[1]);
         }
         close(c[0]);
         close(r[1]);
@@ -326,7 +385,8 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
                 continue;
             row_msg m;
             int got = read_all(w[k].res, &m, sizeof m);
-            if (got == 1 && m.gait >= 0 && m.gait < cfg->n_gaits) {
+            if (got == 1 && m.gait >= 0 && m.gait < cfg->n_gaits &&
+                receive_sink(w[k].res, o->sinks ? &o->sinks[m.gait] : NULL) == 0) {
                 rows[m.gait] = m.row;
                 done[m.gait] = !(o->interrupted && *o->interrupted);
                 failed += m.failed;
@@ -446,7 +506,7 @@ int dsg_run_library(const dsg_config *cfg, const char *dir, const dsg_run_option
     } else {
         local_ctx c = {.o = o, .cfg = cfg, .done = done, .total = total};
         for (int k = 0; k < n_chains && !(o->interrupted && *o->interrupted); k++)
-            run_chain(cfg, dir, from, start[k], end[k], rows, o->interrupted, local_report, &c);
+            run_chain(cfg, dir, o, from, start[k], end[k], rows, local_report, &c);
         failed = c.failed;
     }
     free(from);

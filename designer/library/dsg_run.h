@@ -8,6 +8,7 @@
 #include <stdio.h>
 
 #include "dsg_config.h"
+#include "dsg_sink.h"
 #include "dsg_summary.h"
 
 typedef struct {
@@ -22,6 +23,9 @@ typedef struct {
     /* NULL, or called in this process with each gait's row as soon as the gait finished */
     void (*on_gait)(void *ctx, int gait, const dsg_row *row);
     void *on_gait_ctx;
+    /* NULL: each gait's files go into the directory. Else per gait: its data files, in
+     * memory (dsg_run_gait), and none is written. */
+    dsg_sink *sinks;
 } dsg_run_options;
 
 /* Defaults: one job, warm sweeps in chains of 5, no progress. */

@@ -121,7 +121,7 @@ static int write_frames(frames_fn *frames, const dsg_gait_result *r, const char 
     int n, st = frames(r, file, &rows, &n, err, errlen);
     if (st)
         return st;
-    st = dsg_write_table(dir, file, HEADER, rows, n, COLS, err, errlen);
+    st = dsg_write_table(r->sink, dir, file, HEADER, rows, n, COLS, err, errlen);
     free(rows);
     return st;
 }

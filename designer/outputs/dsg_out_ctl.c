@@ -67,7 +67,7 @@ static int write_ctl(const dsg_gait_result *r, const char *dir, const char *file
     char id[DSG_NAME_MAX];
     dsg_ctl_id(id, sizeof id, gait->name);
     dsg_afile af = {0};
-    if (dsg_afile_open(&af, dir, file, err, errlen)) {
+    if (dsg_afile_open_to(&af, r->sink, dir, file, err, errlen)) {
         dsg_reference_free(&ref);
         return -1;
     }

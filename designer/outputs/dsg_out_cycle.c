@@ -16,7 +16,7 @@ static int write_cycle(const dsg_gait_result *r, const char *dir, const char *fi
     const dsg_gait *g = &r->cfg->gaits[r->gi];
     const ocp_result *res = r->opt;
     dsg_afile af = {0};
-    if (dsg_afile_open(&af, dir, file, err, errlen))
+    if (dsg_afile_open_to(&af, r->sink, dir, file, err, errlen))
         return -1;
     fputs("t,q1,q2,dq1,dq2,u1,u2,phi1,phi2\n", af.f);
     /* One full cycle, both ends included, several samples per mesh interval. */

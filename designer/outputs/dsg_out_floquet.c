@@ -13,7 +13,7 @@ static int write_floquet(const dsg_gait_result *r, const char *dir, const char *
     if (!fl)
         return 1;
     dsg_afile af = {0};
-    if (dsg_afile_open(&af, dir, file, err, errlen))
+    if (dsg_afile_open_to(&af, r->sink, dir, file, err, errlen))
         return -1;
     fputs("cycle,index,re,im,modulus\n", af.f);
     for (int k = 0; k < DSG_FLOQUET_CYCLES; k++) {

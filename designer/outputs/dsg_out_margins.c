@@ -23,8 +23,8 @@ static int write_margins(const dsg_gait_result *r, const char *dir, const char *
     const dsg_margins *m = r->margins;
     if (!m || m->n == 0)
         return 1;
-    return dsg_write_rows(dir, file, "ladder,value,settled,worst_period,err_rms", m->n, put_rung, m,
-                          err, errlen);
+    return dsg_write_rows(r->sink, dir, file, "ladder,value,settled,worst_period,err_rms", m->n,
+                          put_rung, m, err, errlen);
 }
 
 const dsg_gait_output dsg_output_margins_csv = {

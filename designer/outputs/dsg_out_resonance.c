@@ -23,8 +23,8 @@ static int write_resonance(const dsg_gait_result *r, const char *dir, const char
     const dsg_resonance_curve *c = r->resonance;
     if (!c || c->n == 0)
         return 1;
-    return dsg_write_rows(dir, file, "omega,T,effort_rms,status,iterations,work_pos,cot", c->n,
-                          put_point, c, err, errlen);
+    return dsg_write_rows(r->sink, dir, file, "omega,T,effort_rms,status,iterations,work_pos,cot",
+                          c->n, put_point, c, err, errlen);
 }
 
 const dsg_gait_output dsg_output_resonance_csv = {

@@ -11,8 +11,8 @@ static int write_track(const dsg_gait_result *r, const char *dir, const char *fi
     const dyn_track_run *run = r->track;
     if (!run)
         return 1;
-    return dsg_write_table(dir, file, "t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c", run->samples,
-                           run->n_samples, DYN_TRACK_COLS, err, errlen);
+    return dsg_write_table(r->sink, dir, file, "t,q1,q2,dq1,dq2,u1,u2,phi1,phi2,psi,omega_c",
+                           run->samples, run->n_samples, DYN_TRACK_COLS, err, errlen);
 }
 
 const dsg_gait_output dsg_output_track_csv = {
@@ -34,8 +34,8 @@ static int write_cycles(const dsg_gait_result *r, const char *dir, const char *f
     const dyn_track_run *run = r->track;
     if (!run || run->n_cycles == 0)
         return 1;
-    return dsg_write_rows(dir, file, "cycle,t_start,period,err_rms,effort_rms", run->n_cycles,
-                          put_cycle, run, err, errlen);
+    return dsg_write_rows(r->sink, dir, file, "cycle,t_start,period,err_rms,effort_rms",
+                          run->n_cycles, put_cycle, run, err, errlen);
 }
 
 const dsg_gait_output dsg_output_track_cycles_csv = {

@@ -58,7 +58,7 @@ int dsg_write_gait_outputs(const dsg_gait_result *r, const char *dir, dsg_row *r
     row->outputs = 0;
     for (int k = 0; k < dsg_n_gait_outputs; k++) {
         const dsg_gait_output *o = dsg_gait_outputs[k];
-        if (!o->write)
+        if (!o->write || (r->sink && dsg_output_is_image(k)))
             continue;
         char file[DSG_NAME_MAX + 64], err[512];
         dsg_output_file(file, sizeof file, row->gait, k);
@@ -67,7 +67,10 @@ int dsg_write_gait_outputs(const dsg_gait_result *r, const char *dir, dsg_row *r
             row->outputs |= 1u << k;
             continue;
         }
-        remove_output(dir, row->gait, k);
+        if (r->sink)
+            dsg_sink_drop(r->sink, file);
+        else
+            remove_output(dir, row->gait, k);
         if (st < 0 && !failed) {
             /* The file and the system's reason, as one CSV field. */
             snprintf(row->status, sizeof row->status, "io:%s", err);
@@ -77,7 +80,7 @@ int dsg_write_gait_outputs(const dsg_gait_result *r, const char *dir, dsg_row *r
         }
     }
     /* An image whose data this gait does not have would be an earlier run's. */
-    for (int k = 0; k < dsg_n_gait_outputs; k++)
+    for (int k = 0; !r->sink && k < dsg_n_gait_outputs; k++)
         if (!dsg_gait_outputs[k]->write && !dsg_output_present(row, k, 1))
             remove_output(dir, row->gait, k);
     return failed;

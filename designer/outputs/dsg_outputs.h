@@ -14,6 +14,7 @@
 #include "dsg_config.h"
 #include "dsg_gnuplot.h"
 #include "dsg_resonance.h"
+#include "dsg_sink.h"
 #include "dsg_summary.h"
 #include "dsg_track.h"
 #include "dyn_track.h"
@@ -29,6 +30,7 @@ typedef struct {
     const dsg_resonance_curve *resonance; /* the resonance curve, or NULL */
     const struct dsg_floquet *floquet;    /* the Floquet multipliers, or NULL */
     const dsg_margins *margins;           /* the controller's margins' ladders, or NULL */
+    dsg_sink *sink; /* not NULL: the data files go there, in memory, and no image is drawn */
 } dsg_gait_result;
 
 typedef struct {

@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -45,6 +46,7 @@ int dsg_afile_open(dsg_afile *af, const char *dir, const char *name, char *err, 
     snprintf(tmp_name, sizeof tmp_name, "%s%ld-%s", tmp_mark, (long)getpid(), name);
     snprintf(af->tmp, sizeof af->tmp, "%s/%s", dir, tmp_name);
     af->f = NULL;
+    af->sink = NULL;
     if (open_tmp(af, dir, tmp_name)) {
         snprintf(err, errlen, "cannot write %s: %s", af->tmp, strerror(errno));
         return -1;
@@ -52,8 +54,46 @@ int dsg_afile_open(dsg_afile *af, const char *dir, const char *name, char *err, 
     return 0;
 }
 
+int dsg_afile_open_to(dsg_afile *af, dsg_sink *sink, const char *dir, const char *name, char *err,
+                      size_t errlen)
+{
+    if (!sink)
+        return dsg_afile_open(af, dir, name, err, errlen);
+    snprintf(af->path, sizeof af->path, "%s", name);
+    af->tmp[0] = '\0';
+    af->sink = sink;
+    af->mem = NULL;
+    af->mem_len = 0;
+    af->f = open_memstream(&af->mem, &af->mem_len);
+    if (!af->f) {
+        snprintf(err, errlen, "cannot keep %s in memory: %s", name, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+/* A file kept in memory goes to its sink whole, or not at all. */
+static int commit_mem(dsg_afile *af, char *err, size_t errlen)
+{
+    int bad = ferror(af->f);
+    if (fclose(af->f) != 0)
+        bad = 1;
+    af->f = NULL;
+    char *mem = af->mem;
+    af->mem = NULL;
+    if (bad || dsg_sink_take(af->sink, af->path, mem, af->mem_len)) {
+        if (bad)
+            free(mem);
+        snprintf(err, errlen, "cannot keep %s in memory", af->path);
+        return -1;
+    }
+    return 0;
+}
+
 int dsg_afile_commit(dsg_afile *af, char *err, size_t errlen)
 {
+    if (af->sink)
+        return commit_mem(af, err, errlen);
     int bad = ferror(af->f);
     if (fflush(af->f) != 0 || fsync(fileno(af->f)) != 0)
         bad = 1;
@@ -74,6 +114,11 @@ void dsg_afile_abort(dsg_afile *af)
     if (af->f)
         fclose(af->f);
     af->f = NULL;
+    if (af->sink) {
+        free(af->mem);
+        af->mem = NULL;
+        return;
+    }
     unlink(af->tmp);
 }
 
@@ -123,11 +168,11 @@ void dsg_put_nums(FILE *f, const double *v, int n)
     }
 }
 
-int dsg_write_rows(const char *dir, const char *file, const char *header, int n_rows,
-                   dsg_put_row *put_row, const void *data, char *err, size_t errlen)
+int dsg_write_rows(dsg_sink *sink, const char *dir, const char *file, const char *header,
+                   int n_rows, dsg_put_row *put_row, const void *data, char *err, size_t errlen)
 {
     dsg_afile af = {0};
-    if (dsg_afile_open(&af, dir, file, err, errlen))
+    if (dsg_afile_open_to(&af, sink, dir, file, err, errlen))
         return -1;
     fprintf(af.f, "%s\n", header);
     for (int k = 0; k < n_rows; k++) {
@@ -148,9 +193,9 @@ static void put_number_row(FILE *f, int k, const void *data)
     dsg_put_nums(f, t->rows + (size_t)k * t->n_cols, t->n_cols);
 }
 
-int dsg_write_table(const char *dir, const char *file, const char *header, const double *rows,
-                    int n_rows, int n_cols, char *err, size_t errlen)
+int dsg_write_table(dsg_sink *sink, const char *dir, const char *file, const char *header,
+                    const double *rows, int n_rows, int n_cols, char *err, size_t errlen)
 {
     const number_table t = {rows, n_cols};
-    return dsg_write_rows(dir, file, header, n_rows, put_number_row, &t, err, errlen);
+    return dsg_write_rows(sink, dir, file, header, n_rows, put_number_row, &t, err, errlen);
 }

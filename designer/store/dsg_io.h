@@ -6,14 +6,24 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "dsg_sink.h"
+
 typedef struct {
     FILE *f;
     char tmp[1024];
     char path[1024];
+    dsg_sink *sink; /* not NULL: the file goes to memory (dsg_afile_open_to) */
+    char *mem;
+    size_t mem_len;
 } dsg_afile;
 
 /* Opens DIR/NAME for writing under a temporary name. Returns 0, or -1 with a message. */
 int dsg_afile_open(dsg_afile *af, const char *dir, const char *name, char *err, size_t errlen);
+
+/* The same into sink when it is not NULL: the file's text is added to it at the commit
+ * (named NAME), and nothing is written on disk. */
+int dsg_afile_open_to(dsg_afile *af, dsg_sink *sink, const char *dir, const char *name, char *err,
+                      size_t errlen);
 
 /* Flushes, closes and renames into place. Returns 0, or -1 (the old file stays). */
 int dsg_afile_commit(dsg_afile *af, char *err, size_t errlen);
@@ -30,15 +40,15 @@ void dsg_put_nums(FILE *f, const double *v, int n);
 /* Writes row k of a table (its cells, without the line end) from the writer's data. */
 typedef void dsg_put_row(FILE *f, int k, const void *data);
 
-/* Writes DIR/FILE atomically: the header line, then n_rows rows, each by put_row and a line
- * end. Returns 0, or -1 with a message. */
-int dsg_write_rows(const char *dir, const char *file, const char *header, int n_rows,
-                   dsg_put_row *put_row, const void *data, char *err, size_t errlen);
+/* Writes DIR/FILE atomically (into sink instead when it is not NULL, dsg_afile_open_to): the
+ * header line, then n_rows rows, each by put_row and a line end. Returns 0, or -1 with a
+ * message. */
+int dsg_write_rows(dsg_sink *sink, const char *dir, const char *file, const char *header,
+                   int n_rows, dsg_put_row *put_row, const void *data, char *err, size_t errlen);
 
-/* Writes DIR/FILE atomically: the header line, then n_rows rows of n_cols numbers
- * (row-major). Returns 0, or -1 with a message. */
-int dsg_write_table(const char *dir, const char *file, const char *header, const double *rows,
-                    int n_rows, int n_cols, char *err, size_t errlen);
+/* The same with n_rows rows of n_cols numbers (row-major). */
+int dsg_write_table(dsg_sink *sink, const char *dir, const char *file, const char *header,
+                    const double *rows, int n_rows, int n_cols, char *err, size_t errlen);
 
 /* Creates DIR and its parents, and checks that a file can be written in it. */
 int dsg_prepare_dir(const char *dir, char *err, size_t errlen);
