@@ -66,6 +66,13 @@ if(VALGRIND_PROGRAM AND NOT GD_SANITIZE AND NOT GD_FUZZ)
   add_test(NAME valgrind_run COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/valgrind_test.sh
                                      $<TARGET_FILE:gaitdesign> ${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp)
   set_tests_properties(valgrind_run PROPERTIES LABELS valgrind TIMEOUT 600)
+  # The API's stop mid-run frees everything it held.
+  add_test(NAME valgrind_api_stop
+           COMMAND ${VALGRIND_PROGRAM} --quiet --error-exitcode=99 --leak-check=full
+                   --errors-for-leak-kinds=definite,indirect --show-leak-kinds=definite,indirect
+                   --suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp $<TARGET_FILE:test_api>)
+  set_tests_properties(valgrind_api_stop PROPERTIES LABELS valgrind TIMEOUT 600
+                       ENVIRONMENT GD_TEST_FILTER=test_stop_mid_run_returns_stopped)
 endif()
 add_test(NAME reliability COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reliability_test.sh $<TARGET_FILE:gaitdesign>)
 # Faults of the file system and of signals (kill -9, full disks, locks): label faults, run
@@ -136,3 +143,7 @@ target_include_directories(test_api PRIVATE ${CMOCKA_INCLUDE_DIR})
 target_link_libraries(test_api PRIVATE gaitdesign_shared ${CMOCKA_LIBRARY} Threads::Threads)
 target_compile_definitions(test_api PRIVATE GD_GAITDESIGN="$<TARGET_FILE:gaitdesign>")
 add_test(NAME test_api COMMAND test_api)
+# The installed tree and two programs built against it alone (pkg-config, find_package).
+add_test(NAME install_consumers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh
+                                        ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(install_consumers PROPERTIES LABELS install)

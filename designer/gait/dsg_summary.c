@@ -139,7 +139,7 @@ void dsg_put_column(FILE *f, const dsg_summary_column *c, const dsg_row *row)
 {
     const void *p = cfield(row, c);
     if (c->type == DSG_COL_NUM)
-        dsg_put_num(f, *(const double *)p);
+        dsg_put_exact(f, *(const double *)p);
     else if (c->type == DSG_COL_INT)
         fprintf(f, "%d", *(const int *)p);
     else if (c->type == DSG_COL_LONG)

@@ -159,6 +159,21 @@ void dsg_put_num(FILE *f, double v)
         fprintf(f, "%.10g", v);
 }
 
+void dsg_put_exact(FILE *f, double v)
+{
+    if (!isfinite(v)) {
+        dsg_put_num(f, v);
+        return;
+    }
+    char buf[32];
+    for (int digits = 10; digits <= 17; digits++) {
+        snprintf(buf, sizeof buf, "%.*g", digits, v);
+        if (digits == 17 || strtod(buf, NULL) == v)
+            break;
+    }
+    fputs(buf, f);
+}
+
 void dsg_put_nums(FILE *f, const double *v, int n)
 {
     for (int j = 0; j < n; j++) {

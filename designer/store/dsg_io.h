@@ -34,6 +34,10 @@ void dsg_afile_abort(dsg_afile *af);
 /* A number in a CSV file: full precision, "nan", "inf" and "-inf" spelled out. */
 void dsg_put_num(FILE *f, double v);
 
+/* A number that reads back as itself: the fewest digits from 10 to 17 that do (the
+ * summary's cells, which callers compare to the library's results). */
+void dsg_put_exact(FILE *f, double v);
+
 /* n numbers (dsg_put_num) separated by commas, with no line end. */
 void dsg_put_nums(FILE *f, const double *v, int n);
 
