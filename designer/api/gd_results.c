@@ -12,7 +12,8 @@
 /* The cells of every row as summary.csv (or analysis.csv) writes them. */
 static int make_text(gd_results *r)
 {
-    r->text = calloc((size_t)(r->n_gaits ? r->n_gaits : 1) * (size_t)r->n_cols, sizeof *r->text);
+    size_t n = (size_t)(r->n_gaits ? r->n_gaits : 1) * (size_t)(r->n_cols ? r->n_cols : 1);
+    r->text = calloc(n, sizeof(char *));
     if (!r->text)
         return -1;
     for (int i = 0; i < r->n_gaits; i++)
@@ -40,7 +41,7 @@ int gd_results_make(int n_gaits, int analysis, dsg_row *rows, int *ran, dsg_sink
         *r = (gd_results){
             .n_gaits = n_gaits, .analysis = analysis, .rows = rows, .ran = ran, .sinks = sinks};
         r->col = malloc((size_t)dsg_n_summary_columns * sizeof *r->col);
-        r->parsed = calloc((size_t)(n_gaits ? n_gaits : 1), sizeof *r->parsed);
+        r->parsed = calloc((size_t)(n_gaits ? n_gaits : 1), sizeof(gd_parsed *));
     }
     if (r && r->col && r->parsed) {
         for (int c = 0; c < dsg_n_summary_columns; c++)
