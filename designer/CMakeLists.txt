@@ -42,7 +42,9 @@ target_link_libraries(gd_dsg_gait PUBLIC gd_dsg_store gd_runtime)
 
 gd_room(gd_dsg_outputs outputs outputs/dsg_outputs.c outputs/dsg_out_cycle.c
         outputs/dsg_out_track.c outputs/dsg_out_anim.c outputs/dsg_anim_gd.c outputs/dsg_out_resonance.c
-        outputs/dsg_out_floquet.c outputs/dsg_out_ctl.c outputs/dsg_out_margins.c outputs/dsg_file_names.c)
+        outputs/dsg_out_floquet.c outputs/dsg_out_ctl.c outputs/dsg_out_margins.c outputs/dsg_file_names.c
+        outputs/dsg_library_outputs.c outputs/dsg_lib_common.c outputs/dsg_lib_figure1.c
+        outputs/dsg_lib_sweep.c outputs/dsg_lib_resonance.c)
 target_link_libraries(gd_dsg_outputs PUBLIC gd_dsg_gait gd_dsg_plots PkgConfig::GD)
 
 gd_room(gd_dsg_report report report/dsg_plot.c report/dsg_report.c)

@@ -1,13 +1,14 @@
 #include "dsg_finish.h"
 
+#include "dsg_library_outputs.h"
 #include "dsg_plot.h"
 #include "dsg_report.h"
 
 int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
                        dsg_plotter *live, int jobs, FILE *msg, char *err, size_t errlen)
 {
-    if (dsg_write_analysis(dir, rows, cfg->n_gaits, err, errlen) ||
-        dsg_write_summary(dir, rows, cfg->n_gaits, err, errlen)) {
+    const dsg_library_result r = {cfg, rows, done};
+    if (dsg_write_library_outputs(&r, DSG_LIB_FINISH, dir, err, errlen)) {
         if (live)
             dsg_plot_abort(live);
         return -1;

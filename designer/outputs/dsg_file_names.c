@@ -6,66 +6,42 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dsg_library_outputs.h"
 #include "dsg_outputs.h"
-
-const char *const dsg_library_files[] = {"summary.csv",
-                                         "analysis.csv",
-                                         "frequencies.csv",
-                                         "contact_forces.csv",
-                                         "plots.gp",
-                                         "fig1a_angle.png",
-                                         "fig1b_force.png",
-                                         "fig1c_frequencies.png",
-                                         "resonance.png",
-                                         "config.yaml",
-                                         "run.yaml",
-                                         "index.html",
-                                         "design.csv",
-                                         "design_gaits.csv",
-                                         NULL};
 
 /* A file of the run as two numbers, its name composed from the config when needed (a list
  * of the names themselves would take more memory than the library). */
 typedef struct {
-    int src;  /* the gait it is named after (-1: a library file) */
-    int code; /* < n_lib: library file code; then gait output code - n_lib; then the sweep
-               * files of src's entry (csv, png) */
+    int src;  /* the gait it is named after: a gait's, or a sweep's first (-1: neither) */
+    int code; /* < dsg_n_library_outputs: library output code; then gait output code -
+               * dsg_n_library_outputs */
 } named_file;
 
 typedef struct {
     const dsg_config *cfg;
-    int n_lib;
 } names_ctx;
 
-static int n_library_files(void)
-{
-    int n = 0;
-    while (dsg_library_files[n])
-        n++;
-    return n;
-}
-
 /* The gait that writes f, or -1 for the library's (its own files and the sweeps'). */
-static int owner(const names_ctx *x, const named_file *f)
+static int owner(const named_file *f)
 {
-    int out = f->code - x->n_lib;
-    return out >= 0 && out < dsg_n_gait_outputs ? f->src : -1;
+    return f->code >= dsg_n_library_outputs ? f->src : -1;
 }
 
 /* The name of f, in three parts. */
 static void name_parts(const names_ctx *x, const named_file *f, const char *part[3])
 {
-    int out = f->code - x->n_lib;
+    int out = f->code - dsg_n_library_outputs;
     part[1] = part[2] = "";
-    if (out < 0) {
-        part[0] = dsg_library_files[f->code];
-    } else if (out < dsg_n_gait_outputs) {
+    if (out >= 0) {
         part[0] = x->cfg->gaits[f->src].name;
         part[1] = dsg_gait_outputs[out]->suffix;
-    } else {
-        part[0] = "sweep_";
+        return;
+    }
+    const dsg_library_output *o = dsg_library_outputs[f->code];
+    part[0] = o->name;
+    if (o->suffix) {
         part[1] = x->cfg->gaits[f->src].base;
-        part[2] = out == dsg_n_gait_outputs ? ".csv" : ".png";
+        part[2] = o->suffix;
     }
 }
 
@@ -101,48 +77,61 @@ static int by_name(const void *a, const void *b, void *ctx)
 {
     const names_ctx *x = ctx;
     int c = compare_names(x, a, b);
-    return c ? c : owner(x, a) - owner(x, b);
+    return c ? c : owner(a) - owner(b);
+}
+
+/* Visits every file of the run; returns their count. */
+static int each_file(const dsg_config *cfg, void (*visit)(void *ctx, int n, named_file f),
+                     void *ctx)
+{
+    int n = 0;
+    for (int k = 0; k < dsg_n_library_outputs; k++)
+        for (int h = dsg_library_first(cfg, k); h != DSG_LIB_END; h = dsg_library_next(cfg, k, h))
+            visit(ctx, n++, (named_file){h, k});
+    for (int i = 0; i < cfg->n_gaits; i++)
+        for (int k = 0; k < dsg_n_gait_outputs; k++)
+            visit(ctx, n++, (named_file){i, dsg_n_library_outputs + k});
+    return n;
+}
+
+static void count_file(void *ctx, int n, named_file f)
+{
+    (void)ctx;
+    (void)n;
+    (void)f;
+}
+
+static void store_file(void *ctx, int n, named_file f)
+{
+    ((named_file *)ctx)[n] = f;
 }
 
 /* Every file of the run; returns their count, or -1 out of memory. */
-static int list_files(const names_ctx *x, named_file **out)
+static int list_files(const dsg_config *cfg, named_file **out)
 {
-    const dsg_config *cfg = x->cfg;
-    size_t cap = (size_t)x->n_lib + (size_t)cfg->n_gaits * (size_t)(dsg_n_gait_outputs + 2);
-    named_file *f = malloc((cap ? cap : 1) * sizeof *f);
+    int n = each_file(cfg, count_file, NULL);
+    named_file *f = malloc((n ? (size_t)n : 1) * sizeof *f);
     if (!f)
         return -1;
-    int n = 0;
-    for (int k = 0; k < x->n_lib; k++)
-        f[n++] = (named_file){-1, k};
-    for (int i = 0; i < cfg->n_gaits; i++) {
-        const dsg_gait *g = &cfg->gaits[i];
-        for (int k = 0; k < dsg_n_gait_outputs; k++)
-            f[n++] = (named_file){i, x->n_lib + k};
-        /* The sweep's own plot and data, once per swept entry (the library's). */
-        if (g->sweep_total > 1 && g->sweep_index == 0)
-            for (int e = 0; e < 2; e++)
-                f[n++] = (named_file){i, x->n_lib + dsg_n_gait_outputs + e};
-    }
     *out = f;
-    return n;
+    return each_file(cfg, store_file, f);
 }
 
 int dsg_file_names_collision(const dsg_config *cfg, int *gi, int *other, char *file, size_t len)
 {
-    names_ctx x = {cfg, n_library_files()};
+    names_ctx x = {cfg};
     named_file *f;
-    int n = list_files(&x, &f);
+    int n = list_files(cfg, &f);
     if (n < 0)
         return -1;
     qsort_r(f, (size_t)n, sizeof *f, by_name, &x);
     int found = 0;
     for (int k = 1; k < n && !found; k++) {
-        if (compare_names(&x, &f[k], &f[k - 1]) != 0 || owner(&x, &f[k]) == owner(&x, &f[k - 1]))
+        if (compare_names(&x, &f[k], &f[k - 1]) != 0 || owner(&f[k]) == owner(&f[k - 1]))
             continue;
         /* Sorted by gait within a name: the library's (-1) or the earlier gait first. */
-        *gi = owner(&x, &f[k]);
-        *other = owner(&x, &f[k - 1]);
+        *gi = owner(&f[k]);
+        *other = owner(&f[k - 1]);
         name_text(&x, &f[k], file, len);
         found = 1;
     }
@@ -150,23 +139,26 @@ int dsg_file_names_collision(const dsg_config *cfg, int *gi, int *other, char *f
     return found;
 }
 
+typedef struct {
+    names_ctx x;
+    size_t longest;
+} longest_ctx;
+
+static void measure_file(void *ctx, int n, named_file f)
+{
+    (void)n;
+    longest_ctx *c = ctx;
+    char name[DSG_NAME_MAX + 64];
+    name_text(&c->x, &f, name, sizeof name);
+    size_t l = strlen(name);
+    c->longest = l > c->longest ? l : c->longest;
+}
+
 size_t dsg_file_names_longest(const dsg_config *cfg)
 {
-    names_ctx x = {cfg, n_library_files()};
-    named_file f[1];
-    char name[DSG_NAME_MAX + 64];
-    size_t longest = 0;
-    for (int i = -1; i < cfg->n_gaits; i++)
-        for (int k = 0; k < x.n_lib + dsg_n_gait_outputs + 2; k++) {
-            f[0] = (named_file){i, k};
-            if ((i < 0) != (k < x.n_lib) ||
-                (i >= 0 && k >= x.n_lib + dsg_n_gait_outputs && cfg->gaits[i].sweep_total <= 1))
-                continue;
-            name_text(&x, f, name, sizeof name);
-            size_t l = strlen(name);
-            longest = l > longest ? l : longest;
-        }
-    return longest;
+    longest_ctx c = {{cfg}, 0};
+    each_file(cfg, measure_file, &c);
+    return c.longest;
 }
 
 int dsg_file_names_check(const dsg_config *cfg, char *err, size_t errlen)

@@ -1,16 +1,13 @@
 /* The names of the files a run writes into its output directory: the library's own
- * (dsg_library_files), sweep_<entry>.csv/.png per swept entry, and <gait><suffix> per gait
- * output (dsg_gait_outputs). Two gaits, or a gait and the library, must never write the
- * same name: the config loader refuses such names. */
+ * (dsg_library_outputs, sweep_<entry>.csv/.png among them once per swept entry) and
+ * <gait><suffix> per gait output (dsg_gait_outputs). Two gaits, or a gait and the library, must
+ * never write the same name: the config loader refuses such names. */
 #ifndef DSG_FILE_NAMES_H
 #define DSG_FILE_NAMES_H
 
 #include <stddef.h>
 
 #include "dsg_config.h"
-
-/* The library-level files, NULL-terminated. */
-extern const char *const dsg_library_files[];
 
 /* Looks for two files of cfg's run with one name. Returns 0 when there are none, 1 with
  * *gi the gait whose file collides, *other the other gait (-1: a file of the library) and

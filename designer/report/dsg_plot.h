@@ -1,6 +1,7 @@
-/* Plots of a library with gnuplot (pngcairo): the paper's Figure 1 for our data, each
- * gait's cycle and controller settling, and each sweep. The data files and the script
- * DIR/plots.gp are always written; gnuplot draws them when it is installed. */
+/* Plots of a library with gnuplot (pngcairo): the library's images (its outputs table,
+ * dsg_library_outputs: Figure 1 for our data, each sweep, the resonance page) and each
+ * gait's (dsg_gait_outputs). The data files and the script DIR/plots.gp are always
+ * written; gnuplot draws them when it is installed. */
 #ifndef DSG_PLOT_H
 #define DSG_PLOT_H
 
@@ -10,16 +11,6 @@
 #include "dsg_config.h"
 #include "dsg_gp_live.h"
 #include "dsg_summary.h"
-
-typedef struct {
-    const char *file;    /* in DIR */
-    const char *caption; /* what the report says about it */
-} dsg_plot_figure;
-
-/* The library's own figures (Figure 1) that dsg_plot_library draws for these rows, at most
- * max into out. Returns how many. */
-int dsg_plot_figures(const dsg_config *cfg, const dsg_row *rows, const int *done,
-                     dsg_plot_figure *out, int max);
 
 /* A run's drawing: each gait's images drawn by a gnuplot process beside the run as soon as
  * the gait has finished, the library's figures at the end. */

@@ -7,10 +7,9 @@
 #include <time.h>
 
 #include "dsg_answer.h"
-#include "dsg_file_names.h"
 #include "dsg_io.h"
+#include "dsg_library_outputs.h"
 #include "dsg_outputs.h"
-#include "dsg_plot.h"
 #include "dsg_provenance.h"
 
 /* Text in HTML: the five special characters escaped. */
@@ -250,7 +249,7 @@ static void design_section(FILE *f, const dsg_config *cfg, const dsg_row *rows, 
           "each designed gait at its demanded period, within their bounds, and the effort "
           "saved against the config's robot at that period (full precision in ",
           f);
-    link_to(f, "summary.csv", NULL);
+    link_to(f, dsg_lib_summary_csv.name, NULL);
     fputs(").</p>\n<table id=\"design\">\n<thead><tr><th>gait</th><th>period<br><span "
           "class=\"unit\">s</span></th><th>parameter</th><th>value</th><th>unit</th>"
           "<th>lower</th><th>upper</th><th>on a bound</th><th>effort<br><span class=\"unit\">N "
@@ -351,27 +350,30 @@ static void gait_section(FILE *f, const dsg_row *r, int done, int drawn)
     fputs("</ul></section>\n", f);
 }
 
-static int is_sweep_head(const dsg_gait *g)
+/* 1 when entry k's file (of sweep head) is in dir to be linked: the records (config.yaml,
+ * run.yaml) are written once the page is, the rest as the run got that far. */
+static int linked_present(const char *dir, const dsg_config *cfg, int k, int head)
 {
-    return g->sweep_total > 1 && g->sweep_index == 0;
+    dsg_library_stage stage = dsg_library_outputs[k]->stage;
+    if (stage == DSG_LIB_IMAGE || stage == DSG_LIB_PAGE)
+        return 0;
+    if (stage == DSG_LIB_RECORD)
+        return 1;
+    char file[DSG_NAME_MAX + 64], p[2048];
+    struct stat sb;
+    dsg_library_file(file, sizeof file, cfg, k, head);
+    snprintf(p, sizeof p, "%s/%s", dir, file);
+    return stat(p, &sb) == 0;
 }
 
-int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
-                     const dsg_report_input *in, char *err, size_t errlen)
+/* The page's head, title and what it is of. */
+static void page_head(FILE *f, const dsg_config *cfg, int n_bad)
 {
-    dsg_afile af = {0};
-    if (dsg_afile_open(&af, dir, "index.html", err, errlen))
-        return -1;
-    FILE *f = af.f;
-    int drawn = in->plots == DSG_PLOTS_DRAWN, n_bad = 0;
-    for (int i = 0; i < cfg->n_gaits; i++)
-        n_bad += failed_row(&rows[i], done, i);
     char date[64];
     time_t now = time(NULL);
     struct tm tm;
     gmtime_r(&now, &tm);
     strftime(date, sizeof date, "%Y-%m-%d %H:%M:%S UTC", &tm);
-
     fputs("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>", f);
     esc(f, cfg->library);
     fprintf(f,
@@ -383,20 +385,28 @@ int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows
     esc(f, cfg->source);
     fprintf(f, ", by gaitdesign %s (commit %s), %s. %d gaits, %d done, %d failed.</p>\n",
             dsg_tool_version, dsg_tool_commit, date, cfg->n_gaits, cfg->n_gaits - n_bad, n_bad);
-    if (!drawn) {
-        fputs("<p class=\"missing\" id=\"plots-missing\">The plots are missing: ", f);
-        if (in->plots == DSG_PLOTS_NO_GNUPLOT)
-            fputs("gnuplot was not installed when this page was written.", f);
-        else {
-            fputs("gnuplot failed (", f);
-            esc(f, in->plots_error ? in->plots_error : "");
-            fputs(").", f);
-        }
-        fputs(" Their data and the script are listed under <a href=\"#files\">Files</a>; "
-              "<code>gnuplot plots.gp</code> in this directory draws them.</p>\n",
-              f);
+}
+
+/* Why the plots are missing, when they are. */
+static void plots_missing(FILE *f, const dsg_report_input *in)
+{
+    if (in->plots == DSG_PLOTS_DRAWN)
+        return;
+    fputs("<p class=\"missing\" id=\"plots-missing\">The plots are missing: ", f);
+    if (in->plots == DSG_PLOTS_NO_GNUPLOT)
+        fputs("gnuplot was not installed when this page was written.", f);
+    else {
+        fputs("gnuplot failed (", f);
+        esc(f, in->plots_error ? in->plots_error : "");
+        fputs(").", f);
     }
-    int design = has_design(cfg);
+    fputs(" Their data and the script are listed under <a href=\"#files\">Files</a>; "
+          "<code>gnuplot plots.gp</code> in this directory draws them.</p>\n",
+          f);
+}
+
+static void page_nav(FILE *f, int design)
+{
     fputs("<p><a href=\"#answer-h\">Answer</a> &middot; ", f);
     if (design)
         fputs("<a href=\"#design-h\">Design</a> &middot; ", f);
@@ -404,118 +414,176 @@ int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows
           "&middot; <a href=\"#gaits\">Gaits</a> &middot; <a href=\"#sweeps\">Sweeps</a> "
           "&middot; <a href=\"#files\">Files</a> &middot; <a href=\"#config\">Config</a></p>\n",
           f);
+}
 
-    fputs("<h2 id=\"answer-h\">Answer</h2>\n", f);
-    headline_table(f, cfg, rows, done);
-    if (design)
-        design_section(f, cfg, rows, done);
+/* The failed gaits under the summary, each with its reason and what to do. */
+static void failed_list(FILE *f, const dsg_config *cfg, const dsg_row *rows, const int *done)
+{
+    fputs("<p class=\"reason\" id=\"failed\">Failed:", f);
+    for (int i = 0, first = 1; i < cfg->n_gaits; i++) {
+        if (!failed_row(&rows[i], done, i))
+            continue;
+        fputs(first ? " " : "; ", f);
+        esc(f, rows[i].gait);
+        fputs(" (", f);
+        esc(f, done[i] ? rows[i].status : "not run");
+        fputs(")", f);
+        if (done[i] && rows[i].hint[0]) {
+            fputs(": ", f);
+            esc(f, rows[i].hint);
+        }
+        first = 0;
+    }
+    fputs("</p>\n", f);
+}
+
+static void summary_section(FILE *f, const dsg_config *cfg, const dsg_row *rows, const int *done,
+                            int n_bad)
+{
     fputs("<h2 id=\"summary-h\">Summary</h2>\n<p>One row per gait, as in ", f);
-    link_to(f, "summary.csv", NULL);
+    link_to(f, dsg_lib_summary_csv.name, NULL);
     fputs(" (full precision there); failed rows are marked and say why in "
           "<code>status</code>.</p>\n",
           f);
     summary_table(f, cfg, rows, done);
-    if (n_bad) {
-        fputs("<p class=\"reason\" id=\"failed\">Failed:", f);
-        for (int i = 0, first = 1; i < cfg->n_gaits; i++) {
-            if (!failed_row(&rows[i], done, i))
-                continue;
-            fputs(first ? " " : "; ", f);
-            esc(f, rows[i].gait);
-            fputs(" (", f);
-            esc(f, done[i] ? rows[i].status : "not run");
-            fputs(")", f);
-            if (done[i] && rows[i].hint[0]) {
-                fputs(": ", f);
-                esc(f, rows[i].hint);
-            }
+    if (n_bad)
+        failed_list(f, cfg, rows, done);
+}
+
+/* The library's own images (not a sweep's), in the order of its outputs table. */
+static void figures_section(FILE *f, const dsg_library_result *r, int drawn)
+{
+    fputs("<h2 id=\"figure1\">Figure 1 and the library's plots</h2>\n<div class=\"figs\">\n", f);
+    for (int k = 0; drawn && k < dsg_n_library_outputs; k++) {
+        if (!dsg_library_is_image(k) || dsg_library_first(r->cfg, k) != DSG_LIB_ONCE ||
+            !dsg_library_has(r, k, DSG_LIB_ONCE))
+            continue;
+        const dsg_library_output *o = dsg_library_outputs[k];
+        image(f, o->name, o->caption);
+    }
+    fputs("</div>\n", f);
+}
+
+/* 1 when entry k is one file per swept entry. */
+static int per_sweep(int k)
+{
+    return dsg_library_outputs[k]->suffix != NULL;
+}
+
+/* One sweep (its first gait head): its images, when drawn, and its data. */
+static void sweep_section(FILE *f, const char *dir, const dsg_library_result *r, int head,
+                          int drawn)
+{
+    fputs("<h3>", f);
+    esc(f, r->cfg->gaits[head].base);
+    fputs("</h3>\n", f);
+    char file[DSG_NAME_MAX + 64], cap[2 * DSG_NAME_MAX + 96];
+    if (drawn)
+        fputs("<div class=\"figs\">", f);
+    for (int k = 0; drawn && k < dsg_n_library_outputs; k++)
+        if (per_sweep(k) && dsg_library_is_image(k) && dsg_library_has(r, k, head)) {
+            dsg_library_file(file, sizeof file, r->cfg, k, head);
+            dsg_library_caption(cap, sizeof cap, r->cfg, k, head);
+            image(f, file, cap);
+        }
+    if (drawn)
+        fputs("</div>", f);
+    fputs("<p>Data: ", f);
+    for (int k = 0, first = 1; k < dsg_n_library_outputs; k++)
+        if (per_sweep(k) && linked_present(dir, r->cfg, k, head)) {
+            dsg_library_file(file, sizeof file, r->cfg, k, head);
+            fputs(first ? "" : ", ", f);
+            link_to(f, file, NULL);
             first = 0;
         }
-        fputs("</p>\n", f);
-    }
+    fputs("</p>\n", f);
+}
 
-    fputs("<h2 id=\"figure1\">Figure 1 and the library's plots</h2>\n<div class=\"figs\">\n", f);
-    dsg_plot_figure fig[8];
-    int n_fig = drawn ? dsg_plot_figures(cfg, rows, done, fig, 8) : 0;
-    for (int k = 0; k < n_fig; k++)
-        image(f, fig[k].file, fig[k].caption);
-    fputs("</div>\n<h2 id=\"gaits\">Gaits</h2>\n", f);
-    for (int i = 0; i < cfg->n_gaits; i++)
-        gait_section(f, &rows[i], done[i], drawn);
-
+static void sweeps_section(FILE *f, const char *dir, const dsg_library_result *r, int drawn)
+{
     fputs("<h2 id=\"sweeps\">Sweeps</h2>\n", f);
     int n_sweeps = 0;
-    for (int i = 0; i < cfg->n_gaits; i++) {
-        const dsg_gait *g = &cfg->gaits[i];
-        if (!is_sweep_head(g))
-            continue;
-        char png[DSG_NAME_MAX + 32], csv[DSG_NAME_MAX + 32], cap[2 * DSG_NAME_MAX + 96];
-        snprintf(png, sizeof png, "sweep_%s.png", g->base);
-        snprintf(csv, sizeof csv, "sweep_%s.csv", g->base);
-        snprintf(cap, sizeof cap, "sweep %s: the four frequencies against %s (%d gaits%s)", g->base,
-                 g->sweep_key, g->sweep_total,
-                 g->n_swept > 1 ? "; a colour per value of the other swept keys" : "");
-        fputs("<h3>", f);
-        esc(f, g->base);
-        fputs("</h3>\n", f);
-        if (drawn) {
-            fputs("<div class=\"figs\">", f);
-            image(f, png, cap);
-            fputs("</div>", f);
+    for (int i = 0; i < r->cfg->n_gaits; i++)
+        if (dsg_sweep_head(r->cfg, i)) {
+            sweep_section(f, dir, r, i, drawn);
+            n_sweeps++;
         }
-        fputs("<p>Data: ", f);
-        link_to(f, csv, NULL);
-        fputs("</p>\n", f);
-        n_sweeps++;
-    }
     if (!n_sweeps)
         fputs("<p>This library has no sweeps.</p>\n", f);
+}
 
+static void file_item(FILE *f, const char *file)
+{
+    fputs("<li>", f);
+    link_to(f, file, NULL);
+    fputs("</li>\n", f);
+}
+
+/* Links to every file but the images and this page: the library's as written by now (and
+ * config.yaml and run.yaml, which the run writes once it has finished), each sweep's, then
+ * each gait's data. */
+static void files_section(FILE *f, const char *dir, const dsg_library_result *r)
+{
+    const dsg_config *cfg = r->cfg;
+    char file[DSG_NAME_MAX + 64];
     fputs("<h2 id=\"files\">Files</h2>\n<ul class=\"files\">\n", f);
-    /* The library's own files but images and this page: its data as written by now, and
-     * config.yaml and run.yaml, which the run writes once it has finished. */
-    for (int k = 0; dsg_library_files[k]; k++) {
-        const char *name = dsg_library_files[k];
-        const char *ext = strrchr(name, '.');
-        int yaml = ext && strcmp(ext, ".yaml") == 0;
-        if (!ext || (strcmp(ext, ".csv") != 0 && strcmp(ext, ".gp") != 0 && !yaml))
-            continue;
-        char p[2048];
-        struct stat sb;
-        snprintf(p, sizeof p, "%s/%s", dir, name);
-        if (!yaml && stat(p, &sb) != 0)
-            continue;
-        fputs("<li>", f);
-        link_to(f, name, NULL);
-        fputs("</li>\n", f);
-    }
-    for (int i = 0; i < cfg->n_gaits; i++) {
-        const dsg_gait *g = &cfg->gaits[i];
-        if (is_sweep_head(g)) {
-            char csv[DSG_NAME_MAX + 32];
-            snprintf(csv, sizeof csv, "sweep_%s.csv", g->base);
-            fputs("<li>", f);
-            link_to(f, csv, NULL);
-            fputs("</li>\n", f);
-        }
-    }
+    for (int k = 0; k < dsg_n_library_outputs; k++)
+        if (!per_sweep(k) && linked_present(dir, cfg, k, DSG_LIB_ONCE))
+            file_item(f, dsg_library_outputs[k]->name);
+    for (int i = 0; i < cfg->n_gaits; i++)
+        for (int k = 0; dsg_sweep_head(cfg, i) && k < dsg_n_library_outputs; k++)
+            if (per_sweep(k) && linked_present(dir, cfg, k, i)) {
+                dsg_library_file(file, sizeof file, cfg, k, i);
+                file_item(f, file);
+            }
     for (int i = 0; i < cfg->n_gaits; i++)
         for (int k = 0; k < dsg_n_gait_outputs; k++) {
-            if (dsg_output_is_image(k) || !done[i] || !dsg_output_present(&rows[i], k, 0))
+            if (dsg_output_is_image(k) || !r->done[i] || !dsg_output_present(&r->rows[i], k, 0))
                 continue;
-            char file[DSG_NAME_MAX + 64];
-            dsg_output_file(file, sizeof file, rows[i].gait, k);
-            fputs("<li>", f);
-            link_to(f, file, NULL);
-            fputs("</li>\n", f);
+            dsg_output_file(file, sizeof file, r->rows[i].gait, k);
+            file_item(f, file);
         }
-    fputs("</ul>\n<h2 id=\"config\">Config</h2>\n<p>", f);
+    fputs("</ul>\n", f);
+}
+
+static void config_section(FILE *f, const dsg_config *cfg, const dsg_report_input *in)
+{
+    fputs("<h2 id=\"config\">Config</h2>\n<p>", f);
     esc(f, cfg->source);
     fputs(":</p>\n<pre>", f);
     if (in->config_text)
         esc_n(f, in->config_text, in->config_len);
     else
         fputs("(not available)", f);
-    fputs("</pre>\n</body></html>\n", f);
+    fputs("</pre>\n", f);
+}
+
+int dsg_write_report(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
+                     const dsg_report_input *in, char *err, size_t errlen)
+{
+    dsg_afile af = {0};
+    if (dsg_afile_open(&af, dir, dsg_lib_index_html.name, err, errlen))
+        return -1;
+    FILE *f = af.f;
+    const dsg_library_result r = {cfg, rows, done};
+    int drawn = in->plots == DSG_PLOTS_DRAWN, n_bad = 0, design = has_design(cfg);
+    for (int i = 0; i < cfg->n_gaits; i++)
+        n_bad += failed_row(&rows[i], done, i);
+    page_head(f, cfg, n_bad);
+    plots_missing(f, in);
+    page_nav(f, design);
+    fputs("<h2 id=\"answer-h\">Answer</h2>\n", f);
+    headline_table(f, cfg, rows, done);
+    if (design)
+        design_section(f, cfg, rows, done);
+    summary_section(f, cfg, rows, done, n_bad);
+    figures_section(f, &r, drawn);
+    fputs("<h2 id=\"gaits\">Gaits</h2>\n", f);
+    for (int i = 0; i < cfg->n_gaits; i++)
+        gait_section(f, &rows[i], done[i], drawn);
+    sweeps_section(f, dir, &r, drawn);
+    files_section(f, dir, &r);
+    config_section(f, cfg, in);
+    fputs("</body></html>\n", f);
     return dsg_afile_commit(&af, err, errlen);
 }

@@ -1,8 +1,9 @@
 /* The report page of a library, DIR/index.html (SPEC 9.5): one self-contained page (style
  * and its one small script inline, relative links only) with the library's name, config
  * text, tool version and date, the summary table with units (failed rows marked with
- * their reason), Figure 1, each gait's images and files as the per-gait outputs table
- * lists them, the sweeps, and links to every CSV file. */
+ * their reason), Figure 1 and the library's other images, each gait's images and files, the
+ * sweeps and links to the data as the outputs tables (dsg_library_outputs, dsg_gait_outputs)
+ * list them. */
 #ifndef DSG_REPORT_H
 #define DSG_REPORT_H
 
