@@ -4,7 +4,9 @@
  * this test's directory), the GIF files parsed block by block (signature, logical screen,
  * frames and their delay) and their first frames decoded by libgd, a failing gait marked in
  * the page with no stale animation left, and a run without gnuplot whose page says the
- * plots are missing, shows the animations (drawn without it) and lists the data.
+ * plots are missing, shows the animations (drawn without it) and lists the data; the
+ * library's own files (dsg_library_outputs): every one produced by a library with what it
+ * needs, absent only for a reason, and shown or listed by the page exactly when there.
  * Usage: test_report GAITDESIGN (the binary); GD_TEST_DIR is where the runs go. */
 #include <math.h>
 #include <setjmp.h>
@@ -21,6 +23,8 @@
 #include <gd.h>
 
 #include "dsg_anim.h"
+#include "dsg_config.h"
+#include "dsg_library_outputs.h"
 #include "dsg_outputs.h"
 
 static const char *gaitdesign; /* the binary under test */
@@ -690,6 +694,214 @@ static void test_without_gnuplot(void **state)
     free(page);
 }
 
+/* ---- the library's own files, as its outputs table (dsg_library_outputs) lists them ---- */
+
+/* A library with what every file of the table needs: a swept walking gait (the sweep's
+ * files), its equal-area jogging partner and a free gait (Figure 1), resonance curves
+ * (resonance.png) and a shared design of two gaits (design.csv, design_gaits.csv). */
+static const char rich_library[] = "library: outputs-test\n"
+                                   "analysis: { resonance: { points: 3 }, floquet: false }\n"
+                                   "animation: { cycles: 0 }\n"
+                                   "gaits:\n"
+                                   "  - { name: walk, type: walking, alpha: 0.4, F_w: 100, "
+                                   "sweep: { F_w: [90, 110] } }\n"
+                                   "  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, "
+                                   "match_area: walk_F_w90 }\n"
+                                   "  - { name: free, type: free, alpha: 0.4 }\n"
+                                   "design:\n"
+                                   "  free: { hip_stiffness: [0, 400] }\n"
+                                   "  gaits:\n"
+                                   "    - { gait: jog, period: 0.625 }\n"
+                                   "    - { gait: free, period: 1.0 }\n";
+
+/* A library without them: one free gait, no resonance curve, no sweep, no design. */
+static const char lean_library[] = "library: outputs-lean\n"
+                                   "analysis: { resonance: { points: 0 }, floquet: false }\n"
+                                   "animation: { cycles: 0 }\n"
+                                   "gaits:\n"
+                                   "  - { name: free, type: free, alpha: 0.4 }\n";
+
+/* Runs the library `yaml` (written to DIR.yaml) into dir, PATH as given (NULL: as is), and
+ * loads its config into cfg. */
+static void run_library(const char *yaml, const char *dir, const char *path, dsg_config *cfg)
+{
+    char file[2200], err[1024];
+    snprintf(file, sizeof file, "%s.yaml", dir);
+    FILE *f = fopen(file, "w");
+    assert_non_null(f);
+    fputs(yaml, f);
+    fclose(f);
+    assert_int_equal(run_gaitdesign(file, dir, path), 0);
+    if (dsg_config_load_data(yaml, strlen(yaml), file, cfg, err, sizeof err)) {
+        printf("%s\n", err);
+        fail();
+    }
+}
+
+typedef struct {
+    char name[64][DSG_NAME_MAX + 64];
+    int image[64]; /* name[j] is an image */
+    int n, absent;
+} table_files;
+
+/* The table's files of cfg's run that are in dir (but for the page itself), and how many
+ * are absent; an absent one must have a reason: what it needs, or for an image that gnuplot
+ * was not there (drawn 0). */
+static void present_files(const dsg_config *cfg, const char *dir, int drawn, table_files *t)
+{
+    t->n = t->absent = 0;
+    for (int k = 0; k < dsg_n_library_outputs; k++) {
+        const dsg_library_output *o = dsg_library_outputs[k];
+        for (int h = dsg_library_first(cfg, k); h != DSG_LIB_END; h = dsg_library_next(cfg, k, h)) {
+            char file[DSG_NAME_MAX + 64];
+            dsg_library_file(file, sizeof file, cfg, k, h);
+            if (exists(dir, file)) {
+                assert_true(t->n < 64);
+                if (strcmp(file, dsg_lib_index_html.name) == 0)
+                    continue;
+                t->image[t->n] = o->stage == DSG_LIB_IMAGE;
+                snprintf(t->name[t->n++], sizeof t->name[0], "%s", file);
+                continue;
+            }
+            t->absent++;
+            if (o->stage == DSG_LIB_IMAGE && !drawn)
+                printf("absent: %s (an image: gnuplot was not installed)\n", file);
+            else if (o->needs)
+                printf("absent: %s (needs %s)\n", file, o->needs);
+            else
+                printf("absent without a reason: %s\n", file);
+            assert_true(o->needs || (o->stage == DSG_LIB_IMAGE && !drawn));
+        }
+    }
+}
+
+/* 1 when file is one of a gait's (dsg_gait_outputs). */
+static int gait_file(const dsg_config *cfg, const char *file)
+{
+    for (int i = 0; i < cfg->n_gaits; i++)
+        for (int k = 0; k < dsg_n_gait_outputs; k++) {
+            char name[DSG_NAME_MAX + 64];
+            dsg_output_file(name, sizeof name, cfg->gaits[i].name, k);
+            if (strcmp(name, file) == 0)
+                return 1;
+        }
+    return 0;
+}
+
+/* The links `attr` ("src" or "href") in page[from, to) that are not in-page anchors or a
+ * gait's files: each must be one of t's files of that kind (images: src), and when
+ * `complete`, each of t's of that kind must be among them. Returns how many are wrong. */
+static int check_table_links(const char *from, const char *to, const char *attr, int complete,
+                             const dsg_config *cfg, const table_files *t)
+{
+    char key[16];
+    snprintf(key, sizeof key, " %s=\"", attr);
+    int images = strcmp(attr, "src") == 0, linked[64] = {0}, wrong = 0;
+    for (const char *p = strstr(from, key); p && p < to; p = strstr(p + 1, key)) {
+        const char *v = p + strlen(key);
+        char file[1024];
+        snprintf(file, sizeof file, "%.*s", (int)strcspn(v, "\""), v);
+        if (file[0] == '#' || gait_file(cfg, file))
+            continue;
+        int j = 0;
+        while (j < t->n && (strcmp(t->name[j], file) != 0 || t->image[j] != images))
+            j++;
+        if (j == t->n) {
+            printf("%s=\"%s\": not a file of the table that is there\n", attr, file);
+            wrong++;
+        } else {
+            linked[j] = 1;
+        }
+    }
+    for (int j = 0; complete && j < t->n; j++)
+        if (t->image[j] == images && !linked[j]) {
+            printf("there, not %s: %s\n", images ? "shown" : "in the Files list", t->name[j]);
+            wrong++;
+        }
+    return wrong;
+}
+
+/* The page in dir shows exactly the table's images that are there, lists exactly its other
+ * files that are there under Files, and links nothing else but a gait's files. */
+static void expect_links_exactly(const char *dir, const dsg_config *cfg, const table_files *t)
+{
+    char *page = slurp(dir, "index.html", NULL);
+    assert_non_null(page);
+    const char *end = page + strlen(page), *files = strstr(page, "<h2 id=\"files\">");
+    assert_non_null(files);
+    const char *files_end = strstr(files, "</ul>");
+    assert_non_null(files_end);
+    int wrong = check_table_links(page, end, "src", 1, cfg, t) +
+                check_table_links(files, files_end, "href", 1, cfg, t) +
+                check_table_links(page, end, "href", 0, cfg, t);
+    printf("%s: %d files of the library's table besides the page, %d absent, %d links wrong\n", dir,
+           t->n, t->absent, wrong);
+    free(page);
+    assert_int_equal(wrong, 0);
+}
+
+static char rich[2048];
+
+/* A library with every feature: each entry of the table has a file (one per sweep for a
+ * sweep's), and every one is in the directory. */
+static void test_library_outputs_all_produced(void **state)
+{
+    (void)state;
+    dsg_config cfg;
+    snprintf(rich, sizeof rich, "%s/rich", GD_TEST_DIR);
+    run_library(rich_library, rich, NULL, &cfg);
+    for (int k = 0; k < dsg_n_library_outputs; k++) {
+        int n = 0;
+        for (int h = dsg_library_first(&cfg, k); h != DSG_LIB_END; h = dsg_library_next(&cfg, k, h))
+            n++;
+        if (n == 0)
+            printf("no file of %s in this library\n", dsg_library_outputs[k]->name);
+        assert_true(n > 0);
+    }
+    table_files t;
+    present_files(&cfg, rich, 1, &t);
+    dsg_config_free(&cfg);
+    printf("%s: %d files of the library's table besides the page, %d absent\n", rich, t.n,
+           t.absent);
+    assert_int_equal(t.absent, 0);
+}
+
+/* The rich library's page shows and lists exactly its files of the table. */
+static void test_library_outputs_linked(void **state)
+{
+    (void)state;
+    dsg_config cfg;
+    char err[1024], file[2200];
+    snprintf(file, sizeof file, "%s.yaml", rich);
+    assert_int_equal(
+        dsg_config_load_data(rich_library, strlen(rich_library), file, &cfg, err, sizeof err), 0);
+    table_files t;
+    present_files(&cfg, rich, 1, &t);
+    expect_links_exactly(rich, &cfg, &t);
+    dsg_config_free(&cfg);
+}
+
+/* A library without the features: the files it lacks are absent, each for what it needs,
+ * and its page shows and lists exactly the files that are there; without gnuplot, the
+ * images are absent too. */
+static void test_library_outputs_absent_for_a_reason(void **state)
+{
+    (void)state;
+    char dir[2048], empty[2200];
+    snprintf(empty, sizeof empty, "%s/empty-bin", GD_TEST_DIR);
+    assert_int_equal(sh("mkdir -p '%s'", empty), 0);
+    for (int drawn = 1; drawn >= 0; drawn--) {
+        dsg_config cfg;
+        snprintf(dir, sizeof dir, "%s/lean%s", GD_TEST_DIR, drawn ? "" : "-nognuplot");
+        run_library(lean_library, dir, drawn ? NULL : empty, &cfg);
+        table_files t;
+        present_files(&cfg, dir, drawn, &t);
+        assert_true(t.absent > 0);
+        expect_links_exactly(dir, &cfg, &t);
+        dsg_config_free(&cfg);
+    }
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -707,6 +919,9 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_gif_first_frames_decode),
         cmocka_unit_test(test_failed_gait_marked),
         cmocka_unit_test(test_without_gnuplot),
+        cmocka_unit_test(test_library_outputs_all_produced),
+        cmocka_unit_test(test_library_outputs_linked),
+        cmocka_unit_test(test_library_outputs_absent_for_a_reason),
     };
     return cmocka_run_group_tests(tests, run_builtin, NULL);
 }
