@@ -1,7 +1,6 @@
 #include "dsg_library_outputs.h"
 
 #include <stdio.h>
-#include <string.h>
 
 /* The finish step's data: dsg_summary.c names the files itself. */
 static int write_summary(const dsg_library_result *r, int head, const char *dir, const char *file,

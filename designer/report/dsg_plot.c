@@ -1,6 +1,5 @@
 #include "dsg_plot.h"
 
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
