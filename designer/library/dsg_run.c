@@ -302,23 +302,26 @@ typedef struct {
     int remaining; /* gaits of that chain still to come */
 } worker;
 
-static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_options *o,
-                       const int *from, const int *start, const int *end, int n_chains, int total,
-                       dsg_row *rows, int *done, char *err, size_t errlen)
+/* The worker pool's state in the parent. */
+typedef struct {
+    const dsg_config *cfg;
+    const dsg_run_options *o;
+    const int *start, *end;
+    int n_chains, total;
+    dsg_row *rows;
+    int *done;
+    worker *w;
+    int nw;
+    int next, n_done, failed;
+} pool;
+
+/* Forks up to nw workers; returns how many started. */
+static int start_workers(pool *p, const char *dir, const int *from)
 {
-    int nw = o->jobs < n_chains ? o->jobs : n_chains;
-    worker *w = calloc((size_t)nw, sizeof *w);
-    struct pollfd *pf = calloc((size_t)nw, sizeof *pf);
-    if (!w || !pf) {
-        free(w);
-        free(pf);
-        snprintf(err, errlen, "out of memory for %d workers", nw);
-        return -1;
-    }
     fflush(NULL);
     pid_t parent = getpid();
     int started = 0;
-    for (; started < nw; started++) {
+    for (; started < p->nw; started++) {
         int c[2], r[2];
         if (pipe(c))
             break;
@@ -342,101 +345,147 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
             close(c[1]);
             close(r[0]);
             for (int k = 0; k < started; k++) {
-                close(w[k].cmd);
-                close(w[k].res);
+                close(p->w[k].cmd);
+                close(p->w[k].res);
             }
-            worker_main(cfg, dir, o, from, start, end, rows, c[0], r[1]);
+            worker_main(p->cfg, dir, p->o, from, p->start, p->end, p->rows, c[0], r[1]);
         }
         close(c[0]);
         close(r[1]);
-        w[started] = (worker){.pid = pid, .cmd = c[1], .res = r[0], .chain = -1};
+        p->w[started] = (worker){.pid = pid, .cmd = c[1], .res = r[0], .chain = -1};
     }
-    if (started == 0) {
-        free(w);
-        free(pf);
-        snprintf(err, errlen, "cannot start worker processes: %s", strerror(errno));
+    return started;
+}
+
+static int stopping(const pool *p)
+{
+    return p->o->interrupted && *p->o->interrupted;
+}
+
+/* Hands worker k the next chain (-1: none left, it ends). Returns 0, or -1 when it is gone. */
+static int hand_out(pool *p, int k)
+{
+    int cmd = -1;
+    if (p->next < p->n_chains && !stopping(p)) {
+        cmd = p->next++;
+        p->w[k].remaining = p->end[cmd] - p->start[cmd] + 1;
+    }
+    p->w[k].chain = cmd;
+    return write_all(p->w[k].cmd, &cmd, sizeof cmd);
+}
+
+/* A row from worker k. Returns 0 while the worker works on, -1 when it is gone. */
+static int take_row(pool *p, int k)
+{
+    const dsg_run_options *o = p->o;
+    row_msg m;
+    if (read_all(p->w[k].res, &m, sizeof m) != 1 || m.gait < 0 || m.gait >= p->cfg->n_gaits ||
+        receive_sink(p->w[k].res, o->sinks ? &o->sinks[m.gait] : NULL) != 0)
         return -1;
+    p->rows[m.gait] = m.row;
+    p->done[m.gait] = !stopping(p);
+    p->failed += m.failed;
+    note_failed(o, m.gait, m.failed);
+    progress_line(o, p->cfg, m.gait, ++p->n_done, p->total, &m.row);
+    if (o->on_gait && p->done[m.gait])
+        o->on_gait(o->on_gait_ctx, m.gait, &p->rows[m.gait]);
+    if (--p->w[k].remaining > 0)
+        return 0;
+    return hand_out(p, k);
+}
+
+/* Worker k is gone: a crash mid-chain fails the gait it was running; the rest of its chain
+ * never ran (marked with the chains never handed out). */
+static void worker_gone(pool *p, int k)
+{
+    worker *w = &p->w[k];
+    if (w->chain >= 0 && !stopping(p)) {
+        int i = p->end[w->chain] - w->remaining + 1;
+        snprintf(p->rows[i].status, sizeof p->rows[i].status, "worker:crashed");
+        dsg_row_hint(p->cfg, i, NULL, &p->rows[i]);
+        p->done[i] = 1;
+        p->failed++;
+        note_failed(p->o, i, 1);
+        progress_line(p->o, p->cfg, i, ++p->n_done, p->total, &p->rows[i]);
     }
-    nw = started;
-    int next = 0, n_done = 0, failed = 0, alive = nw, told = 0;
-    for (int k = 0; k < nw; k++) {
-        if (next < n_chains && write_all(w[k].cmd, &next, sizeof next) == 0) {
-            w[k].chain = next;
-            w[k].remaining = end[next] - start[next] + 1;
-            next++;
-        }
-    }
+    close(w->res);
+    close(w->cmd);
+    w->res = w->cmd = -1;
+}
+
+/* Rows as they come, until every worker has ended. */
+static void collect(pool *p, struct pollfd *pf)
+{
+    int alive = p->nw, told = 0;
     while (alive > 0) {
         /* A signal to this process alone (kill, timeout) stops the workers too. */
-        if (!told && o->interrupted && *o->interrupted) {
-            for (int k = 0; k < nw; k++)
-                kill(w[k].pid, SIGTERM);
+        if (!told && stopping(p)) {
+            for (int k = 0; k < p->nw; k++)
+                kill(p->w[k].pid, SIGTERM);
             told = 1;
         }
-        for (int k = 0; k < nw; k++)
-            pf[k] = (struct pollfd){.fd = w[k].res, .events = POLLIN};
-        if (poll(pf, (nfds_t)nw, 250) < 0) {
+        for (int k = 0; k < p->nw; k++)
+            pf[k] = (struct pollfd){.fd = p->w[k].res, .events = POLLIN};
+        if (poll(pf, (nfds_t)p->nw, 250) < 0) {
             if (errno == EINTR)
                 continue;
             break;
         }
-        for (int k = 0; k < nw; k++) {
-            if (w[k].res < 0 || !(pf[k].revents & (POLLIN | POLLHUP | POLLERR)))
+        for (int k = 0; k < p->nw; k++) {
+            if (p->w[k].res < 0 || !(pf[k].revents & (POLLIN | POLLHUP | POLLERR)))
                 continue;
-            row_msg m;
-            int got = read_all(w[k].res, &m, sizeof m);
-            if (got == 1 && m.gait >= 0 && m.gait < cfg->n_gaits &&
-                receive_sink(w[k].res, o->sinks ? &o->sinks[m.gait] : NULL) == 0) {
-                rows[m.gait] = m.row;
-                done[m.gait] = !(o->interrupted && *o->interrupted);
-                failed += m.failed;
-                note_failed(o, m.gait, m.failed);
-                progress_line(o, cfg, m.gait, ++n_done, total, &m.row);
-                if (o->on_gait && done[m.gait])
-                    o->on_gait(o->on_gait_ctx, m.gait, &rows[m.gait]);
-                if (--w[k].remaining > 0)
-                    continue;
-                int cmd = -1;
-                if (next < n_chains && !(o->interrupted && *o->interrupted)) {
-                    cmd = next;
-                    w[k].chain = next;
-                    w[k].remaining = end[next] - start[next] + 1;
-                    next++;
-                } else {
-                    w[k].chain = -1;
-                }
-                if (write_all(w[k].cmd, &cmd, sizeof cmd) == 0)
-                    continue;
-            }
-            /* The worker is gone: a crash mid-chain fails the gait it was running; the
-             * rest of its chain never ran (marked with the chains never handed out). */
-            if (w[k].chain >= 0 && !(o->interrupted && *o->interrupted)) {
-                int i = end[w[k].chain] - w[k].remaining + 1;
-                snprintf(rows[i].status, sizeof rows[i].status, "worker:crashed");
-                dsg_row_hint(cfg, i, NULL, &rows[i]);
-                done[i] = 1;
-                failed++;
-                note_failed(o, i, 1);
-                progress_line(o, cfg, i, ++n_done, total, &rows[i]);
-            }
-            close(w[k].res);
-            close(w[k].cmd);
-            w[k].res = w[k].cmd = -1;
+            if (take_row(p, k) == 0)
+                continue;
+            worker_gone(p, k);
             alive--;
         }
         /* pollfd with fd -1 is ignored by poll. */
     }
-    for (int k = 0; k < nw; k++) {
-        if (w[k].cmd >= 0)
-            close(w[k].cmd);
-        if (w[k].res >= 0)
-            close(w[k].res);
-        while (waitpid(w[k].pid, NULL, 0) < 0 && errno == EINTR)
+}
+
+static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_options *o,
+                       const int *from, const int *start, const int *end, int n_chains, int total,
+                       dsg_row *rows, int *done, char *err, size_t errlen)
+{
+    pool p = {.cfg = cfg,
+              .o = o,
+              .start = start,
+              .end = end,
+              .n_chains = n_chains,
+              .total = total,
+              .rows = rows,
+              .done = done};
+    p.nw = o->jobs < n_chains ? o->jobs : n_chains;
+    p.w = calloc((size_t)p.nw, sizeof *p.w);
+    struct pollfd *pf = calloc((size_t)p.nw, sizeof *pf);
+    if (!p.w || !pf) {
+        free(p.w);
+        free(pf);
+        snprintf(err, errlen, "out of memory for %d workers", p.nw);
+        return -1;
+    }
+    p.nw = start_workers(&p, dir, from);
+    if (p.nw == 0) {
+        free(p.w);
+        free(pf);
+        snprintf(err, errlen, "cannot start worker processes: %s", strerror(errno));
+        return -1;
+    }
+    for (int k = 0; k < p.nw; k++)
+        if (p.next < n_chains)
+            hand_out(&p, k);
+    collect(&p, pf);
+    for (int k = 0; k < p.nw; k++) {
+        if (p.w[k].cmd >= 0)
+            close(p.w[k].cmd);
+        if (p.w[k].res >= 0)
+            close(p.w[k].res);
+        while (waitpid(p.w[k].pid, NULL, 0) < 0 && errno == EINTR)
             ;
     }
-    free(w);
+    free(p.w);
     free(pf);
-    return failed;
+    return p.failed;
 }
 
 /* After the workers: a gait of the run's chains without a row never ran (its worker died
