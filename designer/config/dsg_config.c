@@ -10,10 +10,10 @@
 
 #include "dsg_config_impl.h"
 
-static int load(const char *yaml, size_t len, const char *source, FILE *progress, dsg_config *cfg,
-                char *err, size_t errlen)
+/* Keeps the config's source name and a copy of its text (NUL-terminated) in cfg. */
+static int keep_text(const char *yaml, size_t len, const char *source, dsg_config *cfg, char *err,
+                     size_t errlen)
 {
-    memset(cfg, 0, sizeof *cfg);
     snprintf(cfg->source, sizeof cfg->source, "%s", source);
     cfg->text = malloc(len + 1);
     if (!cfg->text) {
@@ -23,6 +23,58 @@ static int load(const char *yaml, size_t len, const char *source, FILE *progress
     memcpy(cfg->text, yaml, len);
     cfg->text[len] = '\0';
     cfg->text_len = len;
+    return 0;
+}
+
+/* The checks and sections of a document libcyaml has read, in the order their messages
+ * take precedence: the first failure is the one reported. */
+static int build_sections(const dsg_cfg_ctx *c, const raw_config *rc, dsg_config *cfg)
+{
+    int status = 0;
+    if (c->ix->nul_path[0])
+        status = dsg_cfg_fail(c, c->ix->nul_path, "contains a NUL character (\\u0000)");
+    if (!status)
+        status = dsg_cfg_check_number_texts(c);
+    if (!status) {
+        snprintf(cfg->library, sizeof cfg->library, "%s", rc->library);
+        if (!dsg_cfg_name_ok(cfg->library))
+            status = dsg_cfg_fail(c, "library",
+                                  "'%s': use letters, digits, '_', '-' and '.' (not first) only",
+                                  rc->library);
+    }
+    if (!status)
+        status = dsg_cfg_build_model(c, rc->model, cfg);
+    if (!status)
+        status = dsg_cfg_build_contact(c, rc->contact, cfg);
+    if (!status)
+        status = dsg_cfg_build_ocp(c, rc->ocp, &cfg->ocp);
+    if (!status)
+        status = dsg_cfg_build_control(c, rc->control, &cfg->control);
+    if (!status)
+        status = dsg_cfg_build_actuation(c, rc->actuation, cfg);
+    if (!status)
+        status = dsg_cfg_build_resonance(c, rc->analysis, &cfg->resonance);
+    if (!status)
+        status = dsg_cfg_build_floquet(c, rc->analysis, &cfg->floquet);
+    if (!status)
+        status = dsg_cfg_build_margins(c, rc->analysis, &cfg->margins);
+    if (!status)
+        status = dsg_cfg_build_sim(c, rc->sim, cfg);
+    if (!status)
+        status = dsg_cfg_build_animation(c, rc->animation, &cfg->animation_cycles);
+    if (!status)
+        status = dsg_cfg_expand_gaits(c, rc, cfg);
+    if (!status)
+        status = dsg_cfg_shared_design(c, rc->design, cfg);
+    return status;
+}
+
+static int load(const char *yaml, size_t len, const char *source, FILE *progress, dsg_config *cfg,
+                char *err, size_t errlen)
+{
+    memset(cfg, 0, sizeof *cfg);
+    if (keep_text(yaml, len, source, cfg, err, errlen))
+        return -1;
     dsg_cfg_index ix = {0};
     dsg_cfg_index_build(yaml, len, &ix);
     dsg_cfg_ctx c = {
@@ -51,45 +103,10 @@ static int load(const char *yaml, size_t len, const char *source, FILE *progress
     } else if (!rc) {
         /* An empty document (or only comments) loads as nothing at all. */
         dsg_cfg_fail(&c, "library", "the config is empty: it needs library: and gaits:");
-        dsg_cfg_index_free(&ix);
-        dsg_config_free(cfg);
-        return -1;
+        status = -1;
+    } else {
+        status = build_sections(&c, rc, cfg);
     }
-    if (!status && ix.nul_path[0])
-        status = dsg_cfg_fail(&c, ix.nul_path, "contains a NUL character (\\u0000)");
-    if (!status)
-        status = dsg_cfg_check_number_texts(&c);
-    if (!status) {
-        snprintf(cfg->library, sizeof cfg->library, "%s", rc->library);
-        if (!dsg_cfg_name_ok(cfg->library))
-            status = dsg_cfg_fail(&c, "library",
-                                  "'%s': use letters, digits, '_', '-' and '.' (not first) only",
-                                  rc->library);
-    }
-    if (!status)
-        status = dsg_cfg_build_model(&c, rc->model, cfg);
-    if (!status)
-        status = dsg_cfg_build_contact(&c, rc->contact, cfg);
-    if (!status)
-        status = dsg_cfg_build_ocp(&c, rc->ocp, &cfg->ocp);
-    if (!status)
-        status = dsg_cfg_build_control(&c, rc->control, &cfg->control);
-    if (!status)
-        status = dsg_cfg_build_actuation(&c, rc->actuation, cfg);
-    if (!status)
-        status = dsg_cfg_build_resonance(&c, rc->analysis, &cfg->resonance);
-    if (!status)
-        status = dsg_cfg_build_floquet(&c, rc->analysis, &cfg->floquet);
-    if (!status)
-        status = dsg_cfg_build_margins(&c, rc->analysis, &cfg->margins);
-    if (!status)
-        status = dsg_cfg_build_sim(&c, rc->sim, cfg);
-    if (!status)
-        status = dsg_cfg_build_animation(&c, rc->animation, &cfg->animation_cycles);
-    if (!status)
-        status = dsg_cfg_expand_gaits(&c, rc, cfg);
-    if (!status)
-        status = dsg_cfg_shared_design(&c, rc->design, cfg);
     if (rc)
         cyaml_free(&ycfg, &schema.top, rc, 0);
     dsg_cfg_index_free(&ix);

@@ -167,80 +167,115 @@ static int push(const dsg_cfg_ctx *c, expanded_list *l, const expanded *e)
 }
 
 /* Entry gi expanded to the Cartesian product of its sweep, first key slowest. */
-static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi, long max_gaits,
-                        expanded_list *out)
+/* The entry's own name, checked, and its sweepable keys (NaN: not given) into base. */
+static int entry_base(const dsg_cfg_ctx *c, const raw_gait *g, unsigned gi, expanded *base)
 {
-    const raw_gait *g = &rc->gaits[gi];
     char p[128];
     if (!dsg_cfg_name_ok(g->name)) {
         snprintf(p, sizeof p, "gaits[%u].name", gi);
         return dsg_cfg_fail(c, p, "'%s': use letters, digits, '_', '-' and '.' (not first) only",
                             g->name);
     }
-    expanded base = {.max_iter = g->max_iter ? *g->max_iter : -1, .entry = (int)gi};
+    *base = (expanded){.max_iter = g->max_iter ? *g->max_iter : -1, .entry = (int)gi};
     for (int k = 0; k < dsg_cfg_n_sweep_keys; k++) {
         const double *given = g->value[k];
         if (given && !isfinite(*given)) {
             snprintf(p, sizeof p, "gaits[%u].%s", gi, dsg_cfg_sweep_keys[k].key);
             return dsg_cfg_fail(c, p, "must be a finite number");
         }
-        set_value(&base.v, k, given ? *given : NAN);
+        set_value(&base->v, k, given ? *given : NAN);
     }
-    const raw_sweep *sw;
-    int inherit;
-    if (entry_sweep(c, rc, gi, &sw, &inherit, &base.sweep_entry))
-        return -1;
-    for (int k = 0; k < DSG_CFG_SWEEP_MAX; k++)
-        base.at[k] = -1;
-    int keys[DSG_CFG_SWEEP_MAX], nk = 0;
+    return 0;
+}
+
+/* The keys sweep sw varies (NULL: none) into keys[*nk], and the size of its product in
+ * *total, refused when it passes the room left under max_gaits. */
+static int sweep_size(const dsg_cfg_ctx *c, const raw_sweep *sw, unsigned gi, long max_gaits,
+                      long room, int *keys, int *nk, long *total)
+{
     /* Counted against the limit before any gait is made (never past it: no overflow). */
-    long total = 1, room = max_gaits - out->n;
+    *total = 1;
+    *nk = 0;
     for (int k = 0; sw && k < dsg_cfg_n_sweep_keys; k++)
         if (sw->v[k]) {
-            keys[nk++] = k;
-            total = total <= room ? total * (long)sw->n[k] : total;
+            keys[(*nk)++] = k;
+            *total = *total <= room ? *total * (long)sw->n[k] : *total;
         }
-    if (total > room) {
+    if (*total > room) {
+        char p[128];
         snprintf(p, sizeof p, "gaits[%u]%s", gi, sw ? ".sweep" : "");
         return dsg_cfg_fail(c, p,
                             "the library expands to more than %ld gaits here (limits: { max_gaits: "
                             "N } raises the limit)",
                             max_gaits);
     }
+    return 0;
+}
+
+/* The name suffix of a swept gait: _<key><value> per swept key. */
+static void sweep_suffix(expanded *e, const int *keys, int nk, const double *val_of)
+{
+    size_t off = 0;
+    for (int kk = 0; kk < nk; kk++) {
+        char val[32];
+        snprintf(val, sizeof val, "%.10g", val_of[keys[kk]]);
+        off += (size_t)snprintf(e->suffix + off, sizeof e->suffix - off, "_%s%s",
+                                dsg_cfg_sweep_keys[keys[kk]].key, val);
+        if (off >= sizeof e->suffix)
+            off = sizeof e->suffix - 1;
+    }
+}
+
+/* Point s of the product of the sweep's nk keys (the last one varying fastest) into e. */
+static void sweep_point(const raw_sweep *sw, const int *keys, int nk, int inherit, long s,
+                        expanded *e)
+{
+    e->sweep_index = (int)s;
+    long r = s;
+    double val_of[DSG_CFG_SWEEP_MAX] = {0};
+    for (int kk = nk - 1; kk >= 0; kk--) {
+        int k = keys[kk];
+        unsigned idx = (unsigned)(r % sw->n[k]);
+        r /= sw->n[k];
+        val_of[k] = sw->v[k][idx];
+        /* An inherited walking-only key names the pair, not the jog. */
+        if (!(inherit && (dsg_cfg_sweep_keys[k].flags & DSG_CFG_PAIRED))) {
+            set_value(&e->v, k, val_of[k]);
+            e->at[k] = (int)idx;
+        }
+    }
+    if (nk)
+        e->sweep_value = val_of[keys[nk - 1]];
+    e->n_swept = nk;
+    for (int kk = 0; kk < nk; kk++) {
+        e->swept_k[kk] = keys[kk];
+        e->swept_v[kk] = val_of[keys[kk]];
+    }
+    sweep_suffix(e, keys, nk, val_of);
+}
+
+static int expand_entry(const dsg_cfg_ctx *c, const raw_config *rc, unsigned gi, long max_gaits,
+                        expanded_list *out)
+{
+    const raw_gait *g = &rc->gaits[gi];
+    expanded base;
+    if (entry_base(c, g, gi, &base))
+        return -1;
+    const raw_sweep *sw;
+    int inherit;
+    if (entry_sweep(c, rc, gi, &sw, &inherit, &base.sweep_entry))
+        return -1;
+    for (int k = 0; k < DSG_CFG_SWEEP_MAX; k++)
+        base.at[k] = -1;
+    int keys[DSG_CFG_SWEEP_MAX], nk;
+    long total;
+    if (sweep_size(c, sw, gi, max_gaits, max_gaits - out->n, keys, &nk, &total))
+        return -1;
     base.sweep_total = (int)total;
     base.last_key = nk ? keys[nk - 1] : -1;
     for (long s = 0; s < total; s++) {
         expanded e = base;
-        e.sweep_index = (int)s;
-        long r = s;
-        double val_of[DSG_CFG_SWEEP_MAX] = {0};
-        for (int kk = nk - 1; kk >= 0; kk--) {
-            int k = keys[kk];
-            unsigned idx = (unsigned)(r % sw->n[k]);
-            r /= sw->n[k];
-            val_of[k] = sw->v[k][idx];
-            /* An inherited walking-only key names the pair, not the jog. */
-            if (!(inherit && (dsg_cfg_sweep_keys[k].flags & DSG_CFG_PAIRED))) {
-                set_value(&e.v, k, val_of[k]);
-                e.at[k] = (int)idx;
-            }
-        }
-        if (nk)
-            e.sweep_value = val_of[keys[nk - 1]];
-        e.n_swept = nk;
-        for (int kk = 0; kk < nk; kk++) {
-            e.swept_k[kk] = keys[kk];
-            e.swept_v[kk] = val_of[keys[kk]];
-        }
-        size_t off = 0;
-        for (int kk = 0; kk < nk; kk++) {
-            char val[32];
-            snprintf(val, sizeof val, "%.10g", val_of[keys[kk]]);
-            off += (size_t)snprintf(e.suffix + off, sizeof e.suffix - off, "_%s%s",
-                                    dsg_cfg_sweep_keys[keys[kk]].key, val);
-            if (off >= sizeof e.suffix)
-                off = sizeof e.suffix - 1;
-        }
+        sweep_point(sw, keys, nk, inherit, s, &e);
         if (check_gait(c, (int)gi, g, &e) || push(c, out, &e))
             return -1;
         if (c->progress && out->n % DSG_CONFIG_PROGRESS_STEP == 0) {

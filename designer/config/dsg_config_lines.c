@@ -73,92 +73,133 @@ typedef struct {
 
 static void index_hash(dsg_cfg_index *ix);
 
+/* The walk through the parser's events: the stack of containers (path prefix, is-mapping,
+ * expecting-key, next sequence index), the key last read and the anchors seen so far. */
+typedef struct {
+    struct {
+        char path[160];
+        int is_map, want_key, seq_i;
+    } st[IX_DEPTH];
+    int depth, too_deep, n_anchors, n_docs;
+    char key_path[160];
+    ix_anchor anchors[IX_ANCHORS];
+} ix_walk;
+
+static int starts_node(yaml_event_type_t t)
+{
+    return t == YAML_MAPPING_START_EVENT || t == YAML_SEQUENCE_START_EVENT;
+}
+
+static int ends_node(yaml_event_type_t t)
+{
+    return t == YAML_MAPPING_END_EVENT || t == YAML_SEQUENCE_END_EVENT;
+}
+
+/* A second document, or nesting no config has: refused by the loader, at once. Returns
+ * nonzero when the walk stops here (the line is in ix). */
+static int walk_refused(dsg_cfg_index *ix, ix_walk *w, yaml_event_type_t t, int line)
+{
+    w->n_docs += t == YAML_DOCUMENT_START_EVENT;
+    if (w->n_docs > 1 && !ix->second_doc_line)
+        ix->second_doc_line = line;
+    if (starts_node(t) && w->depth + 2 + w->too_deep > DSG_CFG_MAX_DEPTH && !ix->too_deep_line)
+        ix->too_deep_line = line;
+    return ix->second_doc_line || ix->too_deep_line;
+}
+
+/* Looks up an alias's anchored text (NULL if none) and records an anchored scalar. */
+static const char *walk_anchors(ix_walk *w, const yaml_event_t *ev)
+{
+    const char *alias_text = NULL;
+    if (ev->type == YAML_ALIAS_EVENT)
+        for (int a = w->n_anchors - 1; a >= 0 && !alias_text; a--)
+            if (strcmp(w->anchors[a].name, (const char *)ev->data.alias.anchor) == 0)
+                alias_text = w->anchors[a].text;
+    if (ev->type == YAML_SCALAR_EVENT && ev->data.scalar.anchor && w->n_anchors < IX_ANCHORS) {
+        snprintf(w->anchors[w->n_anchors].name, sizeof w->anchors[0].name, "%s",
+                 (const char *)ev->data.scalar.anchor);
+        snprintf(w->anchors[w->n_anchors++].text, sizeof w->anchors[0].text, "%s",
+                 (const char *)ev->data.scalar.value);
+    }
+    return alias_text;
+}
+
+/* Indexes a node inside the current container: a mapping key, or a value (of a key or of
+ * a sequence) whose path goes into here. Returns whether the node is a value. */
+static int walk_node(dsg_cfg_index *ix, ix_walk *w, const yaml_event_t *ev, const char *alias_text,
+                     int line, char here[160])
+{
+    yaml_event_type_t t = ev->type;
+    if (w->depth < 0 || w->too_deep ||
+        !(t == YAML_SCALAR_EVENT || t == YAML_ALIAS_EVENT || starts_node(t)))
+        return 0;
+    int is_value = 0;
+    if (w->st[w->depth].is_map && w->st[w->depth].want_key && t == YAML_SCALAR_EVENT) {
+        snprintf(w->key_path, sizeof w->key_path, "%s%s%s", w->st[w->depth].path,
+                 w->st[w->depth].path[0] ? "." : "", (const char *)ev->data.scalar.value);
+        index_add(ix, w->key_path, line);
+        w->st[w->depth].want_key = 0;
+    } else if (w->st[w->depth].is_map) {
+        snprintf(here, 160, "%s", w->key_path);
+        w->st[w->depth].want_key = 1;
+        is_value = 1;
+    } else {
+        snprintf(here, 160, "%s[%d]", w->st[w->depth].path, w->st[w->depth].seq_i++);
+        index_add(ix, here, line);
+        is_value = 1;
+    }
+    if (is_value && t == YAML_SCALAR_EVENT)
+        index_value(ix, here, (const char *)ev->data.scalar.value);
+    if (is_value && alias_text)
+        index_value(ix, here, alias_text);
+    /* A C string ends at a NUL: the name would be cut short without a word. */
+    if (is_value && t == YAML_SCALAR_EVENT && !ix->nul_path[0] &&
+        strlen((const char *)ev->data.scalar.value) != ev->data.scalar.length)
+        snprintf(ix->nul_path, sizeof ix->nul_path, "%s", here);
+    return is_value;
+}
+
+/* Opens or closes a container; `here` is the path of a container that is a value. */
+static void walk_nest(ix_walk *w, yaml_event_type_t t, int is_value, const char *here)
+{
+    if (starts_node(t) && (w->depth + 1 >= IX_DEPTH || w->too_deep)) {
+        w->too_deep++; /* nesting no config has: not indexed, but balanced */
+    } else if (starts_node(t)) {
+        w->depth++;
+        snprintf(w->st[w->depth].path, sizeof w->st[w->depth].path, "%s", is_value ? here : "");
+        w->st[w->depth].is_map = t == YAML_MAPPING_START_EVENT;
+        w->st[w->depth].want_key = 1;
+        w->st[w->depth].seq_i = 0;
+    } else if (ends_node(t) && w->too_deep) {
+        w->too_deep--;
+    } else if (ends_node(t) && w->depth >= 0) {
+        w->depth--;
+    }
+}
+
 void dsg_cfg_index_build(const char *yaml, size_t len, dsg_cfg_index *ix)
 {
     yaml_parser_t parser;
     if (!yaml_parser_initialize(&parser))
         return;
     yaml_parser_set_input_string(&parser, (const unsigned char *)yaml, len);
-    /* Stack of containers: path prefix, is-mapping, expecting-key, next sequence index. */
-    struct {
-        char path[160];
-        int is_map, want_key, seq_i;
-    } st[IX_DEPTH];
-    memset(st, 0, sizeof st);
-    int depth = -1, too_deep = 0, n_anchors = 0, n_docs = 0;
-    char key_path[160] = "";
-    ix_anchor anchors[IX_ANCHORS];
-    memset(anchors, 0, sizeof anchors);
+    ix_walk w;
+    memset(&w, 0, sizeof w);
+    w.depth = -1;
     for (;;) {
         yaml_event_t ev;
         if (!yaml_parser_parse(&parser, &ev))
             break;
         yaml_event_type_t t = ev.type;
         int line = (int)ev.start_mark.line + 1;
-        /* A second document, or nesting no config has: refused by the loader, at once. */
-        n_docs += t == YAML_DOCUMENT_START_EVENT;
-        if (n_docs > 1 && !ix->second_doc_line)
-            ix->second_doc_line = line;
-        if ((t == YAML_MAPPING_START_EVENT || t == YAML_SEQUENCE_START_EVENT) &&
-            depth + 2 + too_deep > DSG_CFG_MAX_DEPTH && !ix->too_deep_line)
-            ix->too_deep_line = line;
-        if (ix->second_doc_line || ix->too_deep_line) {
+        if (walk_refused(ix, &w, t, line)) {
             yaml_event_delete(&ev);
             break;
         }
-        const char *alias_text = NULL;
-        if (t == YAML_ALIAS_EVENT)
-            for (int a = n_anchors - 1; a >= 0 && !alias_text; a--)
-                if (strcmp(anchors[a].name, (const char *)ev.data.alias.anchor) == 0)
-                    alias_text = anchors[a].text;
-        if (t == YAML_SCALAR_EVENT && ev.data.scalar.anchor && n_anchors < IX_ANCHORS) {
-            snprintf(anchors[n_anchors].name, sizeof anchors[0].name, "%s",
-                     (const char *)ev.data.scalar.anchor);
-            snprintf(anchors[n_anchors++].text, sizeof anchors[0].text, "%s",
-                     (const char *)ev.data.scalar.value);
-        }
+        const char *alias_text = walk_anchors(&w, &ev);
         char here[160] = "";
-        int is_value = 0;
-        if (depth >= 0 && !too_deep &&
-            (t == YAML_SCALAR_EVENT || t == YAML_ALIAS_EVENT || t == YAML_MAPPING_START_EVENT ||
-             t == YAML_SEQUENCE_START_EVENT)) {
-            if (st[depth].is_map && st[depth].want_key && t == YAML_SCALAR_EVENT) {
-                snprintf(key_path, sizeof key_path, "%s%s%s", st[depth].path,
-                         st[depth].path[0] ? "." : "", (const char *)ev.data.scalar.value);
-                index_add(ix, key_path, line);
-                st[depth].want_key = 0;
-            } else if (st[depth].is_map) {
-                snprintf(here, sizeof here, "%s", key_path);
-                st[depth].want_key = 1;
-                is_value = 1;
-            } else {
-                snprintf(here, sizeof here, "%s[%d]", st[depth].path, st[depth].seq_i++);
-                index_add(ix, here, line);
-                is_value = 1;
-            }
-            if (is_value && t == YAML_SCALAR_EVENT)
-                index_value(ix, here, (const char *)ev.data.scalar.value);
-            if (is_value && alias_text)
-                index_value(ix, here, alias_text);
-            /* A C string ends at a NUL: the name would be cut short without a word. */
-            if (is_value && t == YAML_SCALAR_EVENT && !ix->nul_path[0] &&
-                strlen((const char *)ev.data.scalar.value) != ev.data.scalar.length)
-                snprintf(ix->nul_path, sizeof ix->nul_path, "%s", here);
-        }
-        if ((t == YAML_MAPPING_START_EVENT || t == YAML_SEQUENCE_START_EVENT) &&
-            (depth + 1 >= IX_DEPTH || too_deep)) {
-            too_deep++; /* nesting no config has: not indexed, but balanced */
-        } else if (t == YAML_MAPPING_START_EVENT || t == YAML_SEQUENCE_START_EVENT) {
-            depth++;
-            snprintf(st[depth].path, sizeof st[depth].path, "%s", is_value ? here : "");
-            st[depth].is_map = t == YAML_MAPPING_START_EVENT;
-            st[depth].want_key = 1;
-            st[depth].seq_i = 0;
-        } else if ((t == YAML_MAPPING_END_EVENT || t == YAML_SEQUENCE_END_EVENT) && too_deep) {
-            too_deep--;
-        } else if ((t == YAML_MAPPING_END_EVENT || t == YAML_SEQUENCE_END_EVENT) && depth >= 0) {
-            depth--;
-        }
+        int is_value = walk_node(ix, &w, &ev, alias_text, line, here);
+        walk_nest(&w, t, is_value, here);
         yaml_event_delete(&ev);
         if (t == YAML_STREAM_END_EVENT)
             break;
