@@ -219,6 +219,88 @@ static void electrical_curvature(const ocp_eval *E, const double *x, double obj_
     }
 }
 
+/* The Hessian's sparsity pattern, entry by entry from the layout (ocp_layout.c). */
+static void hessian_structure(const ocp_nlp *L, Index *iRow, Index *jCol)
+{
+    for (int e = 0; e < L->nnz_hess; e++) {
+        const ocp_hess_entry *h = &L->hess[e];
+        const ocp_seg *S = &L->seg[h->seg];
+        switch (h->kind) {
+        case OCP_H_ZZ:
+        case OCP_H_OBJ:
+            iRow[e] = S->x0 + OCP_NZ * h->point + h->lr;
+            jCol[e] = S->x0 + OCP_NZ * h->point + h->lc;
+            break;
+        case OCP_H_PZ:
+            iRow[e] = L->ip0 + S->par[h->lp];
+            jCol[e] = S->x0 + OCP_NZ * h->point + h->lc;
+            break;
+        case OCP_H_PT:
+            iRow[e] = L->ip0 + S->par[h->lp];
+            jCol[e] = L->ip0 + S->par[0];
+            break;
+        case OCP_H_PP:
+            iRow[e] = L->ip0 + h->gp;
+            jCol[e] = L->ip0 + h->gq;
+            break;
+        }
+    }
+}
+
+/* mu_acc[p][r] = sum over the blocks that use f(z_p) of lambda_{b,r} b. */
+static void accumulate_multipliers(const ocp_nlp *L, const Number *lambda)
+{
+    for (int s = 0; s < L->n_seg; s++) {
+        ocp_seg *S = &L->seg[s];
+        memset(S->mu_acc, 0, (size_t)S->P * 4 * sizeof *S->mu_acc);
+        for (int bi = 0; bi < S->n_blocks; bi++) {
+            const ocp_block *b = &S->blocks[bi];
+            for (int si = 0; si < b->n; si++)
+                for (int r = 0; r < 4; r++)
+                    S->mu_acc[4 * b->s[si].point + r] += lambda[S->g0 + 4 * bi + r] * b->s[si].b;
+        }
+    }
+}
+
+/* The Hessian entries e .. S->hess_end-1 of gait S (its points and its parameters), from
+ * the accumulated multipliers; h the step, dh its derivative in the scaled period. */
+static void gait_hessian(const ocp_nlp *L, const ocp_seg *S, int e, double obj_factor,
+                         Number *values)
+{
+    double h = S->h, dh = L->par[S->par[0]].scale / (2.0 * L->N);
+    for (; e < S->hess_end; e++) {
+        const ocp_hess_entry *he = &L->hess[e];
+        const double *mu = S->mu_acc + 4 * he->point;
+        if (he->kind == OCP_H_ZZ && he->lr < OCP_VU1) {
+            /* Only tau_k(q_k, v_k) is nonlinear: d2 f_{2+i} = Jinv_ik d2 tau_k. */
+            int k = he->lc >= OCP_VV1 ? he->lc - OCP_VV1 : he->lc - OCP_VQ1;
+            int which = he->lr < OCP_VV1 ? 0 : (he->lc < OCP_VV1 ? 1 : 2);
+            double t2 = S->tq[6 * he->point + 3 * k + which];
+            values[e] = h * t2 * (mu[2] * S->model.Jinv[0][k] + mu[3] * S->model.Jinv[1][k]);
+        } else if (he->kind == OCP_H_ZZ || he->kind == OCP_H_OBJ) {
+            /* The objective's curvature; the electrical one is added below. */
+            values[e] = L->objective == OCP_OBJECTIVE_ELECTRICAL
+                            ? 0.0
+                            : obj_factor * 2.0 * S->weight * S->w_obj[he->point];
+        } else if (he->kind == OCP_H_PZ && he->lp == 0) {
+            const double *fz = S->fz + 24 * he->point;
+            double v = 0.0;
+            for (int r = 0; r < 4; r++)
+                v += mu[r] * fz[6 * r + he->lc];
+            values[e] = dh * v;
+        } else if (he->kind == OCP_H_PZ) {
+            values[e] = h * L->par[S->par[he->lp]].scale *
+                        param_point_curvature(L, S, he->point, he->lp, he->lc);
+        } else {
+            double v = 0.0;
+            for (int p = 0; p < S->P; p++)
+                for (int r = 2; r < 4; r++)
+                    v += S->mu_acc[4 * p + r] * S->fp[4 * S->np * p + S->np * r + he->lp];
+            values[e] = dh * L->par[S->par[he->lp]].scale * v;
+        }
+    }
+}
+
 static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Number *lambda,
                  Bool new_lambda, Index nele, Index *iRow, Index *jCol, Number *values,
                  UserDataPtr ud)
@@ -230,78 +312,16 @@ static Bool cb_h(Index n, Number *x, Bool new_x, Number obj_factor, Index m, Num
     ocp_eval *E = ud;
     const ocp_nlp *L = E->nlp;
     if (!values) {
-        for (int e = 0; e < L->nnz_hess; e++) {
-            const ocp_hess_entry *h = &L->hess[e];
-            const ocp_seg *S = &L->seg[h->seg];
-            switch (h->kind) {
-            case OCP_H_ZZ:
-            case OCP_H_OBJ:
-                iRow[e] = S->x0 + OCP_NZ * h->point + h->lr;
-                jCol[e] = S->x0 + OCP_NZ * h->point + h->lc;
-                break;
-            case OCP_H_PZ:
-                iRow[e] = L->ip0 + S->par[h->lp];
-                jCol[e] = S->x0 + OCP_NZ * h->point + h->lc;
-                break;
-            case OCP_H_PT:
-                iRow[e] = L->ip0 + S->par[h->lp];
-                jCol[e] = L->ip0 + S->par[0];
-                break;
-            case OCP_H_PP:
-                iRow[e] = L->ip0 + h->gp;
-                jCol[e] = L->ip0 + h->gq;
-                break;
-            }
-        }
+        hessian_structure(L, iRow, jCol);
         return TRUE;
     }
     points_at(E, x, new_x);
-    /* mu_acc[p][r] = sum over the blocks that use f(z_p) of lambda_{b,r} b. */
-    for (int s = 0; s < L->n_seg; s++) {
-        ocp_seg *S = &L->seg[s];
-        memset(S->mu_acc, 0, (size_t)S->P * 4 * sizeof *S->mu_acc);
-        for (int bi = 0; bi < S->n_blocks; bi++) {
-            const ocp_block *b = &S->blocks[bi];
-            for (int si = 0; si < b->n; si++)
-                for (int r = 0; r < 4; r++)
-                    S->mu_acc[4 * b->s[si].point + r] += lambda[S->g0 + 4 * bi + r] * b->s[si].b;
-        }
-    }
+    accumulate_multipliers(L, lambda);
+    /* A gait's entries come together, the gaits in order, then the shared parameters'. */
     int e = 0;
     for (int sg = 0; sg < L->n_seg; sg++) {
-        const ocp_seg *S = &L->seg[sg];
-        double h = S->h, dh = L->par[S->par[0]].scale / (2.0 * L->N);
-        for (; e < S->hess_end; e++) {
-            const ocp_hess_entry *he = &L->hess[e];
-            const double *mu = S->mu_acc + 4 * he->point;
-            if (he->kind == OCP_H_ZZ && he->lr < OCP_VU1) {
-                /* Only tau_k(q_k, v_k) is nonlinear: d2 f_{2+i} = Jinv_ik d2 tau_k. */
-                int k = he->lc >= OCP_VV1 ? he->lc - OCP_VV1 : he->lc - OCP_VQ1;
-                int which = he->lr < OCP_VV1 ? 0 : (he->lc < OCP_VV1 ? 1 : 2);
-                double t2 = S->tq[6 * he->point + 3 * k + which];
-                values[e] = h * t2 * (mu[2] * S->model.Jinv[0][k] + mu[3] * S->model.Jinv[1][k]);
-            } else if (he->kind == OCP_H_ZZ || he->kind == OCP_H_OBJ) {
-                /* The objective's curvature; the electrical one is added below. */
-                values[e] = L->objective == OCP_OBJECTIVE_ELECTRICAL
-                                ? 0.0
-                                : obj_factor * 2.0 * S->weight * S->w_obj[he->point];
-            } else if (he->kind == OCP_H_PZ && he->lp == 0) {
-                const double *fz = S->fz + 24 * he->point;
-                double v = 0.0;
-                for (int r = 0; r < 4; r++)
-                    v += mu[r] * fz[6 * r + he->lc];
-                values[e] = dh * v;
-            } else if (he->kind == OCP_H_PZ) {
-                values[e] = h * L->par[S->par[he->lp]].scale *
-                            param_point_curvature(L, S, he->point, he->lp, he->lc);
-            } else {
-                double v = 0.0;
-                for (int p = 0; p < S->P; p++)
-                    for (int r = 2; r < 4; r++)
-                        v += S->mu_acc[4 * p + r] * S->fp[4 * S->np * p + S->np * r + he->lp];
-                values[e] = dh * L->par[S->par[he->lp]].scale * v;
-            }
-        }
+        gait_hessian(L, &L->seg[sg], e, obj_factor, values);
+        e = L->seg[sg].hess_end;
     }
     for (; e < L->nnz_hess; e++)
         values[e] = param_param_curvature(L, L->hess[e].gp, L->hess[e].gq);

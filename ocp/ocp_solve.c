@@ -335,17 +335,134 @@ int ocp_store_results(ocp_eval *E, const ocp_options *opt, const double *x, doub
     return 0;
 }
 
+/* res[0 .. n_seg-1] before a solve: nothing stored, the numbers NaN. */
+static void results_reset(const ocp_nlp_spec *spec, ocp_result *res)
+{
+    for (int s = 0; s < spec->n_seg; s++) {
+        memset(&res[s], 0, sizeof res[s]);
+        res[s].T_opt = res[s].omega_opt = res[s].effort_rms = res[s].objective = NAN;
+        res[s].defect_exact = NAN;
+    }
+}
+
+/* The starting point in w: a warm start of the same size (its parameters clamped into this
+ * problem's bounds), else the natural guess. Returns whether the start is warm. */
+static int start_point(const ocp_nlp *L, const ocp_options *opt, const ocp_warm *warm, ocp_warm *w)
+{
+    if (!(warm && warm->n == L->n && warm->m == L->m)) {
+        start_guess(L, opt, w->x);
+        return 0;
+    }
+    memcpy(w->x, warm->x, (size_t)L->n * sizeof *w->x);
+    memcpy(w->z_L, warm->z_L, (size_t)L->n * sizeof *w->z_L);
+    memcpy(w->z_U, warm->z_U, (size_t)L->n * sizeof *w->z_U);
+    memcpy(w->lambda, warm->lambda, (size_t)L->m * sizeof *w->lambda);
+    /* The neighbour's parameters, inside this problem's bounds. */
+    for (int j = 0; j < L->n_par; j++) {
+        const ocp_param *p = &L->par[j];
+        double *v = &w->x[L->ip0 + j];
+        *v = fmin(fmax(*v, p->lo / p->scale), p->hi / p->scale);
+    }
+    return 1;
+}
+
+/* The coarse first stage (coarse_stage), when the options and the mesh allow one, into
+ * res->warm. Returns 1 when it solved (the full mesh starts at the second stage), 0 when
+ * it did not run or failed (the start is the natural guess again). */
+static int coarse_start(const ocp_nlp_spec *spec, const ocp_options *opt, const ocp_nlp *L,
+                        ocp_result *res)
+{
+    if (!(opt->coarse_intervals >= 2 && L->method->refine_multipliers && opt->n_stages >= 2 &&
+          2 * opt->coarse_intervals <= L->N))
+        return 0;
+    int it = 0;
+    int rs = coarse_stage(spec, opt, L, &res->warm, &it);
+    res->stage_iterations[0] = it;
+    res->iterations += it;
+    if (ocp_ipopt_solved(rs))
+        return 1;
+    /* The coarse stage failed: the full mesh does it from the natural guess. */
+    start_guess(L, opt, res->warm.x);
+    return 0;
+}
+
+/* Stages first .. n_stages-1 on the full mesh from res->warm, each from the last one's
+ * solution, until one fails; the objective of the last in *obj. Returns -1 when Ipopt
+ * refuses the problem. */
+static int run_stages(const ocp_nlp *L, ocp_eval *E, const ocp_options *opt, int first,
+                      int warm_started, double *g, ocp_result *res, double *obj, char *err,
+                      size_t errlen)
+{
+    ocp_warm *w = &res->warm;
+    for (int s = first; s < opt->n_stages; s++) {
+        E->smooth = opt->schedule[s];
+        E->stage = s;
+        void *ip = ocp_ipopt_create(L, opt->u_max);
+        if (!ip) {
+            snprintf(err, errlen, "Ipopt refused the problem (N = %d)", opt->intervals);
+            return -1;
+        }
+        ocp_ipopt_options(ip, opt, s - first + (warm_started || first > 0 ? 1 : 0), opt->max_iter);
+        /* A wide stage only prepares the next one: solving it tighter than its own
+         * smoothing error buys nothing (one iteration less at the default schedule). */
+        if (s < opt->n_stages - 1)
+            ocp_ipopt_set_tol(ip, fmax(opt->tol, opt->stage_tol));
+        *obj = NAN;
+        int rs = ocp_ipopt_solve(ip, E, w->x, g, obj, w->lambda, w->z_L, w->z_U);
+        ocp_ipopt_free(ip);
+        res->stage_iterations[s] += E->last_iter;
+        res->iterations += E->last_iter;
+        res->n_stages_run = s + 1;
+        res->status = rs;
+        if (!ocp_ipopt_solved(rs))
+            break;
+    }
+    return 0;
+}
+
+/* The continuation on the laid-out NLP L, from warm or the coarse stage or the natural
+ * guess, and its results stored. Returns 0 when the solve ran, -1 on a failure. */
+static int continuation(const ocp_nlp_spec *spec, const ocp_options *opt, const ocp_warm *warm,
+                        const ocp_nlp *L, ocp_eval *E, double *g, ocp_result *res, char *err,
+                        size_t errlen)
+{
+    ocp_warm *w = &res->warm;
+    int have_warm = start_point(L, opt, warm, w);
+    double t0 = ocp_clock_ms();
+    E->opt = opt;
+    E->t0_ms = t0;
+    E->next_ms = t0 + opt->progress_ms;
+    /* A warm start from a solved neighbour skips the wide stages. */
+    int first = have_warm ? opt->n_stages - 1 : 0, from_coarse = 0;
+    if (!have_warm)
+        first = from_coarse = coarse_start(spec, opt, L, res);
+    double obj = NAN;
+    int st;
+    for (;;) {
+        st = run_stages(L, E, opt, first, have_warm, g, res, &obj, err, errlen);
+        if (st || !from_coarse || ocp_ipopt_solved(res->status) || E->halted)
+            break;
+        /* The coarse optimum led the full mesh astray (a gait the coarse mesh does not
+         * resolve): the whole continuation again on the full mesh, from the natural guess. */
+        from_coarse = 0;
+        first = 0;
+        start_guess(L, opt, w->x);
+    }
+    res->solve_ms = ocp_clock_ms() - t0;
+    if (!st && ocp_store_results(E, opt, w->x, obj, res, g)) {
+        snprintf(err, errlen, "out of memory storing the solution");
+        st = -1;
+    }
+    return st;
+}
+
 /* The continuation on the NLP of `spec`; res has one entry per gait, res[0].warm the point.
  * Returns 0 when the solve ran, -1 on a setup failure. */
 static int solve_spec(const ocp_nlp_spec *spec, const ocp_options *opt, const ocp_warm *warm,
                       ocp_result *res, char *err, size_t errlen)
 {
     keep_heap();
-    for (int s = 0; s < spec->n_seg; s++) {
-        memset(&res[s], 0, sizeof res[s]);
-        res[s].T_opt = res[s].omega_opt = res[s].effort_rms = res[s].objective = NAN;
-        res[s].defect_exact = NAN;
-    }
+    results_reset(spec, res);
     if (opt->n_stages < 1 || opt->n_stages > OCP_MAX_STAGES || opt->intervals < 2) {
         snprintf(err, errlen, "invalid optimiser options (stages %d, intervals %d)", opt->n_stages,
                  opt->intervals);
@@ -365,83 +482,8 @@ static int solve_spec(const ocp_nlp_spec *spec, const ocp_options *opt, const oc
         snprintf(err, errlen, "out of memory for N = %d", opt->intervals);
         st = -1;
     }
-    ocp_warm *w = &res->warm;
-    int have_warm = warm && warm->n == L.n && warm->m == L.m;
-    if (!st) {
-        if (have_warm) {
-            memcpy(w->x, warm->x, (size_t)L.n * sizeof *w->x);
-            memcpy(w->z_L, warm->z_L, (size_t)L.n * sizeof *w->z_L);
-            memcpy(w->z_U, warm->z_U, (size_t)L.n * sizeof *w->z_U);
-            memcpy(w->lambda, warm->lambda, (size_t)L.m * sizeof *w->lambda);
-            /* The neighbour's parameters, inside this problem's bounds. */
-            for (int j = 0; j < L.n_par; j++) {
-                const ocp_param *p = &L.par[j];
-                double *v = &w->x[L.ip0 + j];
-                *v = fmin(fmax(*v, p->lo / p->scale), p->hi / p->scale);
-            }
-        } else {
-            start_guess(&L, opt, w->x);
-        }
-    }
-    double t0 = ocp_clock_ms();
-    E.opt = opt;
-    E.t0_ms = t0;
-    E.next_ms = t0 + opt->progress_ms;
-    /* A warm start from a solved neighbour skips the wide stages. */
-    int first = have_warm ? opt->n_stages - 1 : 0, from_coarse = 0;
-    if (!st && !have_warm && opt->coarse_intervals >= 2 && L.method->refine_multipliers &&
-        opt->n_stages >= 2 && 2 * opt->coarse_intervals <= L.N) {
-        int it = 0;
-        int rs = coarse_stage(spec, opt, &L, w, &it);
-        res->stage_iterations[0] = it;
-        res->iterations += it;
-        if (ocp_ipopt_solved(rs)) {
-            first = 1; /* the full mesh starts at the second stage, warm */
-            from_coarse = 1;
-        } else {
-            /* The coarse stage failed: the full mesh does it from the natural guess. */
-            start_guess(&L, opt, w->x);
-        }
-    }
-    double obj = NAN;
-    for (;;) {
-        for (int s = first; s < opt->n_stages && !st; s++) {
-            E.smooth = opt->schedule[s];
-            E.stage = s;
-            void *ip = ocp_ipopt_create(&L, opt->u_max);
-            if (!ip) {
-                snprintf(err, errlen, "Ipopt refused the problem (N = %d)", opt->intervals);
-                st = -1;
-                break;
-            }
-            ocp_ipopt_options(ip, opt, s - first + (have_warm || first > 0 ? 1 : 0), opt->max_iter);
-            /* A wide stage only prepares the next one: solving it tighter than its own
-             * smoothing error buys nothing (one iteration less at the default schedule). */
-            if (s < opt->n_stages - 1)
-                ocp_ipopt_set_tol(ip, fmax(opt->tol, opt->stage_tol));
-            obj = NAN;
-            int rs = ocp_ipopt_solve(ip, &E, w->x, g, &obj, w->lambda, w->z_L, w->z_U);
-            ocp_ipopt_free(ip);
-            res->stage_iterations[s] += E.last_iter;
-            res->iterations += E.last_iter;
-            res->n_stages_run = s + 1;
-            res->status = rs;
-            if (!ocp_ipopt_solved(rs))
-                break;
-        }
-        if (st || !from_coarse || ocp_ipopt_solved(res->status) || E.halted)
-            break;
-        /* The coarse optimum led the full mesh astray (a gait the coarse mesh does not
-         * resolve): the whole continuation again on the full mesh, from the natural guess. */
-        from_coarse = 0;
-        first = 0;
-        start_guess(&L, opt, w->x);
-    }
-    res->solve_ms = ocp_clock_ms() - t0;
-    if (!st && ocp_store_results(&E, opt, w->x, obj, res, g)) {
-        snprintf(err, errlen, "out of memory storing the solution");
-        st = -1;
-    }
+    if (!st)
+        st = continuation(spec, opt, warm, &L, &E, g, res, err, errlen);
     free(g);
     ocp_nlp_free(&L);
     if (st)
