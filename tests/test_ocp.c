@@ -129,12 +129,26 @@ static void test_hip_free_gait_is_legs_over_sqrt2(void **state)
            rh.effort_rms, rl.effort_rms / sqrt(2.0), de, rh.T_opt, rl.T_opt, dT);
     assert_true(de < 1e-8);
     assert_true(dT < 1e-8);
-    /* The joint torques it reports are B u = (u, -u). */
-    for (int p = 0; p < rh.n_points; p++)
-        assert_true(rh.u[p][1] == -rh.u[p][0]);
     ocp_result_free(&rl);
     ocp_result_free(&rh);
     dsg_config_free(&legs.cfg);
+    dsg_config_free(&hip.cfg);
+}
+
+/* The joint torques a hip motor's gait reports are B u = (u, -u) (SPEC 10.1). */
+static void test_hip_joint_torques_are_opposite(void **state)
+{
+    (void)state;
+    fixture hip;
+    assert_int_equal(load(&hip, "library: t\nactuation: { type: hip }\ngaits:\n"
+                                "  - { name: free, type: free, alpha: 0.4 }\n"),
+                     0);
+    ocp_result rh;
+    assert_int_equal(solve(&hip, 0, hip.cfg.ocp, &rh), 0);
+    assert_string_equal(rh.status_text, "ok");
+    for (int p = 0; p < rh.n_points; p++)
+        assert_true(rh.u[p][1] == -rh.u[p][0]);
+    ocp_result_free(&rh);
     dsg_config_free(&hip.cfg);
 }
 
@@ -279,66 +293,144 @@ static void test_derivative_checker_jogging(void **state)
     derivative_check(1, 0.05, 1.0);
 }
 
-/* Every built-in gait: cycle symmetric and closed, omega_opt near omega_ql, optimal in T. */
-static void test_builtin_gaits(void **state)
-{
-    (void)state;
+/* The built-in library solved once for a group of tests, one property each: every gait at
+ * the library's options, and the first two again on a mesh of 60 intervals (not a multiple
+ * of the 25 of the coarse stage). */
+enum { MAX_GAITS = 8, N_AT_60 = 2 };
+typedef struct {
     fixture fx;
-    assert_int_equal(load(&fx, (const char *)dsg_builtin_paper_yaml), 0);
-    for (int gi = 0; gi < fx.cfg.n_gaits; gi++) {
-        ocp_result res;
-        ocp_options o = fx.cfg.ocp;
-        assert_int_equal(solve(&fx, gi, o, &res), 0);
-        assert_string_equal(res.status_text, "ok");
-        double a = fx.cfg.gaits[gi].contact.alpha, wql = fx.rows[gi].omega_ql;
-        double dev = (res.omega_opt - wql) / wql;
-        printf("%-10s omega_ql %.6f omega_opt %.6f (%+.3f%%) effort %.4f defect %.2e\n",
-               fx.cfg.gaits[gi].name, wql, res.omega_opt, 100.0 * dev, res.effort_rms,
-               res.defect_exact);
-        assert_true(fabs(dev) < 0.005);
-        /* The cycle starts at (alpha, -alpha) at rest and q2(t) = q1(t + T/2). */
-        double x[4], u[2], y[4], v[2];
-        ocp_sample(&res, 0.0, x, u);
+    ocp_result res[MAX_GAITS], r60[N_AT_60];
+} builtin;
+
+static ocp_options at_60(const builtin *B)
+{
+    ocp_options o = B->fx.cfg.ocp;
+    o.intervals = 60;
+    return o;
+}
+
+static int builtin_setup(void **state)
+{
+    builtin *B = calloc(1, sizeof *B);
+    if (!B || load(&B->fx, (const char *)dsg_builtin_paper_yaml) || B->fx.cfg.n_gaits > MAX_GAITS)
+        return -1;
+    for (int gi = 0; gi < B->fx.cfg.n_gaits; gi++) {
+        const ocp_result *r = &B->res[gi];
+        if (solve(&B->fx, gi, B->fx.cfg.ocp, &B->res[gi]))
+            return -1;
+        double wql = B->fx.rows[gi].omega_ql;
+        printf("%-10s omega_ql %.6f omega_opt %.6f (%+.3f%%) effort %.4f defect %.2e %s\n",
+               B->fx.cfg.gaits[gi].name, wql, r->omega_opt, 100.0 * (r->omega_opt - wql) / wql,
+               r->effort_rms, r->defect_exact, r->status_text);
+    }
+    for (int gi = 0; gi < N_AT_60; gi++)
+        if (solve(&B->fx, gi, at_60(B), &B->r60[gi]))
+            return -1;
+    *state = B;
+    return 0;
+}
+
+static int builtin_teardown(void **state)
+{
+    builtin *B = *state;
+    for (int gi = 0; gi < B->fx.cfg.n_gaits; gi++)
+        ocp_result_free(&B->res[gi]);
+    for (int gi = 0; gi < N_AT_60; gi++)
+        ocp_result_free(&B->r60[gi]);
+    dsg_config_free(&B->fx.cfg);
+    free(B);
+    return 0;
+}
+
+static void test_builtin_gaits_solve_ok(void **state)
+{
+    const builtin *B = *state;
+    for (int gi = 0; gi < B->fx.cfg.n_gaits; gi++)
+        assert_string_equal(B->res[gi].status_text, "ok");
+    for (int gi = 0; gi < N_AT_60; gi++)
+        assert_string_equal(B->r60[gi].status_text, "ok");
+}
+
+static void test_builtin_omega_opt_within_half_pc_of_omega_ql(void **state)
+{
+    const builtin *B = *state;
+    for (int gi = 0; gi < B->fx.cfg.n_gaits; gi++) {
+        double wql = B->fx.rows[gi].omega_ql;
+        assert_true(fabs(B->res[gi].omega_opt - wql) < 0.005 * wql);
+    }
+}
+
+/* The cycle starts at (alpha, -alpha) at rest. */
+static void test_builtin_cycles_start_at_alpha_at_rest(void **state)
+{
+    const builtin *B = *state;
+    for (int gi = 0; gi < B->fx.cfg.n_gaits; gi++) {
+        double a = B->fx.cfg.gaits[gi].contact.alpha, x[4], u[2];
+        ocp_sample(&B->res[gi], 0.0, x, u);
         assert_true(fabs(x[0] - a) < 1e-12 && fabs(x[1] + a) < 1e-12);
         assert_true(fabs(x[2]) < 1e-12 && fabs(x[3]) < 1e-12);
-        double worst = 0.0;
+    }
+}
+
+/* The mirror symmetry of the cycle: q2(t) = q1(t + T/2), and so for the velocities. */
+static void test_builtin_cycles_mirror_symmetric(void **state)
+{
+    const builtin *B = *state;
+    for (int gi = 0; gi < B->fx.cfg.n_gaits; gi++) {
+        const ocp_result *res = &B->res[gi];
+        double x[4], u[2], y[4], v[2], worst = 0.0;
         for (int k = 0; k < 97; k++) {
-            double t = res.T_opt * k / 97.0 * 0.5;
-            ocp_sample(&res, t, x, u);
-            ocp_sample(&res, t + 0.5 * res.T_opt, y, v);
+            double t = res->T_opt * k / 97.0 * 0.5;
+            ocp_sample(res, t, x, u);
+            ocp_sample(res, t + 0.5 * res->T_opt, y, v);
             worst = fmax(worst, fabs(x[1] - y[0]) + fabs(x[0] - y[1]) + fabs(x[3] - y[2]));
         }
         assert_true(worst < 1e-12);
-        /* The first stage on the coarse mesh is only a path: the whole continuation on the
-         * full mesh reaches the same optimum of the same discretisation. */
-        same_as_full_mesh(&fx, gi, o, &res, 1e-8, "coarse first stage");
-        /* The coarse solution carried to a mesh that is not a multiple of it (25 to 60
-         * intervals: fine points inside coarse intervals) starts the fine stage close to
-         * its optimum, which is again the full-mesh one. */
-        if (gi < 2) {
-            ocp_result r60;
-            ocp_options o60 = o;
-            o60.intervals = 60;
-            assert_int_equal(solve(&fx, gi, o60, &r60), 0);
-            assert_string_equal(r60.status_text, "ok");
-            assert_int_equal(r60.n_stages_run, 2);
-            assert_true(r60.stage_iterations[1] <= 3);
-            same_as_full_mesh(&fx, gi, o60, &r60, 1e-8, "N = 60 over 25");
-            ocp_result_free(&r60);
-        }
-        /* Optimality in T: fixing the period 1% away costs effort. */
+    }
+}
+
+/* The first stage on the coarse mesh is only a path: the whole continuation on the full mesh
+ * reaches the same optimum of the same discretisation. */
+static void test_builtin_coarse_stage_reaches_full_mesh_optimum(void **state)
+{
+    const builtin *B = *state;
+    for (int gi = 0; gi < B->fx.cfg.n_gaits; gi++)
+        same_as_full_mesh(&B->fx, gi, B->fx.cfg.ocp, &B->res[gi], 1e-8, "coarse first stage");
+}
+
+/* The coarse solution carried to a mesh that is not a multiple of it (25 to 60 intervals:
+ * fine points inside coarse intervals) starts the fine stage close to its optimum... */
+static void test_coarse_carried_to_60_starts_near_the_optimum(void **state)
+{
+    const builtin *B = *state;
+    for (int gi = 0; gi < N_AT_60; gi++) {
+        assert_int_equal(B->r60[gi].n_stages_run, 2);
+        assert_true(B->r60[gi].stage_iterations[1] <= 3);
+    }
+}
+
+/* ... which is again the full-mesh one. */
+static void test_coarse_carried_to_60_reaches_full_mesh_optimum(void **state)
+{
+    const builtin *B = *state;
+    for (int gi = 0; gi < N_AT_60; gi++)
+        same_as_full_mesh(&B->fx, gi, at_60(B), &B->r60[gi], 1e-8, "N = 60 over 25");
+}
+
+/* Optimality in T: fixing the period 1% away costs effort. */
+static void test_builtin_optimal_in_period(void **state)
+{
+    const builtin *B = *state;
+    for (int gi = 0; gi < B->fx.cfg.n_gaits; gi++)
         for (int s = -1; s <= 1; s += 2) {
             ocp_result fixed;
-            ocp_options of = o;
-            of.fixed_period = res.T_opt * (1.0 + 0.01 * s);
-            assert_int_equal(solve(&fx, gi, of, &fixed), 0);
+            ocp_options of = B->fx.cfg.ocp;
+            of.fixed_period = B->res[gi].T_opt * (1.0 + 0.01 * s);
+            assert_int_equal(solve(&B->fx, gi, of, &fixed), 0);
             assert_string_equal(fixed.status_text, "ok");
-            assert_true(fixed.objective > res.objective);
+            assert_true(fixed.objective > B->res[gi].objective);
             ocp_result_free(&fixed);
         }
-        ocp_result_free(&res);
-    }
-    dsg_config_free(&fx.cfg);
 }
 
 /* A gait the coarse mesh does not resolve (wide, stiff jogging contact at alpha 0.8): the
@@ -362,7 +454,7 @@ static void test_coarse_fallback(void **state)
 }
 
 /* Failures are reported with their Ipopt status, never a crash. */
-static void test_failures_reported(void **state)
+static void test_failures_reported_with_their_ipopt_status(void **state)
 {
     (void)state;
     fixture fx;
@@ -371,8 +463,6 @@ static void test_failures_reported(void **state)
                   "  - { name: weak, type: walking, alpha: 0.4, F_w: 100, u_max: 0.5 }\n"
                   "  - { name: short, type: walking, alpha: 0.4, F_w: 100, max_iter: 1 }\n"),
         0);
-    char dir[] = "/tmp/gd-fail-XXXXXX";
-    assert_non_null(mkdtemp(dir));
     ocp_result res;
     int failed = dsg_optimise_gait(&fx.cfg, 0, NULL, &fx.rows[0], &res);
     printf("u_max 0.5: %s\n", fx.rows[0].status);
@@ -383,9 +473,6 @@ static void test_failures_reported(void **state)
     assert_int_equal(failed, 1);
     assert_string_equal(fx.rows[1].status, "ipopt:Maximum_Iterations_Exceeded");
     ocp_result_free(&res);
-    char cmd[600];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(system(cmd), 0);
     dsg_config_free(&fx.cfg);
 }
 
@@ -458,37 +545,48 @@ static void log_progress(void *ctx, int stage, int n_stages, int iteration, doub
     p->n_stages = n_stages;
 }
 
-static void test_progress_of_a_long_solve(void **state)
+/* The free gait solved with progress every `every_ms` into *log, every stage on the mesh
+ * that reports; the result in *res. Returns the number of stages it was given. */
+static int solve_with_progress(double every_ms, progress_log *log, ocp_result *res)
 {
-    (void)state;
     fixture fx;
     assert_int_equal(load(&fx, free_yaml), 0);
     ocp_options o = fx.cfg.ocp;
-    o.coarse_intervals = 0; /* every stage on the mesh that reports */
-    progress_log log = {.order_ok = 1};
+    o.coarse_intervals = 0;
     o.progress = log_progress;
-    o.progress_ctx = &log;
-    o.progress_ms = 1e-9;
+    o.progress_ctx = log;
+    o.progress_ms = every_ms;
+    assert_int_equal(solve(&fx, 0, o, res), 0);
+    dsg_config_free(&fx.cfg);
+    return o.n_stages;
+}
+
+static void test_progress_at_every_iteration_in_order(void **state)
+{
+    (void)state;
+    progress_log log = {.order_ok = 1};
     ocp_result res;
-    assert_int_equal(solve(&fx, 0, o, &res), 0);
+    int n_stages = solve_with_progress(1e-9, &log, &res);
     int iterations = res.iterations;
     printf("progress: %d calls over %d iterations in %d stages\n", log.calls, iterations,
            res.n_stages_run);
     assert_string_equal(res.status_text, "ok");
     assert_true(log.order_ok);
-    assert_int_equal(log.n_stages, o.n_stages);
+    assert_int_equal(log.n_stages, n_stages);
     assert_int_equal(log.last_stage, res.n_stages_run - 1);
     /* Ipopt calls back at iteration 0 of each stage too: one call per iteration and stage. */
     assert_int_equal(log.calls, iterations + res.n_stages_run);
     ocp_result_free(&res);
+}
 
+static void test_no_progress_within_its_period(void **state)
+{
+    (void)state;
     progress_log none = {.order_ok = 1};
-    o.progress_ctx = &none;
-    o.progress_ms = 1e9;
-    assert_int_equal(solve(&fx, 0, o, &res), 0);
+    ocp_result res;
+    solve_with_progress(1e9, &none, &res);
     assert_int_equal(none.calls, 0);
     ocp_result_free(&res);
-    dsg_config_free(&fx.cfg);
 }
 
 int main(void)
@@ -496,17 +594,30 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_free_gait_analytic),
         cmocka_unit_test(test_hip_free_gait_is_legs_over_sqrt2),
+        cmocka_unit_test(test_hip_joint_torques_are_opposite),
         cmocka_unit_test(test_free_gait_amplitude_independent),
         cmocka_unit_test(test_derivative_checker_hip),
         cmocka_unit_test(test_derivative_checker_electrical),
         cmocka_unit_test(test_mesh_convergence),
         cmocka_unit_test(test_derivative_checker_walking),
         cmocka_unit_test(test_derivative_checker_jogging),
-        cmocka_unit_test(test_builtin_gaits),
         cmocka_unit_test(test_coarse_fallback),
-        cmocka_unit_test(test_failures_reported),
+        cmocka_unit_test(test_failures_reported_with_their_ipopt_status),
         cmocka_unit_test(test_resolver_same_as_ocp_solve),
-        cmocka_unit_test(test_progress_of_a_long_solve),
+        cmocka_unit_test(test_progress_at_every_iteration_in_order),
+        cmocka_unit_test(test_no_progress_within_its_period),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    const struct CMUnitTest builtin_gaits[] = {
+        cmocka_unit_test(test_builtin_gaits_solve_ok),
+        cmocka_unit_test(test_builtin_omega_opt_within_half_pc_of_omega_ql),
+        cmocka_unit_test(test_builtin_cycles_start_at_alpha_at_rest),
+        cmocka_unit_test(test_builtin_cycles_mirror_symmetric),
+        cmocka_unit_test(test_builtin_coarse_stage_reaches_full_mesh_optimum),
+        cmocka_unit_test(test_coarse_carried_to_60_starts_near_the_optimum),
+        cmocka_unit_test(test_coarse_carried_to_60_reaches_full_mesh_optimum),
+        cmocka_unit_test(test_builtin_optimal_in_period),
+    };
+    int failed = cmocka_run_group_tests_name("built-in gaits", builtin_gaits, builtin_setup,
+                                             builtin_teardown);
+    return failed + cmocka_run_group_tests_name("others", tests, NULL, NULL);
 }
