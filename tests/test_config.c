@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -25,21 +26,38 @@ static int same_model(const dyn_model *a, const dyn_model *b)
     return a->mu == b->mu && a->leg_length == b->leg_length;
 }
 
-static void test_builtin_library(void **state)
+/* The built-in library, loaded once for a group of tests. */
+static int builtin_setup(void **state)
 {
-    (void)state;
-    dsg_config cfg;
+    dsg_config *cfg = calloc(1, sizeof *cfg);
     char err[512];
-    assert_int_equal(dsg_library_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
-                                           "built-in", &cfg, err, sizeof err),
-                     0);
-    assert_string_equal(cfg.library, "paper-fig1c");
-    assert_int_equal(cfg.n_gaits, 6);
+    if (!cfg || dsg_library_load_data(dsg_builtin_paper_yaml, dsg_builtin_paper_yaml_len,
+                                      "built-in", cfg, err, sizeof err)) {
+        free(cfg);
+        return -1;
+    }
+    *state = cfg;
+    return 0;
+}
+
+static int builtin_teardown(void **state)
+{
+    dsg_config_free(*state);
+    free(*state);
+    return 0;
+}
+
+/* Fig. 1c of the paper: walking at F_w 100, 125, 150 N, each with its jogging partner. */
+static void test_builtin_library_is_the_papers_six_gaits(void **state)
+{
+    const dsg_config *cfg = *state;
+    assert_string_equal(cfg->library, "paper-fig1c");
+    assert_int_equal(cfg->n_gaits, 6);
     const char *names[6] = {"walk_F100", "jog_F100",  "walk_F125",
                             "jog_F125",  "walk_F150", "jog_F150"};
     for (int i = 0; i < 6; i++) {
-        assert_string_equal(cfg.gaits[i].name, names[i]);
-        const dyn_contact *c = &cfg.gaits[i].contact;
+        assert_string_equal(cfg->gaits[i].name, names[i]);
+        const dyn_contact *c = &cfg->gaits[i].contact;
         assert_true(fabs(c->alpha - 0.4) < 1e-15);
         if (i % 2 == 0) {
             assert_int_equal(c->type, DYN_GAIT_WALKING);
@@ -47,22 +65,35 @@ static void test_builtin_library(void **state)
             assert_true(c->F_max == 100.0 + 25.0 * pair);
             assert_true(c->gamma == 20000.0);
         } else {
-            /* Equal-area partner of the walking gait before it. */
             assert_int_equal(c->type, DYN_GAIT_JOGGING);
             assert_true(isinf(c->F_max));
-            assert_string_equal(cfg.gaits[i].match, names[i - 1]);
-            double Iw = dyn_contact_area(&cfg.gaits[i - 1].contact);
-            assert_true(fabs(dyn_contact_area(c) - Iw) <= 1e-10 * Iw);
+            assert_string_equal(cfg->gaits[i].match, names[i - 1]);
         }
     }
-    /* Nominal model of SPEC 2. */
-    assert_true(fabs(cfg.model.J[0][0] - 10.0 / 3.0) < 1e-14);
-    assert_true(fabs(cfg.model.G[1][1] - 49.05) < 1e-12);
-    assert_true(cfg.model.K[0][1] == -100.0 && cfg.model.K[0][0] == 200.0);
-    dsg_config_free(&cfg);
 }
 
-static void test_sweep_expansion(void **state)
+/* Each jogging gait is the equal-area partner of the walking gait before it. */
+static void test_builtin_jogs_match_their_walks_area(void **state)
+{
+    const dsg_config *cfg = *state;
+    for (int i = 1; i < cfg->n_gaits; i += 2) {
+        double Iw = dyn_contact_area(&cfg->gaits[i - 1].contact);
+        assert_true(fabs(dyn_contact_area(&cfg->gaits[i].contact) - Iw) <= 1e-10 * Iw);
+    }
+}
+
+/* The nominal model of SPEC 2. */
+static void test_builtin_model_is_spec2_nominal(void **state)
+{
+    const dsg_config *cfg = *state;
+    assert_true(fabs(cfg->model.J[0][0] - 10.0 / 3.0) < 1e-14);
+    assert_true(fabs(cfg->model.G[1][1] - 49.05) < 1e-12);
+    assert_true(cfg->model.K[0][1] == -100.0 && cfg->model.K[0][0] == 200.0);
+}
+
+/* The jogging partner carries the walking gait's sweep and pairs value by value: its own
+ * copy of the sweep is accepted when identical. */
+static void test_partner_with_the_same_sweep_pairs_value_by_value(void **state)
 {
     (void)state;
     const char *y = "library: sw\n"
@@ -78,8 +109,6 @@ static void test_sweep_expansion(void **state)
                     "    delta: 0.3\n"
                     "    match_area: walk\n"
                     "    sweep: { F_w: [100, 125], alpha: [0.3, 0.4] }\n";
-    /* The jogging partner carries the walking gait's sweep and pairs value by value: its
-     * own copy of the sweep is accepted when identical. */
     dsg_config cfg;
     char err[512];
     assert_int_equal(dsg_library_load_data(y, strlen(y), "sw.yaml", &cfg, err, sizeof err), 0);
@@ -98,34 +127,57 @@ static void test_sweep_expansion(void **state)
     assert_string_equal(cfg.gaits[7].name, "jog_alpha0.4_F_w125");
     assert_string_equal(cfg.gaits[7].sweep_key, "F_w");
     dsg_config_free(&cfg);
-    /* Without its own sweep the partner inherits it. */
+}
+
+/* Without its own sweep the partner inherits it. */
+static void test_partner_without_a_sweep_inherits_it(void **state)
+{
+    (void)state;
     const char *inh =
         "library: sw\n"
         "gaits:\n"
         "  - { name: walk, type: walking, alpha: 0.4, F_w: 100,\n"
         "      sweep: { F_w: [80, 100, 120] } }\n"
         "  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, match_area: walk }\n";
+    dsg_config cfg;
+    char err[512];
     assert_int_equal(dsg_library_load_data(inh, strlen(inh), "inh.yaml", &cfg, err, sizeof err), 0);
     assert_int_equal(cfg.n_gaits, 6);
     assert_string_equal(cfg.gaits[4].name, "jog_F_w100");
     assert_string_equal(cfg.gaits[4].match, "walk_F_w100");
     assert_true(cfg.gaits[5].sweep_value == 120.0);
     dsg_config_free(&cfg);
-    /* A partner with a different sweep is an error naming its sweep. */
+}
+
+/* A partner with a different sweep is an error naming its sweep. */
+static void test_partner_with_another_sweep_refused(void **state)
+{
+    (void)state;
     const char *bad = "library: sw\n"
                       "gaits:\n"
                       "  - { name: walk, type: walking, alpha: 0.4, F_w: 100,\n"
                       "      sweep: { F_w: [80, 100, 120] } }\n"
                       "  - { name: jog, type: jogging, alpha: 0.4, delta: 0.3, match_area: walk,\n"
                       "      sweep: { alpha: [0.3, 0.4] } }\n";
+    dsg_config cfg;
+    char err[512];
     assert_int_equal(dsg_library_load_data(bad, strlen(bad), "bad.yaml", &cfg, err, sizeof err),
                      -1);
     printf("%s\n", err);
     assert_non_null(strstr(err, "bad.yaml:6: key 'gaits[1].sweep'"));
+}
+
+/* A sweep of two keys is their product, the later key of the table (F_w after alpha)
+ * varying fastest, named by both. */
+static void test_two_key_sweep_is_their_product(void **state)
+{
+    (void)state;
     const char *ok = "library: sw\n"
                      "gaits:\n"
                      "  - { name: walk, type: walking, alpha: 0.4, F_w: 100,\n"
                      "      sweep: { alpha: [0.3, 0.4], F_w: [100, 125, 150] } }\n";
+    dsg_config cfg;
+    char err[512];
     assert_int_equal(dsg_library_load_data(ok, strlen(ok), "ok.yaml", &cfg, err, sizeof err), 0);
     assert_int_equal(cfg.n_gaits, 6);
     assert_string_equal(cfg.gaits[0].name, "walk_alpha0.3_F_w100");
@@ -232,7 +284,12 @@ static void test_robot_sweep_invalid(void **state)
         if (!strstr(err, want))
             fail_msg("given %s: \"%s\" lacks \"%s\"", keys[k].key, err, want);
     }
-    /* A gait's own robot needs physical parameters to start from. */
+}
+
+/* A gait's own robot needs physical parameters to start from. */
+static void test_own_robot_needs_physical_parameters(void **state)
+{
+    (void)state;
     const char *m = "library: x\nmodel: { J: [1, 0, 0, 1], K: [100, 0, 0, 100], G: [0, 0, 0, 0] }\n"
                     "gaits:\n  - { name: w, type: free, alpha: 0.4, leg_mass: 3 }\n";
     dsg_config cfg;
@@ -537,11 +594,14 @@ static void test_scalar_alias_loads(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_builtin_library),
-        cmocka_unit_test(test_sweep_expansion),
+        cmocka_unit_test(test_partner_with_the_same_sweep_pairs_value_by_value),
+        cmocka_unit_test(test_partner_without_a_sweep_inherits_it),
+        cmocka_unit_test(test_partner_with_another_sweep_refused),
+        cmocka_unit_test(test_two_key_sweep_is_their_product),
         cmocka_unit_test(test_robot_sweep_models),
         cmocka_unit_test(test_robot_sweep_pairing),
         cmocka_unit_test(test_robot_sweep_invalid),
+        cmocka_unit_test(test_own_robot_needs_physical_parameters),
         cmocka_unit_test(test_invalid_configs),
         cmocka_unit_test(test_colliding_names_refused),
         cmocka_unit_test(test_messages_name_the_cause),
@@ -551,5 +611,12 @@ int main(void)
         cmocka_unit_test(test_actuation_keys_refused),
         cmocka_unit_test(test_actuation_per_gait),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    const struct CMUnitTest builtin[] = {
+        cmocka_unit_test(test_builtin_library_is_the_papers_six_gaits),
+        cmocka_unit_test(test_builtin_jogs_match_their_walks_area),
+        cmocka_unit_test(test_builtin_model_is_spec2_nominal),
+    };
+    int failed =
+        cmocka_run_group_tests_name("built-in library", builtin, builtin_setup, builtin_teardown);
+    return failed + cmocka_run_group_tests_name("others", tests, NULL, NULL);
 }
