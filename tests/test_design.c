@@ -291,42 +291,79 @@ static void test_free_gait_design_matches_harmonic_analysis(void **state)
     harmonic(12.0);
 }
 
-/* A sweep of the demanded period is a warm-start chain like any sweep, and the warm start
- * reaches the cold optimum in fewer iterations. */
-static void test_period_sweep_warm_starts(void **state)
+/* A sweep of the demanded period: a warm-start chain like any sweep. Its second gait is
+ * designed once warm (from the first one's design) and once cold, for a group of tests. */
+static const char period_sweep_yaml[] =
+    "library: t\n"
+    "gaits:\n"
+    "  - { name: w, type: walking, alpha: 0.4, F_w: 100,\n"
+    "      design: { period: 0.62, free: { hip_stiffness: [20, 300], F_w: [50, 200] } },\n"
+    "      sweep: { design_period: [0.62, 0.63, 0.64] } }\n";
+
+typedef struct {
+    dsg_config cfg;
+    ocp_result first, warm, cold;
+} period_sweep;
+
+static int period_sweep_setup(void **state)
 {
-    (void)state;
-    fixture fx;
-    load(&fx,
-         "library: t\n"
-         "gaits:\n"
-         "  - { name: w, type: walking, alpha: 0.4, F_w: 100,\n"
-         "      design: { period: 0.62, free: { hip_stiffness: [20, 300], F_w: [50, 200] } },\n"
-         "      sweep: { design_period: [0.62, 0.63, 0.64] } }\n");
-    assert_int_equal(fx.cfg.n_gaits, 3);
-    assert_true(fabs(fx.cfg.gaits[1].design.period - 0.63) < 1e-15);
+    period_sweep *S = calloc(1, sizeof *S);
+    char err[512];
+    if (!S || dsg_config_load_data(period_sweep_yaml, strlen(period_sweep_yaml), "test", &S->cfg,
+                                   err, sizeof err))
+        return -1;
+    dsg_row rows[2], cold_row;
+    dsg_designed v;
+    if (S->cfg.n_gaits < 2 || dsg_analyze_gait(&S->cfg, 0, &rows[0]) ||
+        dsg_analyze_gait(&S->cfg, 1, &rows[1]))
+        return -1;
+    cold_row = rows[1];
+    if (dsg_design_gait(&S->cfg, 0, NULL, &rows[0], &S->first, &v) ||
+        dsg_design_gait(&S->cfg, 1, &S->first.warm, &rows[1], &S->warm, &v) ||
+        dsg_design_gait(&S->cfg, 1, NULL, &cold_row, &S->cold, &v))
+        return -1;
+    *state = S;
+    return 0;
+}
+
+static int period_sweep_teardown(void **state)
+{
+    period_sweep *S = *state;
+    ocp_result_free(&S->first);
+    ocp_result_free(&S->warm);
+    ocp_result_free(&S->cold);
+    dsg_config_free(&S->cfg);
+    free(S);
+    return 0;
+}
+
+static void test_period_sweep_is_a_warm_chain(void **state)
+{
+    const period_sweep *S = *state;
+    assert_int_equal(S->cfg.n_gaits, 3);
+    assert_true(fabs(S->cfg.gaits[1].design.period - 0.63) < 1e-15);
     int from[3];
-    dsg_warm_chains(&fx.cfg, 5, 1, from);
+    dsg_warm_chains(&S->cfg, 5, 1, from);
     assert_int_equal(from[1], 0);
     assert_int_equal(from[2], 1);
-    ocp_result r0, warm, cold;
-    dsg_designed v;
-    dsg_row rows[3];
-    memcpy(rows, fx.rows, sizeof rows);
-    assert_int_equal(dsg_design_gait(&fx.cfg, 0, NULL, &rows[0], &r0, &v), 0);
-    assert_int_equal(dsg_design_gait(&fx.cfg, 1, &r0.warm, &rows[1], &warm, &v), 0);
-    dsg_row cold_row = fx.rows[1];
-    assert_int_equal(dsg_design_gait(&fx.cfg, 1, NULL, &cold_row, &cold, &v), 0);
-    printf("T = 0.63: warm %d iterations, cold %d; hip_stiffness %.10g / %.10g\n", warm.iterations,
-           cold.iterations, warm.free_value[0], cold.free_value[0]);
-    assert_true(warm.iterations < cold.iterations);
+}
+
+static void test_period_sweep_warm_start_reaches_the_cold_design(void **state)
+{
+    const period_sweep *S = *state;
+    const ocp_result *warm = &S->warm, *cold = &S->cold;
+    printf("T = 0.63: hip_stiffness %.10g / %.10g, F_w %.10g / %.10g (warm / cold)\n",
+           warm->free_value[0], cold->free_value[0], warm->free_value[1], cold->free_value[1]);
     for (int k = 0; k < 2; k++)
-        assert_true(fabs(warm.free_value[k] - cold.free_value[k]) <= 1e-5 * cold.free_value[k]);
-    assert_true(fabs(warm.effort_rms - cold.effort_rms) <= 1e-7 * cold.effort_rms);
-    ocp_result_free(&r0);
-    ocp_result_free(&warm);
-    ocp_result_free(&cold);
-    dsg_config_free(&fx.cfg);
+        assert_true(fabs(warm->free_value[k] - cold->free_value[k]) <= 1e-5 * cold->free_value[k]);
+    assert_true(fabs(warm->effort_rms - cold->effort_rms) <= 1e-7 * cold->effort_rms);
+}
+
+static void test_period_sweep_warm_start_takes_fewer_iterations(void **state)
+{
+    const period_sweep *S = *state;
+    printf("T = 0.63: warm %d iterations, cold %d\n", S->warm.iterations, S->cold.iterations);
+    assert_true(S->warm.iterations < S->cold.iterations);
 }
 
 int main(void)
@@ -338,10 +375,16 @@ int main(void)
         cmocka_unit_test(test_interior_design_is_stationary),
         cmocka_unit_test(test_design_beats_grid_and_lies_in_best_cell),
         cmocka_unit_test(test_free_gait_design_matches_harmonic_analysis),
-        cmocka_unit_test(test_period_sweep_warm_starts),
+    };
+    const struct CMUnitTest period_sweep_tests[] = {
+        cmocka_unit_test(test_period_sweep_is_a_warm_chain),
+        cmocka_unit_test(test_period_sweep_warm_start_reaches_the_cold_design),
+        cmocka_unit_test(test_period_sweep_warm_start_takes_fewer_iterations),
     };
     /* GD_TEST_FILTER=name runs one test (cmocka's filter, a glob). */
     if (getenv("GD_TEST_FILTER"))
         cmocka_set_test_filter(getenv("GD_TEST_FILTER"));
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    int failed = cmocka_run_group_tests_name("others", tests, NULL, NULL);
+    return failed + cmocka_run_group_tests_name("period sweep", period_sweep_tests,
+                                                period_sweep_setup, period_sweep_teardown);
 }

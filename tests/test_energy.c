@@ -241,52 +241,93 @@ static void test_work_pos_and_cot_match_exported_cycle(void **state)
 }
 
 /* u_max below the unconstrained peak (17.19 N m on walk_F100) but above the RMS it needs
- * (15.45 N m): the optimum rides the bound for part of the cycle and costs no less effort,
- * and the controller's torques, saturated in the simulation, never pass it. */
-static void test_u_max_bound_holds(void **state)
+ * (15.45 N m), solved once for a group of tests: gait 0 without the bound, gait 1 with it. */
+typedef struct {
+    dsg_config cfg;
+    dsg_row row[2];
+    ocp_result res[2];
+} bounded;
+
+static int bounded_setup(void **state)
 {
-    (void)state;
     static const char yaml[] = "library: t\ngaits:\n"
                                "  - { name: free, type: walking, alpha: 0.4, F_w: 100 }\n"
                                "  - { name: bound, type: walking, alpha: 0.4, F_w: 100, "
                                "u_max: 16.5 }\n";
-    dsg_config cfg;
+    bounded *B = calloc(1, sizeof *B);
     char err[512];
-    assert_int_equal(dsg_config_load_data(yaml, strlen(yaml), "t", &cfg, err, sizeof err), 0);
-    dsg_row row[2];
-    ocp_result res[2];
+    if (!B || dsg_config_load_data(yaml, strlen(yaml), "t", &B->cfg, err, sizeof err))
+        return -1;
     for (int gi = 0; gi < 2; gi++) {
-        assert_int_equal(dsg_analyze_gait(&cfg, gi, &row[gi]), 0);
-        assert_int_equal(dsg_optimise_gait(&cfg, gi, NULL, &row[gi], &res[gi]), 0);
-        dsg_energy_optimal(&cfg.gaits[gi], &res[gi], &row[gi]);
+        if (dsg_analyze_gait(&B->cfg, gi, &B->row[gi]) ||
+            dsg_optimise_gait(&B->cfg, gi, NULL, &B->row[gi], &B->res[gi]))
+            return -1;
+        dsg_energy_optimal(&B->cfg.gaits[gi], &B->res[gi], &B->row[gi]);
         printf("%-5s effort %.9f N m, u_peak %.9f N m, on the bound %.4f of the cycle\n",
-               cfg.gaits[gi].name, row[gi].effort_rms, row[gi].u_peak, row[gi].u_at_bound);
+               B->cfg.gaits[gi].name, B->row[gi].effort_rms, B->row[gi].u_peak,
+               B->row[gi].u_at_bound);
     }
-    double u_max = cfg.gaits[1].actuation.u_max;
-    assert_true(row[0].u_peak > u_max && row[0].u_at_bound == 0.0);
-    assert_true(row[1].u_at_bound > 0.0);
-    /* The bound holds at the collocation points; the quadratic control between them may
-     * bulge past it (by 0.13 % here, the u_peak the summary reports). */
-    for (int p = 0; p < res[1].n_points; p++)
+    *state = B;
+    return 0;
+}
+
+static int bounded_teardown(void **state)
+{
+    bounded *B = *state;
+    for (int gi = 0; gi < 2; gi++)
+        ocp_result_free(&B->res[gi]);
+    dsg_config_free(&B->cfg);
+    free(B);
+    return 0;
+}
+
+/* The free optimum passes u_max and never rides it; the bounded one rides it for part of
+ * the cycle. */
+static void test_u_max_binds_below_the_free_peak(void **state)
+{
+    const bounded *B = *state;
+    double u_max = B->cfg.gaits[1].actuation.u_max;
+    assert_true(B->row[0].u_peak > u_max && B->row[0].u_at_bound == 0.0);
+    assert_true(B->row[1].u_at_bound > 0.0);
+}
+
+/* The bound holds at the collocation points; the quadratic control between them may bulge
+ * past it (by 0.13 % here, the u_peak the summary reports). */
+static void test_u_max_holds_at_the_collocation_points(void **state)
+{
+    const bounded *B = *state;
+    double u_max = B->cfg.gaits[1].actuation.u_max;
+    for (int p = 0; p < B->res[1].n_points; p++)
         for (int i = 0; i < 2; i++)
-            assert_true(fabs(res[1].u[p][i]) <= u_max * (1.0 + 1e-8));
-    assert_true(row[1].effort_rms >= row[0].effort_rms * (1.0 - 1e-12));
+            assert_true(fabs(B->res[1].u[p][i]) <= u_max * (1.0 + 1e-8));
+}
+
+static void test_u_max_costs_no_less_effort(void **state)
+{
+    const bounded *B = *state;
+    assert_true(B->row[1].effort_rms >= B->row[0].effort_rms * (1.0 - 1e-12));
+}
+
+/* The controller's torques, saturated in the simulation, never pass the bound. */
+static void test_u_max_holds_for_the_tracking_controller(void **state)
+{
+    const bounded *B = *state;
+    dsg_config cfg = B->cfg;
+    dsg_row row = B->row[1];
+    double u_max = cfg.gaits[1].actuation.u_max;
     dyn_track_run start;
     dsg_margins margins;
     cfg.margins = 0; /* the start scenario's torques are what this looks at */
-    dsg_track_gait(&cfg, 1, &res[1], &row[1], &start, &margins);
+    dsg_track_gait(&cfg, 1, &B->res[1], &row, &start, &margins);
     assert_true(start.n_samples > 1000);
     double peak = 0.0;
     for (int k = 0; k < start.n_samples; k++)
         for (int i = 0; i < 2; i++)
             peak = fmax(peak, fabs(start.samples[(size_t)k * DYN_TRACK_COLS + 5 + i]));
-    printf("tracking (%s): largest torque %.12f N m of %d samples, u_max %g\n", row[1].track_status,
+    printf("tracking (%s): largest torque %.12f N m of %d samples, u_max %g\n", row.track_status,
            peak, start.n_samples, u_max);
     assert_true(peak <= u_max);
     dyn_track_run_free(&start);
-    for (int gi = 0; gi < 2; gi++)
-        ocp_result_free(&res[gi]);
-    dsg_config_free(&cfg);
 }
 
 /* SPEC 10.2 electrical objective at the effort optimum's period, for a motor whose copper
@@ -343,8 +384,14 @@ int main(void)
         cmocka_unit_test(test_work_pos_closed_form),
         cmocka_unit_test(test_negative_work_closed_form),
         cmocka_unit_test(test_work_pos_and_cot_match_exported_cycle),
-        cmocka_unit_test(test_u_max_bound_holds),
         cmocka_unit_test(test_electrical_optimum),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    const struct CMUnitTest bound[] = {
+        cmocka_unit_test(test_u_max_binds_below_the_free_peak),
+        cmocka_unit_test(test_u_max_holds_at_the_collocation_points),
+        cmocka_unit_test(test_u_max_costs_no_less_effort),
+        cmocka_unit_test(test_u_max_holds_for_the_tracking_controller),
+    };
+    int failed = cmocka_run_group_tests_name("u_max", bound, bounded_setup, bounded_teardown);
+    return failed + cmocka_run_group_tests_name("others", tests, NULL, NULL);
 }
