@@ -4,11 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-void dsygv_(const int *itype, const char *jobz, const char *uplo, const int *n, double *a,
-            const int *lda, double *b, const int *ldb, double *w, double *work, const int *lwork,
-            int *info);
-void dstev_(const char *jobz, const int *n, double *d, double *e, double *z, const int *ldz,
-            double *work, int *info);
+#include "dyn_lapack.h"
 
 int dyn_modes_solve(const dyn_model *m, double N, dyn_modes *out, char *err, size_t errlen)
 {

@@ -5,10 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dyn_lapack.h"
 #include "dyn_sim_modes.h"
-
-void dgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv, double *b,
-            const int *ldb, int *info);
 
 /* Solves A z = b (n x n, row-major A) in place of b. Returns 0, or -1 when singular. */
 static int solve(int n, const double *A, double *b)

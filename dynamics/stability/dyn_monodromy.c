@@ -12,12 +12,9 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "dyn_lapack.h"
 #include "dyn_sim_modes.h"
 #include "dyn_sim_sundials.h"
-
-void dgeev_(const char *jobvl, const char *jobvr, const int *n, double *a, const int *lda,
-            double *wr, double *wi, double *vl, const int *ldvl, double *vr, const int *ldvr,
-            double *work, const int *lwork, int *info);
 
 void dyn_saltation(int n, const double *f_minus, const double *f_plus, const double *grad_g,
                    double *S)
