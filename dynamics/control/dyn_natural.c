@@ -46,6 +46,21 @@ void dyn_natural_turn(void *ctx, double t, const double x[4], const double *xc, 
     dyn_sim_append(&fb->turn_eta, &fb->n_turn_eta, &fb->cap_turn_eta, fabs(eta));
 }
 
+void dyn_natural_loop(const dyn_model *m, const dyn_contact *c, const double mode[2],
+                      const dyn_actuation *act, dyn_natural_fb *fb, dyn_sim_setup *s)
+{
+    *fb = (dyn_natural_fb){
+        .model = m, .z = {1.0, mode[1] / mode[0]}, .alpha = c->alpha, .gain_p = 2.0, .gain_i = 0.3};
+    *s = (dyn_sim_setup){.model = m,
+                         .contact = c,
+                         .feedback = dyn_natural_feedback,
+                         .feedback_ctx = fb,
+                         .actuation = act,
+                         .ctrl_root = dyn_natural_root,
+                         .on_ctrl_root = dyn_natural_turn,
+                         .max_events = 200000};
+}
+
 /* Largest fraction of [a, b] one leg spends stuck, from a log's stuck intervals. */
 static double stuck_fraction(const dyn_sim_log *log, double a, double b)
 {
@@ -104,23 +119,13 @@ dyn_sim_status dyn_measure_omega_nl(const dyn_nl_setup *p, dyn_nl_result *r)
     int cycles = p->cycles;
     memset(r, 0, sizeof *r);
     r->omega_nl = r->amp_nl = r->spread = r->stick_fraction = NAN;
-    dyn_natural_fb fb = {.model = p->model,
-                         .z = {1.0, p->mode[1] / p->mode[0]},
-                         .alpha = c->alpha,
-                         .gain_p = 2.0,
-                         .gain_i = 0.3};
-    dyn_sim_setup s = {.model = p->model,
-                       .contact = c,
-                       .feedback = dyn_natural_feedback,
-                       .feedback_ctx = &fb,
-                       .actuation = p->actuation,
-                       .ctrl_root = dyn_natural_root,
-                       .on_ctrl_root = dyn_natural_turn,
-                       .integrator = p->integrator,
-                       .rtol = p->rtol > 0.0 ? p->rtol : DYN_NL_RTOL,
-                       .atol = 1e-2 * (p->rtol > 0.0 ? p->rtol : DYN_NL_RTOL),
-                       .max_events = 200000,
-                       .stop = p->stop};
+    dyn_natural_fb fb;
+    dyn_sim_setup s;
+    dyn_natural_loop(p->model, c, p->mode, p->actuation, &fb, &s);
+    s.integrator = p->integrator;
+    s.rtol = p->rtol > 0.0 ? p->rtol : DYN_NL_RTOL;
+    s.atol = 1e-2 * s.rtol;
+    s.stop = p->stop;
     /* At rest at a turning point of the gait mode at full amplitude: the quasi-linear
      * oscillation (and the optimal gait) start there, and the orbit passes close by, so
      * only the amplitude regulation and the other mode's residue have to settle. */

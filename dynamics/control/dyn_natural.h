@@ -31,6 +31,14 @@ void dyn_natural_feedback(void *ctx, double t, const double x[4], const double *
 double dyn_natural_root(void *ctx, const double x[4], const double *xc);
 void dyn_natural_turn(void *ctx, double t, const double x[4], const double *xc, int dir);
 
+/* The natural-oscillation loop of one gait, the one set-up of the omega_nl measurement and
+ * of its steady orbit (dyn_natural_steady): fb the controller along the gait mode `mode`
+ * (scaled to z1 = 1) regulating to the contact's alpha, kappa 0, and s its simulation on
+ * model m and contact c, the feedback through act (NULL: B = I) with its turning-point
+ * event; integrator, tolerances and the rest of s are the caller's. */
+void dyn_natural_loop(const dyn_model *m, const dyn_contact *c, const double mode[2],
+                      const dyn_actuation *act, dyn_natural_fb *fb, dyn_sim_setup *s);
+
 /* Default relative tolerance of the omega_nl simulation: omega_nl moves by under 1e-9
  * relative from 1e-10 (README), a thousand times less than the periodicity test allows. */
 #define DYN_NL_RTOL 1e-8

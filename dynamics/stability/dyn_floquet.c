@@ -337,22 +337,11 @@ dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, cons
                                   double omega0, const dyn_actuation *act, dyn_natural_fb *fb,
                                   double x_end[4])
 {
-    *fb = (dyn_natural_fb){.model = m,
-                           .z = {1.0, mode[1] / mode[0]},
-                           .alpha = c->alpha,
-                           .gain_p = 2.0,
-                           .gain_i = 0.3,
-                           .kappa = 1.0};
-    dyn_sim_setup s = {.model = m,
-                       .contact = c,
-                       .feedback = dyn_natural_feedback,
-                       .feedback_ctx = fb,
-                       .actuation = act,
-                       .ctrl_root = dyn_natural_root,
-                       .on_ctrl_root = dyn_natural_turn,
-                       .rtol = 1e-10,
-                       .atol = 1e-12,
-                       .max_events = 200000};
+    dyn_sim_setup s;
+    dyn_natural_loop(m, c, mode, act, fb, &s);
+    fb->kappa = 1.0;
+    s.rtol = 1e-10;
+    s.atol = 1e-12;
     /* From the start of the omega_nl measurement (dyn_natural.c), on in chunks until the
      * gain has settled: the in-phase mode, damped only by mu, takes minutes to go. */
     double x0[4] = {0.5 * c->alpha * fb->z[0], 0.5 * c->alpha * fb->z[1], 0.0, 0.0};
