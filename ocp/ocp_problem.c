@@ -236,9 +236,9 @@ void ocp_problem_boundary(const ocp_problem *prob, double x0[4], double xN[4])
 {
     /* SPEC 4: q(0) = (alpha, -alpha), q'(0) = 0, x(T/2) = S x(0). */
     double a = prob->contact->alpha;
-    const double b0[4] = {a, -a, 0.0, 0.0}, bN[4] = {-a, a, 0.0, 0.0};
+    const double b0[4] = {a, -a, 0.0, 0.0};
     memcpy(x0, b0, sizeof b0);
-    memcpy(xN, bN, sizeof bN);
+    dyn_mirror(x0, xN);
 }
 
 /* The quasi-linear natural oscillation q = alpha z cos(w t), torque by inverse dynamics on

@@ -583,12 +583,8 @@ void ocp_sample(const ocp_result *res, double t, double x[4], double u[2])
         ->interpolate(&res->x[0][0], 4, &res->f[0][0], &res->u[0][0], 2, k, h, s, xs, us);
     if (mirror) {
         /* The second step is the first with the legs swapped (S). */
-        x[0] = xs[1];
-        x[1] = xs[0];
-        x[2] = xs[3];
-        x[3] = xs[2];
-        u[0] = us[1];
-        u[1] = us[0];
+        dyn_mirror(xs, x);
+        dyn_mirror_pair(us, u);
     } else {
         memcpy(x, xs, sizeof xs);
         memcpy(u, us, sizeof us);

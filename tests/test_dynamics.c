@@ -155,6 +155,53 @@ static void test_equal_area(void **state)
     }
 }
 
+/* S applied twice is the identity, on the state and on a pair. */
+static void test_mirror_twice_is_identity(void **state)
+{
+    (void)state;
+    const double x[4] = {0.31, -0.17, 2.5, -1.25}, u[2] = {7.0, -3.5};
+    double y[4], z[4], v[2], w[2];
+    dyn_mirror(x, y);
+    dyn_mirror(y, z);
+    dyn_mirror_pair(u, v);
+    dyn_mirror_pair(v, w);
+    for (int i = 0; i < 4; i++)
+        assert_true(z[i] == x[i]);
+    assert_true(w[0] == u[0] && w[1] == u[1]);
+    assert_true(y[0] == x[1] && y[2] == x[3]); /* and it is not the identity */
+}
+
+/* The model with equal legs commutes with S: f(S x) = S f(x), the contact torque and the
+ * actuation mirrored with the state (the gait's second step is the mirror of its first). */
+static void test_field_commutes_with_mirror(void **state)
+{
+    (void)state;
+    dyn_model m = nominal();
+    char err[128];
+    dyn_contact c;
+    assert_int_equal(dyn_contact_walking(0.4, 100.0, 20000.0, 1.0, &c, err, sizeof err), 0);
+    const double xs[3][4] = {
+        {0.3, -0.2, -1.1, 0.7}, {-0.05, 0.39, 0.4, -2.0}, {0.1, 0.1, -0.3, -0.3}};
+    const double u[2] = {12.0, -4.0};
+    double worst = 0.0;
+    for (int k = 0; k < 3; k++) {
+        double sx[4], su[2], tau[2], stau[2], f[4], sf[4], fs[4];
+        dyn_mirror(xs[k], sx);
+        dyn_mirror_pair(u, su);
+        for (int i = 0; i < 2; i++) {
+            tau[i] = dyn_contact_torque(&c, xs[k][i], xs[k][2 + i]);
+            stau[i] = dyn_contact_torque(&c, sx[i], sx[2 + i]);
+        }
+        dyn_model_field(&m, xs[k], tau, u, f);
+        dyn_mirror(f, sf);
+        dyn_model_field(&m, sx, stau, su, fs);
+        for (int i = 0; i < 4; i++)
+            worst = fmax(worst, fabs(fs[i] - sf[i]) / (1.0 + fabs(sf[i])));
+    }
+    printf("f(S x) against S f(x): largest relative difference %.2e\n", worst);
+    assert_true(worst < 1e-14);
+}
+
 /* Smoothed torque converges to (2) away from the kinks as the widths shrink. */
 static void test_smooth_converges(void **state)
 {
@@ -401,6 +448,8 @@ int main(void)
         cmocka_unit_test(test_ndf_free_is_zero),
         cmocka_unit_test(test_ndf_against_brute_force),
         cmocka_unit_test(test_equal_area),
+        cmocka_unit_test(test_mirror_twice_is_identity),
+        cmocka_unit_test(test_field_commutes_with_mirror),
         cmocka_unit_test(test_smooth_converges),
         cmocka_unit_test(test_smooth_derivatives),
         cmocka_unit_test(test_smooth_parameter_derivatives),

@@ -187,3 +187,16 @@ void dyn_gait_coordinate(const dyn_model *m, const double z[2], const double x[4
     *eta = (Jz[0] * x[0] + Jz[1] * x[1]) / zJz;
     *deta = (Jz[0] * x[2] + Jz[1] * x[3]) / zJz;
 }
+
+void dyn_mirror_pair(const double u[2], double v[2])
+{
+    double u0 = u[0];
+    v[0] = u[1];
+    v[1] = u0;
+}
+
+void dyn_mirror(const double x[4], double y[4])
+{
+    dyn_mirror_pair(x, y);
+    dyn_mirror_pair(x + 2, y + 2);
+}

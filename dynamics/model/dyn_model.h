@@ -50,6 +50,14 @@ void dyn_model_field(const dyn_model *m, const double x[4], const double tau[2],
 void dyn_model_field_jac(const dyn_model *m, const double tau_q[2], const double tau_v[2],
                          double f_x[4][4], double f_u[4][2]);
 
+/* The leg swap S of SPEC 4, y = S x = (q2, q1, q2', q1'): the gait's second step is S of its
+ * first, and the model with equal legs commutes with it. x and y may be the same array. */
+void dyn_mirror(const double x[4], double y[4]);
+
+/* S on a pair of per-leg values (joint torques, contact torques): v = (u2, u1). u and v may
+ * be the same array. */
+void dyn_mirror_pair(const double u[2], double v[2]);
+
 /* The model with its stiffnesses changed by d_ks (each leg to the trunk) and d_kc (between
  * the legs), N m/rad: K + d_ks I + d_kc D with D = [[1, -1], [-1, 1]] (SPEC 2). */
 void dyn_model_stiffen(const dyn_model *m, double d_ks, double d_kc, dyn_model *out);
