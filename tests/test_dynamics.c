@@ -155,6 +155,81 @@ static void test_equal_area(void **state)
     }
 }
 
+/* The exact force (2) written out here, min(gamma max(eps l - h(q), 0), F) with
+ * h = l (1 - cos q), against the model's. */
+static void test_force_is_law_2(void **state)
+{
+    (void)state;
+    char err[128];
+    dyn_contact cs[2];
+    assert_int_equal(dyn_contact_walking(0.4, 100.0, 20000.0, 1.0, &cs[0], err, sizeof err), 0);
+    assert_int_equal(dyn_contact_jogging(0.4, 0.3, 70000.0, 1.0, &cs[1], err, sizeof err), 0);
+    double worst = 0.0;
+    for (int ci = 0; ci < 2; ci++) {
+        const dyn_contact *c = &cs[ci];
+        double l = c->leg_length;
+        for (int k = -400; k <= 400; k++) {
+            double q = 0.4 * k / 400.0;
+            double want = fmin(c->gamma * fmax(c->eps * l - l * (1.0 - cos(q)), 0.0), c->F_max);
+            worst = fmax(worst, fabs(dyn_contact_force(c, q) - want) / dyn_contact_peak_force(c));
+        }
+    }
+    printf("phi(q) against (2) written out: largest error %.2e of the peak force\n", worst);
+    assert_true(worst < 1e-9);
+}
+
+/* On every branch of (2), held past its ends as the simulator holds it, the slopes of phi
+ * and of the torque l sin(q) phi against central differences of the values. */
+static void test_force_slope_matches_differences(void **state)
+{
+    (void)state;
+    char err[128];
+    dyn_contact cs[2];
+    assert_int_equal(dyn_contact_walking(0.4, 100.0, 20000.0, 1.0, &cs[0], err, sizeof err), 0);
+    assert_int_equal(dyn_contact_jogging(0.4, 0.3, 70000.0, 1.0, &cs[1], err, sizeof err), 0);
+    const dyn_region rs[3] = {DYN_REGION_FLIGHT, DYN_REGION_SPRING, DYN_REGION_SATURATED};
+    double worst = 0.0, h = 1e-6;
+    for (int ci = 0; ci < 2; ci++) {
+        for (int r = 0; r < 3; r++) {
+            for (int k = -20; k <= 20; k++) {
+                double q = 0.45 * k / 20.0, dphi, dtau;
+                dyn_contact_force_on(&cs[ci], rs[r], q, &dphi);
+                dyn_contact_torque_on(&cs[ci], rs[r], q, &dtau);
+                double fd_phi = (dyn_contact_force_on(&cs[ci], rs[r], q + h, NULL) -
+                                 dyn_contact_force_on(&cs[ci], rs[r], q - h, NULL)) /
+                                (2.0 * h);
+                double fd_tau = (dyn_contact_torque_on(&cs[ci], rs[r], q + h, NULL) -
+                                 dyn_contact_torque_on(&cs[ci], rs[r], q - h, NULL)) /
+                                (2.0 * h);
+                double scale = dyn_contact_peak_force(&cs[ci]);
+                worst = fmax(worst, fmax(fabs(dphi - fd_phi), fabs(dtau - fd_tau)) / scale);
+            }
+        }
+    }
+    printf("slopes of phi and tau on each branch against central differences: %.2e of the "
+           "peak force\n",
+           worst);
+    assert_true(worst < 1e-6);
+}
+
+/* The smoothed switch's two derivatives against central differences of its values, across
+ * the width. */
+static void test_switch_smooth_derivatives(void **state)
+{
+    (void)state;
+    double sigma = 0.05, h = 1e-6, worst = 0.0;
+    for (int k = -30; k <= 30; k++) {
+        double v = 0.01 * k, c, dc, ddc, cp, cm, dp, dm, x;
+        dyn_contact_switch_smooth(v, sigma, &c, &dc, &ddc);
+        dyn_contact_switch_smooth(v + h, sigma, &cp, &dp, &x);
+        dyn_contact_switch_smooth(v - h, sigma, &cm, &dm, &x);
+        worst = fmax(worst, fabs(dc - (cp - cm) / (2.0 * h)) * sigma);
+        worst = fmax(worst, fabs(ddc - (dp - dm) / (2.0 * h)) * sigma * sigma);
+    }
+    printf("smoothed switch derivatives against central differences: %.2e\n", worst);
+    assert_true(worst < 1e-7);
+}
+
 /* S applied twice is the identity, on the state and on a pair. */
 static void test_mirror_twice_is_identity(void **state)
 {
@@ -448,6 +523,9 @@ int main(void)
         cmocka_unit_test(test_ndf_free_is_zero),
         cmocka_unit_test(test_ndf_against_brute_force),
         cmocka_unit_test(test_equal_area),
+        cmocka_unit_test(test_force_is_law_2),
+        cmocka_unit_test(test_force_slope_matches_differences),
+        cmocka_unit_test(test_switch_smooth_derivatives),
         cmocka_unit_test(test_mirror_twice_is_identity),
         cmocka_unit_test(test_field_commutes_with_mirror),
         cmocka_unit_test(test_smooth_converges),

@@ -161,22 +161,68 @@ double dyn_contact_peak_force(const dyn_contact *c)
     return 0.0;
 }
 
+dyn_region dyn_contact_region(const dyn_contact *c, double q)
+{
+    double a = fabs(q);
+    if (c->type == DYN_GAIT_FREE || a >= c->x_contact)
+        return DYN_REGION_FLIGHT;
+    if (c->x_sat > 0.0 && a < c->x_sat)
+        return DYN_REGION_SATURATED;
+    return DYN_REGION_SPRING;
+}
+
+double dyn_contact_force_on(const dyn_contact *c, dyn_region r, double q, double *dphi)
+{
+    if (dphi)
+        *dphi = 0.0;
+    if (c->type == DYN_GAIT_FREE || r == DYN_REGION_FLIGHT)
+        return 0.0;
+    if (r == DYN_REGION_SATURATED)
+        return c->F_max;
+    /* (2): phi = gamma (eps l - h(q)), h = l (1 - cos q). */
+    double l = c->leg_length;
+    if (dphi)
+        *dphi = -c->gamma * l * sin(q);
+    return c->gamma * l * (c->eps - one_minus_cos(q));
+}
+
 double dyn_contact_force(const dyn_contact *c, double q)
 {
-    if (c->type == DYN_GAIT_FREE || fabs(q) >= c->x_contact)
+    return dyn_contact_force_on(c, dyn_contact_region(c, q), q, NULL);
+}
+
+double dyn_contact_torque_on(const dyn_contact *c, dyn_region r, double q, double *dtau)
+{
+    double l = c->leg_length, dphi, phi = dyn_contact_force_on(c, r, q, &dphi);
+    if (dtau)
+        *dtau = 0.0;
+    if (c->type == DYN_GAIT_FREE || r == DYN_REGION_FLIGHT)
         return 0.0;
-    if (isinf(c->gamma))
-        return c->F_max;
-    /* (2): phi = min(gamma (eps l - h(q)), F), h = l (1 - cos q). */
-    double f = c->gamma * c->leg_length * (c->eps - one_minus_cos(q));
-    return f < c->F_max ? f : c->F_max;
+    double sq = sin(q), cq = cos(q);
+    /* d/dq (l sin q phi) = l (cos q phi + sin q phi'), phi' = 0 on the saturation. */
+    if (dtau)
+        *dtau = r == DYN_REGION_SATURATED ? l * cq * phi : l * (cq * phi + sq * dphi);
+    return l * sq * phi;
+}
+
+int dyn_contact_switch(double v)
+{
+    return v < 0.0;
+}
+
+void dyn_contact_switch_smooth(double v, double sigma_v, double *c, double *dc, double *ddc)
+{
+    double th = tanh(v / sigma_v), sech2 = 1.0 - th * th;
+    *c = 0.5 * (1.0 - th);
+    *dc = -0.5 * sech2 / sigma_v;
+    *ddc = th * sech2 / (sigma_v * sigma_v);
 }
 
 double dyn_contact_torque(const dyn_contact *c, double q, double v)
 {
-    if (!(v < 0.0))
+    if (!dyn_contact_switch(v))
         return 0.0;
-    return c->leg_length * sin(q) * dyn_contact_force(c, q);
+    return dyn_contact_torque_on(c, dyn_contact_region(c, q), q, NULL);
 }
 
 void dyn_softplus(double a, double w, double *f, double *df, double *ddf)
@@ -201,8 +247,7 @@ void dyn_contact_smooth(const dyn_contact *c, const dyn_smoothing *s, double q, 
         return;
     double l = c->leg_length, g = c->gamma;
     /* Spring force before the max and min: a = gamma (eps l - h(q)). */
-    double a = g * l * (c->eps - one_minus_cos(q));
-    double da = -g * l * sin(q), dda = -g * l * cos(q);
+    double da, a = dyn_contact_force_on(c, DYN_REGION_SPRING, q, &da), dda = -g * l * cos(q);
     double p, sp1, sp2;
     softplus(a, s->sigma_f, &p, &sp1, &sp2);
     double dp = sp1 * da, ddp = sp2 * da * da + sp1 * dda;
@@ -219,12 +264,8 @@ void dyn_contact_smooth(const dyn_contact *c, const dyn_smoothing *s, double q, 
     double G = l * sq * phi;
     double dG = l * (cq * phi + sq * dphi);
     double ddG = l * (-sq * phi + 2.0 * cq * dphi + sq * ddphi);
-    /* c(v) = (1 - tanh(v / sigma_v)) / 2. */
-    double th = tanh(v / s->sigma_v);
-    double sech2 = 1.0 - th * th;
-    double cv = 0.5 * (1.0 - th);
-    double dcv = -0.5 * sech2 / s->sigma_v;
-    double ddcv = th * sech2 / (s->sigma_v * s->sigma_v);
+    double cv, dcv, ddcv;
+    dyn_contact_switch_smooth(v, s->sigma_v, &cv, &dcv, &ddcv);
     d->tau = G * cv;
     d->tau_q = dG * cv;
     d->tau_v = G * dcv;
@@ -271,8 +312,8 @@ void dyn_contact_smooth_param(const dyn_contact *c, const dyn_smoothing *s, doub
     /* a = gamma l (eps(delta) - h(q)/l), eps = 1 - cos(delta alpha). */
     double e1 = al * sin(c->delta * al), e2 = al * al * cos(c->delta * al);
     double hq = one_minus_cos(q), sq = sin(q), cq = cos(q);
-    double a = g * l * (c->eps - hq), ag[DYN_TP_N] = {0}, aH[DYN_TP_N][DYN_TP_N] = {{0}};
-    ag[Q] = -g * l * sq;
+    double ag[DYN_TP_N] = {0}, aH[DYN_TP_N][DYN_TP_N] = {{0}};
+    double a = dyn_contact_force_on(c, DYN_REGION_SPRING, q, &ag[Q]);
     ag[GA] = l * (c->eps - hq);
     ag[DE] = g * l * e1;
     aH[Q][Q] = -g * l * cq;
@@ -297,7 +338,7 @@ void dyn_contact_smooth_param(const dyn_contact *c, const dyn_smoothing *s, doub
                 fH[i][k] = pH[i][k] - rH[i][k];
         }
     }
-    /* G = l sin(q) phi, tau = G c(v), c(v) = (1 - tanh(v / sigma_v)) / 2. */
+    /* G = l sin(q) phi, tau = G c(v) with the smoothed switch c. */
     double G = l * sq * phi, Gg[DYN_TP_N], GH[DYN_TP_N][DYN_TP_N];
     for (int i = 0; i < DYN_TP_N; i++) {
         Gg[i] = l * (sq * fg[i] + (i == Q ? cq * phi : 0.0));
@@ -305,9 +346,8 @@ void dyn_contact_smooth_param(const dyn_contact *c, const dyn_smoothing *s, doub
             GH[i][k] = l * (sq * fH[i][k] + (i == Q ? cq * fg[k] : 0.0) +
                             (k == Q ? cq * fg[i] : 0.0) - (i == Q && k == Q ? sq * phi : 0.0));
     }
-    double th = tanh(v / s->sigma_v), sech2 = 1.0 - th * th;
-    double cv = 0.5 * (1.0 - th), dcv = -0.5 * sech2 / s->sigma_v;
-    double ddcv = th * sech2 / (s->sigma_v * s->sigma_v);
+    double cv, dcv, ddcv;
+    dyn_contact_switch_smooth(v, s->sigma_v, &cv, &dcv, &ddcv);
     d->tau = G * cv;
     for (int i = 0; i < DYN_TP_N; i++) {
         d->g[i] = i == V ? G * dcv : Gg[i] * cv;

@@ -56,8 +56,31 @@ double dyn_contact_area(const dyn_contact *c);
 /* Peak normal force (N): F_w for walking, gamma eps l for jogging, 0 for free. */
 double dyn_contact_peak_force(const dyn_contact *c);
 
-/* Exact normal force phi(q) of (2), N. */
+/* The branches of the force law (2): no contact (|q| >= x_contact), the spring
+ * gamma (eps l - h(q)), the saturation F (|q| < x_sat). */
+typedef enum { DYN_REGION_FLIGHT, DYN_REGION_SPRING, DYN_REGION_SATURATED } dyn_region;
+
+/* The branch of (2) that q (rad) lies on. */
+dyn_region dyn_contact_region(const dyn_contact *c, double q);
+
+/* Normal force phi (N) of branch r of (2) at q, the branch continued past its ends (the
+ * simulator holds a leg's branch between events), and its slope dphi/dq in *dphi (N/rad, may
+ * be NULL): the one place the law is written. */
+double dyn_contact_force_on(const dyn_contact *c, dyn_region r, double q, double *dphi);
+
+/* Exact normal force phi(q) of (2), N: the branch q lies on. */
 double dyn_contact_force(const dyn_contact *c, double q);
+
+/* Torque l sin(q) phi of branch r (N m) with the contact on, and its slope d tau/dq in *dtau
+ * (N m/rad, may be NULL). */
+double dyn_contact_torque_on(const dyn_contact *c, dyn_region r, double q, double *dtau);
+
+/* Exact switch c(v) of (2): 1 while the leg swings backward (v < 0, rad/s), else 0. */
+int dyn_contact_switch(double v);
+
+/* Smoothed switch c(v) = (1 - tanh(v / sigma_v)) / 2 of SPEC 2 (sigma_v > 0, rad/s) and its
+ * first and second derivatives in v (s/rad, s^2/rad^2). */
+void dyn_contact_switch_smooth(double v, double sigma_v, double *c, double *dc, double *ddc);
 
 /* Exact contact torque tau(q, v) of (2), N m. */
 double dyn_contact_torque(const dyn_contact *c, double q, double v);

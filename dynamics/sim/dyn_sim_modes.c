@@ -3,27 +3,8 @@
 #include <math.h>
 #include <string.h>
 
-/* Torque (2) of leg i with its contact on and its region held, and d tau / dq. */
-static void contact_torque(const dyn_sim_modes *c, int i, double q, double *tau, double *dtau)
-{
-    const dyn_contact *k = c->k;
-    *tau = *dtau = 0.0;
-    if (k->type == DYN_GAIT_FREE || c->region[i] == DYN_REGION_FLIGHT)
-        return;
-    double l = k->leg_length, sq = sin(q), cq = cos(q);
-    if (c->region[i] == DYN_REGION_SATURATED) {
-        *tau = l * sq * k->F_max;
-        *dtau = l * cq * k->F_max;
-        return;
-    }
-    double h = 2.0 * sin(0.5 * q) * sin(0.5 * q);
-    double phi = k->gamma * l * (k->eps - h), dphi = -k->gamma * l * sq;
-    *tau = l * sq * phi;
-    *dtau = l * (cq * phi + sq * dphi);
-}
-
-/* Torque of leg i with the mode held and its slopes in q_i and q_i': the contact on or off,
- * or the smoothed switch c(v) = (1 - tanh(v / sigma_v)) / 2; a stuck leg's share comes
+/* Torque of leg i with the mode held and its slopes in q_i and q_i': the contact on (its
+ * region held) or off, or the smoothed switch c(v) of SPEC 2; a stuck leg's share comes
  * from the Filippov combination (stuck_field), not from here. */
 static void held_torque(const dyn_sim_modes *c, int i, double q, double v, double *tau,
                         double *dtau_q, double *dtau_v)
@@ -32,17 +13,17 @@ static void held_torque(const dyn_sim_modes *c, int i, double q, double v, doubl
     double sigma = c->s->sigma_v;
     if (!(sigma > 0.0) && (c->stuck[i] || !c->contact[i]))
         return;
-    double t_on, d_on;
-    contact_torque(c, i, q, &t_on, &d_on);
+    double d_on, t_on = dyn_contact_torque_on(c->k, c->region[i], q, &d_on);
     if (!(sigma > 0.0)) {
         *tau = t_on;
         *dtau_q = d_on;
         return;
     }
-    double th = tanh(v / sigma), sw = 0.5 * (1.0 - th);
+    double sw, dsw, ddsw;
+    dyn_contact_switch_smooth(v, sigma, &sw, &dsw, &ddsw);
     *tau = sw * t_on;
     *dtau_q = sw * d_on;
-    *dtau_v = -0.5 * (1.0 - th * th) / sigma * t_on;
+    *dtau_v = dsw * t_on;
 }
 
 /* The feedback's joint torques as the actuators apply them (SPEC 10.1): u <- B sat(B+ u), and
@@ -104,8 +85,7 @@ static void stuck_field(const dyn_sim_modes *c, const double *x, double *f, doub
     for (int j = 0; j < 2; j++) {
         if (!c->stuck[j])
             continue;
-        double tau, dtau;
-        contact_torque(c, j, x[j], &tau, &dtau);
+        double tau = dyn_contact_torque_on(c->k, c->region[j], x[j], NULL);
         for (int k = 0; k < 2; k++)
             d[j][k] = m->Jinv[k][j] * tau;
     }
@@ -240,17 +220,6 @@ int dyn_sim_modes_contact_event(const dyn_sim_modes *c, const int *found)
     return 0;
 }
 
-static int region_of(const dyn_sim_modes *c, double q)
-{
-    const dyn_contact *k = c->k;
-    double a = fabs(q);
-    if (k->type == DYN_GAIT_FREE || a >= k->x_contact)
-        return DYN_REGION_FLIGHT;
-    if (k->x_sat > 0.0 && a < k->x_sat)
-        return DYN_REGION_SATURATED;
-    return DYN_REGION_SPRING;
-}
-
 /* The region of leg i and the side of q_i it is on. */
 static void set_region(dyn_sim_modes *c, int i, int region, double q)
 {
@@ -317,14 +286,14 @@ void dyn_sim_modes_start(dyn_sim_modes *c, double t, double *x)
      * ahead. */
     for (int i = 0; i < 2; i++) {
         if (x[2 + i] == 0.0) {
-            set_region(c, i, region_of(c, x[i]), x[i]);
+            set_region(c, i, dyn_contact_region(c->k, x[i]), x[i]);
             c->contact[i] = accel_ahead(c, t, x, i, 1) < 0.0;
         }
     }
     for (int i = 0; i < 2; i++) {
         double dir = x[2 + i] != 0.0 ? x[2 + i] : accel_ahead(c, t, x, i, c->contact[i]);
         double ahead = x[i] + (dir > 0.0 ? 1.0 : -1.0) * 1e-12 * (1.0 + fabs(x[i]));
-        set_region(c, i, region_of(c, ahead), ahead);
+        set_region(c, i, dyn_contact_region(c->k, ahead), ahead);
     }
     for (int i = 0; i < 2; i++)
         if (x[2 + i] == 0.0 && sticks(c, t, x, i))
@@ -350,8 +319,8 @@ int dyn_sim_modes_update(dyn_sim_modes *c, double t, double *x, const int *found
             }
             continue;
         }
-        c->contact[i] = x[2 + i] < 0.0;
-        set_region(c, i, region_of(c, x[i]), x[i]);
+        c->contact[i] = dyn_contact_switch(x[2 + i]);
+        set_region(c, i, dyn_contact_region(c->k, x[i]), x[i]);
         if (!found)
             continue;
         int fc = found[DYN_ROOT_XC + i], fs = found[DYN_ROOT_XS + i];

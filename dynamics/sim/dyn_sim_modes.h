@@ -20,7 +20,6 @@ enum {
     DYN_ROOT_CTRL = 7,
     DYN_N_ROOTS = 8
 };
-enum { DYN_REGION_FLIGHT, DYN_REGION_SPRING, DYN_REGION_SATURATED };
 
 typedef struct {
     const dyn_sim_setup *s;
@@ -28,10 +27,10 @@ typedef struct {
     int n;          /* 4 + n_ctrl */
     int contact[2]; /* c(q_i') held between events */
     int stuck[2];   /* held at q_i' = 0 by the Filippov combination (SPEC 9.4) */
-    int region[2];
-    int side[2]; /* sign of q_i when its region was set */
-    int has_sat; /* saturation boundary distinct from the contact boundary */
-    int dist_on; /* disturbance torque applied, held between breakpoints */
+    int region[2];  /* dyn_region of (2), held between events */
+    int side[2];    /* sign of q_i when its region was set */
+    int has_sat;    /* saturation boundary distinct from the contact boundary */
+    int dist_on;    /* disturbance torque applied, held between breakpoints */
 } dyn_sim_modes;
 
 /* The mode logic of setup s, before any state. */
