@@ -209,8 +209,9 @@ static void drive(void *ctx, double t, const double x[4], const double *xc, doub
 typedef struct {
     const dyn_model *m;
     const dyn_contact *c;
-    const dyn_sim_log *log;     /* Filippov run: its stuck intervals */
-    double max_v, c_min, c_max; /* while stuck: |q_i'|, and the share c from the model */
+    const dyn_sim_log *log;        /* Filippov run: its stuck intervals */
+    double max_v, c_min, c_max;    /* while stuck: |q_i'|, and the share c from the model */
+    double force_err, force_stuck; /* while stuck: |leg force - c phi(q_i)|, largest c phi (N) */
     int n_stuck_samples;
     double v_th, t_from, t_to; /* threshold crossings of |q1'| in [t_from, t_to] */
     double t_below, t_above, prev_t, prev_v;
@@ -244,7 +245,7 @@ static double filippov_share(const stick_probe *p, double t, const double x[4], 
 }
 
 static void probe_sample(void *ctx, double t, const double x[4], const double *xc,
-                         const double u[2])
+                         const double u[2], const double sw[2])
 {
     (void)xc;
     (void)u;
@@ -256,6 +257,11 @@ static void probe_sample(void *ctx, double t, const double x[4], const double *x
             p->max_v = fmax(p->max_v, fabs(x[2 + i]));
             p->c_min = fmin(p->c_min, cs);
             p->c_max = fmax(p->c_max, cs);
+            /* The force the exporters write against the share's force from the model. */
+            double want = cs * dyn_contact_force(p->c, x[i]);
+            p->force_err =
+                fmax(p->force_err, fabs(dyn_contact_leg_force(p->c, x[i], sw[i]) - want));
+            p->force_stuck = fmax(p->force_stuck, want);
             p->n_stuck_samples++;
         }
     }
@@ -291,6 +297,7 @@ static void run_driven(const dyn_sim_integrator *ig, double sigma, double t_end,
     p->c_min = INFINITY;
     p->c_max = -INFINITY;
     p->n_stuck_samples = 0;
+    p->force_err = p->force_stuck = 0.0;
     p->t_below = p->t_above = NAN;
     p->prev_t = -1.0;
     assert_int_equal(dyn_simulate(&s, x0, t_end, log, st, err, sizeof err), 0);
@@ -320,6 +327,28 @@ static void test_stuck_share_in_range(void **state)
     assert_true(p.n_stuck_samples > 100);
     assert_true(p.max_v < 1e-9);
     assert_true(p.c_min >= -1e-9 && p.c_max <= 1.0 + 1e-9);
+    dyn_sim_log_free(&log);
+    dyn_sim_log_free(&log2);
+}
+
+/* The force on a stuck leg that the simulator hands its samples (every exported phi column
+ * takes it, dyn_contact_leg_force) is the share of phi(q) that holds the leg at rest,
+ * computed here from (1) and (2): not 0, as c(v) at v = 0 would say. */
+static void test_stuck_leg_force_is_share(void **state)
+{
+    dyn_model m;
+    dyn_contact c;
+    weak_robot(&m, &c);
+    dyn_sim_log log = {0}, log2 = {0};
+    dyn_sim_stats st;
+    stick_probe p = {.m = &m, .c = &c, .log = &log};
+    run_driven(integrator_of(state), 0.0, 3.0, 1e-3, &p, &log, &st);
+    run_driven(integrator_of(state), 0.0, 3.0, 1e-3, &p, &log2, &st);
+    printf("%s: %d samples stuck, force there up to %.3f N, off the share's by %.2e N\n",
+           (char *)*state, p.n_stuck_samples, p.force_stuck, p.force_err);
+    assert_true(p.n_stuck_samples > 100);
+    assert_true(p.force_stuck > 1.0);
+    assert_true(p.force_err < 1e-6 * p.force_stuck);
     dyn_sim_log_free(&log);
     dyn_sim_log_free(&log2);
 }
@@ -436,6 +465,8 @@ int main(void)
         cmocka_unit_test_prestate(test_stuck_for_good, "erk"),
         cmocka_unit_test_prestate(test_stuck_share_in_range, "bdf"),
         cmocka_unit_test_prestate(test_stuck_share_in_range, "erk"),
+        cmocka_unit_test_prestate(test_stuck_leg_force_is_share, "bdf"),
+        cmocka_unit_test_prestate(test_stuck_leg_force_is_share, "erk"),
         cmocka_unit_test(test_stuck_matches_smoothed),
         cmocka_unit_test(test_solver_error_text_bdf),
         cmocka_unit_test(test_solver_error_text_erk),

@@ -82,12 +82,6 @@ static void scale_frames(double *rows, int n, double l)
 typedef int frames_fn(const dsg_gait_result *r, const char *file, double **out, int *n, char *err,
                       size_t errlen);
 
-/* Normal force of the exact model (2): phi(q) while the leg swings backward, else 0. */
-static double normal_force(const dyn_contact *c, double q, double v)
-{
-    return v < 0.0 ? dyn_contact_force(c, q) : 0.0;
-}
-
 static int gait_frames(const dsg_gait_result *r, const char *file, double **out, int *n_out,
                        char *err, size_t errlen)
 {
@@ -105,7 +99,9 @@ static int gait_frames(const dsg_gait_result *r, const char *file, double **out,
     for (int k = 0; k < n; k++) {
         double t = (double)k / DSG_ANIM_FPS, s = fmod(t, T), x[4], u[2];
         ocp_sample(res, s, x, u);
-        const double phi[2] = {normal_force(c, x[0], x[2]), normal_force(c, x[1], x[3])};
+        /* As in the cycle's file: no leg of the optimal cycle sticks, its switch is c(v). */
+        const double phi[2] = {dyn_contact_leg_force(c, x[0], dyn_contact_switch(x[2])),
+                               dyn_contact_leg_force(c, x[1], dyn_contact_switch(x[3]))};
         frame_row(rows + (size_t)k * COLS, k, c, t, s / T, T, x, u, phi);
     }
     scale_frames(rows, n, c->leg_length);

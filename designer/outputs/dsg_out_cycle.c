@@ -4,12 +4,6 @@
 #include "dsg_io.h"
 #include "dsg_outputs.h"
 
-/* Normal force of the exact model (2): phi(q) while the leg swings backward, else 0. */
-static double normal_force(const dyn_contact *c, double q, double v)
-{
-    return v < 0.0 ? dyn_contact_force(c, q) : 0.0;
-}
-
 static int write_cycle(const dsg_gait_result *r, const char *dir, const char *file, char *err,
                        size_t errlen)
 {
@@ -30,9 +24,12 @@ static int write_cycle(const dsg_gait_result *r, const char *dir, const char *fi
             x[1] = -g->contact.alpha;
             x[2] = x[3] = 0.0;
         }
+        /* phi of the exact model (SPEC 6): no leg of the cycle sticks (it rests only at its
+         * turning points, out of contact), so its switch is c(v). */
         fprintf(af.f, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", t, x[0], x[1],
-                x[2], x[3], u[0], u[1], normal_force(&g->contact, x[0], x[2]),
-                normal_force(&g->contact, x[1], x[3]));
+                x[2], x[3], u[0], u[1],
+                dyn_contact_leg_force(&g->contact, x[0], dyn_contact_switch(x[2])),
+                dyn_contact_leg_force(&g->contact, x[1], dyn_contact_switch(x[3])));
     }
     return dsg_afile_commit(&af, err, errlen);
 }

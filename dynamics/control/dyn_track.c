@@ -253,7 +253,7 @@ static void track_oscillator(void *ctx, double t, const double x[4], const doubl
 }
 
 static void track_sample(void *ctx, double t, const double x[4], const double *xc,
-                         const double u[2])
+                         const double u[2], const double sw[2])
 {
     const track_ctx *c = ctx;
     dyn_track_run *run = c->run;
@@ -267,7 +267,7 @@ static void track_sample(void *ctx, double t, const double x[4], const double *x
     row[5] = u[0];
     row[6] = u[1];
     for (int i = 0; i < 2; i++)
-        row[7 + i] = x[2 + i] < 0.0 ? dyn_contact_force(c->contact, x[i]) : 0.0;
+        row[7 + i] = dyn_contact_leg_force(c->contact, x[i], sw[i]);
     row[9] = fmod(xc[XC_PSI], 2.0 * M_PI);
     if (row[9] < 0.0)
         row[9] += 2.0 * M_PI;

@@ -225,6 +225,12 @@ double dyn_contact_torque(const dyn_contact *c, double q, double v)
     return dyn_contact_torque_on(c, dyn_contact_region(c, q), q, NULL);
 }
 
+double dyn_contact_leg_force(const dyn_contact *c, double q, double sw)
+{
+    /* No contact is 0, not 0 times a force (which may be -0 in a file). */
+    return sw > 0.0 ? sw * dyn_contact_force(c, q) : 0.0;
+}
+
 void dyn_softplus(double a, double w, double *f, double *df, double *ddf)
 {
     double e = exp(-fabs(a) / w);

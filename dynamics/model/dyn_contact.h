@@ -85,6 +85,12 @@ void dyn_contact_switch_smooth(double v, double sigma_v, double *c, double *dc, 
 /* Exact contact torque tau(q, v) of (2), N m. */
 double dyn_contact_torque(const dyn_contact *c, double q, double v);
 
+/* The normal force the ground exerts on a leg at q (N): phi(q) times the switch sw in [0, 1]
+ * the leg is under, c(v) of (2), or, for a leg held stuck at v = 0 (the Filippov sliding
+ * mode of SPEC 9.4), the share of its contact that holds it there: the force behind the
+ * share of the torque that acts. The one definition every exported phi column uses. */
+double dyn_contact_leg_force(const dyn_contact *c, double q, double sw);
+
 /* Smoothed contact torque and its derivatives (SPEC 2, softplus and tanh). */
 void dyn_contact_smooth(const dyn_contact *c, const dyn_smoothing *s, double q, double v,
                         dyn_tau_d *d);

@@ -118,9 +118,10 @@ static void emit_samples(const dyn_sim_modes *c, const dyn_sim_integrator *ig, v
          ts = (double)++*k * s->sample_dt) {
         if (ig->dense(mem, fmin(ts, t1), v) < 0)
             return;
-        double u[2];
+        double u[2], sw[2];
         dyn_sim_modes_torque(c, ts, v, u);
-        s->on_sample(s->feedback_ctx, ts, v, v + 4, u);
+        dyn_sim_modes_switch(c, ts, v, sw);
+        s->on_sample(s->feedback_ctx, ts, v, v + 4, u, sw);
     }
 }
 
@@ -206,9 +207,10 @@ static int run_begin(sim_run *r, const double x0[4])
     r->end_sample = sampled ? sample_index(r->t_end, s->sample_dt) : 0;
     if (sampled && r->next_sample < r->end_sample &&
         (double)r->next_sample * s->sample_dt <= r->t) {
-        double u[2];
+        double u[2], sw[2];
         dyn_sim_modes_torque(&r->c, r->t, r->x, u);
-        s->on_sample(s->feedback_ctx, r->t, r->x, r->x + 4, u);
+        dyn_sim_modes_switch(&r->c, r->t, r->x, sw);
+        s->on_sample(s->feedback_ctx, r->t, r->x, r->x + 4, u, sw);
         r->next_sample++;
     }
     return 0;

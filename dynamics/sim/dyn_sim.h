@@ -85,9 +85,12 @@ typedef struct {
      * both ends are breakpoints where the integrator is re-initialised. */
     double dist_t0, dist_t1, dist_u[2];
     /* Dense output: on_sample at the multiples of sample_dt from t0 on (0: none). The torque
-     * passed is the total applied one (feedback plus disturbance). */
+     * passed is the total applied one (feedback plus disturbance), sw the contact switch each
+     * leg is under as the field applies it (dyn_sim_modes_switch: a stuck leg's Filippov
+     * share). */
     double sample_dt;
-    void (*on_sample)(void *ctx, double t, const double x[4], const double *xc, const double u[2]);
+    void (*on_sample)(void *ctx, double t, const double x[4], const double *xc, const double u[2],
+                      const double sw[2]);
     /* Sampled control (SPEC 10.3): with ctl_dt > 0 the integrator stops at t0 + k ctl_dt,
      * k = 0, 1, ..., and on_ctl gets the plant state measured ctl_delay earlier (the initial
      * state for times before t0); the torque feedback returns from then on is held. */

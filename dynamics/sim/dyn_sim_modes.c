@@ -136,6 +136,19 @@ void dyn_sim_modes_stick_share(const dyn_sim_modes *c, double t, const double *x
         stuck_field(c, x, f, cs);
 }
 
+void dyn_sim_modes_switch(const dyn_sim_modes *c, double t, const double *x, double sw[2])
+{
+    double cs[2] = {0.0, 0.0}, dsw, ddsw;
+    if (c->stuck[0] || c->stuck[1])
+        dyn_sim_modes_stick_share(c, t, x, cs);
+    for (int i = 0; i < 2; i++) {
+        if (c->s->sigma_v > 0.0)
+            dyn_contact_switch_smooth(x[2 + i], c->s->sigma_v, &sw[i], &dsw, &ddsw);
+        else
+            sw[i] = c->stuck[i] ? cs[i] : c->contact[i];
+    }
+}
+
 void dyn_sim_modes_field(const dyn_sim_modes *c, double t, const double *x, double *f, double *J)
 {
     const dyn_sim_setup *s = c->s;

@@ -54,6 +54,10 @@ void dyn_sim_modes_roots(const dyn_sim_modes *c, double t, const double *x, doub
  * not stuck). */
 void dyn_sim_modes_stick_share(const dyn_sim_modes *c, double t, const double *x, double cs[2]);
 
+/* The switch each leg is under at x, as the field applies it (SPEC 2's c in [0, 1]): its
+ * held contact (0 or 1), a stuck leg's Filippov share, or the smoothed c(v) when sigma_v > 0. */
+void dyn_sim_modes_switch(const dyn_sim_modes *c, double t, const double *x, double sw[2]);
+
 /* Whether any contact root function is among those found. */
 int dyn_sim_modes_contact_event(const dyn_sim_modes *c, const int *found);
 
