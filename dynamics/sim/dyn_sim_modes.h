@@ -20,7 +20,6 @@ enum {
     DYN_ROOT_CTRL = 7,
     DYN_N_ROOTS = 8
 };
-enum { DYN_REGION_FLIGHT, DYN_REGION_SPRING, DYN_REGION_SATURATED };
 
 typedef struct {
     const dyn_sim_setup *s;
@@ -28,10 +27,10 @@ typedef struct {
     int n;          /* 4 + n_ctrl */
     int contact[2]; /* c(q_i') held between events */
     int stuck[2];   /* held at q_i' = 0 by the Filippov combination (SPEC 9.4) */
-    int region[2];
-    int side[2]; /* sign of q_i when its region was set */
-    int has_sat; /* saturation boundary distinct from the contact boundary */
-    int dist_on; /* disturbance torque applied, held between breakpoints */
+    int region[2];  /* dyn_region of (2), held between events */
+    int side[2];    /* sign of q_i when its region was set */
+    int has_sat;    /* saturation boundary distinct from the contact boundary */
+    int dist_on;    /* disturbance torque applied, held between breakpoints */
 } dyn_sim_modes;
 
 /* The mode logic of setup s, before any state. */
@@ -54,6 +53,10 @@ void dyn_sim_modes_roots(const dyn_sim_modes *c, double t, const double *x, doub
 /* Share c_i of its contact torque that holds each stuck leg at rest (0 for a leg that is
  * not stuck). */
 void dyn_sim_modes_stick_share(const dyn_sim_modes *c, double t, const double *x, double cs[2]);
+
+/* The switch each leg is under at x, as the field applies it (SPEC 2's c in [0, 1]): its
+ * held contact (0 or 1), a stuck leg's Filippov share, or the smoothed c(v) when sigma_v > 0. */
+void dyn_sim_modes_switch(const dyn_sim_modes *c, double t, const double *x, double sw[2]);
 
 /* Whether any contact root function is among those found. */
 int dyn_sim_modes_contact_event(const dyn_sim_modes *c, const int *found);
