@@ -1,7 +1,6 @@
 #include "dsg_cli.h"
 
 #include <string.h>
-#include <unistd.h>
 
 #include "gaitdesign.h"
 
@@ -63,8 +62,9 @@ const dsg_cli_option *dsg_cli_find(const char *name)
 
 int dsg_cli_default_jobs(void)
 {
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n < 1 ? 1 : n > 256 ? 256 : (int)n;
+    gd_run_options o;
+    gd_run_options_init(&o);
+    return o.jobs;
 }
 
 static void usage_line(FILE *f, const cli_command *c, const char *lead)

@@ -25,7 +25,7 @@ unsigned dsg_cli_command(const char *name);
 /* The option called name, NULL when there is none. */
 const dsg_cli_option *dsg_cli_find(const char *name);
 
-/* The default of --jobs: the CPUs online (sysconf), within 1..256. */
+/* The default of --jobs: the library's, the CPUs online within 1..256. */
 int dsg_cli_default_jobs(void);
 
 /* The overview (command NULL) or one command's usage, options and defaults. */
