@@ -87,7 +87,10 @@ target_link_libraries(gaitdesign_shared PRIVATE PkgConfig::IPOPT PkgConfig::CYAM
                       PkgConfig::GD SUNDIALS::cvodes SUNDIALS::arkode SUNDIALS::nvecserial
                       SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense ${LAPACK_LIBRARIES}
                       ${MATH_LIBRARY})
-target_link_options(gaitdesign_shared PRIVATE -Wl,--no-undefined)
+target_link_options(gaitdesign_shared PRIVATE -Wl,--no-undefined
+                    -Wl,--version-script=${PROJECT_SOURCE_DIR}/cmake/gaitdesign.map)
+set_target_properties(gaitdesign_shared PROPERTIES LINK_DEPENDS
+                                                   ${PROJECT_SOURCE_DIR}/cmake/gaitdesign.map)
 
 # The binary stays at build/designer/gaitdesign, where the README and the scripts call it;
 # it is the API's first user and links the shared library.

@@ -13,11 +13,17 @@
  * caller's err buffer (err may be NULL). Messages are the command line's: a bad config names
  * its file, line and key.
  *
- * Threads: there is no global state the caller sees. Different handles may be used from
- * different threads at once; one handle from one thread at a time. Ipopt's linear solver
- * (MUMPS as Debian builds it) is not reentrant, so the solves of concurrent runs in one
- * process take turns (everything else runs side by side); runs with jobs > 1 solve in worker
- * processes of their own. */
+ * Threads: there is no global state the caller sees. A config is only read by a run, so one
+ * config may serve runs in several threads at once; any other handle is used from one thread
+ * at a time. Ipopt's linear solver (MUMPS as Debian builds it) is not reentrant, so the
+ * solves of concurrent runs in one process take turns (everything else runs side by side);
+ * a fork() of the host while another thread solves waits for that solve. Runs with
+ * jobs > 1 solve in worker processes of their own (they end with the run, at its SIGTERM).
+ *
+ * Process-wide effects, once: the first solve sets glibc's heap to keep 32 MB free between
+ * factorisations (mallopt M_TRIM_THRESHOLD, M_TOP_PAD: page faults cost 10 to 20 % of a
+ * solve otherwise). The library installs no signal handler; while a run's worker processes
+ * work, SIGPIPE is blocked in the calling thread. */
 #ifndef GAITDESIGN_H
 #define GAITDESIGN_H
 
@@ -128,7 +134,7 @@ typedef void gd_progress_fn(void *ctx, int gait, int n_done, int n_total, const 
                             double wall_ms);
 
 typedef struct {
-    int jobs;                 /* worker processes; 0: one per CPU */
+    int jobs;                 /* worker processes; 0 or less: one per CPU */
     const char *out;          /* output directory, published whole (SPEC 9.7), or NULL: no file */
     int wait;                 /* with out: wait for the directory's lock instead of GD_EBUSY */
     int shard, n_shards;      /* with out: run part shard of n_shards (SPEC 9.6); n_shards 0: all */
@@ -154,8 +160,9 @@ typedef struct gd_results gd_results;
 
 /* Runs every gait of cfg (the whole pipeline) and returns its results in *res (res may be
  * NULL: none kept). GD_OK and GD_FAILED return results (a failed gait's row says why, its
- * tables are absent); every other code sets *res NULL. o may be NULL (the defaults). cfg is
- * only read: one config may serve several runs at once. */
+ * tables are absent), except for a shard, which returns none (its rows are in its part of
+ * the directory, for gd_merge); every other code sets *res NULL. o may be NULL (the
+ * defaults). */
 GD_API int gd_run(const gd_config *cfg, const gd_run_options *o, gd_results **res, char *err,
                   size_t errlen);
 
@@ -174,7 +181,7 @@ GD_API void gd_results_free(gd_results *res);
 /* ---- The summary: one row per gait, the columns of summary.csv ---- */
 
 GD_API int gd_results_n_gaits(const gd_results *res);
-/* 1 when the gait ran in this run (a shard runs some), else 0. */
+/* 1 when the gait ran to its end in this run, else 0. */
 GD_API int gd_results_ran(const gd_results *res, int gait);
 GD_API int gd_results_n_columns(const gd_results *res);
 GD_API const char *gd_results_column_name(const gd_results *res, int col);
@@ -203,8 +210,9 @@ typedef struct {
     const char *const *cells;   /* n_rows x n_cols texts, row-major */
 } gd_table;
 
-/* Fills t with gait's table `name` (pointers into res). GD_EINPUT when the gait has no such
- * table (it failed, or the stage was off), with a message. */
+/* Fills t with gait's table `name` (pointers into res, valid until gd_results_free). The
+ * table is parsed on its first call: res is used from one thread at a time. GD_EINPUT when
+ * the gait has no such table (it failed, or the stage was off), with a message. */
 GD_API int gd_results_table(const gd_results *res, int gait, const char *name, gd_table *t,
                             char *err, size_t errlen);
 

@@ -4,6 +4,7 @@
 #include "ocp_solve.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -218,20 +219,20 @@ done:
 
 /* MUMPS allocates its workspace at every factorisation and frees it after, and glibc
  * hands the freed top of the heap back to the kernel once it passes 128 kB: each
- * factorisation then page-faults it in again. Measured by perf on the nominal walking
- * gait: 204 page faults a solve at N = 100 (and 3100 at N = 800), 10 to 20 % of the wall
- * time; 10 (and 170) when the heap keeps up to 32 MB free and grows 16 MB at a time.
- * Process-wide, set once: the tool is single-threaded. */
-static void keep_heap(void)
+ * factorisation then page-faults it in again (docs/benchmarks.md). The heap keeps 32 MB
+ * free and grows 16 MB at a time: process-wide, set once (gaitdesign.h says so). */
+static void set_heap(void)
 {
 #ifdef __GLIBC__
-    static int done;
-    if (!done) {
-        mallopt(M_TOP_PAD, 16 << 20);
-        mallopt(M_TRIM_THRESHOLD, 32 << 20);
-        done = 1;
-    }
+    mallopt(M_TOP_PAD, 16 << 20);
+    mallopt(M_TRIM_THRESHOLD, 32 << 20);
 #endif
+}
+
+static void keep_heap(void)
+{
+    static pthread_once_t once = PTHREAD_ONCE_INIT;
+    pthread_once(&once, set_heap);
 }
 
 /* Largest defect of gait s with the exact contact torque (2), at the solution x. */

@@ -99,20 +99,48 @@ static PyObject *new_array(const double *v, npy_intp n)
     return a;
 }
 
+/* Column c of a table as a list of str. */
+static PyObject *text_list(const gd_table *t, int c)
+{
+    PyObject *v = PyList_New(t->n_rows);
+    for (int r = 0; v && r < t->n_rows; r++) {
+        PyObject *s = PyUnicode_FromString(t->cells[(size_t)r * t->n_cols + c]);
+        if (!s)
+            Py_CLEAR(v);
+        else
+            PyList_SET_ITEM(v, r, s);
+    }
+    return v;
+}
+
+/* A list of the strings f(res, k) for k < n, or NULL with the error set. */
+static PyObject *str_list(const gd_results *res, int n, const char *(*f)(const gd_results *, int))
+{
+    PyObject *v = PyList_New(n);
+    for (int k = 0; v && k < n; k++) {
+        PyObject *s = PyUnicode_FromString(f(res, k));
+        if (!s)
+            Py_CLEAR(v);
+        else
+            PyList_SET_ITEM(v, k, s);
+    }
+    return v;
+}
+
 /* A table as {column: numpy array} (a column with text: a list of str). */
 static PyObject *table_dict(const gd_table *t)
 {
-    PyObject *d = PyDict_New();
     double *col = PyMem_Malloc((size_t)(t->n_rows ? t->n_rows : 1) * sizeof *col);
+    if (!col)
+        return PyErr_NoMemory();
+    PyObject *d = PyDict_New();
     for (int c = 0; d && col && c < t->n_cols; c++) {
         int text = 0;
         for (int r = 0; r < t->n_rows; r++) {
             col[r] = t->data[(size_t)r * t->n_cols + c];
             text |= isnan(col[r]) && strcmp(t->cells[(size_t)r * t->n_cols + c], "nan") != 0;
         }
-        PyObject *v = text ? PyList_New(t->n_rows) : new_array(col, t->n_rows);
-        for (int r = 0; text && v && r < t->n_rows; r++)
-            PyList_SET_ITEM(v, r, PyUnicode_FromString(t->cells[(size_t)r * t->n_cols + c]));
+        PyObject *v = text ? text_list(t, c) : new_array(col, t->n_rows);
         if (!v || PyDict_SetItemString(d, t->columns[c], v) < 0) {
             Py_XDECREF(v);
             Py_CLEAR(d);
@@ -142,42 +170,65 @@ static PyObject *gait_tables(const gd_results *res, int g)
     return d;
 }
 
+/* The cells of gait g as summary.csv writes them, into texts; its numbers into v. */
+static PyObject *row_list(const gd_results *res, int g, double *v)
+{
+    int nc = gd_results_n_columns(res);
+    PyObject *row = PyList_New(nc);
+    for (int c = 0; row && c < nc; c++) {
+        PyObject *s = PyUnicode_FromString(gd_results_text(res, g, c));
+        if (!s)
+            Py_CLEAR(row);
+        else
+            PyList_SET_ITEM(row, c, s);
+        v[c] = gd_results_number(res, g, c);
+    }
+    return row;
+}
+
+/* Per gait: its cells, whether it ran, its tables and its controller header. Returns 0, or
+ * -1 with the error set. */
+static int gaits_lists(const gd_results *res, double *v, PyObject *texts, PyObject *ran,
+                       PyObject *tables, PyObject *ctl)
+{
+    int nc = gd_results_n_columns(res);
+    for (int g = 0; g < gd_results_n_gaits(res); g++) {
+        PyObject *row = row_list(res, g, v + (size_t)g * nc);
+        PyObject *t = row ? gait_tables(res, g) : NULL;
+        const char *h = gd_results_controller(res, g);
+        PyObject *c = !t ? NULL : h ? PyUnicode_FromString(h) : Py_NewRef(Py_None);
+        if (!row || !t || !c) {
+            Py_XDECREF(row);
+            Py_XDECREF(t);
+            return -1;
+        }
+        PyList_SET_ITEM(texts, g, row);
+        PyList_SET_ITEM(ran, g, PyBool_FromLong(gd_results_ran(res, g)));
+        PyList_SET_ITEM(tables, g, t);
+        PyList_SET_ITEM(ctl, g, c);
+    }
+    return 0;
+}
+
+static const char *is_number_text(const gd_results *res, int c)
+{
+    return gd_results_column_is_number(res, c) ? "1" : "";
+}
+
 /* (columns, units, is_number, texts, numbers, ran, tables, controllers) of the results. */
 static PyObject *results_tuple(const gd_results *res)
 {
     int n = gd_results_n_gaits(res), nc = gd_results_n_columns(res);
-    PyObject *cols = PyList_New(nc), *units = PyList_New(nc), *isnum = PyList_New(nc);
+    PyObject *cols = str_list(res, nc, gd_results_column_name);
+    PyObject *units = str_list(res, nc, gd_results_column_unit);
+    PyObject *isnum = str_list(res, nc, is_number_text);
     PyObject *texts = PyList_New(n), *ran = PyList_New(n), *tables = PyList_New(n);
     PyObject *ctl = PyList_New(n);
     npy_intp dims[2] = {n, nc};
     PyObject *nums = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
-    if (!cols || !units || !isnum || !texts || !ran || !tables || !ctl || !nums)
-        goto fail;
-    for (int c = 0; c < nc; c++) {
-        PyList_SET_ITEM(cols, c, PyUnicode_FromString(gd_results_column_name(res, c)));
-        PyList_SET_ITEM(units, c, PyUnicode_FromString(gd_results_column_unit(res, c)));
-        PyList_SET_ITEM(isnum, c, PyBool_FromLong(gd_results_column_is_number(res, c)));
-    }
-    double *v = PyArray_DATA((PyArrayObject *)nums);
-    for (int g = 0; g < n; g++) {
-        PyObject *row = PyList_New(nc);
-        if (!row)
-            goto fail;
-        for (int c = 0; c < nc; c++) {
-            PyList_SET_ITEM(row, c, PyUnicode_FromString(gd_results_text(res, g, c)));
-            v[(size_t)g * nc + c] = gd_results_number(res, g, c);
-        }
-        PyList_SET_ITEM(texts, g, row);
-        PyList_SET_ITEM(ran, g, PyBool_FromLong(gd_results_ran(res, g)));
-        PyObject *t = gait_tables(res, g);
-        if (!t)
-            goto fail;
-        PyList_SET_ITEM(tables, g, t);
-        const char *h = gd_results_controller(res, g);
-        PyList_SET_ITEM(ctl, g, h ? PyUnicode_FromString(h) : Py_NewRef(Py_None));
-    }
-    return Py_BuildValue("(NNNNNNNN)", cols, units, isnum, texts, nums, ran, tables, ctl);
-fail:
+    if (cols && units && isnum && texts && ran && tables && ctl && nums &&
+        gaits_lists(res, PyArray_DATA((PyArrayObject *)nums), texts, ran, tables, ctl) == 0)
+        return Py_BuildValue("(NNNNNNNN)", cols, units, isnum, texts, nums, ran, tables, ctl);
     Py_XDECREF(cols);
     Py_XDECREF(units);
     Py_XDECREF(isnum);
@@ -199,7 +250,10 @@ static int load(job *j, const char *kind, const char *text, Py_ssize_t len, cons
                  : gd_config_builtin(&j->cfg, j->err, sizeof j->err);
     PyEval_RestoreThread(ts);
     if (st != GD_OK)
-        PyErr_SetString(st == GD_EINPUT ? ConfigError : PyExc_MemoryError, j->err);
+        PyErr_SetString(st == GD_EINPUT   ? ConfigError
+                        : st == GD_ENOMEM ? PyExc_MemoryError
+                                          : SolveError,
+                        j->err);
     return st;
 }
 
@@ -230,7 +284,10 @@ static PyObject *py_run(PyObject *self, PyObject *args)
         if (j->code == GD_OK || j->code == GD_FAILED)
             ret = results_tuple(j->res);
         else
-            PyErr_SetString(j->code == GD_EINPUT ? ConfigError : SolveError, j->err);
+            PyErr_SetString(j->code == GD_EINPUT   ? ConfigError
+                            : j->code == GD_ENOMEM ? PyExc_MemoryError
+                                                   : SolveError,
+                            j->err);
     }
 done:
     gd_results_free(j->res);

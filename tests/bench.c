@@ -835,8 +835,8 @@ static int plots_run(const char *extra, int live, double *wall, double *tail, do
     int images = -1;
     if (rows && done && dsg_run_library(&cfg, dir, &ro, rows, done, err, sizeof err) >= 0) {
         double t1 = plots_wall_s();
-        if (dsg_finish_library(dir, &cfg, rows, done, live ? &p : NULL, 1, NULL, err, sizeof err) ==
-            0) {
+        if (dsg_finish_library(dir, &cfg, rows, done, live ? &p : NULL, 1, NULL, stderr, err,
+                               sizeof err) == 0) {
             *wall = plots_wall_s() - t0;
             *tail = plots_wall_s() - t1;
             *cpu = plots_cpu_s() - c0;

@@ -122,6 +122,39 @@ static void test_memory_equals_directory(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* Two worker processes send each gait's files back after its row: the same cells and
+ * tables as one job. */
+static void test_memory_jobs_two_equals_one(void **state)
+{
+    (void)state;
+    gd_config *cfg = small_config();
+    gd_run_options o = one_job();
+    gd_results *one, *two;
+    char err[512];
+    assert_int_equal(gd_run(cfg, &o, &one, err, sizeof err), GD_OK);
+    o.jobs = 2;
+    assert_int_equal(gd_run(cfg, &o, &two, err, sizeof err), GD_OK);
+    for (int i = 0; i < 2; i++) {
+        for (int j = 0; j < gd_results_n_columns(one); j++)
+            if (!is_timing(gd_results_column_name(one, j)))
+                assert_string_equal(gd_results_text(one, i, j), gd_results_text(two, i, j));
+        const char *name;
+        int k = 0;
+        for (; (name = gd_results_table_name(one, i, k)); k++) {
+            gd_table a, b;
+            assert_int_equal(gd_results_table(one, i, name, &a, err, sizeof err), GD_OK);
+            assert_int_equal(gd_results_table(two, i, name, &b, err, sizeof err), GD_OK);
+            assert_tables_equal(&a, &b);
+        }
+        assert_null(gd_results_table_name(two, i, k));
+        assert_non_null(gd_results_controller(two, i));
+        assert_string_equal(gd_results_controller(one, i), gd_results_controller(two, i));
+    }
+    gd_results_free(one);
+    gd_results_free(two);
+    gd_config_free(cfg);
+}
+
 /* The summary's columns are summary.csv's header, in order. */
 static void test_columns_are_the_summary_header(void **state)
 {
@@ -334,6 +367,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_memory_run_writes_no_file),
         cmocka_unit_test(test_memory_equals_directory),
+        cmocka_unit_test(test_memory_jobs_two_equals_one),
         cmocka_unit_test(test_columns_are_the_summary_header),
         cmocka_unit_test(test_bad_config_is_the_cli_message),
         cmocka_unit_test(test_gait_from_code_is_the_config_gait),

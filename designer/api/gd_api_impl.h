@@ -13,6 +13,7 @@ struct gd_config {
 
 /* One gait's table, parsed from its file's text on first use. */
 typedef struct {
+    char *name; /* the table's name ("cycle", "track", ...), NULL: the file is no table */
     int parsed; /* 0 not yet, 1 done, -1 the text is not a table */
     char **columns;
     double *data;
@@ -26,7 +27,6 @@ struct gd_results {
     dsg_row *rows;
     int *ran;
     dsg_sink *sinks;    /* per gait: its data files */
-    dsg_sink library;   /* the library's own data files (design.csv, ...) */
     gd_parsed **parsed; /* per gait, per blob of its sink */
     int *col;           /* n_cols indices into dsg_summary_columns */
     int n_cols;
@@ -36,6 +36,10 @@ struct gd_results {
 /* Results over rows (taken: freed with them), ran and sinks (taken; sinks may be NULL). */
 int gd_results_make(int n_gaits, int analysis, dsg_row *rows, int *ran, dsg_sink *sinks,
                     gd_results **res, char *err, size_t errlen);
+
+/* Names each gait's tables (res->parsed, one entry per file of its sink). Returns 0, or -1
+ * when out of memory. */
+int gd_results_name_tables(gd_results *res);
 
 /* Loads the data files the row records from dir into sink (a published run's files, for the
  * tables of its results). Returns 0, or -1 with a message. */

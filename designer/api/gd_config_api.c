@@ -161,8 +161,8 @@ int gd_config_from_gait(const gd_model *model, const gd_gait *gait, gd_config **
     for (const char *c = gait->name; *c; c++)
         if (*c == '"' || *c == '\\' || *c == '\n')
             return gd_fail(GD_EINPUT, err, errlen,
-                           "<gd_gait>: name: a gait's name is 1 to 60 "
-                           "of A-Za-z0-9_-.");
+                           "<gd_gait>: key 'gaits[0].name': a name of A-Za-z0-9_-. (it holds a "
+                           "quote, a backslash or a line end)");
     char *text = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&text, &len);

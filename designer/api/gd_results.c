@@ -47,14 +47,16 @@ int gd_results_make(int n_gaits, int analysis, dsg_row *rows, int *ran, dsg_sink
         for (int c = 0; c < dsg_n_summary_columns; c++)
             if (!analysis || dsg_summary_columns[c].analysis)
                 r->col[r->n_cols++] = c;
-        if (make_text(r) == 0) {
+        if (make_text(r) == 0 && gd_results_name_tables(r) == 0) {
             *res = r;
             return GD_OK;
         }
     }
-    if (r)
+    if (r) {
         gd_results_free(r);
-    else {
+    } else {
+        for (int i = 0; sinks && i < n_gaits; i++)
+            dsg_sink_free(&sinks[i]);
         free(rows);
         free(ran);
         free(sinks);
@@ -65,6 +67,7 @@ int gd_results_make(int n_gaits, int analysis, dsg_row *rows, int *ran, dsg_sink
 
 static void parsed_free(gd_parsed *p)
 {
+    free(p->name);
     if (p->columns)
         for (int j = 0; j < p->n_cols; j++)
             free(p->columns[j]);
@@ -92,7 +95,6 @@ void gd_results_free(gd_results *r)
             for (int j = 0; j < r->n_cols; j++)
                 free(r->text[(size_t)i * r->n_cols + j]);
     }
-    dsg_sink_free(&r->library);
     free(r->parsed);
     free(r->sinks);
     free(r->text);

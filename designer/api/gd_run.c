@@ -1,5 +1,6 @@
 /* Runs of the public API: a library's gaits through the pipeline, into memory or into an
  * output directory published whole (the command line's run, analyze and shard). */
+#define _GNU_SOURCE /* fopencookie */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,6 +28,7 @@ typedef struct {
     dsg_config cfg;     /* the caller's, with this run's stop flag and progress */
     dsg_gait *gaits;    /* this run's copy when a shared design writes into its gaits */
     int analyze;        /* 1: the natural frequencies alone */
+    int jobs;           /* worker processes (o->jobs, or one per CPU) */
     int files;          /* 1: into an output directory */
     int keep;           /* 1: the caller wants the results */
     char dir[1024];     /* the output directory */
@@ -71,10 +73,15 @@ static int run_error(run_state *s, int code, const char *fmt, ...)
     return code;
 }
 
-void gd_run_options_init(gd_run_options *o)
+static int default_jobs(void)
 {
     long n = sysconf(_SC_NPROCESSORS_ONLN);
-    *o = (gd_run_options){.jobs = n < 1 ? 1 : n > 256 ? 256 : (int)n};
+    return n < 1 ? 1 : n > 256 ? 256 : (int)n;
+}
+
+void gd_run_options_init(gd_run_options *o)
+{
+    *o = (gd_run_options){.jobs = default_jobs()};
 }
 
 /* The config as this run sees it: the caller's stop flag and progress; the gaits copied
@@ -141,9 +148,10 @@ static int begin_dir(run_state *s)
                                            s->cfg.stop, &s->dir_lock, err, sizeof err)
                           : dsg_lock_dir(s->rec_dir, DSG_LOCK_FILE, o->wait, o->messages,
                                          s->cfg.stop, err, sizeof err);
-    if (s->lock < 0)
-        return stopped(s) ? run_error(s, GD_ESTOPPED, "interrupted while waiting")
-                          : run_error(s, GD_EBUSY, "%s", err);
+    if (s->lock < 0) /* -2: held by another run (or not the tool's file), -1: the system's */
+        return stopped(s)      ? run_error(s, GD_ESTOPPED, "interrupted while waiting")
+               : s->lock == -2 ? run_error(s, GD_EBUSY, "%s", err)
+                               : run_error(s, GD_EINPUT, "%s", err);
     /* An analysis goes to DIR/analyze when DIR holds a run's results (never over them). */
     snprintf(s->gen_dir, sizeof s->gen_dir, "%s", s->dir);
     if (s->analyze && dsg_holds_run_results(s->dir)) {
@@ -198,7 +206,7 @@ static void on_gait(void *ctx, int gait, const dsg_row *row)
 static dsg_run_options pool_options(run_state *s)
 {
     dsg_run_options ro = dsg_run_options_default();
-    ro.jobs = s->o->jobs > 0 ? s->o->jobs : 1;
+    ro.jobs = s->jobs;
     ro.shard = s->o->shard;
     ro.n_shards = s->o->n_shards;
     ro.gait_failed = s->gait_failed;
@@ -330,8 +338,8 @@ static int finish_whole(run_state *s, int code)
     if (!s->analyze) {
         if (s->o->table)
             dsg_print_results(s->o->table, &s->cfg, s->rows, s->cfg.n_gaits);
-        if (dsg_finish_library(s->out, &s->cfg, s->rows, s->done, &s->plotter, s->o->jobs,
-                               s->o->messages, err, sizeof err)) {
+        if (dsg_finish_library(s->out, &s->cfg, s->rows, s->done, &s->plotter, s->jobs,
+                               s->o->messages, s->o->errors, err, sizeof err)) {
             run_error(s, GD_EIO, "%s", err);
             s->unwritten = 1;
         }
@@ -380,7 +388,7 @@ static int run_in_memory(run_state *s)
     if (code != GD_OK)
         return code;
     if (stopped(s))
-        return GD_ESTOPPED;
+        return run_error(s, GD_ESTOPPED, "stopped: nothing returned");
     return s->failed ? GD_FAILED : GD_OK;
 }
 
@@ -403,10 +411,6 @@ static int take_results(run_state *s, gd_results **res)
     s->rows = NULL;
     s->done = NULL;
     s->sinks = NULL;
-    if (code == GD_OK) {
-        (*res)->library = s->library;
-        s->library = (dsg_sink){0};
-    }
     return code;
 }
 
@@ -459,6 +463,7 @@ static int run(const gd_config *cfg, const gd_run_options *o, int analyze, gd_re
                      .dir_lock = -1,
                      .err = err,
                      .errlen = errlen};
+    s->jobs = o->jobs > 0 ? o->jobs : default_jobs();
     s->rec = (dsg_run_record){.argc = o->argc,
                               .argv = o->argv,
                               .shard = o->shard,
@@ -490,9 +495,36 @@ int gd_analyze(const gd_config *cfg, const gd_run_options *o, gd_results **res, 
     return run(cfg, o, 1, res, err, errlen);
 }
 
+/* A merge's errors go to the caller's stream as they come and are kept, the first line
+ * for the message. */
+typedef struct {
+    FILE *to;  /* the caller's, or NULL */
+    FILE *mem; /* the copy */
+} tee;
+
+static ssize_t tee_write(void *cookie, const char *buf, size_t n)
+{
+    tee *t = cookie;
+    if (t->to)
+        fwrite(buf, 1, n, t->to);
+    fwrite(buf, 1, n, t->mem);
+    return (ssize_t)n;
+}
+
+/* The first line of text, without the command's name. */
+static void first_error(const char *text, char *err, size_t errlen)
+{
+    if (!err || !errlen || !text)
+        return;
+    const char *p = strncmp(text, "gaitdesign: ", 12) == 0 ? text + 12 : text;
+    snprintf(err, errlen, "%.*s", (int)strcspn(p, "\n"), p);
+}
+
 int gd_merge(const char *dir, const gd_config *cfg, const gd_run_options *o, char *err,
              size_t errlen)
 {
+    if (err && errlen)
+        err[0] = '\0';
     if (!dir)
         return gd_fail(GD_EMISUSE, err, errlen, "gd_merge: no directory");
     gd_run_options dflt;
@@ -500,11 +532,28 @@ int gd_merge(const char *dir, const gd_config *cfg, const gd_run_options *o, cha
         gd_run_options_init(&dflt);
         o = &dflt;
     }
-    int rc = dsg_merge_library(dir, cfg ? &cfg->cfg : NULL, o->messages, o->wait, o->argc, o->argv);
-    if (rc != 0)
-        gd_fail(rc == 2 ? GD_EINPUT : GD_FAILED, err, errlen,
-                rc == 2 ? "the parts cannot be merged (the messages say why)"
-                        : "a gait failed, a part is missing or the results were not written");
+    char *text = NULL;
+    size_t len = 0;
+    tee t = {.to = o->errors, .mem = open_memstream(&text, &len)};
+    FILE *errs = t.mem ? fopencookie(&t, "w", (cookie_io_functions_t){.write = tee_write}) : NULL;
+    if (!errs) {
+        if (t.mem)
+            fclose(t.mem);
+        free(text);
+        return gd_fail(GD_ENOMEM, err, errlen, "out of memory");
+    }
+    setvbuf(errs, NULL, _IOLBF, 0);
+    dsg_merge_options mo = {.msg = o->messages,
+                            .errs = errs,
+                            .table = o->table,
+                            .wait = o->wait,
+                            .argc = o->argc,
+                            .argv = o->argv};
+    int rc = dsg_merge_library(dir, cfg ? &cfg->cfg : NULL, &mo);
+    fclose(errs);
+    fclose(t.mem);
+    first_error(text, err, errlen);
+    free(text);
     return rc == 0 ? GD_OK : rc == 2 ? GD_EINPUT : GD_FAILED;
 }
 

@@ -93,13 +93,9 @@ static const char *table_name(const char *file, const char *gait, char *buf, siz
 
 static int find_table(const gd_results *r, int gait, const char *name)
 {
-    char buf[DSG_NAME_MAX + 64];
-    const dsg_sink *s = &r->sinks[gait];
-    for (int k = 0; k < s->n; k++) {
-        const char *t = table_name(s->blobs[k].name, r->rows[gait].gait, buf, sizeof buf);
-        if (t && strcmp(t, name) == 0)
+    for (int k = 0; k < r->sinks[gait].n; k++)
+        if (r->parsed[gait][k].name && strcmp(r->parsed[gait][k].name, name) == 0)
             return k;
-    }
     return -1;
 }
 
@@ -116,10 +112,7 @@ int gd_results_table(const gd_results *r, int gait, const char *name, gd_table *
                                                         : "the stage did not run");
         return GD_EINPUT;
     }
-    gd_parsed **row = &r->parsed[gait];
-    if (!*row && !(*row = calloc((size_t)r->sinks[gait].n, sizeof **row)))
-        return gd_fail(GD_ENOMEM, err, errlen, "out of memory");
-    gd_parsed *p = &(*row)[k];
+    gd_parsed *p = &r->parsed[gait][k];
     if (p->parsed == 0)
         p->parsed = parse(p, &r->sinks[gait].blobs[k]) == 0 ? 1 : -1;
     if (p->parsed < 0)
@@ -132,16 +125,30 @@ int gd_results_table(const gd_results *r, int gait, const char *name, gd_table *
     return GD_OK;
 }
 
+int gd_results_name_tables(gd_results *r)
+{
+    for (int i = 0; r->sinks && i < r->n_gaits; i++) {
+        const dsg_sink *s = &r->sinks[i];
+        r->parsed[i] = calloc((size_t)(s->n ? s->n : 1), sizeof **r->parsed);
+        if (!r->parsed[i])
+            return -1;
+        for (int k = 0; k < s->n; k++) {
+            char buf[DSG_NAME_MAX + 64];
+            const char *t = table_name(s->blobs[k].name, r->rows[i].gait, buf, sizeof buf);
+            if (t && !(r->parsed[i][k].name = strdup(t)))
+                return -1;
+        }
+    }
+    return 0;
+}
+
 const char *gd_results_table_name(const gd_results *r, int gait, int k)
 {
-    if (!r || !r->sinks || gait < 0 || gait >= r->n_gaits)
+    if (!r || !r->sinks || gait < 0 || gait >= r->n_gaits || k < 0)
         return NULL;
-    static const char *const names[] = {"cycle",        "track",     "track_cycles", "frames",
-                                        "track_frames", "resonance", "floquet",      "margins"};
-    int n = 0;
-    for (size_t j = 0; j < sizeof names / sizeof names[0]; j++)
-        if (find_table(r, gait, names[j]) >= 0 && n++ == k)
-            return names[j];
+    for (int j = 0; j < r->sinks[gait].n; j++)
+        if (r->parsed[gait][j].name && k-- == 0)
+            return r->parsed[gait][j].name;
     return NULL;
 }
 

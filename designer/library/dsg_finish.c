@@ -5,7 +5,7 @@
 #include "dsg_report.h"
 
 int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *rows, const int *done,
-                       dsg_plotter *live, int jobs, FILE *msg, char *err, size_t errlen)
+                       dsg_plotter *live, int jobs, FILE *msg, FILE *errs, char *err, size_t errlen)
 {
     const dsg_library_result r = {cfg, rows, done};
     if (dsg_write_library_outputs(&r, DSG_LIB_FINISH, dir, err, errlen)) {
@@ -22,8 +22,8 @@ int dsg_finish_library(const char *dir, const dsg_config *cfg, const dsg_row *ro
     /* Plots are a view of the results: a failure is reported, not fatal. */
     char perr[1024] = "";
     int ps = dsg_plot_library(dir, cfg, rows, done, live, jobs, msg, perr, sizeof perr);
-    if (ps < 0)
-        fprintf(stderr, "gaitdesign: plots not drawn: %s\n", perr);
+    if (ps < 0 && errs)
+        fprintf(errs, "gaitdesign: plots not drawn: %s\n", perr);
     else if (ps == 0 && msg)
         fprintf(msg, "drew the plots%s (*.png%s, script plots.gp)\n",
                 cfg->animation_cycles > 0 ? " and animations" : "",

@@ -1,6 +1,7 @@
 #include "dsg_merge.h"
 
 #include <errno.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -22,7 +23,21 @@
 typedef struct {
     dsg_row *rows;
     int *done, *failed, *shard_of, *missing;
+    FILE *errs; /* where the errors go (may be NULL) */
 } merge_state;
+
+/* An error line on errs (may be NULL), as the command line prints it. */
+static void say(FILE *errs, const char *fmt, ...)
+{
+    if (!errs)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("gaitdesign: ", errs);
+    vfprintf(errs, fmt, ap);
+    fputc('\n', errs);
+    va_end(ap);
+}
 
 static void merge_state_free(merge_state *s)
 {
@@ -60,8 +75,7 @@ static int join_parts(const char *dir, const dsg_config *cfg, int n_shards, merg
             s->done[i] = 0;
             snprintf(s->rows[i].status, sizeof s->rows[i].status, "shard:missing");
         }
-        fprintf(stderr, "gaitdesign: %s: its %d gaits are missing from the summary\n", why,
-                n_gaits);
+        say(s->errs, "%s: its %d gaits are missing from the summary", why, n_gaits);
         s->missing[n_missing++] = k;
     }
     return n_missing;
@@ -135,20 +149,21 @@ static int current_is_complete(const char *dir)
     return strstr(text, "\nstatus: finished\n") != NULL;
 }
 
-static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg, int wait,
-                 int argc, char *const *argv)
+static int merge(const char *dir, const dsg_config *cfg, int n_shards, const dsg_merge_options *o)
 {
+    FILE *msg = o->msg, *errs = o->errs;
     time_t start = time(NULL);
     int n = cfg->n_gaits ? cfg->n_gaits : 1;
     merge_state s = {.rows = calloc((size_t)n, sizeof *s.rows),
                      .done = calloc((size_t)n, sizeof(int)),
                      .failed = calloc((size_t)n, sizeof(int)),
                      .shard_of = calloc((size_t)n, sizeof(int)),
-                     .missing = calloc((size_t)n_shards, sizeof(int))};
+                     .missing = calloc((size_t)n_shards, sizeof(int)),
+                     .errs = errs};
     dsg_run_options ro = dsg_run_options_default();
     if (!s.rows || !s.done || !s.failed || !s.shard_of || !s.missing ||
         dsg_shard_of_gaits(cfg, &ro, n_shards, s.shard_of)) {
-        fprintf(stderr, "gaitdesign: out of memory\n");
+        say(errs, "out of memory");
         merge_state_free(&s);
         return 2;
     }
@@ -156,10 +171,10 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
     dsg_generation gen;
     /* Exclusive for the whole merge: a shard (which holds DIR's lock shared) cannot start
      * or write while the parts are joined and published. */
-    int lock = dsg_lock_dir(dir, DSG_LOCK_FILE, wait, msg, NULL, err, sizeof err);
+    int lock = dsg_lock_dir(dir, DSG_LOCK_FILE, o->wait, msg, NULL, err, sizeof err);
     if (lock < 0 || parts_idle(dir, n_shards, err, sizeof err) ||
         dsg_generation_begin(&gen, dir, err, sizeof err)) {
-        fprintf(stderr, "gaitdesign: %s\n", err);
+        say(errs, "%s", err);
         if (lock >= 0)
             close(lock);
         merge_state_free(&s);
@@ -174,9 +189,9 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
         n_missing = -1;
     }
     if (n_missing < 0) {
-        fprintf(stderr, "gaitdesign: %s\n", err);
+        say(errs, "%s", err);
         dsg_generation_abandon(&gen);
-        fprintf(stderr, "gaitdesign: nothing was published; %s holds the previous results\n", dir);
+        say(errs, "nothing was published; %s holds the previous results", dir);
         close(lock);
         merge_state_free(&s);
         return 2;
@@ -184,16 +199,17 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
     int n_failed = 0;
     for (int i = 0; i < cfg->n_gaits; i++)
         n_failed += s.failed[i] || !s.done[i];
-    dsg_print_results(stdout, cfg, s.rows, cfg->n_gaits);
+    if (o->table)
+        dsg_print_results(o->table, cfg, s.rows, cfg->n_gaits);
     int rc = n_failed || n_missing ? 1 : 0, bad = 0;
     if (gather_files(dir, cfg, n_shards, &s, gen.stage, err, sizeof err) ||
         gather_design(dir, n_shards, gen.stage, err, sizeof err) ||
-        dsg_finish_library(gen.stage, cfg, s.rows, s.done, NULL, 1, msg, err, sizeof err)) {
-        fprintf(stderr, "gaitdesign: %s\n", err);
+        dsg_finish_library(gen.stage, cfg, s.rows, s.done, NULL, 1, msg, errs, err, sizeof err)) {
+        say(errs, "%s", err);
         bad = 1;
     }
-    dsg_run_record rec = {.argc = argc,
-                          .argv = argv,
+    dsg_run_record rec = {.argc = o->argc,
+                          .argv = o->argv,
                           .n_shards = n_shards,
                           .merged = 1,
                           .missing = s.missing,
@@ -203,7 +219,7 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
                           .status = n_missing ? "incomplete" : "finished",
                           .n_gaits = cfg->n_gaits,
                           .n_failed = n_failed};
-    int pst = dsg_publish(&gen, cfg, &rec, bad, stderr, msg);
+    int pst = dsg_publish(&gen, cfg, &rec, bad, errs, msg);
     if (pst)
         rc = pst;
     close(lock);
@@ -214,32 +230,30 @@ static int merge(const char *dir, const dsg_config *cfg, int n_shards, FILE *msg
     return rc;
 }
 
-int dsg_merge_library(const char *dir, const dsg_config *cfg, FILE *msg, int wait, int argc,
-                      char *const *argv)
+int dsg_merge_library(const char *dir, const dsg_config *cfg, const dsg_merge_options *o)
 {
     int n_shards;
     char *text = NULL, path[1400], err[2048];
     size_t len = 0;
     if (dsg_shard_find(dir, &n_shards, &text, &len, path, sizeof path, err, sizeof err)) {
-        fprintf(stderr, "gaitdesign: %s\n", err);
+        say(o->errs, "%s", err);
         return 2;
     }
     int rc;
     if (cfg) {
         if (len != cfg->text_len || memcmp(text, cfg->text, len) != 0) {
-            fprintf(stderr, "gaitdesign: %s is not the config of the shards (%s)\n", cfg->source,
-                    path);
+            say(o->errs, "%s is not the config of the shards (%s)", cfg->source, path);
             rc = 2;
         } else {
-            rc = merge(dir, cfg, n_shards, msg, wait, argc, argv);
+            rc = merge(dir, cfg, n_shards, o);
         }
     } else {
         dsg_config own;
         if (dsg_library_load_data(text, len, path, &own, err, sizeof err)) {
-            fprintf(stderr, "gaitdesign: %s\n", err);
+            say(o->errs, "%s", err);
             rc = 2;
         } else {
-            rc = merge(dir, &own, n_shards, msg, wait, argc, argv);
+            rc = merge(dir, &own, n_shards, o);
             dsg_config_free(&own);
         }
     }

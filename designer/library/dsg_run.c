@@ -2,6 +2,8 @@
 
 #include <errno.h>
 #include <poll.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/prctl.h>
@@ -218,9 +220,6 @@ static int read_all(int fd, void *buf, size_t n)
     return 1;
 }
 
-/* A worker is a process of its own: it ends with _exit (no atexit handlers or stdio
- * buffers of the parent run twice), and when its parent has gone there is nobody to
- * report to. */
 /* A gait's files in memory after its row: their count, then each one's name and data
  * lengths and bytes. */
 static int send_sink(int fd, const dsg_sink *s)
@@ -257,22 +256,31 @@ static int receive_blob(int fd, dsg_sink *s)
     return ok ? 0 : -1;
 }
 
-/* Reads what send_sink sent into s (NULL: read and dropped). Returns 0, or -1. */
+/* Reads what send_sink sent into s (NULL: read and dropped), whole or not at all (a worker
+ * that dies midway leaves its gait no table). Returns 0, or -1. */
 static int receive_sink(int fd, dsg_sink *s)
 {
     int n;
     if (read_all(fd, &n, sizeof n) != 1 || n < 0 || n > 4096)
         return -1;
-    dsg_sink dropped = {0};
+    dsg_sink got = {0};
     for (int k = 0; k < n; k++)
-        if (receive_blob(fd, s ? s : &dropped)) {
-            dsg_sink_free(&dropped);
+        if (receive_blob(fd, &got)) {
+            dsg_sink_free(&got);
             return -1;
         }
-    dsg_sink_free(&dropped);
+    if (s) {
+        dsg_sink_free(s);
+        *s = got;
+    } else {
+        dsg_sink_free(&got);
+    }
     return 0;
 }
 
+/* A worker is a process of its own: it ends with _exit (no atexit handlers or stdio
+ * buffers of the parent run twice), and when its parent has gone there is nobody to
+ * report to. */
 static void worker_report(void *ctx, int gait, const dsg_row *row, int failed)
 {
     worker_ctx *w = ctx;
@@ -339,9 +347,15 @@ static int start_workers(pool *p, const char *dir, const int *from)
             break;
         }
         if (pid == 0) {
-            /* A worker ends with its parent, however the parent ends. */
+            /* A worker ends with its parent, however the parent ends, and at the pool's
+             * SIGTERM whatever the host program did with the signal. */
             if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent)
                 _exit(3);
+            signal(SIGTERM, SIG_DFL);
+            sigset_t term;
+            sigemptyset(&term);
+            sigaddset(&term, SIGTERM);
+            pthread_sigmask(SIG_UNBLOCK, &term, NULL);
             close(c[1]);
             close(r[0]);
             for (int k = 0; k < started; k++) {
@@ -443,6 +457,21 @@ static void collect(pool *p, struct pollfd *pf)
     }
 }
 
+/* Takes back a SIGPIPE the pool's writes raised while it was blocked (one that was pending
+ * before stays), then restores the mask. */
+static void drop_sigpipe(const sigset_t *old_mask)
+{
+    sigset_t pending, pipe_sig;
+    sigemptyset(&pipe_sig);
+    sigaddset(&pipe_sig, SIGPIPE);
+    if (!sigismember(old_mask, SIGPIPE) && sigpending(&pending) == 0 &&
+        sigismember(&pending, SIGPIPE)) {
+        struct timespec zero = {0, 0};
+        sigtimedwait(&pipe_sig, NULL, &zero);
+    }
+    pthread_sigmask(SIG_SETMASK, old_mask, NULL);
+}
+
 static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_options *o,
                        const int *from, const int *start, const int *end, int n_chains, int total,
                        dsg_row *rows, int *done, char *err, size_t errlen)
@@ -464,8 +493,14 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
         snprintf(err, errlen, "out of memory for %d workers", p.nw);
         return -1;
     }
+    /* A worker gone is an EPIPE on its pipe, never a SIGPIPE to the host program. */
+    sigset_t pipe_sig, old_mask;
+    sigemptyset(&pipe_sig);
+    sigaddset(&pipe_sig, SIGPIPE);
+    pthread_sigmask(SIG_BLOCK, &pipe_sig, &old_mask);
     p.nw = start_workers(&p, dir, from);
     if (p.nw == 0) {
+        pthread_sigmask(SIG_SETMASK, &old_mask, NULL);
         free(p.w);
         free(pf);
         snprintf(err, errlen, "cannot start worker processes: %s", strerror(errno));
@@ -483,6 +518,7 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
         while (waitpid(p.w[k].pid, NULL, 0) < 0 && errno == EINTR)
             ;
     }
+    drop_sigpipe(&old_mask);
     free(p.w);
     free(pf);
     return p.failed;

@@ -40,6 +40,7 @@ class Results:
         (self.columns, units, is_number, self.text, self.numbers, self.ran, tables,
          ctl) = raw
         self.units = dict(zip(self.columns, units))
+        is_number = [bool(b) for b in is_number]
         self._is_number = dict(zip(self.columns, is_number))
         self.gaits = [row[self.columns.index("gait")] for row in self.text]
         self.rows = [{c: _value(t, n) for c, t, n in zip(self.columns, row, is_number)}
@@ -71,17 +72,25 @@ def _value(text, is_number):
         return float(text)
 
 
+def _plain(value):
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    raise TypeError("config: %s is not a YAML value" % type(value).__name__)
+
+
 def _config(config):
     """(kind, text, source) for _run: a path, YAML text, a dict, or None (the built-in)."""
     if config is None:
         return "builtin", "", "<built-in configs/paper.yaml>"
     if isinstance(config, dict):
-        # JSON is YAML; one key a line, so that a message's line names it.
-        return "text", json.dumps(config, indent=1), "<dict>"
+        # JSON is YAML; one key a line, so that a message's line names it. Numbers of
+        # numpy (a sweep's values) are written as Python's.
+        return "text", json.dumps(config, indent=1, default=_plain), "<dict>"
     if isinstance(config, os.PathLike):
         return "file", os.fspath(config), ""
     if isinstance(config, str):
-        if "\n" not in config and ":" not in config:
+        # A path is a file that exists or a name ending in .yaml; anything else is YAML.
+        if "\n" not in config and (os.path.exists(config) or config.endswith((".yaml", ".yml"))):
             return "file", config, ""
         return "text", config, "<text>"
     raise TypeError("config: a path, YAML text, a dict or None, not %s" % type(config).__name__)
