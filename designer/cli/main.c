@@ -235,7 +235,7 @@ static int publish(dsg_generation *gen, const dsg_config *cfg, const dsg_row *ro
     char err[1400];
     int bad = unwritten;
     for (int i = 0; i < n_rows; i++)
-        if (strncmp(rows[i].status, "io:", 3) == 0) {
+        if (rows[i].code == DSG_STATUS_IO) {
             fprintf(stderr, "gaitdesign: %s: %s\n", rows[i].gait, rows[i].status + 3);
             bad = 1;
         }

@@ -55,7 +55,7 @@ static double effort_at(const dsg_config *cfg, int gi, const dsg_row *row, doubl
     char err[256];
     double e = NAN;
     if (ocp_solve(&prob, &o, NULL, &r, err, sizeof err) == 0) {
-        if (strcmp(r.status_text, "ok") == 0)
+        if (dsg_status_of_solve(&r) == DSG_STATUS_OK)
             e = r.effort_rms;
         ocp_result_free(&r);
     }
@@ -78,8 +78,10 @@ static int reanalyse(const dsg_designed *v, dsg_row *row)
     row->omega_ql = a.omega_ql;
     row->mode_ql[0] = a.mode_ql[0];
     row->mode_ql[1] = a.mode_ql[1];
-    if (st)
+    if (st) {
         snprintf(row->status, sizeof row->status, "%s", a.status);
+        row->code = a.code;
+    }
     return st ? 1 : 0;
 }
 
@@ -125,7 +127,7 @@ static int own_design_solve(const dsg_config *cfg, int gi, const ocp_warm *warm,
     if (warm && o.max_iter > 100)
         o.max_iter = 100;
     int st = ocp_solve(&prob, &o, warm, res, err, errlen);
-    if (warm && (st || strcmp(res->status_text, "ok") != 0)) {
+    if (warm && (st || dsg_status_of_solve(res) != DSG_STATUS_OK)) {
         int it = st ? 0 : res->iterations;
         double ms = st ? 0.0 : res->solve_ms;
         ocp_result_free(res);
@@ -155,14 +157,14 @@ int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row
     if (!d.shared) {
         d.effort_config = effort_at(cfg, gi, row, d.period);
         if (own_design_solve(cfg, gi, warm, row, res, err, sizeof err)) {
-            snprintf(row->status, sizeof row->status, "ocp:setup_failed");
+            dsg_row_set_status(row, DSG_STATUS_OCP_SETUP_FAILED, NULL);
             return 1;
         }
-        if (strcmp(res->status_text, "ok") != 0) {
+        if (dsg_status_of_solve(res) != DSG_STATUS_OK) {
             row->effort_config = d.effort_config;
             row->iterations = res->iterations;
             row->solve_ms = res->solve_ms;
-            snprintf(row->status, sizeof row->status, "design:%s", res->status_text);
+            dsg_row_set_status(row, DSG_STATUS_DESIGN, res->status_text);
             return 1;
         }
         for (int k = 0; k < d.n_free; k++) {
@@ -175,7 +177,7 @@ int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row
     }
     dsg_gait designed;
     if (dsg_design_robot(g, value, &designed, err, sizeof err)) {
-        snprintf(row->status, sizeof row->status, "design:invalid_robot");
+        dsg_row_set_status(row, DSG_STATUS_DESIGN_INVALID_ROBOT, NULL);
         return 1;
     }
     view_of(cfg, &designed, view);
@@ -187,7 +189,7 @@ int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row
         prob.period = d.period;
         ocp_options o = gait_options(cfg, g);
         if (ocp_solve(&prob, &o, NULL, res, err, sizeof err)) {
-            snprintf(row->status, sizeof row->status, "ocp:setup_failed");
+            dsg_row_set_status(row, DSG_STATUS_OCP_SETUP_FAILED, NULL);
             return 1;
         }
     }
@@ -200,8 +202,8 @@ int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row
     row->solve_ms = ms;
     row->defect_exact = res->defect_exact;
     design_columns(&d, value, at_bound, res->effort_rms, row);
-    snprintf(row->status, sizeof row->status, "%s", res->status_text);
-    return strcmp(res->status_text, "ok") != 0;
+    dsg_row_set_status_text(row, res->status_text);
+    return row->code != DSG_STATUS_OK;
 }
 
 const char *const dsg_design_files[] = {"design.csv", "design_gaits.csv", NULL};
@@ -259,7 +261,7 @@ int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, char *err
     for (int k = 0; k < n; k++) {
         int gi = s->gait[k];
         const dsg_gait *g = &cfg->gaits[gi];
-        ready &= strcmp(rows[gi].status, "ok") == 0;
+        ready &= rows[gi].code == DSG_STATUS_OK;
         probs[k] = dsg_ocp_problem(cfg, gi, &rows[gi]);
         probs[k].period = s->period[k];
         probs[k].leg_stiffness = g->design.leg_stiffness;
@@ -269,13 +271,13 @@ int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, char *err
         o.u_max = k ? fmin(o.u_max, g->u_max) : g->u_max;
     }
     char why[256];
-    const char *fail = NULL;
+    const char *fail = NULL; /* what follows "design:" in the status */
     if (!ready)
-        fail = "design:gait_not_analysed";
+        fail = "gait_not_analysed";
     else if (ocp_solve_shared(probs, s->weight, n, s->free, s->n_free, &o, NULL, res, why,
                               sizeof why))
-        fail = "design:setup_failed";
-    else if (strcmp(res[0].status_text, "ok") != 0)
+        fail = "setup_failed";
+    else if (dsg_status_of_solve(&res[0]) != DSG_STATUS_OK)
         fail = res[0].status_text;
     for (int k = 0; k < n; k++) {
         dsg_gait *g = &cfg->gaits[s->gait[k]];
@@ -285,8 +287,7 @@ int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, char *err
         row->effort_config = effort_config[k];
         omega_ql[k] = NAN;
         if (fail) {
-            snprintf(row->status, sizeof row->status, "%s%s",
-                     strncmp(fail, "design:", 7) ? "design:" : "", fail);
+            dsg_row_set_status(row, DSG_STATUS_DESIGN, fail);
             continue;
         }
         for (int j = 0; j < s->n_free; j++) {

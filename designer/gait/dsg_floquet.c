@@ -179,7 +179,7 @@ int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_r
     st |= natural_loop(cfg, g, row, fl, x, err, sizeof err);
     int tr = track_loop(cfg, gi, res, row, fl, x, err, sizeof err);
     if (tr < 0 || st || tr) {
-        snprintf(row->status, sizeof row->status, "floquet:setup_failed");
+        dsg_row_set_status(row, DSG_STATUS_FLOQUET, "setup_failed");
         return 1;
     }
     floquet_row(fl, row);

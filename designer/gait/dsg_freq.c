@@ -15,20 +15,20 @@ int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row)
     dyn_modes lin, ql;
     char why[80];
     if (dyn_modes_solve(&cfg->gaits[gi].model, 0.0, &lin, why, sizeof why)) {
-        snprintf(row->status, sizeof row->status, "analysis:%s", why);
+        dsg_row_set_status(row, DSG_STATUS_ANALYSIS, why);
         return -1;
     }
     row->omega_lin = lin.omega[lin.gait];
     row->omega_inphase = lin.omega[1 - lin.gait];
     if (dyn_modes_solve(&cfg->gaits[gi].model, row->N_df, &ql, why, sizeof why)) {
-        snprintf(row->status, sizeof row->status, "analysis:%s", why);
+        dsg_row_set_status(row, DSG_STATUS_ANALYSIS, why);
         return -1;
     }
     row->omega_ql = ql.omega[ql.gait];
     row->mode_ql[0] = ql.z[ql.gait][0];
     row->mode_ql[1] = ql.z[ql.gait][1];
     if (isnan(row->omega_ql)) {
-        snprintf(row->status, sizeof row->status, "analysis:contact_gain_exceeds_stiffness");
+        dsg_row_set_status(row, DSG_STATUS_ANALYSIS_GAIN, NULL);
         return -1;
     }
     return 0;
@@ -70,12 +70,12 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
         snprintf(row->warnings, sizeof row->warnings,
                  "no steady natural oscillation in %d cycles: omega_nl not measured", nl.cycles);
     else
-        dsg_sim_status(row->status, sizeof row->status, "", s, r.stats.message);
+        row->code = dsg_sim_status(row->status, sizeof row->status, "", s, r.stats.message);
     return s != DYN_SIM_OK;
 }
 
-void dsg_sim_status(char *buf, size_t len, const char *prefix, dyn_sim_status s,
-                    const char *message)
+dsg_status dsg_sim_status(char *buf, size_t len, const char *prefix, dyn_sim_status s,
+                          const char *message)
 {
     if (s == DYN_SIM_SOLVER_ERROR && message && *message)
         snprintf(buf, len, "%s%s: %s", prefix, dyn_sim_status_text(s), message);
@@ -85,4 +85,5 @@ void dsg_sim_status(char *buf, size_t len, const char *prefix, dyn_sim_status s,
     for (char *p = buf; *p; p++)
         if (*p == ',' || *p == '\n' || *p == '\r' || *p == '"')
             *p = *p == ',' ? ';' : ' ';
+    return dsg_status_of_sim(s);
 }

@@ -15,8 +15,9 @@ int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row);
 int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row);
 
 /* A simulation's status as a row says it: prefix, then "sim:solver_error: <the integrator's
- * own text>" or dyn_sim_status_text, made one CSV field (',' to ';'). */
-void dsg_sim_status(char *buf, size_t len, const char *prefix, dyn_sim_status s,
-                    const char *message);
+ * own text>" or dyn_sim_status_text, made one CSV field (',' to ';'). Returns the code of s
+ * (dsg_status_of_sim). */
+dsg_status dsg_sim_status(char *buf, size_t len, const char *prefix, dyn_sim_status s,
+                          const char *message);
 
 #endif

@@ -4,15 +4,9 @@
 #include <stdio.h>
 #include <string.h>
 
-static int starts(const char *s, const char *prefix)
-{
-    return strncmp(s, prefix, strlen(prefix)) == 0;
-}
-
 int dsg_hint_wants_torque(const dsg_row *row)
 {
-    return starts(row->status, "ipopt:") &&
-           strcmp(row->status, "ipopt:Maximum_Iterations_Exceeded") != 0;
+    return row->code == DSG_STATUS_IPOPT; /* not DSG_STATUS_IPOPT_MAX_ITER */
 }
 
 void dsg_row_blank_failed_solve(dsg_row *row)
@@ -52,50 +46,58 @@ static void torque_hint(const dsg_config *cfg, int gi, const dsg_need *need, con
     snprintf(h, n,
              "the optimiser did not converge (%s; stage: optimum): try more ocp.intervals; "
              "another ocp.smoothing schedule or a smaller alpha",
-             r->status + strlen("ipopt:"));
+             r->status + strlen(dsg_status_text(DSG_STATUS_IPOPT)));
 }
 
 typedef struct {
-    const char *prefix; /* of the status */
+    dsg_status code;
     const char *hint;
 } status_hint;
 
 /* The failures whose hint needs no number. */
 static const status_hint fixed_hints[] = {
-    {"ocp:time_budget", "the solve ran past ocp.time_budget (stage: optimum): raise it (s of "
-                        "solving per gait)"},
-    {"ocp:stopped", "the run was interrupted: run it again"},
-    {"ocp:setup_failed", "the optimiser could not be set up (stage: optimum): out of memory; "
-                         "or ocp.intervals too large"},
-    {"design:invalid_robot", "the designed values make no valid robot (stage: design): narrow "
-                             "the bounds under design.free"},
-    {"design:", "the co-design solve failed (stage: design): widen the bounds under "
-                "design.free; or change design.period (design.omega)"},
-    {"sliding", "the legs slide in the natural oscillation (stage: natural oscillation): "
-                "stiffer springs (model.leg_stiffness; model.hip_stiffness) or a smaller alpha"},
-    {"sim:", "the simulation failed (stage: natural oscillation): try another sim.integrator "
-             "or a looser sim.rtol"},
-    {"analysis:contact_gain_exceeds_stiffness",
+    {DSG_STATUS_OCP_TIME_BUDGET,
+     "the solve ran past ocp.time_budget (stage: optimum): raise it (s of "
+     "solving per gait)"},
+    {DSG_STATUS_OCP_STOPPED, "the run was interrupted: run it again"},
+    {DSG_STATUS_OCP_SETUP_FAILED,
+     "the optimiser could not be set up (stage: optimum): out of memory; "
+     "or ocp.intervals too large"},
+    {DSG_STATUS_DESIGN_INVALID_ROBOT,
+     "the designed values make no valid robot (stage: design): narrow "
+     "the bounds under design.free"},
+    {DSG_STATUS_DESIGN, "the co-design solve failed (stage: design): widen the bounds under "
+                        "design.free; or change design.period (design.omega)"},
+    {DSG_STATUS_SLIDING,
+     "the legs slide in the natural oscillation (stage: natural oscillation): "
+     "stiffer springs (model.leg_stiffness; model.hip_stiffness) or a smaller alpha"},
+    {DSG_STATUS_SIM,
+     "the simulation failed (stage: natural oscillation): try another sim.integrator "
+     "or a looser sim.rtol"},
+    {DSG_STATUS_ANALYSIS_GAIN,
      "the contact's stiffness (N_df) exceeds the springs' (stage: analysis): raise "
      "model.leg_stiffness or lower F_w (gamma)"},
-    {"analysis:", "the linear modes were not found (stage: analysis): model J; K and G must "
-                  "give a positive-definite mass and stiffness"},
-    {"resonance:", "the resonance curve failed (stage: resonance): analysis.resonance.points "
-                   "0 turns it off"},
-    {"floquet:", "the Floquet multipliers failed (stage: floquet): analysis.floquet false "
-                 "turns them off"},
-    {"io:", "a file could not be written: check the output directory (--out) and its free "
-            "space"},
-    {"worker:", "a worker process ended before its gait did: run again with --jobs 1 to see "
-                "why"},
+    {DSG_STATUS_ANALYSIS,
+     "the linear modes were not found (stage: analysis): model J; K and G must "
+     "give a positive-definite mass and stiffness"},
+    {DSG_STATUS_RESONANCE,
+     "the resonance curve failed (stage: resonance): analysis.resonance.points "
+     "0 turns it off"},
+    {DSG_STATUS_FLOQUET, "the Floquet multipliers failed (stage: floquet): analysis.floquet false "
+                         "turns them off"},
+    {DSG_STATUS_IO, "a file could not be written: check the output directory (--out) and its free "
+                    "space"},
+    {DSG_STATUS_WORKER_CRASHED,
+     "a worker process ended before its gait did: run again with --jobs 1 to see "
+     "why"},
 };
 
 static void track_hint(const dsg_row *r, char *h, size_t n)
 {
     const char *t = r->track_status;
-    const char *scenario = starts(t, "push:")       ? "the push scenario"
-                           : starts(t, "mismatch:") ? "the mismatched-plant scenario"
-                                                    : "the start scenario";
+    const char *scenario = r->track_code == DSG_STATUS_PUSH       ? "the push scenario"
+                           : r->track_code == DSG_STATUS_MISMATCH ? "the mismatched-plant scenario"
+                                                                  : "the start scenario";
     snprintf(h, n,
              "the entrainment controller did not hold the gait in %s (%s; stage: tracking): "
              "tune control.kp; control.kd; control.k_phase and control.k_freq",
@@ -107,26 +109,24 @@ void dsg_row_hint(const dsg_config *cfg, int gi, const dsg_need *need, dsg_row *
     char *h = row->hint;
     size_t n = sizeof row->hint;
     h[0] = '\0';
-    const char *s = row->status;
-    if (strcmp(s, "ok") == 0) {
-        int tracked =
-            strcmp(row->track_status, "ok") == 0 || strcmp(row->track_status, "not_run") == 0;
-        if (!tracked)
+    dsg_status s = row->code;
+    if (s == DSG_STATUS_OK) {
+        if (!dsg_status_tracked(row->track_code))
             track_hint(row, h, n);
         return;
     }
-    if (strcmp(s, "ocp:period_at_bound") == 0)
+    if (s == DSG_STATUS_OCP_PERIOD_AT_BOUND)
         period_hint(cfg, row, h, n);
-    else if (strcmp(s, "ipopt:Maximum_Iterations_Exceeded") == 0)
+    else if (s == DSG_STATUS_IPOPT_MAX_ITER)
         snprintf(h, n,
                  "Ipopt stopped at its iteration limit (%d per stage; stage: optimum): raise the "
                  "gait's max_iter (or ocp.max_iter)",
                  cfg->gaits[gi].max_iter);
-    else if (starts(s, "ipopt:"))
+    else if (s == DSG_STATUS_IPOPT)
         torque_hint(cfg, gi, need, row, h, n);
     else
         for (size_t k = 0; k < sizeof fixed_hints / sizeof fixed_hints[0]; k++)
-            if (starts(s, fixed_hints[k].prefix)) {
+            if (s == fixed_hints[k].code) {
                 snprintf(h, n, "%s", fixed_hints[k].hint);
                 break;
             }

@@ -31,21 +31,21 @@ int dsg_optimise_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_r
     ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
     char err[512];
     if (ocp_solve(&prob, &opt, warm, res, err, sizeof err)) {
-        snprintf(row->status, sizeof row->status, "ocp:setup_failed");
+        dsg_row_set_status(row, DSG_STATUS_OCP_SETUP_FAILED, NULL);
         return 1;
     }
     /* A solve halted by its time budget (or a stop) ends wherever it was, often the
      * initial guess: its numbers are not results, the columns stay empty (NaN). */
-    int halted = strcmp(res->status_text, "ocp:time_budget") == 0 ||
-                 strcmp(res->status_text, "ocp:stopped") == 0;
+    dsg_status code = dsg_status_of_solve(res);
+    int halted = dsg_status_halted(code);
     row->omega_opt = halted ? NAN : res->omega_opt;
     row->T_opt = halted ? NAN : res->T_opt;
     row->effort_rms = halted ? NAN : res->effort_rms;
     row->iterations = res->iterations;
     row->solve_ms = res->solve_ms;
     row->defect_exact = halted ? NAN : res->defect_exact;
-    snprintf(row->status, sizeof row->status, "%s", res->status_text);
-    return strcmp(res->status_text, "ok") != 0;
+    dsg_row_set_status_text(row, res->status_text);
+    return code != DSG_STATUS_OK;
 }
 
 int dsg_torque_needed(const dsg_config *cfg, int gi, const dsg_row *row, double *peak, double *rms)
@@ -60,8 +60,8 @@ int dsg_torque_needed(const dsg_config *cfg, int gi, const dsg_row *row, double 
     char err[256];
     int st = ocp_solve(&prob, &opt, NULL, &res, err, sizeof err);
     /* On the period bracket the torque still answers the question. */
-    if (!st && (strcmp(res.status_text, "ok") == 0 ||
-                strcmp(res.status_text, "ocp:period_at_bound") == 0)) {
+    dsg_status code = st ? DSG_STATUS_OCP_SETUP_FAILED : dsg_status_of_solve(&res);
+    if (code == DSG_STATUS_OK || code == DSG_STATUS_OCP_PERIOD_AT_BOUND) {
         *rms = res.effort_rms;
         *peak = 0.0;
         for (int p = 0; p < res.n_points; p++)

@@ -96,7 +96,8 @@ static int solve_at(const ocp_problem *prob, const ocp_options *opt, ocp_resolve
         .omega = omega, .T = o.fixed_period, .effort_rms = NAN, .work_pos = NAN, .cot = NAN};
     const char *halt = ocp_halted(opt);
     if (halt) {
-        snprintf(pt->status_text, sizeof pt->status_text, "%s", halt);
+        pt->code =
+            dsg_status_write(pt->status_text, sizeof pt->status_text, dsg_status_parse(halt), NULL);
         return 0;
     }
     const ocp_warm *tries[3];
@@ -126,9 +127,10 @@ static int solve_at(const ocp_problem *prob, const ocp_options *opt, ocp_resolve
             return -1;
         pt->iterations += res.iterations;
         pt->solve_ms += res.solve_ms;
-        ok = strcmp(res.status_text, "ok") == 0;
+        ok = dsg_status_of_solve(&res) == DSG_STATUS_OK;
     }
     snprintf(pt->status_text, sizeof pt->status_text, "%s", res.status_text);
+    pt->code = dsg_status_of_solve(&res);
     if (ok) {
         pt->effort_rms = res.effort_rms;
         pt->work_pos = dsg_energy_work_pos(prob->actuation, &res);
@@ -189,7 +191,7 @@ static int walk_to(const ocp_problem *prob, const ocp_options *opt, ocp_resolver
         st = solve_next(prob, opt, rs, order, &ch, om, &pred, pt, out, &rough, err, errlen);
         it += pt->iterations;
         ms += pt->solve_ms;
-        if (!st && strcmp(pt->status_text, "ok") == 0)
+        if (!st && pt->code == DSG_STATUS_OK)
             chain_push(&ch, out, pt->T, rough);
     }
     pt->iterations = it;
@@ -268,7 +270,9 @@ int dsg_resonance_solve_with(int order, const ocp_problem *prob, const ocp_optio
         if (!isfinite(extra[e])) {
             extra_pts[e] = (dsg_resonance_point){
                 .omega = extra[e], .T = NAN, .effort_rms = NAN, .work_pos = NAN, .cot = NAN};
-            snprintf(extra_pts[e].status_text, sizeof extra_pts[e].status_text, "no_frequency");
+            extra_pts[e].code =
+                dsg_status_write(extra_pts[e].status_text, sizeof extra_pts[e].status_text,
+                                 DSG_STATUS_NO_FREQUENCY, NULL);
             continue;
         }
         /* Inside the band the nearest points bracket extra[e]. */
@@ -315,7 +319,7 @@ int dsg_resonance_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg
     char err[512];
     int st = 0;
     if (!omega || !curve->pts) {
-        snprintf(row->status, sizeof row->status, "resonance:out_of_memory");
+        dsg_row_set_status(row, DSG_STATUS_RESONANCE, "out_of_memory");
         st = 1;
     } else {
         curve->n = b->points;
@@ -324,7 +328,7 @@ int dsg_resonance_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg
         dsg_resonance_point at[3];
         if (dsg_resonance_solve(&prob, &opt, res, b->points, omega, curve->pts, 3, extra, at, err,
                                 sizeof err)) {
-            snprintf(row->status, sizeof row->status, "resonance:setup_failed");
+            dsg_row_set_status(row, DSG_STATUS_RESONANCE, "setup_failed");
             st = 1;
         } else {
             /* The curve in cost of transport: what the natural frequency is worth in energy. */

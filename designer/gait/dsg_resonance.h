@@ -18,6 +18,7 @@ typedef struct {
     int iterations;       /* Ipopt iterations, retries included */
     double solve_ms;      /* wall time of the solve */
     char status_text[64]; /* "ok" or "ipopt:<status>" */
+    dsg_status code;      /* of status_text */
 } dsg_resonance_point;
 
 /* Solves the fixed-period optimum at each of the n frequencies omega[] (ascending, rad/s)

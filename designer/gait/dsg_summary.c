@@ -133,6 +133,13 @@ void dsg_row_init(dsg_row *row, const dsg_config *cfg, int gi)
     row->eps = ct->eps;
     row->leg_length = ct->leg_length;
     row->F_max = ct->type == DYN_GAIT_FREE ? 0.0 : ct->F_max;
+    dsg_row_recode(row);
+}
+
+void dsg_row_recode(dsg_row *row)
+{
+    row->code = dsg_status_parse(row->status);
+    row->track_code = dsg_status_parse(row->track_status);
 }
 
 void dsg_put_column(FILE *f, const dsg_summary_column *c, const dsg_row *row)
@@ -212,11 +219,27 @@ void dsg_print_analysis_row(FILE *out, const dsg_config *cfg, int gi, const dsg_
             r->omega_ql, shift_percent(r));
 }
 
+void dsg_row_set_status(dsg_row *row, dsg_status code, const char *detail)
+{
+    row->code = dsg_status_write(row->status, sizeof row->status, code, detail);
+}
+
+void dsg_row_set_status_text(dsg_row *row, const char *text)
+{
+    snprintf(row->status, sizeof row->status, "%s", text);
+    row->code = dsg_status_parse(row->status);
+}
+
+void dsg_row_set_track_status(dsg_row *row, dsg_status code, const char *detail)
+{
+    row->track_code = dsg_status_write(row->track_status, sizeof row->track_status, code, detail);
+}
+
 const char *dsg_row_outcome(const dsg_row *row, char *buf, size_t len)
 {
-    if (strcmp(row->status, "ok") != 0)
+    if (row->code != DSG_STATUS_OK)
         return row->status;
-    if (strcmp(row->track_status, "ok") == 0 || strcmp(row->track_status, "not_run") == 0)
+    if (dsg_status_tracked(row->track_code))
         return "ok";
     snprintf(buf, len, "track:%s", row->track_status);
     return buf;

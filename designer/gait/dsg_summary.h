@@ -13,6 +13,7 @@
 #include <stdio.h>
 
 #include "dsg_config.h"
+#include "dsg_status.h"
 
 /* One row of the summary: NaN where a stage did not run or failed. */
 typedef struct {
@@ -76,10 +77,12 @@ typedef struct {
      * 2000 ... 62.5 Hz at which the start scenario still settles (Hz) and the longest
      * measurement delay of the ladder 0 ... 16 ms at 1 kHz (s); NaN where none does. */
     double ctl_rate_min, ctl_delay_max;
-    char hint[320];     /* what to change when the gait failed ("" when it did not) */
-    char warnings[200]; /* measurements that did not settle, the gait still ok ("" none) */
-    double wall_ms;     /* wall time of the whole gait (optimiser and simulations) */
-    char status[192];   /* "ok" or a short reason (last: the shard test forges it there) */
+    char hint[320];        /* what to change when the gait failed ("" when it did not) */
+    char warnings[200];    /* measurements that did not settle, the gait still ok ("" none) */
+    double wall_ms;        /* wall time of the whole gait (optimiser and simulations) */
+    dsg_status code;       /* of status: what the pipeline decides on */
+    dsg_status track_code; /* of track_status */
+    char status[192];      /* "ok" or a short reason (last: the shard test forges it there) */
 } dsg_row;
 
 typedef enum { DSG_COL_NUM, DSG_COL_INT, DSG_COL_LONG, DSG_COL_TEXT } dsg_col_type;
@@ -102,6 +105,15 @@ extern const int dsg_n_summary_columns;
 
 /* A fresh row for gait gi of cfg: its config copied, every column at its start value. */
 void dsg_row_init(dsg_row *row, const dsg_config *cfg, int gi);
+
+/* The row's status: code's text, then detail (may be NULL); or a text from outside the
+ * pipeline (the solver's status) and its code. */
+void dsg_row_set_status(dsg_row *row, dsg_status code, const char *detail);
+void dsg_row_set_status_text(dsg_row *row, const char *text);
+void dsg_row_set_track_status(dsg_row *row, dsg_status code, const char *detail);
+
+/* The row's codes from its texts (a row read from a shard part: its codes not trusted). */
+void dsg_row_recode(dsg_row *row);
 
 /* Column c of a row as CSV text (numbers at full precision, "nan" and "inf" spelled out). */
 void dsg_put_column(FILE *f, const dsg_summary_column *c, const dsg_row *row);

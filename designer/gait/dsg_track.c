@@ -245,8 +245,9 @@ static void push_scenario(const dyn_tracker *tr, const dyn_track_scenario *sc,
         dyn_track_recovery(&run, t_push, SETTLE_ERR * alpha, &t_rec, &row->track_push_err_peak);
         row->track_push_cycles = t_rec / T;
     } else {
-        dsg_sim_status(row->track_status, sizeof row->track_status, "push:", run.stats.status,
-                       run.stats.message);
+        dsg_sim_status(row->track_status, sizeof row->track_status,
+                       dsg_status_text(DSG_STATUS_PUSH), run.stats.status, run.stats.message);
+        row->track_code = DSG_STATUS_PUSH;
     }
     dyn_track_run_free(&run);
 }
@@ -279,10 +280,11 @@ static void mismatch_scenario(const dyn_tracker *tr, const dyn_track_scenario *s
         dyn_track_tail(&run, TRACK_TAIL, &row->track_mis_period, &row->track_mis_err_rms,
                        &row->track_mis_effort_rms);
         if (!(period_spread(&run, TRACK_TAIL, row->track_mis_period) < STEADY_SPREAD))
-            snprintf(row->track_status, sizeof row->track_status, "mismatch:unsteady");
+            dsg_row_set_track_status(row, DSG_STATUS_MISMATCH, "unsteady");
     } else {
-        dsg_sim_status(row->track_status, sizeof row->track_status, "mismatch:", run.stats.status,
-                       run.stats.message);
+        dsg_sim_status(row->track_status, sizeof row->track_status,
+                       dsg_status_text(DSG_STATUS_MISMATCH), run.stats.status, run.stats.message);
+        row->track_code = DSG_STATUS_MISMATCH;
     }
     dyn_track_run_free(&run);
 }
@@ -307,7 +309,7 @@ static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
     row->track_sim_ms =
         1e3 * (double)(w1.tv_sec - w0.tv_sec) + 1e-6 * (double)(w1.tv_nsec - w0.tv_nsec);
     if (setup_failed) {
-        snprintf(row->track_status, sizeof row->track_status, "sim:setup_failed");
+        dsg_row_set_track_status(row, DSG_STATUS_SIM, "setup_failed");
         return 1;
     }
     row->track_rhs_evals = start->stats.rhs_evals;
@@ -316,8 +318,8 @@ static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
     row->track_steps = start->stats.steps;
     row->track_sim_cycles = start->n_cycles;
     if (start->stats.status != DYN_SIM_OK) {
-        dsg_sim_status(row->track_status, sizeof row->track_status, "", start->stats.status,
-                       start->stats.message);
+        row->track_code = dsg_sim_status(row->track_status, sizeof row->track_status, "",
+                                         start->stats.status, start->stats.message);
         return 1;
     }
     dyn_track_tail(start, TRACK_TAIL, &row->track_period, &row->track_err_rms,
@@ -325,7 +327,7 @@ static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
     row->track_work_pos = dsg_energy_tracked(g, start, TRACK_TAIL);
     row->track_settle_cycles = dyn_track_settled_from(start, 0, SETTLE_ERR * alpha);
     if (row->track_settle_cycles < 0)
-        snprintf(row->track_status, sizeof row->track_status, "unsettled");
+        dsg_row_set_track_status(row, DSG_STATUS_UNSETTLED, NULL);
     if (start->n_cycles > PUSH_AT_CYCLE)
         push_scenario(&tr, &sc, start, start->cycle_start[PUSH_AT_CYCLE], T, alpha, row);
     mismatch_scenario(&tr, &sc, g, row);
@@ -336,12 +338,12 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
                    dyn_track_run *start, dsg_margins *margins)
 {
     margins->n = 0;
-    snprintf(row->track_status, sizeof row->track_status, "ok");
+    dsg_row_set_track_status(row, DSG_STATUS_OK, NULL);
     memset(start, 0, sizeof *start);
     dsg_reference ref;
     char err[256];
     if (dsg_reference_init(&ref, res, err, sizeof err)) {
-        snprintf(row->track_status, sizeof row->track_status, "sim:setup_failed");
+        dsg_row_set_track_status(row, DSG_STATUS_SIM, "setup_failed");
         return 1;
     }
     dyn_tracker tr;

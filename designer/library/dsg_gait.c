@@ -44,7 +44,7 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
         gait_cfg.ocp.progress_ms = cfg_in->progress_ms;
     }
     const int gi_config = gi; /* gi of cfg_in: a design's view calls its gait 0 */
-    if (strcmp(row->status, "ok") != 0) {
+    if (row->code != DSG_STATUS_OK) {
         dsg_row_hint(cfg_in, gi, NULL, row);
         dsg_remove_gait_outputs(dir, row->gait);
         return 1;
@@ -66,7 +66,7 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
         ocp_result_free(&res);
         int it = row->iterations;
         double ms = row->solve_ms;
-        snprintf(row->status, sizeof row->status, "ok");
+        dsg_row_set_status(row, DSG_STATUS_OK, NULL);
         failed = dsg_optimise_gait(cfg, gi, NULL, row, &res);
         row->iterations += it;
         row->solve_ms += ms;
@@ -79,7 +79,8 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
     /* A failed solve keeps its status; the simulation still reports. */
     char keep[sizeof row->status];
     snprintf(keep, sizeof keep, "%s", row->status);
-    int solved = strcmp(keep, "ok") == 0;
+    dsg_status keep_code = row->code;
+    int solved = keep_code == DSG_STATUS_OK;
     if (solved)
         dsg_energy_optimal(&cfg->gaits[gi], &res, row);
     failed |= dsg_natural_gait(cfg, gi, row);
@@ -116,6 +117,7 @@ int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_wa
         }
     } else {
         snprintf(row->status, sizeof row->status, "%s", keep);
+        row->code = keep_code;
         dsg_remove_gait_outputs(dir, row->gait);
     }
     dsg_row_hint(cfg_in, gi_config, &need, row);

@@ -57,7 +57,7 @@ static int join_parts(const char *dir, const dsg_config *cfg, int n_shards, merg
                 continue;
             n_gaits++;
             s->done[i] = 0;
-            snprintf(s->rows[i].status, sizeof s->rows[i].status, "shard:missing");
+            dsg_row_set_status(&s->rows[i], DSG_STATUS_SHARD_MISSING, NULL);
         }
         fprintf(stderr, "gaitdesign: %s: its %d gaits are missing from the summary\n", why,
                 n_gaits);

@@ -54,7 +54,7 @@ int dsg_optimise_chains(const dsg_config *cfg, int chain_length, int warm, doubl
         T[i] = res.T_opt;
         effort[i] = res.effort_rms;
         *ms += res.solve_ms;
-        total = strcmp(res.status_text, "ok") == 0 && ocp_warm_copy(&prev, &res.warm) == 0
+        total = dsg_status_of_solve(&res) == DSG_STATUS_OK && ocp_warm_copy(&prev, &res.warm) == 0
                     ? total + res.iterations
                     : -1;
         ocp_result_free(&res);
@@ -352,7 +352,7 @@ static int run_workers(const dsg_config *cfg, const char *dir, const dsg_run_opt
              * rest of its chain never ran (marked with the chains never handed out). */
             if (w[k].chain >= 0 && !(o->interrupted && *o->interrupted)) {
                 int i = end[w[k].chain] - w[k].remaining + 1;
-                snprintf(rows[i].status, sizeof rows[i].status, "worker:crashed");
+                dsg_row_set_status(&rows[i], DSG_STATUS_WORKER_CRASHED, NULL);
                 dsg_row_hint(cfg, i, NULL, &rows[i]);
                 done[i] = 1;
                 failed++;
@@ -392,7 +392,7 @@ static int mark_not_run(const dsg_run_options *o, const int *start, const int *e
         for (int i = start[k]; i <= end[k]; i++) {
             if (done[i])
                 continue;
-            snprintf(rows[i].status, sizeof rows[i].status, "not_run");
+            dsg_row_set_status(&rows[i], DSG_STATUS_NOT_RUN, NULL);
             done[i] = 1;
             note_failed(o, i, 1);
             n++;

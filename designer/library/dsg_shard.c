@@ -379,6 +379,7 @@ int dsg_shard_parse_part(const void *data, size_t len, const char *name, int k, 
     for (int r = 0; status == 0 && r < expected; r++, p += sizeof *rec + sizeof sum) {
         memcpy(rec, p, sizeof *rec);
         rows[rec->gait] = rec->row;
+        dsg_row_recode(&rows[rec->gait]);
         done[rec->gait] = 1;
         failed[rec->gait] = rec->failed;
     }

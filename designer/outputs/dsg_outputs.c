@@ -70,7 +70,7 @@ int dsg_write_gait_outputs(const dsg_gait_result *r, const char *dir, dsg_row *r
         remove_output(dir, row->gait, k);
         if (st < 0 && !failed) {
             /* The file and the system's reason, as one CSV field. */
-            snprintf(row->status, sizeof row->status, "io:%s", err);
+            dsg_row_set_status(row, DSG_STATUS_IO, err);
             for (char *c = row->status; *c; c++)
                 *c = *c == ',' ? ';' : *c;
             failed = 1;

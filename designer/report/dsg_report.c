@@ -67,7 +67,7 @@ static void image(FILE *f, const char *file, const char *caption)
 
 static int failed_row(const dsg_row *r, const int *done, int i)
 {
-    return !done[i] || strcmp(r->status, "ok") != 0;
+    return !done[i] || r->code != DSG_STATUS_OK;
 }
 
 static const char style[] =
@@ -307,7 +307,7 @@ static void notes(FILE *f, const dsg_row *r, int done)
 /* One gait: its images and files in the order of the outputs table. */
 static void gait_section(FILE *f, const dsg_row *r, int done, int drawn)
 {
-    int bad = !done || strcmp(r->status, "ok") != 0;
+    int bad = !done || r->code != DSG_STATUS_OK;
     fputs("<section class=\"gait\" id=\"g-", f);
     esc(f, r->gait);
     fputs("\"><h3>", f);
