@@ -38,7 +38,7 @@ target_link_libraries(gd_dsg_plots PUBLIC gd_dsg_config)
 gd_room(gd_dsg_gait gait gait/dsg_summary.c gait/dsg_freq.c gait/dsg_optimise.c
         gait/dsg_design.c gait/dsg_track.c gait/dsg_reference.c gait/dsg_resonance.c
         gait/dsg_floquet.c gait/dsg_hint.c gait/dsg_answer.c gait/dsg_energy.c
-        gait/dsg_status.c)
+        gait/dsg_status.c gait/dsg_job.c)
 target_link_libraries(gd_dsg_gait PUBLIC gd_dsg_store gd_runtime)
 
 gd_room(gd_dsg_outputs outputs outputs/dsg_outputs.c outputs/dsg_out_cycle.c

@@ -216,7 +216,8 @@ static int bench_sim(const dsg_config *cfg, int gi, dsg_row *row)
     }
     base = 0.0;
     ocp_result res;
-    if (dsg_optimise_gait(cfg, gi, NULL, row, &res)) {
+    dsg_job job = dsg_job_of(cfg, gi);
+    if (dsg_optimise_gait(&job, NULL, row, &res)) {
         ocp_result_free(&res);
         return -1;
     }
@@ -606,7 +607,8 @@ static int bench_resonance_library(const dsg_config *cfg)
     int st = 0;
     for (int g = 0; g < ng && !st; g++) {
         dsg_row row;
-        st = dsg_analyze_gait(cfg, g, &row) || dsg_natural_gait(cfg, g, &row);
+        dsg_job job = dsg_job_of(cfg, g);
+        st = dsg_analyze_gait(cfg, g, &row) || dsg_natural_gait(&job, &row);
         ocp_options o = gait_options(cfg, g);
         prob[g] = dsg_ocp_problem(cfg, g, &row);
         st = st || ocp_solve(&prob[g], &o, NULL, &opt[g], err, sizeof err);
@@ -744,9 +746,10 @@ static int bench_monodromy(const dsg_config *cfg, int gi, dsg_row *row)
     char err[256];
     if (ocp_solve(&prob, &cfg->ocp, NULL, &opt, err, sizeof err))
         return -1;
-    dsg_natural_gait(cfg, gi, row);
+    dsg_job job = dsg_job_of(cfg, gi);
+    dsg_natural_gait(&job, row);
     dsg_floquet fl;
-    int st = dsg_floquet_gait(cfg, gi, &opt, row, &fl);
+    int st = dsg_floquet_gait(&job, &opt, row, &fl);
     for (int k = 0; k < DSG_FLOQUET_CYCLES && !st; k++) {
         const dyn_floquet *c = &fl.cycle[k];
         if (!fl.ran[k] || c->status != DYN_SIM_OK)
@@ -903,12 +906,13 @@ static int bench_floquet_stage(const dsg_config *cfg)
         ocp_problem prob = dsg_ocp_problem(cfg, gi, &row);
         if (ocp_solve(&prob, &cfg->ocp, NULL, &opt, err, sizeof err))
             return -1;
-        dsg_natural_gait(cfg, gi, &row);
+        dsg_job job = dsg_job_of(cfg, gi);
+        dsg_natural_gait(&job, &row);
         double ms[3];
         dsg_floquet fl;
         for (int r = 0; r < 3; r++) {
             double t0 = cpu_ms();
-            int st = dsg_floquet_gait(cfg, gi, &opt, &row, &fl);
+            int st = dsg_floquet_gait(&job, &opt, &row, &fl);
             ms[r] = cpu_ms() - t0;
             if (r < 2)
                 dsg_floquet_free(&fl);

@@ -30,7 +30,8 @@ int bench_runtime(const dsg_config *cfg, int gi, dsg_row *row)
 {
     ocp_result res;
     char err[256];
-    if (dsg_optimise_gait(cfg, gi, NULL, row, &res))
+    dsg_job job = dsg_job_of(cfg, gi);
+    if (dsg_optimise_gait(&job, NULL, row, &res))
         return 1;
     dsg_reference ref;
     if (dsg_reference_init(&ref, &res, err, sizeof err)) {
@@ -38,7 +39,7 @@ int bench_runtime(const dsg_config *cfg, int gi, dsg_row *row)
         return 1;
     }
     dyn_tracker tr;
-    dsg_tracker(cfg, gi, row, &ref, &tr);
+    dsg_tracker(job.gait, job.control, row, &ref, &tr);
     struct gaitctl_gait g;
     dsg_track_runtime_gait(&tr, &ref, &g);
     static double x[STREAM][4];

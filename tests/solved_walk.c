@@ -15,11 +15,12 @@ int solved_walk_setup(void **state)
     char err[512];
     if (!s || dsg_config_load_data(walk_yaml, strlen(walk_yaml), "test", &s->cfg, err, sizeof err))
         return -1;
+    s->job = dsg_job_of(&s->cfg, 0);
     if (dsg_analyze_gait(&s->cfg, 0, &s->row) ||
-        dsg_optimise_gait(&s->cfg, 0, NULL, &s->row, &s->res) ||
+        dsg_optimise_gait(&s->job, NULL, &s->row, &s->res) ||
         dsg_reference_init(&s->ref, &s->res, err, sizeof err))
         return -1;
-    dsg_tracker(&s->cfg, 0, &s->row, &s->ref, &s->tr);
+    dsg_tracker(s->job.gait, s->job.control, &s->row, &s->ref, &s->tr);
     dsg_track_runtime_gait(&s->tr, &s->ref, &s->g);
     *state = s;
     return 0;

@@ -11,6 +11,7 @@
 
 typedef struct {
     dsg_config cfg;
+    dsg_job job; /* of gait 0 of cfg */
     dsg_row row;
     ocp_result res;
     dsg_reference ref;

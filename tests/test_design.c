@@ -313,10 +313,11 @@ static void test_period_sweep_warm_starts(void **state)
     dsg_designed v;
     dsg_row rows[3];
     memcpy(rows, fx.rows, sizeof rows);
-    assert_int_equal(dsg_design_gait(&fx.cfg, 0, NULL, &rows[0], &r0, &v), 0);
-    assert_int_equal(dsg_design_gait(&fx.cfg, 1, &r0.warm, &rows[1], &warm, &v), 0);
+    dsg_job job0 = dsg_job_of(&fx.cfg, 0), job1 = dsg_job_of(&fx.cfg, 1);
+    assert_int_equal(dsg_design_gait(&job0, NULL, &rows[0], &r0, &v), 0);
+    assert_int_equal(dsg_design_gait(&job1, &r0.warm, &rows[1], &warm, &v), 0);
     dsg_row cold_row = fx.rows[1];
-    assert_int_equal(dsg_design_gait(&fx.cfg, 1, NULL, &cold_row, &cold, &v), 0);
+    assert_int_equal(dsg_design_gait(&job1, NULL, &cold_row, &cold, &v), 0);
     printf("T = 0.63: warm %d iterations, cold %d; hip_stiffness %.10g / %.10g\n", warm.iterations,
            cold.iterations, warm.free_value[0], cold.free_value[0]);
     assert_true(warm.iterations < cold.iterations);

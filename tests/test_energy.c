@@ -206,13 +206,14 @@ static void check_exported(const char *yaml, int gi)
     dsg_row row;
     assert_int_equal(dsg_analyze_gait(&cfg, gi, &row), 0);
     ocp_result res;
-    assert_int_equal(dsg_optimise_gait(&cfg, gi, NULL, &row, &res), 0);
+    dsg_job job = dsg_job_of(&cfg, gi);
+    assert_int_equal(dsg_optimise_gait(&job, NULL, &row, &res), 0);
     const dsg_gait *g = &cfg.gaits[gi];
-    dsg_energy_optimal(g, &res, &row);
+    dsg_energy_optimal(&job, &res, &row);
     char dir[] = "/tmp/gd-energy-XXXXXX", file[64], path[128];
     assert_non_null(mkdtemp(dir));
     snprintf(file, sizeof file, "%s.csv", g->name);
-    dsg_gait_result r = {.cfg = &cfg, .gi = gi, .row = &row, .opt = &res};
+    dsg_gait_result r = {.cfg = &cfg, .gait = g, .row = &row, .opt = &res};
     assert_int_equal(dsg_output_cycle_csv.write(&r, dir, file, err, sizeof err), 0);
     snprintf(path, sizeof path, "%s/%s", dir, file);
     double w = csv_work_pos(path, g->actuation.type);
@@ -257,8 +258,9 @@ static void test_u_max_bound_holds(void **state)
     ocp_result res[2];
     for (int gi = 0; gi < 2; gi++) {
         assert_int_equal(dsg_analyze_gait(&cfg, gi, &row[gi]), 0);
-        assert_int_equal(dsg_optimise_gait(&cfg, gi, NULL, &row[gi], &res[gi]), 0);
-        dsg_energy_optimal(&cfg.gaits[gi], &res[gi], &row[gi]);
+        dsg_job job = dsg_job_of(&cfg, gi);
+        assert_int_equal(dsg_optimise_gait(&job, NULL, &row[gi], &res[gi]), 0);
+        dsg_energy_optimal(&job, &res[gi], &row[gi]);
         printf("%-5s effort %.9f N m, u_peak %.9f N m, on the bound %.4f of the cycle\n",
                cfg.gaits[gi].name, row[gi].effort_rms, row[gi].u_peak, row[gi].u_at_bound);
     }
@@ -274,7 +276,8 @@ static void test_u_max_bound_holds(void **state)
     dyn_track_run start;
     dsg_margins margins;
     cfg.margins = 0; /* the start scenario's torques are what this looks at */
-    dsg_track_gait(&cfg, 1, &res[1], &row[1], &start, &margins);
+    dsg_job job = dsg_job_of(&cfg, 1);
+    dsg_track_gait(&job, &res[1], &row[1], &start, &margins);
     assert_true(start.n_samples > 1000);
     double peak = 0.0;
     for (int k = 0; k < start.n_samples; k++)
@@ -316,8 +319,9 @@ static void test_electrical_optimum(void **state)
                 cfg.ocp.objective = OCP_OBJECTIVE_ELECTRICAL;
                 cfg.ocp.fixed_period = res[0].T_opt;
             }
-            assert_int_equal(dsg_optimise_gait(&cfg, 0, NULL, &row[e], &res[e]), 0);
-            dsg_energy_optimal(&cfg.gaits[0], &res[e], &row[e]);
+            dsg_job job = dsg_job_of(&cfg, 0);
+            assert_int_equal(dsg_optimise_gait(&job, NULL, &row[e], &res[e]), 0);
+            dsg_energy_optimal(&job, &res[e], &row[e]);
         }
         gap[k] = (row[0].energy_elec - row[1].energy_elec) / row[0].energy_elec;
         double dq = 0.0;

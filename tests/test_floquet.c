@@ -45,12 +45,13 @@ static gait *gait_load_on(const char *yaml, int gi, double force_scale)
     if (ocp_solve(&prob, &g->cfg.ocp, NULL, &g->opt, err, sizeof err) ||
         strcmp(g->opt.status_text, "ok") != 0)
         return NULL;
-    dsg_natural_gait(&g->cfg, gi, &g->row);
+    dsg_job job = dsg_job_of(&g->cfg, gi);
+    dsg_natural_gait(&job, &g->row);
     dyn_contact *ct = &g->cfg.gaits[gi].contact;
     if (force_scale != 1.0 && dyn_contact_walking(ct->alpha, force_scale * ct->F_max, ct->gamma,
                                                   ct->leg_length, ct, err, sizeof err))
         return NULL;
-    if (dsg_floquet_gait(&g->cfg, gi, &g->opt, &g->row, &g->fl))
+    if (dsg_floquet_gait(&job, &g->opt, &g->row, &g->fl))
         return NULL;
     for (int k = 0; k < DSG_FLOQUET_CYCLES; k++) {
         const dyn_floquet *c = &g->fl.cycle[k];

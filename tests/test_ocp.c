@@ -374,12 +374,13 @@ static void test_failures_reported(void **state)
     char dir[] = "/tmp/gd-fail-XXXXXX";
     assert_non_null(mkdtemp(dir));
     ocp_result res;
-    int failed = dsg_optimise_gait(&fx.cfg, 0, NULL, &fx.rows[0], &res);
+    dsg_job job0 = dsg_job_of(&fx.cfg, 0), job1 = dsg_job_of(&fx.cfg, 1);
+    int failed = dsg_optimise_gait(&job0, NULL, &fx.rows[0], &res) != DSG_STATUS_OK;
     printf("u_max 0.5: %s\n", fx.rows[0].status);
     assert_int_equal(failed, 1);
     assert_true(strncmp(fx.rows[0].status, "ipopt:", 6) == 0);
     ocp_result_free(&res);
-    failed = dsg_optimise_gait(&fx.cfg, 1, NULL, &fx.rows[1], &res);
+    failed = dsg_optimise_gait(&job1, NULL, &fx.rows[1], &res) != DSG_STATUS_OK;
     assert_int_equal(failed, 1);
     assert_string_equal(fx.rows[1].status, "ipopt:Maximum_Iterations_Exceeded");
     ocp_result_free(&res);

@@ -267,9 +267,10 @@ static void test_every_orbit_closes(void **state)
 static void simulate_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *r)
 {
     dyn_track_run start;
-    dsg_natural_gait(cfg, gi, r);
+    dsg_job job = dsg_job_of(cfg, gi);
+    dsg_natural_gait(&job, r);
     dsg_margins margins;
-    assert_int_equal(dsg_track_gait(cfg, gi, res, r, &start, &margins), 0);
+    assert_int_equal(dsg_track_gait(&job, res, r, &start, &margins), 0);
     dyn_track_run_free(&start);
 }
 
@@ -300,7 +301,8 @@ static void test_integrators_agree(void **state)
         dsg_row r[2];
         ocp_result res;
         assert_int_equal(dsg_analyze_gait(&cfg, i, &r[0]), 0);
-        assert_int_equal(dsg_optimise_gait(&cfg, i, NULL, &r[0], &res), 0);
+        dsg_job job = dsg_job_of(&cfg, i);
+        assert_int_equal(dsg_optimise_gait(&job, NULL, &r[0], &res), 0);
         r[1] = r[0];
         const char *names[2] = {"bdf", "erk"};
         for (int k = 0; k < 2; k++) {
@@ -349,7 +351,8 @@ static void test_weak_spring_gait(void **state)
     dsg_row r;
     ocp_result res;
     assert_int_equal(dsg_analyze_gait(&cfg, 0, &r), 0);
-    assert_int_equal(dsg_optimise_gait(&cfg, 0, NULL, &r, &res), 0);
+    dsg_job job = dsg_job_of(&cfg, 0);
+    assert_int_equal(dsg_optimise_gait(&job, NULL, &r, &res), 0);
     simulate_gait(&cfg, 0, &res, &r);
     printf("weak springs: status %s, omega_nl %.6f (omega_opt %.6f), amp_nl %.4f, spread %.2e, "
            "stick_fraction %.3f; controller %s, period %.6f (T_opt %.6f), error %.2e rad\n",

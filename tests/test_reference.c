@@ -183,7 +183,8 @@ static solved *solve_walk(void)
     assert_int_equal(
         dsg_config_load_data(walk_yaml, strlen(walk_yaml), "test", &g->cfg, err, sizeof err), 0);
     assert_int_equal(dsg_analyze_gait(&g->cfg, 0, &g->row), 0);
-    assert_int_equal(dsg_optimise_gait(&g->cfg, 0, NULL, &g->row, &g->res), 0);
+    dsg_job job = dsg_job_of(&g->cfg, 0);
+    assert_int_equal(dsg_optimise_gait(&job, NULL, &g->row, &g->res), 0);
     return g;
 }
 
@@ -239,7 +240,7 @@ static void test_held_half_cycles_same_motion(void **state)
     long rejected[2];
     for (int held = 0; held < 2; held++) {
         dyn_tracker tr;
-        dsg_tracker(&g->cfg, 0, &g->row, &ref, &tr);
+        dsg_tracker(&g->cfg.gaits[0], &g->cfg.control, &g->row, &ref, &tr);
         if (!held)
             tr.ref_half = NULL;
         dyn_track_scenario sc = {.plant = &g->cfg.gaits[0].model,

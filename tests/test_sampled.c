@@ -20,7 +20,7 @@
 static dyn_track_run start_run(const solved_walk *s, const dyn_track_sampling *sm, double f[4],
                                const dyn_track_run *ref)
 {
-    dyn_track_scenario sc = dsg_track_start_scenario(&s->cfg, 0, &s->res, &s->row);
+    dyn_track_scenario sc = dsg_track_start_scenario(&s->job, &s->res, &s->row);
     sc.sampling = sm;
     dyn_track_run run;
     char err[256];
@@ -72,9 +72,9 @@ static void test_slow_or_late_loops_do_not_entrain(void **state)
 {
     solved_walk *s = *state;
     double T = s->res.T_opt;
-    assert_int_equal(dsg_track_settles(&s->cfg, 0, &s->res, &s->row, 1000.0, 0.0), 1);
-    assert_int_equal(dsg_track_settles(&s->cfg, 0, &s->res, &s->row, 20.0, 0.0), 0);
-    assert_int_equal(dsg_track_settles(&s->cfg, 0, &s->res, &s->row, 1000.0, 0.5 * T), 0);
+    assert_int_equal(dsg_track_settles(&s->job, &s->res, &s->row, 1000.0, 0.0), 1);
+    assert_int_equal(dsg_track_settles(&s->job, &s->res, &s->row, 20.0, 0.0), 0);
+    assert_int_equal(dsg_track_settles(&s->job, &s->res, &s->row, 1000.0, 0.5 * T), 0);
 }
 
 /* The start scenario with measurement noise and quantisation, as its recorded samples. */
@@ -87,7 +87,7 @@ static dyn_track_run noisy_run(const solved_walk *s, unsigned long long seed)
                              .noise_velocity = 1e-2,
                              .quantum = 2.0 * M_PI / 4096.0,
                              .seed = seed};
-    dyn_track_scenario sc = dsg_track_start_scenario(&s->cfg, 0, &s->res, &s->row);
+    dyn_track_scenario sc = dsg_track_start_scenario(&s->job, &s->res, &s->row);
     sc.sampling = &sm;
     sc.t_end = 10.0 * s->res.T_opt;
     dyn_track_run run;

@@ -44,13 +44,12 @@ static ocp_options gait_options(const dsg_config *cfg, const dsg_gait *g)
     return o;
 }
 
-/* Minimum effort of gait gi at period T on the robot of cfg (fixed parameters); NaN when it
- * does not solve. */
-static double effort_at(const dsg_config *cfg, int gi, const dsg_row *row, double T)
+/* Minimum effort of gait g at period T on its robot (fixed parameters) with the options o;
+ * NaN when it does not solve. */
+static double effort_at(const dsg_gait *g, ocp_options o, const dsg_row *row, double T)
 {
-    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
+    ocp_problem prob = dsg_gait_problem(g, row);
     prob.period = T;
-    ocp_options o = gait_options(cfg, &cfg->gaits[gi]);
     ocp_result r;
     char err[256];
     double e = NAN;
@@ -63,10 +62,10 @@ static double effort_at(const dsg_config *cfg, int gi, const dsg_row *row, doubl
 }
 
 /* The analysis of the designed robot into row, keeping the row's other columns. */
-static int reanalyse(const dsg_designed *v, dsg_row *row)
+static int reanalyse(const dsg_gait *designed, dsg_row *row)
 {
     dsg_row a;
-    int st = dsg_analyze_gait(&v->cfg, 0, &a);
+    int st = dsg_analyze_one(designed, &a);
     row->delta = a.delta;
     row->gamma = a.gamma;
     row->eps = a.eps;
@@ -102,52 +101,29 @@ static void design_columns(const dsg_design *d, const double *value, const int *
     }
 }
 
-static void view_of(const dsg_config *cfg, const dsg_gait *designed, dsg_designed *view)
-{
-    view->gait = *designed;
-    view->cfg = *cfg;
-    view->cfg.gaits = &view->gait;
-    view->cfg.n_gaits = 1;
-    memset(&view->cfg.shared_design, 0, sizeof view->cfg.shared_design);
-}
-
 /* The design solve of a gait's own design, from warm (may be NULL), cold again if a warm
  * start fails. Returns the ocp_solve status. */
-static int own_design_solve(const dsg_config *cfg, int gi, const ocp_warm *warm, const dsg_row *row,
+static int own_design_solve(const dsg_job *job, const ocp_warm *warm, const dsg_row *row,
                             ocp_result *res, char *err, size_t errlen)
 {
-    const dsg_gait *g = &cfg->gaits[gi];
-    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
+    const dsg_gait *g = job->gait;
+    ocp_problem prob = dsg_gait_problem(g, row);
     prob.period = g->design.period;
     prob.leg_stiffness = g->design.leg_stiffness;
     prob.hip_stiffness = g->design.hip_stiffness;
     prob.n_free = g->design.n_free;
     memcpy(prob.free, g->design.free, sizeof prob.free);
-    ocp_options o = gait_options(cfg, g);
-    if (warm && o.max_iter > 100)
-        o.max_iter = 100;
-    int st = ocp_solve(&prob, &o, warm, res, err, errlen);
-    if (warm && (st || dsg_status_of_solve(res) != DSG_STATUS_OK)) {
-        int it = st ? 0 : res->iterations;
-        double ms = st ? 0.0 : res->solve_ms;
-        ocp_result_free(res);
-        o = gait_options(cfg, g);
-        st = ocp_solve(&prob, &o, NULL, res, err, errlen);
-        if (!st) {
-            res->iterations += it;
-            res->solve_ms += ms;
-        }
-    }
-    return st;
+    ocp_options o = dsg_job_options(job);
+    return dsg_solve_with_fallback(&prob, &o, warm, res, err, errlen);
 }
 
-int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row *row,
-                    ocp_result *res, dsg_designed *view)
+dsg_status dsg_design_gait(const dsg_job *job, const ocp_warm *warm, dsg_row *row, ocp_result *res,
+                           dsg_designed *out)
 {
-    const dsg_gait *g = &cfg->gaits[gi];
+    const dsg_gait *g = job->gait;
     dsg_design d = g->design;
     memset(res, 0, sizeof *res);
-    view_of(cfg, g, view);
+    out->gait = *g;
     row->design_period = d.period;
     char err[256];
     double value[OCP_N_KEYS] = {0};
@@ -155,17 +131,17 @@ int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row
     double ms = 0.0;
     int iters = 0;
     if (!d.shared) {
-        d.effort_config = effort_at(cfg, gi, row, d.period);
-        if (own_design_solve(cfg, gi, warm, row, res, err, sizeof err)) {
+        d.effort_config = effort_at(g, dsg_job_options(job), row, d.period);
+        if (own_design_solve(job, warm, row, res, err, sizeof err)) {
             dsg_row_set_status(row, DSG_STATUS_OCP_SETUP_FAILED, NULL);
-            return 1;
+            return row->code;
         }
         if (dsg_status_of_solve(res) != DSG_STATUS_OK) {
             row->effort_config = d.effort_config;
             row->iterations = res->iterations;
             row->solve_ms = res->solve_ms;
             dsg_row_set_status(row, DSG_STATUS_DESIGN, res->status_text);
-            return 1;
+            return row->code;
         }
         for (int k = 0; k < d.n_free; k++) {
             value[k] = res->free_value[k];
@@ -175,22 +151,21 @@ int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row
         memcpy(value, d.value, sizeof value);
         memcpy(at_bound, d.at_bound, sizeof at_bound);
     }
-    dsg_gait designed;
-    if (dsg_design_robot(g, value, &designed, err, sizeof err)) {
+    if (dsg_design_robot(g, value, &out->gait, err, sizeof err)) {
+        out->gait = *g;
         dsg_row_set_status(row, DSG_STATUS_DESIGN_INVALID_ROBOT, NULL);
-        return 1;
+        return row->code;
     }
-    view_of(cfg, &designed, view);
-    if (reanalyse(view, row))
-        return 1;
+    if (reanalyse(&out->gait, row))
+        return row->code;
     if (d.shared) {
         /* The shared optimum is, gait by gait, the optimum of its fixed robot. */
-        ocp_problem prob = dsg_ocp_problem(&view->cfg, 0, row);
+        ocp_problem prob = dsg_gait_problem(&out->gait, row);
         prob.period = d.period;
-        ocp_options o = gait_options(cfg, g);
+        ocp_options o = dsg_job_options(job);
         if (ocp_solve(&prob, &o, NULL, res, err, sizeof err)) {
             dsg_row_set_status(row, DSG_STATUS_OCP_SETUP_FAILED, NULL);
-            return 1;
+            return row->code;
         }
     }
     iters += res->iterations;
@@ -203,7 +178,7 @@ int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row
     row->defect_exact = res->defect_exact;
     design_columns(&d, value, at_bound, res->effort_rms, row);
     dsg_row_set_status_text(row, res->status_text);
-    return row->code != DSG_STATUS_OK;
+    return row->code;
 }
 
 const char *const dsg_design_files[] = {"design.csv", "design_gaits.csv", NULL};
@@ -266,7 +241,8 @@ int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, char *err
         probs[k].period = s->period[k];
         probs[k].leg_stiffness = g->design.leg_stiffness;
         probs[k].hip_stiffness = g->design.hip_stiffness;
-        effort_config[k] = ready ? effort_at(cfg, gi, &rows[gi], s->period[k]) : NAN;
+        effort_config[k] =
+            ready ? effort_at(g, gait_options(cfg, g), &rows[gi], s->period[k]) : NAN;
         /* One torque bound for the joint problem: the tightest of the gaits'. */
         o.u_max = k ? fmin(o.u_max, g->u_max) : g->u_max;
     }
@@ -295,11 +271,9 @@ int dsg_design_shared(dsg_config *cfg, dsg_row *rows, const char *dir, char *err
             g->design.at_bound[j] = res[0].free_at_bound[j];
         }
         dsg_gait designed;
-        dsg_designed view;
         if (dsg_design_robot(g, g->design.value, &designed, why, sizeof why) == 0) {
             dsg_row a;
-            view_of(cfg, &designed, &view);
-            if (dsg_analyze_gait(&view.cfg, 0, &a) == 0)
+            if (dsg_analyze_one(&designed, &a) == 0)
                 omega_ql[k] = a.omega_ql;
         }
     }

@@ -4,13 +4,14 @@
 #define DSG_DESIGN_H
 
 #include "dsg_config.h"
+#include "dsg_job.h"
 #include "dsg_summary.h"
 #include "ocp_solve.h"
 
-/* The designed robot of one gait as a one-gait config (gait 0), for the rest of its
- * pipeline: analysis, omega_nl, controller, resonance, files. */
+/* The designed robot of one gait, for the rest of its pipeline (a job whose gait points
+ * here): analysis, omega_nl, controller, resonance, files. The gait as it was when the
+ * design failed before its robot. */
 typedef struct {
-    dsg_config cfg;
     dsg_gait gait;
 } dsg_designed;
 
@@ -19,14 +20,14 @@ typedef struct {
 int dsg_design_robot(const dsg_gait *g, const double *value, dsg_gait *out, char *err,
                      size_t errlen);
 
-/* The design of analysed gait gi (cfg->gaits[gi].design.active): the fixed-parameter solve
- * at the demanded period on the config's robot (effort_config), the design solve (own
- * design; warm may be NULL) or the fixed solve on the shared design's robot, and the
- * re-analysis on the designed robot. Fills the row's design columns, res (the optimal gait
- * on the designed robot, released by the caller either way) and view. Returns 0 when done,
- * 1 when the design failed (row->status says why). */
-int dsg_design_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row *row,
-                    ocp_result *res, dsg_designed *view);
+/* The design of the job's analysed gait (its design.active): the fixed-parameter solve at
+ * the demanded period on the config's robot (effort_config), the design solve (own design,
+ * by dsg_solve_with_fallback; warm may be NULL) or the fixed solve on the shared design's
+ * robot, and the re-analysis on the designed robot. Fills the row's design columns, res
+ * (the optimal gait on the designed robot, released by the caller either way) and out.
+ * Returns DSG_STATUS_OK when done, else the row's status code (row->status says why). */
+dsg_status dsg_design_gait(const dsg_job *job, const ocp_warm *warm, dsg_row *row, ocp_result *res,
+                           dsg_designed *out);
 
 /* The library's shared design (cfg->shared_design), solved before the gaits from their
  * analysed rows: the shared values go into the gaits' design (for dsg_design_gait), and

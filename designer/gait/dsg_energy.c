@@ -36,8 +36,9 @@ double dsg_energy_work_pos(dyn_actuation_type type, const ocp_result *res)
     return e.work_pos;
 }
 
-void dsg_energy_optimal(const dsg_gait *g, const ocp_result *res, dsg_row *row)
+void dsg_energy_optimal(const dsg_job *job, const ocp_result *res, dsg_row *row)
 {
+    const dsg_gait *g = job->gait;
     if (!(res->T_opt > 0.0) || !res->u)
         return;
     dyn_energy e;

@@ -5,6 +5,7 @@
 #define DSG_ENERGY_H
 
 #include "dsg_config.h"
+#include "dsg_job.h"
 #include "dsg_summary.h"
 #include "dyn_track.h"
 #include "ocp_solve.h"
@@ -12,9 +13,9 @@
 /* Samples per collocation interval of the optimal cycle fed to the quadrature. */
 enum { DSG_ENERGY_SAMPLES = 64 };
 
-/* The actuators' figures of gait g's solved cycle res into row: u_peak, u_at_bound,
+/* The actuators' figures of the job's gait's solved cycle res into row: u_peak, u_at_bound,
  * work_pos, power_mean, cot, and energy_elec, cot_elec with a motor. */
-void dsg_energy_optimal(const dsg_gait *g, const ocp_result *res, dsg_row *row);
+void dsg_energy_optimal(const dsg_job *job, const ocp_result *res, dsg_row *row);
 
 /* The positive actuator work per cycle of a solved cycle (J), NaN when unsolved. */
 double dsg_energy_work_pos(dyn_actuation_type type, const ocp_result *res);

@@ -43,7 +43,7 @@ static dyn_monodromy_options options(void)
 }
 
 /* A loop's orbit setup: the gait's plant under a feedback, integrated by ORBIT_INTEGRATOR. */
-static dyn_sim_setup orbit_setup(const dsg_config *cfg, const dsg_gait *g, dyn_feedback_fn fb,
+static dyn_sim_setup orbit_setup(const dsg_job *job, const dsg_gait *g, dyn_feedback_fn fb,
                                  void *ctx, const dyn_monodromy_options *o)
 {
     return (dyn_sim_setup){.model = &g->model,
@@ -55,17 +55,17 @@ static dyn_sim_setup orbit_setup(const dsg_config *cfg, const dsg_gait *g, dyn_f
                            .rtol = o->rtol,
                            .atol = o->atol,
                            .max_events = 100000,
-                           .stop = cfg->stop};
+                           .stop = job->stop};
 }
 
 /* Open loop: the cycle from an eighth of the period, away from every event (the gait starts
  * at a turning point on the contact boundary). x: scratch state. */
-static int open_loop(const dsg_config *cfg, const dsg_gait *g, const ocp_result *res,
-                     dsg_floquet *fl, double *x, char *err, size_t errlen)
+static int open_loop(const dsg_job *job, const dsg_gait *g, const ocp_result *res, dsg_floquet *fl,
+                     double *x, char *err, size_t errlen)
 {
     double T = res->T_opt, u[2];
     fl->t0 = T / 8.0;
-    fl->setup[DSG_FLOQUET_FF] = orbit_setup(cfg, g, feed_forward, fl, &fl->options[0]);
+    fl->setup[DSG_FLOQUET_FF] = orbit_setup(job, g, feed_forward, fl, &fl->options[0]);
     ocp_sample(res, fl->t0, x, u);
     int st =
         dyn_floquet_orbit(&fl->setup[DSG_FLOQUET_FF], x, T, 0, NULL, &fl->options[DSG_FLOQUET_FF],
@@ -75,15 +75,15 @@ static int open_loop(const dsg_config *cfg, const dsg_gait *g, const ocp_result 
 }
 
 /* The natural oscillation, its gain held where the amplitude loop left it. */
-static int natural_loop(const dsg_config *cfg, const dsg_gait *g, const dsg_row *row,
-                        dsg_floquet *fl, double *x, char *err, size_t errlen)
+static int natural_loop(const dsg_job *job, const dsg_gait *g, const dsg_row *row, dsg_floquet *fl,
+                        double *x, char *err, size_t errlen)
 {
     dyn_sim_status ns = dyn_natural_steady(&g->model, &g->contact, row->mode_ql, row->omega_ql,
                                            &g->actuation, &fl->natural, x);
     if (ns != DYN_SIM_OK || !isfinite(row->omega_nl))
         return 0;
     fl->setup[DSG_FLOQUET_NL] =
-        orbit_setup(cfg, g, dyn_natural_feedback, &fl->natural, &fl->options[DSG_FLOQUET_NL]);
+        orbit_setup(job, g, dyn_natural_feedback, &fl->natural, &fl->options[DSG_FLOQUET_NL]);
     fl->ran[DSG_FLOQUET_NL] = 1;
     return dyn_floquet_orbit(&fl->setup[DSG_FLOQUET_NL], x, 2.0 * M_PI / row->omega_nl, 1, NULL,
                              &fl->options[DSG_FLOQUET_NL], &fl->cycle[DSG_FLOQUET_NL], err, errlen);
@@ -91,19 +91,19 @@ static int natural_loop(const dsg_config *cfg, const dsg_gait *g, const dsg_row 
 
 /* The entrainment loop, settled from the gait's start: state, phase, frequency. Returns 0,
  * 1 when its orbit could not be set up, -1 without a reference. */
-static int track_loop(const dsg_config *cfg, int gi, const ocp_result *res, const dsg_row *row,
+static int track_loop(const dsg_job *job, const ocp_result *res, const dsg_row *row,
                       dsg_floquet *fl, double *x, char *err, size_t errlen)
 {
-    const dsg_gait *g = &cfg->gaits[gi];
+    const dsg_gait *g = job->gait;
     double T = res->T_opt, u[2];
     if (dsg_reference_init(&fl->reference, res, err, errlen))
         return -1;
-    dsg_tracker(cfg, gi, row, &fl->reference, &fl->tracker);
+    dsg_tracker(g, job->control, row, &fl->reference, &fl->tracker);
     dyn_sim_setup *ts = &fl->setup[DSG_FLOQUET_TRACK];
     dyn_track_setup(&fl->tracker, &g->model, &g->contact, &fl->loop, ts);
     dyn_monodromy_options o = options();
     ts->integrator = ORBIT_INTEGRATOR;
-    ts->stop = cfg->stop;
+    ts->stop = job->stop;
     ts->rtol = o.rtol;
     ts->atol = o.atol;
     ts->ctrl_root = dyn_track_ref_root;
@@ -166,24 +166,24 @@ static void floquet_row(const dsg_floquet *fl, dsg_row *row)
     }
 }
 
-int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,
-                     dsg_floquet *fl)
+dsg_status dsg_floquet_gait(const dsg_job *job, const ocp_result *res, dsg_row *row,
+                            dsg_floquet *fl)
 {
-    const dsg_gait *g = &cfg->gaits[gi];
+    const dsg_gait *g = job->gait;
     memset(fl, 0, sizeof *fl);
     fl->gait = res;
     fl->options[DSG_FLOQUET_FF] = fl->options[DSG_FLOQUET_NL] = options();
     char err[256];
     double x[DYN_SIM_NX] = {0};
-    int st = open_loop(cfg, g, res, fl, x, err, sizeof err);
-    st |= natural_loop(cfg, g, row, fl, x, err, sizeof err);
-    int tr = track_loop(cfg, gi, res, row, fl, x, err, sizeof err);
+    int st = open_loop(job, g, res, fl, x, err, sizeof err);
+    st |= natural_loop(job, g, row, fl, x, err, sizeof err);
+    int tr = track_loop(job, res, row, fl, x, err, sizeof err);
     if (tr < 0 || st || tr) {
         dsg_row_set_status(row, DSG_STATUS_FLOQUET, "setup_failed");
-        return 1;
+        return row->code;
     }
     floquet_row(fl, row);
-    return 0;
+    return DSG_STATUS_OK;
 }
 
 void dsg_floquet_free(dsg_floquet *fl)

@@ -6,6 +6,7 @@
 #define DSG_FLOQUET_H
 
 #include "dsg_config.h"
+#include "dsg_job.h"
 #include "dsg_reference.h"
 #include "dsg_summary.h"
 #include "dyn_floquet.h"
@@ -33,11 +34,11 @@ typedef struct dsg_floquet {
     dyn_floquet cycle[DSG_FLOQUET_CYCLES];
 } dsg_floquet;
 
-/* The three orbits of solved gait gi (res its optimum, row after dsg_natural_gait) and
- * their multipliers into fl, and the floquet_* columns of row. Returns 0, or 1 when a
- * loop could not be set up (row->status says why). */
-int dsg_floquet_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,
-                     dsg_floquet *fl);
+/* The three orbits of the job's solved gait (res its optimum, row after dsg_natural_gait)
+ * and their multipliers into fl, and the floquet_* columns of row. Returns DSG_STATUS_OK,
+ * or the row's status code when a loop could not be set up (row->status says why). */
+dsg_status dsg_floquet_gait(const dsg_job *job, const ocp_result *res, dsg_row *row,
+                            dsg_floquet *fl);
 
 /* Releases what dsg_floquet_gait allocated in fl. */
 void dsg_floquet_free(dsg_floquet *fl);

@@ -8,19 +8,24 @@
 
 int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row)
 {
-    dsg_row_init(row, cfg, gi);
-    const dyn_contact *c = &cfg->gaits[gi].contact;
+    return dsg_analyze_one(&cfg->gaits[gi], row);
+}
+
+int dsg_analyze_one(const dsg_gait *g, dsg_row *row)
+{
+    dsg_row_init_gait(row, g);
+    const dyn_contact *c = &g->contact;
     row->area = dyn_contact_area(c);
     row->N_df = dyn_describing_function(c);
     dyn_modes lin, ql;
     char why[80];
-    if (dyn_modes_solve(&cfg->gaits[gi].model, 0.0, &lin, why, sizeof why)) {
+    if (dyn_modes_solve(&g->model, 0.0, &lin, why, sizeof why)) {
         dsg_row_set_status(row, DSG_STATUS_ANALYSIS, why);
         return -1;
     }
     row->omega_lin = lin.omega[lin.gait];
     row->omega_inphase = lin.omega[1 - lin.gait];
-    if (dyn_modes_solve(&cfg->gaits[gi].model, row->N_df, &ql, why, sizeof why)) {
+    if (dyn_modes_solve(&g->model, row->N_df, &ql, why, sizeof why)) {
         dsg_row_set_status(row, DSG_STATUS_ANALYSIS, why);
         return -1;
     }
@@ -34,18 +39,18 @@ int dsg_analyze_gait(const dsg_config *cfg, int gi, dsg_row *row)
     return 0;
 }
 
-int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
+dsg_status dsg_natural_gait(const dsg_job *job, dsg_row *row)
 {
-    const dsg_gait *g = &cfg->gaits[gi];
+    const dsg_gait *g = job->gait;
     dyn_nl_setup nl = {.model = &g->model,
                        .contact = &g->contact,
                        .mode = {row->mode_ql[0], row->mode_ql[1]},
                        .omega0 = row->omega_ql,
                        .cycles = 10,
-                       .integrator = cfg->sim_integrator,
+                       .integrator = job->sim_integrator,
                        .actuation = &g->actuation,
-                       .rtol = cfg->sim_rtol,
-                       .stop = cfg->stop};
+                       .rtol = job->sim_rtol,
+                       .stop = job->stop};
     dyn_nl_result r;
     dyn_sim_status s = dyn_measure_omega_nl(&nl, &r);
     row->omega_nl = r.omega_nl;
@@ -60,7 +65,7 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
      * measurement to take with care, not a failed gait: the optimum and the tracking do not
      * rest on it. */
     if (s == DYN_SIM_OK && !isnan(row->omega_nl) && row->nl_spread < 0.01)
-        return 0;
+        return DSG_STATUS_OK;
     if (s == DYN_SIM_OK && !isnan(row->omega_nl))
         snprintf(row->warnings, sizeof row->warnings,
                  "omega_nl unsettled: its cycles spread %.3g %% (nl_spread; limit 1 %%): it is "
@@ -71,7 +76,7 @@ int dsg_natural_gait(const dsg_config *cfg, int gi, dsg_row *row)
                  "no steady natural oscillation in %d cycles: omega_nl not measured", nl.cycles);
     else
         row->code = dsg_sim_status(row->status, sizeof row->status, "", s, r.stats.message);
-    return s != DYN_SIM_OK;
+    return dsg_status_of_sim(s);
 }
 
 dsg_status dsg_sim_status(char *buf, size_t len, const char *prefix, dyn_sim_status s,

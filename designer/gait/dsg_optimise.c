@@ -4,35 +4,52 @@
 #include <stdio.h>
 #include <string.h>
 
-ocp_problem dsg_ocp_problem(const dsg_config *cfg, int gi, const dsg_row *row)
+ocp_problem dsg_gait_problem(const dsg_gait *g, const dsg_row *row)
 {
-    const dyn_motor *m = &cfg->gaits[gi].actuation.motor;
+    const dyn_motor *m = &g->actuation.motor;
     double kn = m->gear_ratio * m->torque_constant;
-    return (ocp_problem){.model = &cfg->gaits[gi].model,
+    return (ocp_problem){.model = &g->model,
                          .copper = kn > 0.0 ? m->resistance / (kn * kn) : 0.0,
-                         .contact = &cfg->gaits[gi].contact,
+                         .contact = &g->contact,
                          .omega_guess = row->omega_ql,
                          .mode = {row->mode_ql[0], row->mode_ql[1]},
-                         .actuation = cfg->gaits[gi].actuation.type};
+                         .actuation = g->actuation.type};
 }
 
-int dsg_optimise_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_row *row,
-                      ocp_result *res)
+ocp_problem dsg_ocp_problem(const dsg_config *cfg, int gi, const dsg_row *row)
 {
-    const dsg_gait *g = &cfg->gaits[gi];
+    return dsg_gait_problem(&cfg->gaits[gi], row);
+}
+
+int dsg_solve_with_fallback(const ocp_problem *prob, const ocp_options *opt, const ocp_warm *warm,
+                            ocp_result *res, char *err, size_t errlen)
+{
+    ocp_options o = *opt;
+    if (warm && o.max_iter > DSG_WARM_MAX_ITER)
+        o.max_iter = DSG_WARM_MAX_ITER;
     memset(res, 0, sizeof *res);
-    ocp_options opt = cfg->ocp;
-    opt.u_max = g->u_max;
-    opt.max_iter = g->max_iter;
-    /* From a solved neighbour a gait converges in a handful of iterations; one that does
-     * not is restarted cold (dsg_run_gait) rather than left to wander. */
-    if (warm && opt.max_iter > 100)
-        opt.max_iter = 100;
-    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
+    int st = ocp_solve(prob, &o, warm, res, err, errlen);
+    if (!warm || (!st && dsg_status_of_solve(res) == DSG_STATUS_OK) || ocp_halted(opt))
+        return st;
+    int it = st ? 0 : res->iterations;
+    double ms = st ? 0.0 : res->solve_ms;
+    ocp_result_free(res);
+    memset(res, 0, sizeof *res);
+    st = ocp_solve(prob, opt, NULL, res, err, errlen);
+    res->iterations += it;
+    res->solve_ms += ms;
+    return st;
+}
+
+dsg_status dsg_optimise_gait(const dsg_job *job, const ocp_warm *warm, dsg_row *row,
+                             ocp_result *res)
+{
+    ocp_options opt = dsg_job_options(job);
+    ocp_problem prob = dsg_gait_problem(job->gait, row);
     char err[512];
-    if (ocp_solve(&prob, &opt, warm, res, err, sizeof err)) {
+    if (dsg_solve_with_fallback(&prob, &opt, warm, res, err, sizeof err)) {
         dsg_row_set_status(row, DSG_STATUS_OCP_SETUP_FAILED, NULL);
-        return 1;
+        return row->code;
     }
     /* A solve halted by its time budget (or a stop) ends wherever it was, often the
      * initial guess: its numbers are not results, the columns stay empty (NaN). */
@@ -45,16 +62,15 @@ int dsg_optimise_gait(const dsg_config *cfg, int gi, const ocp_warm *warm, dsg_r
     row->solve_ms = res->solve_ms;
     row->defect_exact = halted ? NAN : res->defect_exact;
     dsg_row_set_status_text(row, res->status_text);
-    return code != DSG_STATUS_OK;
+    return code;
 }
 
-int dsg_torque_needed(const dsg_config *cfg, int gi, const dsg_row *row, double *peak, double *rms)
+int dsg_torque_needed(const dsg_job *job, const dsg_row *row, double *peak, double *rms)
 {
     *peak = *rms = NAN;
-    ocp_options opt = cfg->ocp;
+    ocp_options opt = dsg_job_options(job);
     opt.u_max = 1e9; /* the bound lifted: the largest the config accepts */
-    opt.max_iter = cfg->gaits[gi].max_iter;
-    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
+    ocp_problem prob = dsg_gait_problem(job->gait, row);
     ocp_result res;
     memset(&res, 0, sizeof res);
     char err[256];

@@ -302,18 +302,16 @@ int dsg_resonance_solve(const ocp_problem *prob, const ocp_options *opt, const o
                                     extra, extra_pts, err, errlen);
 }
 
-int dsg_resonance_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,
-                       dsg_resonance_curve *curve)
+dsg_status dsg_resonance_gait(const dsg_job *job, const ocp_result *res, dsg_row *row,
+                              dsg_resonance_curve *curve)
 {
-    const dsg_resonance_band *b = &cfg->resonance;
+    const dsg_resonance_band *b = job->resonance;
     *curve = (dsg_resonance_curve){0};
     if (b->points <= 0)
-        return 0;
-    const dsg_gait *g = &cfg->gaits[gi];
-    ocp_options opt = cfg->ocp;
-    opt.u_max = g->u_max;
-    opt.max_iter = g->max_iter;
-    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
+        return DSG_STATUS_OK;
+    const dsg_gait *g = job->gait;
+    ocp_options opt = dsg_job_options(job);
+    ocp_problem prob = dsg_gait_problem(g, row);
     double *omega = malloc((size_t)b->points * sizeof *omega);
     curve->pts = calloc((size_t)b->points, sizeof *curve->pts);
     char err[512];
@@ -343,7 +341,7 @@ int dsg_resonance_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg
     free(omega);
     if (st)
         dsg_resonance_curve_free(curve);
-    return st;
+    return st ? row->code : DSG_STATUS_OK;
 }
 
 void dsg_resonance_curve_free(dsg_resonance_curve *curve)

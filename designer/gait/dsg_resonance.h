@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "dsg_config.h"
+#include "dsg_job.h"
 #include "dsg_summary.h"
 #include "ocp_solve.h"
 
@@ -53,12 +54,12 @@ typedef struct {
     dsg_resonance_point *pts;
 } dsg_resonance_curve;
 
-/* The resonance curve of solved gait gi (res: its free-period optimum) on the config's
- * band into curve, and row->effort_at_lin, _ql, _nl (after dsg_natural_gait). Returns 0,
- * or 1 when it could not run (row->status says why). A band of 0 points does nothing.
- * curve is released by dsg_resonance_curve_free either way. */
-int dsg_resonance_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,
-                       dsg_resonance_curve *curve);
+/* The resonance curve of the job's solved gait (res: its free-period optimum) on the job's
+ * band into curve, and row->effort_at_lin, _ql, _nl (after dsg_natural_gait). Returns
+ * DSG_STATUS_OK, or the row's status code when it could not run (row->status says why). A
+ * band of 0 points does nothing. curve is released by dsg_resonance_curve_free either way. */
+dsg_status dsg_resonance_gait(const dsg_job *job, const ocp_result *res, dsg_row *row,
+                              dsg_resonance_curve *curve);
 
 void dsg_resonance_curve_free(dsg_resonance_curve *curve);
 

@@ -109,6 +109,11 @@ static const void *cfield(const dsg_row *row, const dsg_summary_column *c)
 
 void dsg_row_init(dsg_row *row, const dsg_config *cfg, int gi)
 {
+    dsg_row_init_gait(row, &cfg->gaits[gi]);
+}
+
+void dsg_row_init_gait(dsg_row *row, const dsg_gait *g)
+{
     memset(row, 0, sizeof *row);
     for (int k = 0; k < dsg_n_summary_columns; k++) {
         const dsg_summary_column *c = &dsg_summary_columns[k];
@@ -121,7 +126,6 @@ void dsg_row_init(dsg_row *row, const dsg_config *cfg, int gi)
         else if (c->text_init)
             snprintf(field(row, c), c->size, "%s", c->text_init);
     }
-    const dsg_gait *g = &cfg->gaits[gi];
     const dyn_contact *ct = &g->contact;
     snprintf(row->gait, sizeof row->gait, "%s", g->name);
     snprintf(row->type, sizeof row->type, "%s", dyn_gait_type_name(ct->type));

@@ -77,12 +77,13 @@ typedef struct {
      * 2000 ... 62.5 Hz at which the start scenario still settles (Hz) and the longest
      * measurement delay of the ladder 0 ... 16 ms at 1 kHz (s); NaN where none does. */
     double ctl_rate_min, ctl_delay_max;
-    char hint[320];        /* what to change when the gait failed ("" when it did not) */
-    char warnings[200];    /* measurements that did not settle, the gait still ok ("" none) */
-    double wall_ms;        /* wall time of the whole gait (optimiser and simulations) */
-    dsg_status code;       /* of status: what the pipeline decides on */
-    dsg_status track_code; /* of track_status */
-    char status[192];      /* "ok" or a short reason (last: the shard test forges it there) */
+    /* The codes of status and track_status (dsg_status.h): what the pipeline decides on,
+     * set with their texts (dsg_row_set_status), the texts being what the CSV shows. */
+    dsg_status code, track_code;
+    char hint[320];     /* what to change when the gait failed ("" when it did not) */
+    char warnings[200]; /* measurements that did not settle, the gait still ok ("" none) */
+    double wall_ms;     /* wall time of the whole gait (optimiser and simulations) */
+    char status[192];   /* "ok" or a short reason (last: the shard test forges it there) */
 } dsg_row;
 
 typedef enum { DSG_COL_NUM, DSG_COL_INT, DSG_COL_LONG, DSG_COL_TEXT } dsg_col_type;
@@ -105,6 +106,9 @@ extern const int dsg_n_summary_columns;
 
 /* A fresh row for gait gi of cfg: its config copied, every column at its start value. */
 void dsg_row_init(dsg_row *row, const dsg_config *cfg, int gi);
+
+/* The same for gait g alone. */
+void dsg_row_init_gait(dsg_row *row, const dsg_gait *g);
 
 /* The row's status: code's text, then detail (may be NULL); or a text from outside the
  * pipeline (the solver's status) and its code. */

@@ -27,10 +27,10 @@ static const double MARGIN_PERIOD = 2e-3; /* of T_opt: every period from the 10t
  * is a full start scenario: its length is the margins' cost). */
 enum { MARGIN_CYCLES = 16, MARGIN_TAIL = 5 };
 
-dyn_track_scenario dsg_track_start_scenario(const dsg_config *cfg, int gi, const ocp_result *res,
+dyn_track_scenario dsg_track_start_scenario(const dsg_job *job, const ocp_result *res,
                                             const dsg_row *row)
 {
-    const dsg_gait *g = &cfg->gaits[gi];
+    const dsg_gait *g = job->gait;
     double T = res->T_opt;
     return (dyn_track_scenario){.plant = &g->model,
                                 .contact = &g->contact,
@@ -39,10 +39,10 @@ dyn_track_scenario dsg_track_start_scenario(const dsg_config *cfg, int gi, const
                                 .omega0 = row->omega_ql,
                                 .t_end = TRACK_CYCLES * T,
                                 .sample_dt = T / SAMPLES_PER_CYCLE,
-                                .integrator = cfg->sim_integrator,
-                                .rtol = cfg->sim_rtol,
+                                .integrator = job->sim_integrator,
+                                .rtol = job->sim_rtol,
                                 .max_stuck = 2.0 * T,
-                                .stop = cfg->stop};
+                                .stop = job->stop};
 }
 
 /* Whether the start scenario settles with the controller sampled as sm: every period from
@@ -128,16 +128,15 @@ static double ladder(const margin_ladder *L, int hardest_first)
 
 /* ctl_rate_min and ctl_delay_max of the tracker tr (SPEC 10.3): no noise, the runtime's
  * gait g. */
-static void track_margins(const dsg_config *cfg, int gi, const ocp_result *res,
-                          const dyn_tracker *tr, const struct gaitctl_gait *g, dsg_row *row,
-                          dsg_margins *m)
+static void track_margins(const dsg_job *job, const ocp_result *res, const dyn_tracker *tr,
+                          const struct gaitctl_gait *g, dsg_row *row, dsg_margins *m)
 {
-    dyn_track_scenario sc = dsg_track_start_scenario(cfg, gi, res, row);
+    dyn_track_scenario sc = dsg_track_start_scenario(job, res, row);
     margin_ladder L = {.tr = tr,
                        .sc = &sc,
                        .sm = {.gait = g, .rate = 1000.0},
                        .T = res->T_opt,
-                       .alpha = cfg->gaits[gi].contact.alpha,
+                       .alpha = job->gait->contact.alpha,
                        .rungs = MARGIN_RATES,
                        .n = (int)(sizeof MARGIN_RATES / sizeof MARGIN_RATES[0]),
                        .m = m};
@@ -148,12 +147,10 @@ static void track_margins(const dsg_config *cfg, int gi, const ocp_result *res,
     row->ctl_delay_max = ladder(&L, 0);
 }
 
-void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const dsg_reference *ref,
-                 dyn_tracker *tr)
+void dsg_tracker(const dsg_gait *gait, const dsg_control *k, const dsg_row *row,
+                 const dsg_reference *ref, dyn_tracker *tr)
 {
-    dyn_tracker_defaults(tr, &cfg->gaits[gi].model, row->mode_ql, ref->gait->omega_opt,
-                         cfg->gaits[gi].contact.alpha);
-    const dsg_control *k = &cfg->control;
+    dyn_tracker_defaults(tr, &gait->model, row->mode_ql, ref->gait->omega_opt, gait->contact.alpha);
     tr->kp = isnan(k->kp) ? tr->kp : k->kp;
     tr->kd = isnan(k->kd) ? tr->kd : k->kd;
     tr->k_phase = isnan(k->k_phase) ? tr->k_phase : k->k_phase;
@@ -162,7 +159,7 @@ void dsg_tracker(const dsg_config *cfg, int gi, const dsg_row *row, const dsg_re
     tr->ref = dsg_reference_at;
     tr->ref_half = dsg_reference_half_at;
     tr->ref_ctx = (void *)ref;
-    tr->actuation = &cfg->gaits[gi].actuation;
+    tr->actuation = &gait->actuation;
 }
 
 void dsg_track_runtime_gait(const dyn_tracker *tr, const dsg_reference *ref, struct gaitctl_gait *g)
@@ -201,21 +198,21 @@ static double period_spread(const dyn_track_run *run, int n, double mean)
     return d;
 }
 
-int dsg_track_settles(const dsg_config *cfg, int gi, const ocp_result *res, const dsg_row *row,
-                      double rate, double delay)
+int dsg_track_settles(const dsg_job *job, const ocp_result *res, const dsg_row *row, double rate,
+                      double delay)
 {
     dsg_reference ref;
     char err[256];
     if (dsg_reference_init(&ref, res, err, sizeof err))
         return -1;
     dyn_tracker tr;
-    dsg_tracker(cfg, gi, row, &ref, &tr);
+    dsg_tracker(job->gait, job->control, row, &ref, &tr);
     struct gaitctl_gait g;
     dsg_track_runtime_gait(&tr, &ref, &g);
     dyn_track_sampling sm = {.gait = &g, .rate = rate, .delay = delay};
     double worst, err_rms;
-    int ok = settles(&tr, dsg_track_start_scenario(cfg, gi, res, row), &sm, res->T_opt,
-                     cfg->gaits[gi].contact.alpha, &worst, &err_rms);
+    int ok = settles(&tr, dsg_track_start_scenario(job, res, row), &sm, res->T_opt,
+                     job->gait->contact.alpha, &worst, &err_rms);
     dsg_reference_free(&ref);
     return ok;
 }
@@ -291,15 +288,14 @@ static void mismatch_scenario(const dyn_tracker *tr, const dyn_track_scenario *s
 
 /* The scenarios of dsg_track_gait with the tracker tr of the solved gait res, sampled as sm
  * (NULL: the continuous controller). */
-static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
-                           const dyn_tracker *trp, const dyn_track_sampling *sm, dsg_row *row,
-                           dyn_track_run *start)
+static int track_scenarios(const dsg_job *job, const ocp_result *res, const dyn_tracker *trp,
+                           const dyn_track_sampling *sm, dsg_row *row, dyn_track_run *start)
 {
-    const dsg_gait *g = &cfg->gaits[gi];
+    const dsg_gait *g = job->gait;
     double alpha = g->contact.alpha, T = res->T_opt;
     dyn_tracker tr = *trp;
     char err[256];
-    dyn_track_scenario sc = dsg_track_start_scenario(cfg, gi, res, row);
+    dyn_track_scenario sc = dsg_track_start_scenario(job, res, row);
     sc.sampling = sm;
     struct timespec w0, w1;
     clock_gettime(CLOCK_MONOTONIC, &w0);
@@ -334,8 +330,8 @@ static int track_scenarios(const dsg_config *cfg, int gi, const ocp_result *res,
     return 0;
 }
 
-int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row *row,
-                   dyn_track_run *start, dsg_margins *margins)
+dsg_status dsg_track_gait(const dsg_job *job, const ocp_result *res, dsg_row *row,
+                          dyn_track_run *start, dsg_margins *margins)
 {
     margins->n = 0;
     dsg_row_set_track_status(row, DSG_STATUS_OK, NULL);
@@ -344,13 +340,13 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
     char err[256];
     if (dsg_reference_init(&ref, res, err, sizeof err)) {
         dsg_row_set_track_status(row, DSG_STATUS_SIM, "setup_failed");
-        return 1;
+        return row->track_code;
     }
     dyn_tracker tr;
-    dsg_tracker(cfg, gi, row, &ref, &tr);
+    dsg_tracker(job->gait, job->control, row, &ref, &tr);
     struct gaitctl_gait g;
     dsg_track_runtime_gait(&tr, &ref, &g);
-    const dsg_control *k = &cfg->control;
+    const dsg_control *k = job->control;
     dyn_track_sampling sm = {.gait = &g,
                              .rate = k->rate,
                              .delay = k->delay,
@@ -358,9 +354,9 @@ int dsg_track_gait(const dsg_config *cfg, int gi, const ocp_result *res, dsg_row
                              .noise_velocity = k->noise_velocity,
                              .quantum = k->quantum,
                              .seed = (unsigned long long)k->seed};
-    int st = track_scenarios(cfg, gi, res, &tr, k->rate > 0.0 ? &sm : NULL, row, start);
-    if (st == 0 && cfg->margins && !(cfg->stop && *cfg->stop))
-        track_margins(cfg, gi, res, &tr, &g, row, margins);
+    int st = track_scenarios(job, res, &tr, k->rate > 0.0 ? &sm : NULL, row, start);
+    if (st == 0 && job->margins && !(job->stop && *job->stop))
+        track_margins(job, res, &tr, &g, row, margins);
     dsg_reference_free(&ref);
-    return st;
+    return st ? row->track_code : DSG_STATUS_OK;
 }

@@ -9,6 +9,7 @@
 #include "dsg_floquet.h"
 #include "dsg_freq.h"
 #include "dsg_hint.h"
+#include "dsg_job.h"
 #include "dsg_optimise.h"
 #include "dsg_outputs.h"
 #include "dsg_resonance.h"
@@ -28,104 +29,118 @@ static void say_still_solving(void *ctx, int stage, int n_stages, int iteration,
     fflush(n->f);
 }
 
-int dsg_run_gait(const dsg_config *cfg_in, int gi, const char *dir, const ocp_warm *warm,
-                 dsg_row *row, ocp_warm *warm_out)
+/* The job of gait gi: its solves share one time budget, stop with the run and, when the
+ * run asks, say they are still solving on news (which must outlive the job). */
+static dsg_job gait_job(const dsg_config *cfg, int gi, solve_news *news)
 {
-    /* The gait's solves share one time budget and stop with the run. */
-    dsg_config gait_cfg = *cfg_in;
-    const dsg_config *cfg = &gait_cfg;
-    gait_cfg.ocp.stop = cfg_in->stop;
-    gait_cfg.ocp.deadline_ms =
-        cfg_in->ocp.time_budget > 0.0 ? ocp_clock_ms() + 1e3 * cfg_in->ocp.time_budget : 0.0;
-    solve_news news = {.f = cfg_in->progress, .gait = cfg_in->gaits[gi].name};
-    if (news.f && cfg_in->progress_ms > 0.0) {
-        gait_cfg.ocp.progress = say_still_solving;
-        gait_cfg.ocp.progress_ctx = &news;
-        gait_cfg.ocp.progress_ms = cfg_in->progress_ms;
+    dsg_job job = dsg_job_of(cfg, gi);
+    job.ocp.deadline_ms =
+        cfg->ocp.time_budget > 0.0 ? ocp_clock_ms() + 1e3 * cfg->ocp.time_budget : 0.0;
+    *news = (solve_news){.f = cfg->progress, .gait = cfg->gaits[gi].name};
+    if (news->f && cfg->progress_ms > 0.0) {
+        job.ocp.progress = say_still_solving;
+        job.ocp.progress_ctx = news;
+        job.ocp.progress_ms = cfg->progress_ms;
     }
-    const int gi_config = gi; /* gi of cfg_in: a design's view calls its gait 0 */
+    return job;
+}
+
+/* The optimum of the job's gait into res and row; of a co-design on its designed robot,
+ * which the job's gait then is (designed holds it). */
+static dsg_status optimum(dsg_job *job, const ocp_warm *warm, dsg_row *row, ocp_result *res,
+                          dsg_designed *designed)
+{
+    if (!job->gait->design.active)
+        return dsg_optimise_gait(job, warm, row, res);
+    dsg_status st = dsg_design_gait(job, warm, row, res, designed);
+    job->gait = &designed->gait;
+    return st;
+}
+
+/* What the stages after the optimum hand on to the gait's files. */
+typedef struct {
+    dyn_track_run start;
+    dsg_margins margins;
+    dsg_resonance_curve curve;
+    dsg_floquet fl; /* the loops' setups point into it: it stays where it is */
+    int tracked, have_floquet;
+} gait_runs;
+
+/* The stages on the solved gait res: controller, resonance curve, Floquet multipliers.
+ * Returns 1 when one of them failed. */
+static int solved_stages(const dsg_job *job, const ocp_result *res, dsg_row *row, gait_runs *r)
+{
+    int failed = dsg_track_gait(job, res, row, &r->start, &r->margins) != DSG_STATUS_OK;
+    r->tracked = r->start.samples != NULL;
+    failed |= dsg_resonance_gait(job, res, row, &r->curve) != DSG_STATUS_OK;
+    if (job->floquet && !ocp_halted(&job->ocp)) {
+        r->have_floquet = dsg_floquet_gait(job, res, row, &r->fl) == DSG_STATUS_OK;
+        failed |= !r->have_floquet;
+    }
+    return failed;
+}
+
+/* The gait's files in dir (none left of a gait whose files could not all be written).
+ * Returns 1 when one could not. */
+static int gait_files(const dsg_config *cfg, const dsg_job *job, const char *dir,
+                      const ocp_result *res, const gait_runs *r, dsg_row *row)
+{
+    dsg_gait_result out = {.cfg = cfg,
+                           .gait = job->gait,
+                           .row = row,
+                           .opt = res,
+                           .track = r->tracked ? &r->start : NULL,
+                           .resonance = &r->curve,
+                           .floquet = r->have_floquet ? &r->fl : NULL,
+                           .margins = r->margins.n ? &r->margins : NULL};
+    if (dsg_write_gait_outputs(&out, dir, row) == 0)
+        return 0;
+    dsg_remove_gait_outputs(dir, row->gait);
+    row->outputs = 0;
+    return 1;
+}
+
+int dsg_run_gait(const dsg_config *cfg, int gi, const char *dir, const ocp_warm *warm, dsg_row *row,
+                 ocp_warm *warm_out)
+{
+    solve_news news;
+    dsg_job job = gait_job(cfg, gi, &news);
     if (row->code != DSG_STATUS_OK) {
-        dsg_row_hint(cfg_in, gi, NULL, row);
+        dsg_row_hint(cfg, gi, NULL, row);
         dsg_remove_gait_outputs(dir, row->gait);
         return 1;
     }
     ocp_result res;
-    int failed;
     dsg_designed designed;
-    if (cfg->gaits[gi].design.active) {
-        /* Co-design: the rest of the pipeline runs on the designed robot (gait 0 of its view). */
-        failed = dsg_design_gait(cfg, gi, warm, row, &res, &designed);
-        cfg = &designed.cfg;
-        gi = 0;
-    } else {
-        failed = dsg_optimise_gait(cfg, gi, warm, row, &res);
-    }
-    if (failed && warm && !cfg->gaits[gi].design.active && !ocp_halted(&cfg->ocp)) {
-        /* A neighbour's solution can be a poor start (far from this gait, or infeasible
-         * for it): the gait gets a second chance from its natural oscillation. */
-        ocp_result_free(&res);
-        int it = row->iterations;
-        double ms = row->solve_ms;
-        dsg_row_set_status(row, DSG_STATUS_OK, NULL);
-        failed = dsg_optimise_gait(cfg, gi, NULL, row, &res);
-        row->iterations += it;
-        row->solve_ms += ms;
-    }
+    int failed = optimum(&job, warm, row, &res, &designed) != DSG_STATUS_OK;
     /* A bound that makes the problem infeasible: the hint says what the gait needs. */
     dsg_need need = {NAN, NAN};
-    if (failed && !cfg->gaits[gi].design.active && dsg_hint_wants_torque(row) &&
-        !ocp_halted(&cfg->ocp))
-        dsg_torque_needed(cfg, gi, row, &need.peak, &need.rms);
+    if (failed && !job.gait->design.active && dsg_hint_wants_torque(row) && !ocp_halted(&job.ocp))
+        dsg_torque_needed(&job, row, &need.peak, &need.rms);
     /* A failed solve keeps its status; the simulation still reports. */
     char keep[sizeof row->status];
     snprintf(keep, sizeof keep, "%s", row->status);
     dsg_status keep_code = row->code;
     int solved = keep_code == DSG_STATUS_OK;
     if (solved)
-        dsg_energy_optimal(&cfg->gaits[gi], &res, row);
-    failed |= dsg_natural_gait(cfg, gi, row);
-    dyn_track_run start = {0};
-    dsg_margins margins = {0};
-    int tracked = 0;
-    if (solved && isfinite(res.T_opt)) {
-        failed |= dsg_track_gait(cfg, gi, &res, row, &start, &margins);
-        tracked = start.samples != NULL;
-    }
-    dsg_resonance_curve curve = {0};
-    dsg_floquet fl = {0}; /* the loops' setups point into it: it stays here */
-    int have_floquet = 0;
-    if (solved && isfinite(res.T_opt)) {
-        failed |= dsg_resonance_gait(cfg, gi, &res, row, &curve);
-        if (cfg->floquet && !ocp_halted(&cfg->ocp)) {
-            have_floquet = dsg_floquet_gait(cfg, gi, &res, row, &fl) == 0;
-            failed |= !have_floquet;
-        }
-    }
+        dsg_energy_optimal(&job, &res, row);
+    failed |= dsg_natural_gait(&job, row) != DSG_STATUS_OK;
+    gait_runs runs = {0};
+    if (solved && isfinite(res.T_opt))
+        failed |= solved_stages(&job, &res, row, &runs);
     if (solved) {
-        dsg_gait_result r = {.cfg = cfg,
-                             .gi = gi,
-                             .row = row,
-                             .opt = &res,
-                             .track = tracked ? &start : NULL,
-                             .resonance = &curve,
-                             .floquet = have_floquet ? &fl : NULL,
-                             .margins = margins.n ? &margins : NULL};
-        if (dsg_write_gait_outputs(&r, dir, row)) {
-            dsg_remove_gait_outputs(dir, row->gait);
-            row->outputs = 0;
-            failed = 1;
-        }
+        failed |= gait_files(cfg, &job, dir, &res, &runs, row);
     } else {
         snprintf(row->status, sizeof row->status, "%s", keep);
         row->code = keep_code;
         dsg_remove_gait_outputs(dir, row->gait);
     }
-    dsg_row_hint(cfg_in, gi_config, &need, row);
+    dsg_row_hint(cfg, gi, &need, row);
     if (!solved)
         dsg_row_blank_failed_solve(row);
-    dyn_track_run_free(&start);
-    dsg_resonance_curve_free(&curve);
-    dsg_floquet_free(&fl);
+    dyn_track_run_free(&runs.start);
+    dsg_resonance_curve_free(&runs.curve);
+    dsg_floquet_free(&runs.fl);
     if (warm_out && solved)
         ocp_warm_copy(warm_out, &res.warm);
     ocp_result_free(&res);

@@ -91,7 +91,7 @@ static double normal_force(const dyn_contact *c, double q, double v)
 static int gait_frames(const dsg_gait_result *r, const char *file, double **out, int *n_out,
                        char *err, size_t errlen)
 {
-    const dyn_contact *c = &r->cfg->gaits[r->gi].contact;
+    const dyn_contact *c = &r->gait->contact;
     const ocp_result *res = r->opt;
     double T = res->T_opt;
     if (r->cfg->animation_cycles == 0)
@@ -130,7 +130,7 @@ static int write_frames(frames_fn *frames, const dsg_gait_result *r, const char 
 static int write_gif(frames_fn *frames, const dsg_gait_result *r, int track, const char *dir,
                      const char *file, char *err, size_t errlen)
 {
-    const dyn_contact *c = &r->cfg->gaits[r->gi].contact;
+    const dyn_contact *c = &r->gait->contact;
     double *rows;
     int n, st = frames(r, file, &rows, &n, err, errlen);
     if (st)
@@ -142,7 +142,7 @@ static int write_gif(frames_fn *frames, const dsg_gait_result *r, int track, con
         snprintf(title, sizeof title, "%s (%s): optimal gait, T = %.4f s", r->row->gait,
                  r->row->type, r->opt->T_opt);
     /* Two actuators, one per leg (u1, u2), or one hip motor (u = u1 = -u2; SPEC 10.1). */
-    int hip = r->cfg->gaits[r->gi].actuation.type == DYN_ACT_HIP;
+    int hip = r->gait->actuation.type == DYN_ACT_HIP;
     dsg_anim_style style = {.title = title,
                             .leg_length = c->leg_length,
                             .eps = c->eps,
@@ -170,7 +170,7 @@ static int track_frames(const dsg_gait_result *r, const char *file, double **out
     const dyn_track_run *run = r->track;
     if (!run || run->n_samples < 2 || r->cfg->animation_cycles == 0)
         return 1;
-    const dyn_contact *c = &r->cfg->gaits[r->gi].contact;
+    const dyn_contact *c = &r->gait->contact;
     double T = r->row->T_opt;
     int settle = r->row->track_settle_cycles;
     int cycles = settle < 0 ? TRACK_MAX_CYCLES : settle + 2;

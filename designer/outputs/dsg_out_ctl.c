@@ -56,12 +56,12 @@ static int write_ctl(const dsg_gait_result *r, const char *dir, const char *file
 {
     if (!r->track)
         return 1; /* the controller did not run on this gait: nothing to take to a robot */
-    const dsg_gait *gait = &r->cfg->gaits[r->gi];
+    const dsg_gait *gait = r->gait;
     dsg_reference ref;
     if (dsg_reference_init(&ref, r->opt, err, errlen))
         return -1;
     dyn_tracker tr;
-    dsg_tracker(r->cfg, r->gi, r->row, &ref, &tr);
+    dsg_tracker(gait, &r->cfg->control, r->row, &ref, &tr);
     struct gaitctl_gait g;
     dsg_track_runtime_gait(&tr, &ref, &g);
     char id[DSG_NAME_MAX];

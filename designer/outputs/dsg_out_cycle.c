@@ -13,7 +13,7 @@ static double normal_force(const dyn_contact *c, double q, double v)
 static int write_cycle(const dsg_gait_result *r, const char *dir, const char *file, char *err,
                        size_t errlen)
 {
-    const dsg_gait *g = &r->cfg->gaits[r->gi];
+    const dsg_gait *g = r->gait;
     const ocp_result *res = r->opt;
     dsg_afile af = {0};
     if (dsg_afile_open(&af, dir, file, err, errlen))

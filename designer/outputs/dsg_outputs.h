@@ -21,8 +21,8 @@
 
 /* What one gait's pipeline produced, for the writers. */
 typedef struct {
-    const dsg_config *cfg;
-    int gi;
+    const dsg_config *cfg; /* the library */
+    const dsg_gait *gait;  /* the gait (of a co-design: the designed robot) */
     const dsg_row *row;
     const ocp_result *opt;                /* the solved gait */
     const dyn_track_run *track;           /* the controller's start scenario, or NULL */
