@@ -19,6 +19,8 @@ add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh 
 add_test(NAME cli_help COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/help_test.sh $<TARGET_FILE:gaitdesign>
                           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 gd_test(test_ocp)
+gd_test(test_optimise)
+gd_test(test_status)
 gd_test(test_sim)
 gd_test(test_track)
 gd_test(test_pipeline)
