@@ -38,10 +38,10 @@ typedef enum {
     DSG_N_STATUS
 } dsg_status;
 
-/* One entry of the table: the code, its text, and whether details follow the text. */
+/* One entry of the table: the text, its code, and whether details follow the text. */
 typedef struct {
-    dsg_status code;
     const char *text;
+    dsg_status code;
     int prefix;
 } dsg_status_entry;
 
