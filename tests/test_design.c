@@ -318,9 +318,10 @@ static int period_sweep_setup(void **state)
         dsg_analyze_gait(&S->cfg, 1, &rows[1]))
         return -1;
     cold_row = rows[1];
-    if (dsg_design_gait(&S->cfg, 0, NULL, &rows[0], &S->first, &v) ||
-        dsg_design_gait(&S->cfg, 1, &S->first.warm, &rows[1], &S->warm, &v) ||
-        dsg_design_gait(&S->cfg, 1, NULL, &cold_row, &S->cold, &v))
+    dsg_job job0 = dsg_job_of(&S->cfg, 0), job1 = dsg_job_of(&S->cfg, 1);
+    if (dsg_design_gait(&job0, NULL, &rows[0], &S->first, &v) ||
+        dsg_design_gait(&job1, &S->first.warm, &rows[1], &S->warm, &v) ||
+        dsg_design_gait(&job1, NULL, &cold_row, &S->cold, &v))
         return -1;
     *state = S;
     return 0;

@@ -345,7 +345,7 @@ static int finish_whole(run_state *s, int code)
         }
         s->rec.status = s->unwritten ? "incomplete" : "finished";
         for (int i = 0; i < s->cfg.n_gaits; i++)
-            if (strncmp(s->rows[i].status, "io:", 3) == 0) {
+            if (s->rows[i].code == DSG_STATUS_IO) {
                 run_error(s, GD_EIO, "%s: %s", s->rows[i].gait, s->rows[i].status + 3);
                 s->unwritten = 1;
             }

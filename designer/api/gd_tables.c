@@ -108,8 +108,8 @@ int gd_results_table(const gd_results *r, int gait, const char *name, gd_table *
     if (k < 0) {
         if (err && errlen)
             snprintf(err, errlen, "%s has no table '%s' (%s)", r->rows[gait].gait, name,
-                     strcmp(r->rows[gait].status, "ok") ? r->rows[gait].status
-                                                        : "the stage did not run");
+                     r->rows[gait].code != DSG_STATUS_OK ? r->rows[gait].status
+                                                         : "the stage did not run");
         return GD_EINPUT;
     }
     gd_parsed *p = &r->parsed[gait][k];

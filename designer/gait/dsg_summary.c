@@ -109,6 +109,11 @@ static const void *cfield(const dsg_row *row, const dsg_summary_column *c)
 
 void dsg_row_init(dsg_row *row, const dsg_config *cfg, int gi)
 {
+    dsg_row_init_gait(row, &cfg->gaits[gi]);
+}
+
+void dsg_row_init_gait(dsg_row *row, const dsg_gait *g)
+{
     memset(row, 0, sizeof *row);
     for (int k = 0; k < dsg_n_summary_columns; k++) {
         const dsg_summary_column *c = &dsg_summary_columns[k];
@@ -121,7 +126,6 @@ void dsg_row_init(dsg_row *row, const dsg_config *cfg, int gi)
         else if (c->text_init)
             snprintf(field(row, c), c->size, "%s", c->text_init);
     }
-    const dsg_gait *g = &cfg->gaits[gi];
     const dyn_contact *ct = &g->contact;
     snprintf(row->gait, sizeof row->gait, "%s", g->name);
     snprintf(row->type, sizeof row->type, "%s", dyn_gait_type_name(ct->type));
@@ -133,6 +137,13 @@ void dsg_row_init(dsg_row *row, const dsg_config *cfg, int gi)
     row->eps = ct->eps;
     row->leg_length = ct->leg_length;
     row->F_max = ct->type == DYN_GAIT_FREE ? 0.0 : ct->F_max;
+    dsg_row_recode(row);
+}
+
+void dsg_row_recode(dsg_row *row)
+{
+    row->code = dsg_status_parse(row->status);
+    row->track_code = dsg_status_parse(row->track_status);
 }
 
 void dsg_put_column(FILE *f, const dsg_summary_column *c, const dsg_row *row)
@@ -212,11 +223,27 @@ void dsg_print_analysis_row(FILE *out, const dsg_config *cfg, int gi, const dsg_
             r->omega_ql, shift_percent(r));
 }
 
+void dsg_row_set_status(dsg_row *row, dsg_status code, const char *detail)
+{
+    row->code = dsg_status_write(row->status, sizeof row->status, code, detail);
+}
+
+void dsg_row_set_status_text(dsg_row *row, const char *text)
+{
+    snprintf(row->status, sizeof row->status, "%s", text);
+    row->code = dsg_status_parse(row->status);
+}
+
+void dsg_row_set_track_status(dsg_row *row, dsg_status code, const char *detail)
+{
+    row->track_code = dsg_status_write(row->track_status, sizeof row->track_status, code, detail);
+}
+
 const char *dsg_row_outcome(const dsg_row *row, char *buf, size_t len)
 {
-    if (strcmp(row->status, "ok") != 0)
+    if (row->code != DSG_STATUS_OK)
         return row->status;
-    if (strcmp(row->track_status, "ok") == 0 || strcmp(row->track_status, "not_run") == 0)
+    if (dsg_status_tracked(row->track_code))
         return "ok";
     snprintf(buf, len, "track:%s", row->track_status);
     return buf;

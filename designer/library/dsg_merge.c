@@ -73,7 +73,7 @@ static int join_parts(const char *dir, const dsg_config *cfg, int n_shards, merg
                 continue;
             n_gaits++;
             s->done[i] = 0;
-            snprintf(s->rows[i].status, sizeof s->rows[i].status, "shard:missing");
+            dsg_row_set_status(&s->rows[i], DSG_STATUS_SHARD_MISSING, NULL);
         }
         say(s->errs, "%s: its %d gaits are missing from the summary", why, n_gaits);
         s->missing[n_missing++] = k;

@@ -7,7 +7,7 @@
 static int write_cycle(const dsg_gait_result *r, const char *dir, const char *file, char *err,
                        size_t errlen)
 {
-    const dsg_gait *g = &r->cfg->gaits[r->gi];
+    const dsg_gait *g = r->gait;
     const ocp_result *res = r->opt;
     dsg_afile af = {0};
     if (dsg_afile_open_to(&af, r->sink, dir, file, err, errlen))
