@@ -16,10 +16,10 @@ typedef struct {
     double T;             /* s */
     double effort_rms;    /* N m; NaN when the solve failed */
     double work_pos, cot; /* J per cycle and the cost of transport (SPEC 10.2); NaN: failed */
-    int iterations;       /* Ipopt iterations, retries included */
     double solve_ms;      /* wall time of the solve */
-    char status_text[64]; /* "ok" or "ipopt:<status>" */
+    int iterations;       /* Ipopt iterations, retries included */
     dsg_status code;      /* of status_text */
+    char status_text[64]; /* "ok" or "ipopt:<status>" */
 } dsg_resonance_point;
 
 /* Solves the fixed-period optimum at each of the n frequencies omega[] (ascending, rad/s)
