@@ -27,14 +27,10 @@ static void feed_forward(void *ctx, double t, const double x[4], const double *x
     memset(du_dx, 0, 8 * sizeof(double));
 }
 
-/* The orbits' simulations with CVODE BDF, the method of the monodromy's sensitivities
- * (CVODES): the open loop plays the collocation torque in time, kinked at every node, and
- * only with BDF does its period map pass the finite-difference cross-check (test_floquet,
- * README). */
+/* The orbits' simulations with CVODE BDF: the open loop plays the collocation torque in
+ * time, kinked at every node, and only with BDF does its period map pass the
+ * finite-difference cross-check (test_floquet, README). */
 static const dyn_sim_integrator *const ORBIT_INTEGRATOR = &dyn_sim_bdf;
-
-/* The tracked loop's sensitivities over the state's tolerance (dyn_monodromy_options). */
-static const double TRACK_SENS_TOL = 100.0;
 
 /* Monodromy tolerances: tight enough that finite differences of one period agree. */
 static dyn_monodromy_options options(void)
@@ -65,7 +61,13 @@ static int open_loop(const dsg_config *cfg, const dsg_gait *g, const ocp_result 
 {
     double T = res->T_opt, u[2];
     fl->t0 = T / 8.0;
-    fl->setup[DSG_FLOQUET_FF] = orbit_setup(cfg, g, feed_forward, fl, &fl->options[0]);
+    /* Its monodromy by the explicit pair, which restarts at full order at every mesh node
+     * (the torque is smooth between nodes), where BDF would lose its order at each kink. */
+    dyn_monodromy_options *o = &fl->options[DSG_FLOQUET_FF];
+    o->explicit_rk = 1;
+    o->node_dt = 0.5 * T / res->intervals;
+    o->node_t0 = -fl->t0;
+    fl->setup[DSG_FLOQUET_FF] = orbit_setup(cfg, g, feed_forward, fl, o);
     ocp_sample(res, fl->t0, x, u);
     int st =
         dyn_floquet_orbit(&fl->setup[DSG_FLOQUET_FF], x, T, 0, NULL, &fl->options[DSG_FLOQUET_FF],
@@ -127,9 +129,10 @@ static int track_loop(const dsg_config *cfg, int gi, const ocp_result *res, cons
     dyn_monodromy_options *ot = &fl->options[DSG_FLOQUET_TRACK];
     *ot = o;
     ot->ctrl_root_jumps = 1;
-    /* Held to the state's tolerance the sensitivities, not the state, would set the steps;
-     * looser, the monodromy stays within what test_floquet asks (README). */
-    ot->sens_tol = TRACK_SENS_TOL;
+    /* By the explicit pair, which restarts at full order after each of the loop's events,
+     * its sensitivities held to the state's tolerance: looser, they moved the multipliers
+     * ten times more than BDF's did (docs/whole_run_speed.md). */
+    ot->explicit_rk = 1;
     fl->ran[DSG_FLOQUET_TRACK] = 1;
     return dyn_floquet_orbit(ts, x, T, 1, fl->shift[DSG_FLOQUET_TRACK], ot,
                              &fl->cycle[DSG_FLOQUET_TRACK], err, errlen) != 0;

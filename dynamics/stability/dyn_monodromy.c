@@ -1,8 +1,10 @@
-/* Monodromy by CVODES forward sensitivities along the event-driven simulation: the
- * contact modes, field, Jacobian and root functions of dyn_sim_modes.c, one sensitivity
- * per initial state (s_k' = J s_k), each carried across an event by the saltation matrix. */
+/* Monodromy by CVODES forward sensitivities, or by ARKODE's explicit pair on the state and
+ * its variational equations together, along the event-driven simulation: the contact
+ * modes, field, Jacobian and root functions of dyn_sim_modes.c, one sensitivity per
+ * initial state (s_k' = J s_k), each carried across an event by the saltation matrix. */
 #include "dyn_monodromy.h"
 
+#include <arkode/arkode_erkstep.h>
 #include <cvodes/cvodes.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -37,12 +39,16 @@ dyn_monodromy_options dyn_monodromy_options_default(void)
                                    .atol = 1e-12,
                                    .sens_tol = 1.0,
                                    .ctrl_root_jumps = 0,
-                                   .section = 0};
+                                   .section = 0,
+                                   .explicit_rk = 0,
+                                   .node_dt = 0.0,
+                                   .node_t0 = 0.0};
 }
 
 typedef struct {
     dyn_sim_modes modes;
     double J[DYN_SIM_NX * DYN_SIM_NX];
+    double rtol, atol, tol_s; /* the explicit pair's error weights */
 } sens_ctx;
 
 static int cb_rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
@@ -94,6 +100,51 @@ static int cb_sens(int ns, realtype t, N_Vector y, N_Vector ydot, N_Vector *yS, 
                 v += c->J[r * n + j] * s[j];
             ds[r] = v;
         }
+    }
+    return 0;
+}
+
+/* The simulator's explicit pair (dyn_sim_erk.c): Dormand-Prince 7(4)5, cubic Hermite dense
+ * output for the roots. */
+static const ARKODE_ERKTableID MONO_ERK_TABLE = ARKODE_DORMAND_PRINCE_7_4_5;
+static const int MONO_ERK_DENSE_DEGREE = 3;
+/* Error test failures allowed in one step: a walking gait's trial orbit can meet both legs'
+ * turning points and a contact boundary within microseconds, where ARKODE's default 7
+ * stop it (docs/whole_run_speed.md). */
+static const int MONO_ERK_MAX_FAILS = 40;
+
+/* The explicit pair's system: the state, then column k of the monodromy (s_k' = J s_k). */
+static int cb_erk_rhs(realtype t, N_Vector z, N_Vector zdot, void *ud)
+{
+    sens_ctx *c = ud;
+    int n = c->modes.n;
+    const double *x = N_VGetArrayPointer(z);
+    double *dx = N_VGetArrayPointer(zdot);
+    dyn_sim_modes_field(&c->modes, t, x, dx, c->J);
+    for (int k = 0; k < n; k++) {
+        const double *s = x + n * (k + 1);
+        double *ds = dx + n * (k + 1);
+        for (int r = 0; r < n; r++) {
+            double v = 0.0;
+            for (int j = 0; j < n; j++)
+                v += c->J[r * n + j] * s[j];
+            ds[r] = v;
+        }
+    }
+    return 0;
+}
+
+/* The explicit pair's error weights: the state's tolerances, the sensitivities' sens_tol
+ * times looser (CVODES' CVodeSensSStolerances with the error control on). */
+static int cb_erk_weights(N_Vector z, N_Vector w, void *ud)
+{
+    const sens_ctx *c = ud;
+    int n = c->modes.n;
+    const double *y = N_VGetArrayPointer(z);
+    double *wd = N_VGetArrayPointer(w);
+    for (int i = 0; i < n * (n + 1); i++) {
+        double tol = c->rtol * fabs(y[i]) + c->atol;
+        wd[i] = 1.0 / (i < n ? tol : c->tol_s * tol);
     }
     return 0;
 }
@@ -202,8 +253,8 @@ static void cross_ctrl_event(sens_ctx *c, double t, const double *x, int saltati
     apply(n, S, yS);
 }
 
-/* One monodromy as it runs: the loop, CVODES with its sensitivities, the clocks and the
- * counters summed over re-initialisations. */
+/* One monodromy as it runs: the loop, CVODES with its sensitivities (or the explicit pair),
+ * the clocks and the counters summed over re-initialisations. */
 typedef struct {
     sens_ctx c;
     const dyn_sim_setup *s;
@@ -215,6 +266,9 @@ typedef struct {
     SUNMatrix A;
     SUNLinearSolver LS;
     void *cv;
+    void *ark;  /* the explicit pair instead of cv */
+    N_Vector z; /* its state and sensitivities; y and yS alias it */
+    N_Vector alias[DYN_SIM_NX];
     double bp[2]; /* the disturbance window's ends */
     int n_bp, next_bp;
     double stuck_since[2];
@@ -287,6 +341,82 @@ static int mono_solver(mono *m, double *xs, char *err, size_t errlen)
                : 0;
 }
 
+/* The explicit pair on z = (x, s_0, .., s_n-1) from xs, the sensitivities at the identity:
+ * y and yS view z's parts. Returns 0, or -1 with a message. */
+static int mono_solver_erk(mono *m, double *xs, char *err, size_t errlen)
+{
+    int n = m->n;
+    if (dyn_sun_check(SUNContext_Create(NULL, &m->ctx), "SUNContext_Create", err, errlen))
+        return -1;
+    m->z = N_VNew_Serial(n * (n + 1), m->ctx);
+    double *zd = m->z ? N_VGetArrayPointer(m->z) : NULL;
+    m->y = zd ? N_VMake_Serial(n, zd, m->ctx) : NULL;
+    for (int k = 0; k < n && zd; k++)
+        m->alias[k] = N_VMake_Serial(n, zd + n * (k + 1), m->ctx);
+    m->yS = m->alias;
+    if (!m->y || (n && !m->alias[n - 1])) {
+        snprintf(err, errlen, "cannot allocate the ERKStep solver");
+        return -1;
+    }
+    m->c.rtol = m->o->rtol;
+    m->c.atol = m->o->atol;
+    m->c.tol_s = m->o->sens_tol > 0.0 ? m->o->sens_tol : 1.0;
+    dyn_sim_modes_start(&m->c.modes, 0.0, xs);
+    N_VConst(0.0, m->z);
+    memcpy(zd, xs, (size_t)n * sizeof *xs);
+    for (int k = 0; k < n; k++)
+        zd[n * (k + 1) + k] = 1.0;
+    m->ark = ERKStepCreate(cb_erk_rhs, 0.0, m->z, m->ctx);
+    void *a = m->ark;
+    if (!a) {
+        snprintf(err, errlen, "ERKStepCreate failed");
+        return -1;
+    }
+    return dyn_sun_check(ERKStepSetErrHandlerFn(a, mono_error, m), "ERKStepSetErrHandlerFn", err,
+                         errlen) ||
+                   dyn_sun_check(ERKStepSetUserData(a, &m->c), "ERKStepSetUserData", err, errlen) ||
+                   dyn_sun_check(ERKStepWFtolerances(a, cb_erk_weights), "ERKStepWFtolerances", err,
+                                 errlen) ||
+                   dyn_sun_check(ERKStepSetTableNum(a, MONO_ERK_TABLE), "ERKStepSetTableNum", err,
+                                 errlen) ||
+                   dyn_sun_check(ERKStepSetInterpolantDegree(a, MONO_ERK_DENSE_DEGREE),
+                                 "ERKStepSetInterpolantDegree", err, errlen) ||
+                   dyn_sun_check(ERKStepRootInit(a, DYN_N_ROOTS, cb_roots), "ERKStepRootInit", err,
+                                 errlen) ||
+                   dyn_sun_check(ERKStepSetNoInactiveRootWarn(a), "ERKStepSetNoInactiveRootWarn",
+                                 err, errlen) ||
+                   dyn_sun_check(ERKStepSetMaxNumSteps(a, 100000), "ERKStepSetMaxNumSteps", err,
+                                 errlen) ||
+                   dyn_sun_check(ERKStepSetMaxErrTestFails(a, MONO_ERK_MAX_FAILS),
+                                 "ERKStepSetMaxErrTestFails", err, errlen)
+               ? -1
+               : 0;
+}
+
+/* The next stop after t: the disturbance's next breakpoint, the end, and for the explicit
+ * pair the next mesh node. */
+static double mono_next_stop(const mono *m)
+{
+    double t_stop =
+        m->next_bp < m->n_bp && m->bp[m->next_bp] < m->t_final ? m->bp[m->next_bp] : m->t_final;
+    double dt = m->o->node_dt, t0 = m->o->node_t0;
+    if (m->ark && dt > 0.0) {
+        double j = floor((m->t - t0) / dt) + 1.0;
+        while (t0 + j * dt <= m->t + 1e-12 * dt)
+            j += 1.0;
+        t_stop = fmin(t_stop, t0 + j * dt);
+    }
+    return t_stop;
+}
+
+static int mono_set_stop(mono *m, char *err, size_t errlen)
+{
+    double t_stop = mono_next_stop(m);
+    return m->ark ? dyn_sun_check(ERKStepSetStopTime(m->ark, t_stop), "ERKStepSetStopTime", err,
+                                  errlen)
+                  : dyn_sun_check(CVodeSetStopTime(m->cv, t_stop), "CVodeSetStopTime", err, errlen);
+}
+
 /* The monodromy's set-up: the modes, the solver, the disturbance's breakpoints (the field
  * jumps in time there; no saltation, the surface t = const does not depend on the state). */
 static int mono_create(mono *m, const dyn_sim_setup *s, const double *x0, double T,
@@ -297,7 +427,7 @@ static int mono_create(mono *m, const dyn_sim_setup *s, const double *x0, double
     memcpy(xs, x0, (size_t)(4 + s->n_ctrl) * sizeof *x0);
     dyn_sim_modes_init(&m->c.modes, s);
     m->n = m->c.modes.n;
-    int rc = mono_solver(m, xs, err, errlen);
+    int rc = o->explicit_rk ? mono_solver_erk(m, xs, err, errlen) : mono_solver(m, xs, err, errlen);
     if (s->dist_t1 > s->dist_t0 && s->dist_t0 >= 0.0) {
         if (s->dist_t0 > 0.0)
             m->bp[m->n_bp++] = s->dist_t0;
@@ -305,8 +435,8 @@ static int mono_create(mono *m, const dyn_sim_setup *s, const double *x0, double
             m->c.modes.dist_on = 1;
         m->bp[m->n_bp++] = s->dist_t1;
     }
-    if (!rc && m->n_bp && m->bp[0] < m->t_final)
-        rc = dyn_sun_check(CVodeSetStopTime(m->cv, m->bp[0]), "CVodeSetStopTime", err, errlen);
+    if (!rc && (m->ark || (m->n_bp && m->bp[0] < m->t_final)))
+        rc = mono_set_stop(m, err, errlen);
     return rc;
 }
 
@@ -314,12 +444,28 @@ static int mono_create(mono *m, const dyn_sim_setup *s, const double *x0, double
 static void mono_count(mono *m)
 {
     long s1 = 0, r1 = 0, j1 = 0;
-    CVodeGetNumSteps(m->cv, &s1);
-    CVodeGetNumRhsEvals(m->cv, &r1);
-    CVodeGetNumJacEvals(m->cv, &j1);
+    if (m->ark) {
+        ERKStepGetNumSteps(m->ark, &s1);
+        ERKStepGetNumRhsEvals(m->ark, &r1);
+    } else {
+        CVodeGetNumSteps(m->cv, &s1);
+        CVodeGetNumRhsEvals(m->cv, &r1);
+        CVodeGetNumJacEvals(m->cv, &j1);
+    }
     m->steps += s1;
     m->rhs += r1;
     m->jac += j1;
+}
+
+/* The explicit pair restarted at t from the step size it had (as dyn_sim_erk.c does). */
+static int mono_restart_erk(mono *m, char *err, size_t errlen)
+{
+    double h = 0.0;
+    ERKStepGetLastStep(m->ark, &h);
+    return dyn_sun_check(ERKStepReInit(m->ark, cb_erk_rhs, m->t, m->z), "ERKStepReInit", err,
+                         errlen) ||
+           dyn_sun_check(ERKStepSetInitStep(m->ark, h), "ERKStepSetInitStep", err, errlen) ||
+           mono_set_stop(m, err, errlen);
 }
 
 /* Where the field jumped (found: the roots, all 0 at a breakpoint): the sensitivities
@@ -327,7 +473,7 @@ static void mono_count(mono *m)
  * loop ends (the section, or an error in st). */
 static int mono_jump(mono *m, const int *found, dyn_sim_stats *st, char *err, size_t errlen)
 {
-    if (CVodeGetSens(m->cv, &m->t, m->yS) < 0) {
+    if (!m->ark && CVodeGetSens(m->cv, &m->t, m->yS) < 0) {
         st->status = DYN_SIM_SOLVER_ERROR;
         return 1;
     }
@@ -346,9 +492,10 @@ static int mono_jump(mono *m, const int *found, dyn_sim_stats *st, char *err, si
     if (m->on_section)
         return 1;
     mono_count(m);
-    if (dyn_sun_check(CVodeReInit(m->cv, t, m->y), "CVodeReInit", err, errlen) ||
-        dyn_sun_check(CVodeSensReInit(m->cv, CV_STAGGERED, m->yS), "CVodeSensReInit", err,
-                      errlen)) {
+    if (m->ark ? mono_restart_erk(m, err, errlen)
+               : dyn_sun_check(CVodeReInit(m->cv, t, m->y), "CVodeReInit", err, errlen) ||
+                     dyn_sun_check(CVodeSensReInit(m->cv, CV_STAGGERED, m->yS), "CVodeSensReInit",
+                                   err, errlen)) {
         st->status = DYN_SIM_SOLVER_ERROR;
         return 1;
     }
@@ -365,30 +512,35 @@ static void mono_loop(mono *m, dyn_sim_stats *st, char *err, size_t errlen)
             st->status = DYN_SIM_STOPPED;
             return;
         }
-        int flag = CVode(m->cv, m->t_final, m->y, &m->t, CV_NORMAL);
+        int flag = m->ark ? ERKStepEvolve(m->ark, m->t_final, m->z, &m->t, ARK_NORMAL)
+                          : CVode(m->cv, m->t_final, m->y, &m->t, CV_NORMAL);
         if (flag < 0) {
             st->status = DYN_SIM_SOLVER_ERROR;
             snprintf(st->message, sizeof st->message, "%s", m->message);
-            snprintf(err, errlen, "CVODES failed with flag %d at t = %g", flag, m->t);
+            snprintf(err, errlen, "%s failed with flag %d at t = %g", m->ark ? "ERKStep" : "CVODES",
+                     flag, m->t);
             return;
         }
         int found[DYN_N_ROOTS] = {0}, jump = 0;
-        if (flag == CV_TSTOP_RETURN && m->next_bp < m->n_bp && m->t >= m->bp[m->next_bp] &&
-            m->t < m->t_final) {
-            m->c.modes.dist_on = !m->c.modes.dist_on;
-            m->next_bp++;
-            double t_stop = m->next_bp < m->n_bp && m->bp[m->next_bp] < m->t_final
-                                ? m->bp[m->next_bp]
-                                : m->t_final;
-            if (dyn_sun_check(CVodeSetStopTime(m->cv, t_stop), "CVodeSetStopTime", err, errlen)) {
+        /* ARKODE's return flags have CVODE's values. */
+        int at_bp = m->next_bp < m->n_bp && m->t >= m->bp[m->next_bp];
+        if (flag == CV_TSTOP_RETURN && m->t < m->t_final && (at_bp || m->ark)) {
+            if (at_bp) {
+                m->c.modes.dist_on = !m->c.modes.dist_on;
+                m->next_bp++;
+            }
+            if (mono_set_stop(m, err, errlen)) {
                 st->status = DYN_SIM_SOLVER_ERROR;
                 return;
             }
-            jump = 1;
+            jump = at_bp; /* at a mesh node the field is continuous */
         } else if (flag != CV_ROOT_RETURN) {
             return;
         } else {
-            CVodeGetRootInfo(m->cv, found);
+            if (m->ark)
+                ERKStepGetRootInfo(m->ark, found);
+            else
+                CVodeGetRootInfo(m->cv, found);
             st->events++;
             jump = dyn_sim_modes_contact_event(&m->c.modes, found) ||
                    (found[DYN_ROOT_CTRL] && m->o->ctrl_root_jumps);
@@ -427,6 +579,18 @@ static void mono_free(mono *m)
 {
     if (m->cv)
         CVodeFree(&m->cv);
+    if (m->ark)
+        ERKStepFree(&m->ark);
+    for (int k = 0; k < DYN_SIM_NX; k++)
+        if (m->alias[k])
+            N_VDestroy(m->alias[k]);
+    if (m->z) {
+        if (m->y)
+            N_VDestroy(m->y);
+        N_VDestroy(m->z);
+        m->y = NULL;
+        m->yS = NULL;
+    }
     if (m->LS)
         SUNLinSolFree(m->LS);
     if (m->A)
@@ -454,7 +618,8 @@ int dyn_monodromy(const dyn_sim_setup *s, const double *x0, double T,
         mono_loop(&m, st, err, errlen);
         if (st->status == DYN_SIM_OK && o->section && !m.on_section)
             st->status = DYN_SIM_LIMIT; /* no return to the section by 1.5 T */
-        if (st->status == DYN_SIM_OK && !m.sens_read && CVodeGetSens(m.cv, &m.t, m.yS) < 0)
+        if (st->status == DYN_SIM_OK && !m.sens_read && !m.ark &&
+            CVodeGetSens(m.cv, &m.t, m.yS) < 0)
             st->status = DYN_SIM_SOLVER_ERROR;
         mono_harvest(&m, M, x_end, st);
     }

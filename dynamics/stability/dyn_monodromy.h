@@ -1,8 +1,8 @@
 /* The monodromy matrix of a closed loop over one period (SPEC 9.3): the derivative of the
  * state at T with respect to the state at 0, along the event-driven simulation of the
- * exact model. By CVODES forward sensitivities with the saltation matrix at every event
- * where the field jumps, and, as a cross-check, by central finite differences of
- * dyn_simulate. */
+ * exact model. By CVODES forward sensitivities (or the variational equations beside the
+ * state in ARKODE's explicit pair) with the saltation matrix at every event where the
+ * field jumps, and, as a cross-check, by central finite differences of dyn_simulate. */
 #ifndef DYN_MONODROMY_H
 #define DYN_MONODROMY_H
 
@@ -20,15 +20,21 @@ typedef struct {
     double rtol, atol;
     double sens_tol;     /* the sensitivities' tolerances over the state's (rtol and atol; 0: 1) */
     int ctrl_root_jumps; /* 1: the field jumps where the controller's root crosses zero */
-    int section; /* 1: end on the section q1 = q2 (the first rising gait crossing after T / 2,
-                  * at the latest 1.5 T) instead of at T; stats->t_end says when */
+    int section;     /* 1: end on the section q1 = q2 (the first rising gait crossing after T / 2,
+                      * at the latest 1.5 T) instead of at T; stats->t_end says when */
+    int explicit_rk; /* 1: state and sensitivities by ARKODE's explicit Runge-Kutta pair of
+                      * the simulator (dyn_sim_erk.c), 0: CVODES BDF */
+    double node_dt, node_t0; /* > 0: the explicit steps land on t = node_t0 + j node_dt, where
+                              * the field is kinked (the collocation torque's mesh nodes) */
 } dyn_monodromy_options;
 
-/* Defaults: saltation on, rtol 1e-10, atol 1e-12 (the sensitivities too), end at T. */
+/* Defaults: saltation on, rtol 1e-10, atol 1e-12 (the sensitivities too), end at T,
+ * CVODES. */
 dyn_monodromy_options dyn_monodromy_options_default(void);
 
 /* Monodromy M (n x n, n = 4 + s->n_ctrl, row-major) of setup s over [0, T] from x0 (n
- * states: plant then controller), by CVODES forward sensitivities. The ends of the
+ * states: plant then controller), by CVODES forward sensitivities or the explicit pair
+ * (o->explicit_rk). The ends of the
  * disturbance window are restarts (a field that jumps in time); on_ctrl_root is never
  * called (the loop must not change at its events); x_end receives the
  * state at the end (may be NULL) and stats the counters and each leg's stuck time (a leg may stick:
