@@ -335,6 +335,11 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
     return 0;
 }
 
+/* The natural loop's gain (1 at the start) counts as settled when a 20 s chunk moves it by
+ * less than this: the nl multipliers then stand within 4e-8 of those of a gain settled to
+ * 1e-10, in about 60 % of the simulated time (docs/whole_run_speed.md). */
+#define NL_GAIN_SETTLED 1e-7
+
 dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, const double mode[2],
                                   double omega0, const dyn_actuation *act, dyn_natural_fb *fb,
                                   double x_end[4])
@@ -376,7 +381,7 @@ dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, cons
         if (fb->n_turn_eta > 0)
             held -= 0.5 * fb->gain_i * (fb->alpha - fb->turn_eta[fb->n_turn_eta - 1]) / fb->alpha;
         fb->n_turn_eta = 0;
-        if (rc || st.status != DYN_SIM_OK || fabs(held - before) < 1e-10)
+        if (rc || st.status != DYN_SIM_OK || fabs(held - before) < NL_GAIN_SETTLED)
             break;
     }
     free(fb->turn_eta);
