@@ -13,7 +13,10 @@ install(FILES ${PROJECT_SOURCE_DIR}/runtime/gaitctl.c
         DESTINATION ${CMAKE_INSTALL_DATADIR}/gaitdesign/runtime)
 install(FILES ${PROJECT_SOURCE_DIR}/man/gaitdesign.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 
-# Paths relative to the file itself: the prefix is chosen at install time.
+# Paths relative to the file itself: the prefix is chosen at install time (and the
+# library directory may be lib/<multiarch>).
+file(RELATIVE_PATH gd_pc_up "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+string(REGEX REPLACE "/$" "" gd_pc_up "${gd_pc_up}")
 configure_file(${PROJECT_SOURCE_DIR}/cmake/gaitdesign.pc.in ${PROJECT_BINARY_DIR}/gaitdesign.pc
                @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/gaitdesign.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
