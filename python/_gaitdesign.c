@@ -210,9 +210,13 @@ static int gaits_lists(const gd_results *res, double *v, PyObject *texts, PyObje
     return 0;
 }
 
-static const char *is_number_text(const gd_results *res, int c)
+/* Whether each column holds numbers, as bools. */
+static PyObject *number_flags(const gd_results *res, int nc)
 {
-    return gd_results_column_is_number(res, c) ? "1" : "";
+    PyObject *v = PyList_New(nc);
+    for (int c = 0; v && c < nc; c++)
+        PyList_SET_ITEM(v, c, PyBool_FromLong(gd_results_column_is_number(res, c)));
+    return v;
 }
 
 /* (columns, units, is_number, texts, numbers, ran, tables, controllers) of the results. */
@@ -221,7 +225,7 @@ static PyObject *results_tuple(const gd_results *res)
     int n = gd_results_n_gaits(res), nc = gd_results_n_columns(res);
     PyObject *cols = str_list(res, nc, gd_results_column_name);
     PyObject *units = str_list(res, nc, gd_results_column_unit);
-    PyObject *isnum = str_list(res, nc, is_number_text);
+    PyObject *isnum = number_flags(res, nc);
     PyObject *texts = PyList_New(n), *ran = PyList_New(n), *tables = PyList_New(n);
     PyObject *ctl = PyList_New(n);
     npy_intp dims[2] = {n, nc};

@@ -15,22 +15,29 @@ int gd_fail(int code, char *err, size_t errlen, const char *msg)
     return code;
 }
 
-/* A message buffer when the caller gave none (the code alone is returned). */
+/* Where a config comes from: a file (path), or a text of len bytes named source. */
 typedef struct {
-    char *err;
+    const char *path;
+    FILE *progress;
+    const char *yaml;
     size_t len;
+    const char *source;
+} config_source;
+
+/* A new handle loaded from src; the loader's message goes to err (a buffer of our own when
+ * the caller gave none: the loaders need one). */
+static int load_handle(const config_source *src, gd_config **cfg, char *err, size_t errlen)
+{
+    *cfg = NULL;
+    gd_config *c = calloc(1, sizeof *c);
+    if (!c)
+        return gd_fail(GD_ENOMEM, err, errlen, "out of memory");
     char own[1024];
-} msg_buf;
-
-static void msg_init(msg_buf *m, char *err, size_t errlen)
-{
-    m->err = err && errlen ? err : m->own;
-    m->len = err && errlen ? errlen : sizeof m->own;
-    m->err[0] = '\0';
-}
-
-static int finish_load(int st, gd_config *c, gd_config **cfg)
-{
+    char *e = err && errlen ? err : own;
+    size_t elen = err && errlen ? errlen : sizeof own;
+    e[0] = '\0';
+    int st = src->path ? dsg_library_load_file_progress(src->path, src->progress, &c->cfg, e, elen)
+                       : dsg_library_load_data(src->yaml, src->len, src->source, &c->cfg, e, elen);
     if (st) {
         free(c);
         return GD_EINPUT;
@@ -49,14 +56,8 @@ int gd_config_from_file_progress(const char *path, FILE *progress, gd_config **c
 {
     if (!path || !cfg)
         return gd_fail(GD_EMISUSE, err, errlen, "gd_config_from_file: NULL argument");
-    *cfg = NULL;
-    gd_config *c = calloc(1, sizeof *c);
-    if (!c)
-        return gd_fail(GD_ENOMEM, err, errlen, "out of memory");
-    msg_buf m;
-    msg_init(&m, err, errlen);
-    int st = dsg_library_load_file_progress(path, progress, &c->cfg, m.err, m.len);
-    return finish_load(st, c, cfg);
+    const config_source src = {.path = path, .progress = progress};
+    return load_handle(&src, cfg, err, errlen);
 }
 
 int gd_config_from_text(const char *yaml, size_t len, const char *source, gd_config **cfg,
@@ -64,14 +65,8 @@ int gd_config_from_text(const char *yaml, size_t len, const char *source, gd_con
 {
     if (!yaml || !cfg)
         return gd_fail(GD_EMISUSE, err, errlen, "gd_config_from_text: NULL argument");
-    *cfg = NULL;
-    gd_config *c = calloc(1, sizeof *c);
-    if (!c)
-        return gd_fail(GD_ENOMEM, err, errlen, "out of memory");
-    msg_buf m;
-    msg_init(&m, err, errlen);
-    int st = dsg_library_load_data(yaml, len, source ? source : "<text>", &c->cfg, m.err, m.len);
-    return finish_load(st, c, cfg);
+    const config_source src = {.yaml = yaml, .len = len, .source = source ? source : "<text>"};
+    return load_handle(&src, cfg, err, errlen);
 }
 
 int gd_config_builtin(gd_config **cfg, char *err, size_t errlen)

@@ -192,8 +192,7 @@ static int run_analysis(run_state *s)
 static void on_gait(void *ctx, int gait, const dsg_row *row)
 {
     run_state *s = ctx;
-    if (s->plotter.on)
-        dsg_plot_on_gait(&s->plotter, gait, row);
+    dsg_plot_on_gait(&s->plotter, gait, row); /* draws nothing unless the drawing began */
     s->n_reported++;
     if (s->o->progress) {
         char text[sizeof row->track_status + 8];
@@ -213,9 +212,10 @@ static dsg_run_options pool_options(run_state *s)
     ro.progress = s->o->messages;
     ro.interrupted = s->o->stop ? s->o->stop : &s->no_stop;
     ro.sinks = s->sinks;
-    /* A whole run draws each gait's images as soon as the gait has finished. */
-    if (s->files && !s->o->n_shards && dsg_plot_begin(&s->plotter, s->out, &s->cfg) != 0)
-        s->plotter.on = 0;
+    /* A whole run draws each gait's images as soon as the gait has finished (the plotter
+     * stays off without gnuplot or memory). */
+    if (s->files && !s->o->n_shards)
+        (void)dsg_plot_begin(&s->plotter, s->out, &s->cfg);
     ro.on_gait = on_gait;
     ro.on_gait_ctx = s;
     return ro;

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dsg_io.h"
 #include "dsg_outputs.h"
 #include "gd_api_impl.h"
 
@@ -171,22 +172,11 @@ int gd_results_read_files(const char *dir, const dsg_row *row, dsg_sink *sink, c
         char file[DSG_NAME_MAX + 64], path[2048];
         dsg_output_file(file, sizeof file, row->gait, k);
         snprintf(path, sizeof path, "%s/%s", dir, file);
-        FILE *f = fopen(path, "rb");
-        char *buf = NULL;
-        size_t len = 0;
-        FILE *m = f ? open_memstream(&buf, &len) : NULL;
-        char chunk[65536];
-        size_t got;
-        while (m && (got = fread(chunk, 1, sizeof chunk, f)) > 0)
-            fwrite(chunk, 1, got, m);
-        int bad = !f || !m || ferror(f);
-        if (f)
-            fclose(f);
-        if (m && fclose(m) != 0)
-            bad = 1;
-        if (bad || dsg_sink_take(sink, file, buf, len)) {
-            if (bad)
-                free(buf);
+        char *text;
+        size_t len;
+        /* A data file of a gait is at most a few MB: a GB is not one of ours. */
+        if (dsg_read_file(path, (size_t)1 << 30, &text, &len) ||
+            dsg_sink_take(sink, file, text, len)) {
             snprintf(err, errlen, "cannot read %s back", path);
             return -1;
         }

@@ -138,34 +138,8 @@ int dsg_shard_save(const char *dir, int k, int n, const dsg_config *cfg, const d
     return dsg_afile_commit(&af, err, errlen);
 }
 
-static int read_file(const char *path, char **text, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap + 1);
-    while (buf) {
-        n += fread(buf + n, 1, cap - n, f);
-        if (n < cap)
-            break;
-        char *nb = cap < (16u << 20) ? realloc(buf, 2 * cap + 1) : NULL;
-        if (!nb)
-            free(buf);
-        buf = nb;
-        cap *= 2;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (!buf || bad) {
-        free(buf);
-        return -1;
-    }
-    buf[n] = '\0';
-    *text = buf;
-    *len = n;
-    return 0;
-}
+/* The largest file of a part (its rows, its config) that is read. */
+enum { SHARD_FILE_MAX = 16 << 20 };
 
 /* A part directory's name K-of-N (decimal digits): 0 with K and N when they are those of
  * --shard K/N, -1 when they are not (out of range), 1 when it is not such a name. */
@@ -222,7 +196,7 @@ int dsg_shard_find(const char *dir, int *n, char **text, size_t *len, char *path
         snprintf(cpath, sizeof cpath, "%s/%s/config.yaml", sdir, e->d_name);
         char *t;
         size_t tl;
-        if (read_file(cpath, &t, &tl))
+        if (dsg_read_file(cpath, SHARD_FILE_MAX, &t, &tl))
             continue; /* a part that never got going: the merge names it */
         if (!*text) {
             *text = t;

@@ -122,6 +122,35 @@ void dsg_afile_abort(dsg_afile *af)
     unlink(af->tmp);
 }
 
+int dsg_read_file(const char *path, size_t max, char **text, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return -1;
+    size_t cap = 4096, n = 0;
+    char *buf = malloc(cap + 1);
+    while (buf) {
+        n += fread(buf + n, 1, cap - n, f);
+        if (n < cap)
+            break;
+        char *nb = 2 * cap <= max ? realloc(buf, 2 * cap + 1) : NULL;
+        if (!nb)
+            free(buf);
+        buf = nb;
+        cap *= 2;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (!buf || bad) {
+        free(buf);
+        return -1;
+    }
+    buf[n] = '\0';
+    *text = buf;
+    *len = n;
+    return 0;
+}
+
 int dsg_prepare_dir(const char *dir, char *err, size_t errlen)
 {
     char p[1024];

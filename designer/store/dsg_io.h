@@ -54,6 +54,10 @@ int dsg_write_rows(dsg_sink *sink, const char *dir, const char *file, const char
 int dsg_write_table(dsg_sink *sink, const char *dir, const char *file, const char *header,
                     const double *rows, int n_rows, int n_cols, char *err, size_t errlen);
 
+/* The whole of a file under max bytes, NUL-terminated (malloc'ed into *text, its length in
+ * *len). Returns 0, or -1 (errno says why; a file of max bytes or more is refused). */
+int dsg_read_file(const char *path, size_t max, char **text, size_t *len);
+
 /* Creates DIR and its parents, and checks that a file can be written in it. */
 int dsg_prepare_dir(const char *dir, char *err, size_t errlen);
 

@@ -40,7 +40,6 @@ class Results:
         (self.columns, units, is_number, self.text, self.numbers, self.ran, tables,
          ctl) = raw
         self.units = dict(zip(self.columns, units))
-        is_number = [bool(b) for b in is_number]
         self._is_number = dict(zip(self.columns, is_number))
         self.gaits = [row[self.columns.index("gait")] for row in self.text]
         self.rows = [{c: _value(t, n) for c, t, n in zip(self.columns, row, is_number)}
