@@ -492,6 +492,9 @@ void *ocp_ipopt_create(const ocp_nlp *L, double u_max)
 void ocp_ipopt_set_options(const ocp_ipopt_setter *ip, const ocp_options *o, int stage,
                            int max_iter)
 {
+    /* Only these options count: Ipopt would otherwise read ./ipopt.opt wherever the tool
+     * is run (IpoptSolve initialises from option_file_name). */
+    ip->str(ip->h, "option_file_name", "");
     ip->num(ip->h, "tol", o->tol);
     ip->integer(ip->h, "max_iter", max_iter);
     ip->integer(ip->h, "print_level", o->print_level);

@@ -150,7 +150,8 @@ extern "C" ocp_reopt *ocp_reopt_new(const ocp_reopt_nlp *nlp)
         r->tnlp = new ReoptTNLP(*nlp);
         // Quiet until the options say otherwise (print_level), as the C interface.
         r->app->Options()->SetIntegerValue("print_level", 0);
-        if (r->app->Initialize() != Ipopt::Solve_Succeeded) {
+        // No options file: a stray ./ipopt.opt must not change a result.
+        if (r->app->Initialize("") != Ipopt::Solve_Succeeded) {
             delete r;
             return nullptr;
         }

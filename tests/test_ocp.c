@@ -523,6 +523,49 @@ static void test_resolver_same_as_ocp_solve(void **state)
     dsg_config_free(&fx.cfg);
 }
 
+/* Ipopt reads ./ipopt.opt unless told otherwise: one that allows no iteration, in the
+ * working directory of both solvers (the C interface and the resolver's application),
+ * must change nothing. */
+static void test_no_options_file_read(void **state)
+{
+    (void)state;
+    fixture fx;
+    assert_int_equal(load(&fx, "library: t\nocp: { intervals: 30 }\ngaits:\n"
+                               "  - { name: w, type: walking, alpha: 0.4, F_w: 100 }\n"),
+                     0);
+    char dir[] = "/tmp/gd-test-ipopt-opt-XXXXXX", path[64], cwd[4096];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/ipopt.opt", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs("max_iter 0\n", f);
+    assert_int_equal(fclose(f), 0);
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    assert_int_equal(chdir(dir), 0);
+    ocp_result opt, at = {0};
+    int solved = solve(&fx, 0, fx.cfg.ocp, &opt);
+    ocp_problem prob = dsg_ocp_problem(&fx.cfg, 0, &fx.rows[0]);
+    char err[256];
+    ocp_resolver *rs = solved ? NULL : ocp_resolver_new(&prob, &fx.cfg.ocp, err, sizeof err);
+    int resolved =
+        rs ? ocp_resolver_solve(rs, 1.05 * opt.T_opt, &opt.warm, 100, &at, err, sizeof err) : -1;
+    assert_int_equal(chdir(cwd), 0);
+    unlink(path);
+    rmdir(dir);
+    assert_int_equal(solved, 0);
+    printf("           with ./ipopt.opt: %d iterations (%s), resolver %d (%s)\n", opt.iterations,
+           opt.status_text, at.iterations, resolved ? "-" : at.status_text);
+    assert_string_equal(opt.status_text, "ok");
+    assert_true(opt.iterations > 0);
+    assert_int_equal(resolved, 0);
+    assert_string_equal(at.status_text, "ok");
+    assert_true(at.iterations > 0);
+    ocp_resolver_free(rs);
+    ocp_result_free(&at);
+    ocp_result_free(&opt);
+    dsg_config_free(&fx.cfg);
+}
+
 /* The progress callback of a long solve: with a period shorter than an iteration it is
  * called at every iteration past the first, stage by stage, the iteration counting up
  * within a stage and the elapsed time never going back; with a period longer than the
@@ -605,6 +648,7 @@ int main(void)
         cmocka_unit_test(test_coarse_fallback),
         cmocka_unit_test(test_failures_reported_with_their_ipopt_status),
         cmocka_unit_test(test_resolver_same_as_ocp_solve),
+        cmocka_unit_test(test_no_options_file_read),
         cmocka_unit_test(test_progress_at_every_iteration_in_order),
         cmocka_unit_test(test_no_progress_within_its_period),
     };
