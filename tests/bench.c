@@ -14,7 +14,9 @@
  * optimum with each degree of predictor (0: each point from the last, the path before the
  * predictor) against a cold fixed-period solve at every point: iterations and CPU ms per
  * point; then the built-in library's six curves and effort_at_* as the run solves them,
- * from the last point against the predictor: iterations and CPU s.
+ * from the last point against the predictor: iterations and CPU s; and the floor of a point
+ * of the walking curve (its solution as the start, and the same 1e-5 away in T: what the best
+ * predictor leaves) by Hermite-Simpson and by the trapezoidal rule (the smallest KKT system).
  * Co-design: the walking gait with both stiffnesses free against its fixed-parameter solve,
  * the two-gait shared design against its two fixed-parameter solves (SPEC 9.1).
  * Runtime: ns per gaitctl_step (runtime/gaitctl.c) on 1 kHz samples of each gait, against
@@ -65,6 +67,7 @@
 #include "dsg_run.h"
 #include "dyn_natural.h"
 #include "dyn_track.h"
+#include "ocp_resolve.h"
 
 enum { RUNS = 5 };
 
@@ -499,6 +502,63 @@ static int bench_memory(const char *self)
     return st;
 }
 
+/* The floor of a resonance point: each of the curve's periods re-solved from its own
+ * solution (no iteration can be saved) and from it at a period 1e-5 away (one Newton step:
+ * the best any predictor can do), by the resolver, for the given method. */
+static int bench_point_floor(const dsg_config *cfg, int gi, const dsg_row *row, ocp_method m)
+{
+    enum { P = 61 };
+    ocp_problem prob = dsg_ocp_problem(cfg, gi, row);
+    ocp_options o = cfg->ocp;
+    o.method = m;
+    ocp_result opt, at[P];
+    char err[256];
+    if (ocp_solve(&prob, &o, NULL, &opt, err, sizeof err)) {
+        fprintf(stderr, "bench: %s\n", err);
+        return -1;
+    }
+    double omega[P];
+    dsg_resonance_grid(opt.omega_opt, 0.7, 1.3, P, omega);
+    ocp_resolver *rs = ocp_resolver_new(&prob, &o, err, sizeof err);
+    int st = rs ? 0 : -1, n = 0;
+    const ocp_warm *from = &opt.warm;
+    for (; n < P && !st; n++) {
+        st = ocp_resolver_solve(rs, 2.0 * M_PI / omega[n], from, 100, &at[n], err, sizeof err);
+        from = &at[n].warm;
+    }
+    static const double shift[2] = {0.0, 1e-5};
+    for (int r = 0; r < 2 && !st; r++) {
+        double run[RUNS];
+        int it = 0, ok = 0;
+        for (int k = 0; k < RUNS && !st; k++) {
+            it = ok = 0;
+            double t0 = cpu_ms();
+            for (int p = 0; p < P && !st; p++) {
+                ocp_result res;
+                st = ocp_resolver_solve(rs, at[p].T_opt * (1.0 + shift[r]), &at[p].warm, 100, &res,
+                                        err, sizeof err);
+                it += res.iterations;
+                ok += strcmp(res.status_text, "ok") == 0;
+                ocp_result_free(&res);
+            }
+            run[k] = cpu_ms() - t0;
+        }
+        qsort(run, RUNS, sizeof run[0], cmp);
+        char label[64];
+        snprintf(label, sizeof label, "%s, its solution%s",
+                 m == OCP_TRAPEZOIDAL ? "trapezoidal" : "Hermite-Simpson",
+                 r ? ", at T (1 + 1e-5)" : "");
+        printf("| %-46s | %6d | %10.2f | %14.2f |\n", label, ok, (double)it / P, run[RUNS / 2] / P);
+    }
+    for (int p = 0; p < n; p++)
+        ocp_result_free(&at[p]);
+    ocp_resolver_free(rs);
+    ocp_result_free(&opt);
+    if (st)
+        fprintf(stderr, "bench: %s\n", err);
+    return st;
+}
+
 /* The resonance curve of gait gi by continuation with each degree of predictor (0: each
  * point from the last, the path before the predictor), the median CPU time of RUNS runs,
  * then each point solved cold; every row's efforts against the cold ones. */
@@ -578,6 +638,12 @@ static int bench_resonance(const dsg_config *cfg, int gi, const dsg_row *row)
     }
     printf("| %-46s | %6d | %10.2f | %14.2f | %5.2f | %22s |\n", "cold fixed-period solve", ok_c,
            (double)it_c / P, ms_c / P, ms_c / ms[0], "");
+    printf("\n| %-46s | solved | it / point | CPU ms / point |\n",
+           "the floor of a point of walk_F100's curve");
+    printf("|------------------------------------------------|--------|------------|---------------"
+           "-|\n");
+    st |= bench_point_floor(cfg, gi, row, OCP_HERMITE_SIMPSON) |
+          bench_point_floor(cfg, gi, row, OCP_TRAPEZOIDAL);
     return 0;
 }
 
