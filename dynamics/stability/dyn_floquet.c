@@ -333,9 +333,17 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
     return 0;
 }
 
-/* The natural loop's gain (1 at the start) counts as settled when a 20 s chunk moves it by
- * less than this: the nl multipliers then stand within 4e-8 of those of a gain settled to
- * 1e-10, in about 60 % of the simulated time (docs/whole_run_speed.md). */
+/* The natural loop's transient, 40 s + 12 T0 from the start of the omega_nl measurement,
+ * at these tolerances: the gain's equilibrium attracts, so the transient's integration
+ * error decays in the chunks at 1e-10 that follow. */
+#define NL_TRANSIENT_RTOL 1e-7
+#define NL_TRANSIENT_ATOL 1e-9
+
+/* Then 20 s chunks at 1e-10, up to NL_CHUNKS of them, until one moves the held gain by less
+ * than NL_GAIN_SETTLED: the gain then stands within a few 1e-9 of its limit
+ * (docs/whole_run_speed.md). */
+#define NL_CHUNK 20.0
+#define NL_CHUNKS 9
 #define NL_GAIN_SETTLED 1e-7
 
 dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, const double mode[2],
@@ -345,8 +353,6 @@ dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, cons
     dyn_sim_setup s;
     dyn_natural_loop(m, c, mode, act, fb, &s);
     fb->kappa = 1.0;
-    s.rtol = 1e-10;
-    s.atol = 1e-12;
     /* From the start of the omega_nl measurement (dyn_natural.c), on in chunks until the
      * gain has settled: the in-phase mode, damped only by mu, takes minutes to go. */
     double x0[4] = {0.5 * c->alpha * fb->z[0], 0.5 * c->alpha * fb->z[1], 0.0, 0.0};
@@ -360,15 +366,17 @@ dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, cons
      * mean applied gain; the value after the last turn would hold one of two loops,
      * chosen by the parity of the turns simulated. */
     double held = fb->kappa_i;
-    for (int k = 0; k < 10 && !rc; k++) {
+    for (int k = 0; k <= NL_CHUNKS && !rc; k++) {
         double before = held;
-        rc = dyn_simulate(&s, x0, k ? 20.0 : 40.0 + 12.0 * T0, NULL, &st, err, sizeof err);
+        s.rtol = k ? 1e-10 : NL_TRANSIENT_RTOL;
+        s.atol = k ? 1e-12 : NL_TRANSIENT_ATOL;
+        rc = dyn_simulate(&s, x0, k ? NL_CHUNK : 40.0 + 12.0 * T0, NULL, &st, err, sizeof err);
         memcpy(x0, st.x_end, sizeof x0);
         held = fb->kappa_i;
         if (fb->n_turn_eta > 0)
             held -= 0.5 * fb->gain_i * (fb->alpha - fb->turn_eta[fb->n_turn_eta - 1]) / fb->alpha;
         fb->n_turn_eta = 0;
-        if (rc || st.status != DYN_SIM_OK || fabs(held - before) < NL_GAIN_SETTLED)
+        if (rc || st.status != DYN_SIM_OK || (k && fabs(held - before) < NL_GAIN_SETTLED))
             break;
     }
     free(fb->turn_eta);
