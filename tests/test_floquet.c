@@ -418,6 +418,47 @@ static void test_natural_gain_held_at_its_cycle_mean(void **state)
     assert_true(fabs(mean - held) < 1e-3 * held);
 }
 
+/* The adapting loop of a gait (for continuing from its steady state). */
+static dyn_sim_setup adapting_loop(const dsg_gait *gg, adapting *a)
+{
+    return (dyn_sim_setup){.model = &gg->model,
+                           .contact = &gg->contact,
+                           .feedback = adapting_u,
+                           .feedback_ctx = a,
+                           .ctrl_root = adapting_root,
+                           .on_ctrl_root = adapting_turn,
+                           .rtol = 1e-10,
+                           .atol = 1e-12,
+                           .max_events = 100000};
+}
+
+/* The natural loop's transient, integrated at a loose tolerance, leaves no trace in the
+ * held gain: adapting on from the steady state at 1e-10 for another 60 s, the mean of the
+ * integral part over the last two turns stands within 1e-8 of the held gain (that
+ * tolerance's error left alone holds this gait's gain 4e-6 off). */
+static void test_natural_gain_settles_to_its_limit(void **state)
+{
+    const gait *g = *state;
+    const dsg_gait *gg = &g->cfg.gaits[g->gi];
+    adapting a = {0};
+    double x[DYN_SIM_NX] = {0};
+    assert_int_equal(dyn_natural_steady(&gg->model, &gg->contact, g->row.mode_ql, g->row.omega_ql,
+                                        NULL, &a.fb, x),
+                     DYN_SIM_OK);
+    double held = a.fb.kappa;
+    dyn_sim_setup s = adapting_loop(gg, &a);
+    dyn_sim_stats st;
+    char err[200];
+    assert_int_equal(dyn_simulate(&s, x, 60.0, NULL, &st, err, sizeof err), 0);
+    free(a.fb.turn_eta);
+    assert_int_equal(st.status, DYN_SIM_OK);
+    double limit = 0.5 * (a.kappa_i[0] + a.kappa_i[1]);
+    printf("           held gain %.9e, after 60 s more adapting %.9e (%.1e)\n", held, limit,
+           limit - held);
+    assert_true(a.turns > 150);
+    assert_true(fabs(limit - held) < 1e-8);
+}
+
 static void test_jogging_sensitivities_match_fd(void **state)
 {
     assert_int_equal(sensitivities_match_fd(*state, ALL_CYCLES), 3);
@@ -626,7 +667,8 @@ int main(void)
     const struct CMUnitTest walk[] = {cmocka_unit_test(test_walking_sensitivities_match_fd),
                                       cmocka_unit_test(test_walking_needs_saltation),
                                       cmocka_unit_test(test_trivial_multiplier_is_one),
-                                      cmocka_unit_test(test_natural_gain_held_at_its_cycle_mean)};
+                                      cmocka_unit_test(test_natural_gain_held_at_its_cycle_mean),
+                                      cmocka_unit_test(test_natural_gain_settles_to_its_limit)};
     const struct CMUnitTest walk_stronger[] = {
         cmocka_unit_test(test_stronger_contact_sensitivities_match_fd),
         cmocka_unit_test(test_stronger_contact_natural_orbit_closes)};
