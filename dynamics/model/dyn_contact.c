@@ -193,15 +193,17 @@ double dyn_contact_force(const dyn_contact *c, double q)
 
 double dyn_contact_torque_on(const dyn_contact *c, dyn_region r, double q, double *dtau)
 {
-    double l = c->leg_length, dphi, phi = dyn_contact_force_on(c, r, q, &dphi);
+    double l = c->leg_length, dphi = 0.0, phi = dyn_contact_force_on(c, r, q, dtau ? &dphi : NULL);
     if (dtau)
         *dtau = 0.0;
     if (c->type == DYN_GAIT_FREE || r == DYN_REGION_FLIGHT)
         return 0.0;
-    double sq = sin(q), cq = cos(q);
+    double sq = sin(q);
     /* d/dq (l sin q phi) = l (cos q phi + sin q phi'), phi' = 0 on the saturation. */
-    if (dtau)
+    if (dtau) {
+        double cq = cos(q);
         *dtau = r == DYN_REGION_SATURATED ? l * cq * phi : l * (cq * phi + sq * dphi);
+    }
     return l * sq * phi;
 }
 

@@ -32,7 +32,9 @@ static void through_actuators(const dyn_actuation *a, int nc, double u[2], doubl
                               double *du_c)
 {
     double ua[2], slope[4], M[2][2];
-    dyn_actuation_apply(a, u, ua, u, slope);
+    dyn_actuation_apply(a, u, ua, u, du ? slope : NULL);
+    if (!du)
+        return;
     for (int i = 0; i < 2; i++)
         for (int j = 0; j < 2; j++) {
             double col[2] = {slope[j], dyn_actuators(a) > 1 ? slope[2 + j] : 0.0}, b[2];
@@ -51,19 +53,22 @@ static void through_actuators(const dyn_actuation *a, int nc, double u[2], doubl
     }
 }
 
-/* Total applied torque: feedback plus the disturbance, with the feedback's Jacobians. */
-static void applied(const dyn_sim_modes *c, double t, const double *x, double u[2], double du[2][4],
-                    double *du_c)
+/* Total applied torque: feedback plus the disturbance, with the feedback's Jacobians when
+ * jac (the field's values alone skip the actuators' chain rule). */
+static void applied(const dyn_sim_modes *c, double t, const double *x, int jac, double u[2],
+                    double du[2][4], double *du_c)
 {
     const dyn_sim_setup *s = c->s;
     u[0] = u[1] = 0.0;
-    memset(du, 0, 8 * sizeof(double));
+    if (jac)
+        memset(du, 0, 8 * sizeof(double));
     if (du_c)
         memset(du_c, 0, 2 * (size_t)s->n_ctrl * sizeof(double));
     if (s->feedback)
         s->feedback(s->feedback_ctx, t, x, x + 4, u, du, s->n_ctrl && du_c ? du_c : NULL);
     if (s->feedback && s->actuation)
-        through_actuators(s->actuation, s->n_ctrl, u, du, s->n_ctrl && du_c ? du_c : NULL);
+        through_actuators(s->actuation, s->n_ctrl, u, jac ? du : NULL,
+                          s->n_ctrl && du_c ? du_c : NULL);
     if (c->dist_on)
         for (int i = 0; i < 2; i++)
             u[i] += s->dist_u[i];
@@ -72,7 +77,7 @@ static void applied(const dyn_sim_modes *c, double t, const double *x, double u[
 void dyn_sim_modes_torque(const dyn_sim_modes *c, double t, const double *x, double u[2])
 {
     double du[2][4];
-    applied(c, t, x, u, du, NULL);
+    applied(c, t, x, 0, u, du, NULL);
 }
 
 /* The Filippov combination of the stuck legs (SPEC 9.4): each stuck leg j carries the share
@@ -113,7 +118,7 @@ static void field_values(const dyn_sim_modes *c, double t, const double *x, doub
 {
     const dyn_sim_setup *s = c->s;
     double u[2], du[2][4];
-    applied(c, t, x, u, du, NULL);
+    applied(c, t, x, 0, u, du, NULL);
     double tau[2], dq[2], dv[2];
     for (int i = 0; i < 2; i++)
         held_torque(c, i, x[i], x[2 + i], &tau[i], &dq[i], &dv[i]);
@@ -127,7 +132,7 @@ static void field_values(const dyn_sim_modes *c, double t, const double *x, doub
 void dyn_sim_modes_stick_share(const dyn_sim_modes *c, double t, const double *x, double cs[2])
 {
     double f[DYN_SIM_NX], u[2], du[2][4], tau[2], dq[2], dv[2];
-    applied(c, t, x, u, du, NULL);
+    applied(c, t, x, 0, u, du, NULL);
     for (int i = 0; i < 2; i++)
         held_torque(c, i, x[i], x[2 + i], &tau[i], &dq[i], &dv[i]);
     dyn_model_field(c->s->model, x, tau, u, f);
@@ -176,7 +181,7 @@ void dyn_sim_modes_field(const dyn_sim_modes *c, double t, const double *x, doub
         return;
     }
     double u[2], du[2][4], du_c[2 * DYN_SIM_MAX_CTRL];
-    applied(c, t, x, u, du, du_c);
+    applied(c, t, x, 1, u, du, du_c);
     double tau[2], dtau[2], dtau_v[2];
     for (int i = 0; i < 2; i++)
         held_torque(c, i, x[i], x[2 + i], &tau[i], &dtau[i], &dtau_v[i]);
