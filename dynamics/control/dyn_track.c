@@ -10,17 +10,7 @@ enum { XC_PSI, XC_OMEGA, N_XC };
 
 typedef dyn_track_loop track_ctx;
 
-/* The reference at the last phase asked for: one field evaluation asks for it several times
- * (the torque, the oscillator's phase error and effort slope), and an interpolant lookup
- * costs as much as the rest of the field. */
-typedef struct {
-    dyn_ref_fn ref;
-    dyn_ref_half_fn ref_half; /* NULL: ref */
-    void *ctx;
-    int valid;
-    long half, half_at; /* held half cycle, and the one the cached values are on */
-    double psi, x[4], u[2], a[2];
-} ref_cache;
+typedef dyn_track_ref_cache ref_cache;
 
 static void cached_ref(void *ctx, double psi, double x_ref[4], double u_ff[2], double a_ref[2])
 {
@@ -316,10 +306,15 @@ void dyn_track_ref_restart(void *ctx, double t, const double x[4], const double 
 void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_contact *contact,
                      dyn_track_loop *loop, dyn_sim_setup *s)
 {
-    *loop = (dyn_track_loop){.tr = tr,
+    *loop = (dyn_track_loop){.cached_tr = *tr,
+                             .cache = {.ref = tr->ref, .ctx = tr->ref_ctx},
                              .contact = contact,
                              .effort_norm = dyn_track_effort_norm(tr),
                              .actuation = tr->actuation};
+    /* The loop's callbacks read the reference through the cache (a pure memo of ref). */
+    loop->cached_tr.ref = cached_ref;
+    loop->cached_tr.ref_ctx = &loop->cache;
+    loop->tr = &loop->cached_tr;
     *s = (dyn_sim_setup){.model = plant,
                          .contact = contact,
                          .feedback = track_feedback,

@@ -105,9 +105,24 @@ typedef struct {
     double (*cycle_state)[DYN_TRACK_STATE]; /* at each cycle start: x, psi, omega_c (to resume) */
 } dyn_track_run;
 
-/* What the closed loop's callbacks need (must outlive the setup that points to it). */
+/* The reference at the last phase asked for: one field evaluation asks for it several times
+ * (the torque, the oscillator's phase error and effort slope), and an interpolant lookup
+ * costs as much as the rest of the field. */
+typedef struct {
+    dyn_ref_fn ref;
+    dyn_ref_half_fn ref_half; /* NULL: ref */
+    void *ctx;
+    int valid;
+    long half, half_at; /* held half cycle, and the one the cached values are on */
+    double psi, x[4], u[2], a[2];
+} dyn_track_ref_cache;
+
+/* What the closed loop's callbacks need (must outlive the setup that points to it, and stay
+ * where it was set up: tr may point into it). */
 typedef struct {
     const dyn_tracker *tr;
+    dyn_tracker cached_tr;          /* dyn_track_setup's: the tracker reading cache */
+    dyn_track_ref_cache cache;      /* of cached_tr */
     const dyn_contact *contact;     /* plant's, for the exported contact force */
     dyn_track_run *run;             /* samples go there (NULL: none recorded) */
     long *ref_half;                 /* the half cycle the reference holds (NULL: none held) */
