@@ -69,29 +69,26 @@ static void ref_at(const dyn_tracker *tr, double psi, double x_ref[4], double u_
     tr->ref(tr->ref_ctx, psi, x_ref, u_ff, a_ref);
 }
 
-/* sin of the phase lead of the measured gait mode over the reference at psi: the cross
- * product of the two phase-plane points (eta, -eta'/omega), normalised. */
-static double phase_error(const dyn_tracker *tr, const double x[4], double psi, double omega_c)
+/* The gait coordinate (eta, eta') of x, along the loop's J z. */
+static void gait_coordinate(const track_ctx *c, const double x[4], double *eta, double *deta)
 {
-    double xr[4], uff[2], eta, deta, eta_r, deta_r;
-    ref_at(tr, psi, xr, uff, NULL);
-    dyn_gait_coordinate(tr->design, tr->z, x, &eta, &deta);
-    dyn_gait_coordinate(tr->design, tr->z, xr, &eta_r, &deta_r);
-    double mx = eta, my = -deta / omega_c, rx = eta_r, ry = -deta_r / tr->omega_ref;
-    double f2 = tr->amp_floor * tr->amp_floor;
-    double nm = sqrt(mx * mx + my * my + f2), nr = sqrt(rx * rx + ry * ry + f2);
-    return (my * rx - mx * ry) / (nm * nr);
+    dyn_gait_coordinate_along(c->Jz, c->zJz, x, eta, deta);
 }
 
-/* Feed-forward plus PD on the reference played at the oscillator's rate. */
+/* Feed-forward plus PD on the reference (x_ref, u_ff) played at rate omega_c / omega_ref. */
+static void pd_torque(const dyn_tracker *tr, const double xr[4], const double uff[2], double rate,
+                      const double x[4], double u[2])
+{
+    for (int i = 0; i < 2; i++)
+        u[i] = uff[i] + tr->kp * (xr[i] - x[i]) + tr->kd * (rate * xr[2 + i] - x[2 + i]);
+}
+
 static void track_torque(const dyn_tracker *tr, const double x[4], double psi, double omega_c,
                          double u[2])
 {
     double xr[4], uff[2];
     ref_at(tr, psi, xr, uff, NULL);
-    double rate = omega_c / tr->omega_ref;
-    for (int i = 0; i < 2; i++)
-        u[i] = uff[i] + tr->kp * (xr[i] - x[i]) + tr->kd * (rate * xr[2 + i] - x[2 + i]);
+    pd_torque(tr, xr, uff, omega_c / tr->omega_ref, x, u);
 }
 
 /* d u / d omega_c of the torque that holds the design model on the reference played at
@@ -121,30 +118,64 @@ double dyn_track_effort_norm(const dyn_tracker *tr)
     return s / N;
 }
 
+/* What the oscillator's field takes from the reference at (psi, omega_c), the same for
+ * every state: its Jacobian's state columns reuse it. */
+typedef struct {
+    double xr[4], uff[2], ar[2];
+    double omega_c, rate;  /* rate = omega_c / omega_ref */
+    double rx, ry, nr;     /* the reference's phase-plane point and its radius */
+    double g[2], g_ref[2]; /* effort directions at omega_c and omega_ref (k_effort > 0) */
+} ref_point;
+
+static void ref_point_at(const track_ctx *c, double psi, double omega_c, ref_point *p)
+{
+    const dyn_tracker *tr = c->tr;
+    double eta_r, deta_r;
+    ref_at(tr, psi, p->xr, p->uff, p->ar);
+    p->omega_c = omega_c;
+    p->rate = omega_c / tr->omega_ref;
+    gait_coordinate(c, p->xr, &eta_r, &deta_r);
+    p->rx = eta_r;
+    p->ry = -deta_r / tr->omega_ref;
+    double f2 = tr->amp_floor * tr->amp_floor;
+    p->nr = sqrt(p->rx * p->rx + p->ry * p->ry + f2);
+    if (tr->k_effort > 0.0) {
+        effort_direction(tr, p->xr, p->ar, omega_c, p->g);
+        effort_direction(tr, p->xr, p->ar, tr->omega_ref, p->g_ref);
+    }
+}
+
+/* sin of the phase lead of the measured gait mode over the reference point p: the cross
+ * product of the two phase-plane points (eta, -eta'/omega), normalised. */
+static double phase_error(const track_ctx *c, const ref_point *p, const double x[4])
+{
+    double eta, deta, f2 = c->tr->amp_floor * c->tr->amp_floor;
+    gait_coordinate(c, x, &eta, &deta);
+    double mx = eta, my = -deta / p->omega_c;
+    double nm = sqrt(mx * mx + my * my + f2);
+    return (my * p->rx - mx * p->ry) / (nm * p->nr);
+}
+
 /* The frequency step that would null the effort's slope, from this instant's torque: u .
  * du/d omega over effort_norm, less the same of the reference itself (zero on average, the
  * gait being optimal in its period), so that on the gait the drive is zero at every
  * instant, not only on average over a cycle. */
-static double effort_step(const track_ctx *c, const double x[4], double psi, double omega_c)
+static double effort_step(const track_ctx *c, const ref_point *p, const double x[4])
 {
-    const dyn_tracker *tr = c->tr;
-    double u[2], g[2], g_ref[2], xr[4], uff[2], ar[2];
-    track_torque(tr, x, psi, omega_c, u);
-    ref_at(tr, psi, xr, uff, ar);
-    effort_direction(tr, xr, ar, omega_c, g);
-    effort_direction(tr, xr, ar, tr->omega_ref, g_ref);
-    return (u[0] * g[0] + u[1] * g[1] - uff[0] * g_ref[0] - uff[1] * g_ref[1]) / c->effort_norm;
+    double u[2];
+    pd_torque(c->tr, p->xr, p->uff, p->rate, x, u);
+    return (u[0] * p->g[0] + u[1] * p->g[1] - p->uff[0] * p->g_ref[0] - p->uff[1] * p->g_ref[1]) /
+           c->effort_norm;
 }
 
 /* What drives omega_c: the phase lead e there (entrainment) and, against it, the effort
  * step. */
-static double freq_drive(const track_ctx *c, double e, const double x[4], double psi,
-                         double omega_c)
+static double freq_drive(const track_ctx *c, const ref_point *p, double e, const double x[4])
 {
     const dyn_tracker *tr = c->tr;
     double d = tr->k_freq * e;
     if (tr->k_effort > 0.0)
-        d -= tr->k_effort * tr->omega_ref / (2.0 * M_PI) * effort_step(c, x, psi, omega_c);
+        d -= tr->k_effort * tr->omega_ref / (2.0 * M_PI) * effort_step(c, p, x);
     return d;
 }
 
@@ -196,6 +227,41 @@ static double freq_rate(const dyn_tracker *tr, double drive, double *slope)
     return w * th;
 }
 
+/* Central differences of the phase error e and of the drive d over (x, psi, omega_c) at
+ * (x, xc), p the reference point there and d0 its drive; the drive jumps with the
+ * feed-forward in psi (phase_slope). */
+static void oscillator_slopes(const track_ctx *c, const double x[4], const double *xc,
+                              const ref_point *p, double d0, double *de, double *dd)
+{
+    for (int k = 0; k < 4 + N_XC; k++) {
+        double xp[4], xm[4], h = 1e-7;
+        ref_point pp, pm;
+        const ref_point *rp = p, *rm = p; /* the state's columns: the same reference */
+        memcpy(xp, x, sizeof xp);
+        memcpy(xm, x, sizeof xm);
+        if (k < 4) {
+            h *= 1.0 + fabs(x[k]);
+            xp[k] += h;
+            xm[k] -= h;
+        } else if (k == 4 + XC_PSI) {
+            ref_point_at(c, xc[XC_PSI] + h, xc[XC_OMEGA], &pp);
+            ref_point_at(c, xc[XC_PSI] - h, xc[XC_OMEGA], &pm);
+            rp = &pp;
+            rm = &pm;
+        } else {
+            h *= fabs(xc[XC_OMEGA]);
+            ref_point_at(c, xc[XC_PSI], xc[XC_OMEGA] + h, &pp);
+            ref_point_at(c, xc[XC_PSI], xc[XC_OMEGA] - h, &pm);
+            rp = &pp;
+            rm = &pm;
+        }
+        double ep = phase_error(c, rp, xp), em = phase_error(c, rm, xm);
+        double dp = freq_drive(c, rp, ep, xp), dm = freq_drive(c, rm, em, xm);
+        de[k] = (ep - em) / (2.0 * h);
+        dd[k] = k == 4 + XC_PSI ? phase_slope(dm, d0, dp, h) : (dp - dm) / (2.0 * h);
+    }
+}
+
 /* Adaptive-frequency oscillator: psi' = omega_c + k_phase e, omega_c' = k_freq e - k_effort
  * (omega_ref / 2 pi) (effort step), rate bounded. */
 static void track_oscillator(void *ctx, double t, const double x[4], const double *xc, double *dxc,
@@ -204,38 +270,18 @@ static void track_oscillator(void *ctx, double t, const double x[4], const doubl
     (void)t;
     const track_ctx *c = ctx;
     const dyn_tracker *tr = c->tr;
-    double e = phase_error(tr, x, xc[XC_PSI], xc[XC_OMEGA]);
-    double slope, d0 = freq_drive(c, e, x, xc[XC_PSI], xc[XC_OMEGA]);
+    ref_point p;
+    ref_point_at(c, xc[XC_PSI], xc[XC_OMEGA], &p);
+    double e = phase_error(c, &p, x);
+    double slope, d0 = freq_drive(c, &p, e, x);
     dxc[XC_PSI] = xc[XC_OMEGA] + tr->k_phase * e;
     dxc[XC_OMEGA] = freq_rate(tr, d0, &slope);
     if (!jac)
         return;
-    /* Rows over (x, psi, omega_c): central differences of e and of the drive, which jumps
-     * with the feed-forward (phase_slope). */
+    /* Rows over (x, psi, omega_c). */
     enum { NCOL = 4 + N_XC };
     double de[NCOL], dd[NCOL];
-    for (int k = 0; k < NCOL; k++) {
-        double xp[4], xm[4], pp = xc[XC_PSI], pm = pp, wp = xc[XC_OMEGA], wm = wp;
-        memcpy(xp, x, sizeof xp);
-        memcpy(xm, x, sizeof xm);
-        double h = 1e-7;
-        if (k < 4) {
-            h *= 1.0 + fabs(x[k]);
-            xp[k] += h;
-            xm[k] -= h;
-        } else if (k == 4 + XC_PSI) {
-            pp += h;
-            pm -= h;
-        } else {
-            h *= fabs(wp);
-            wp += h;
-            wm -= h;
-        }
-        double ep = phase_error(tr, xp, pp, wp), em = phase_error(tr, xm, pm, wm);
-        double dp = freq_drive(c, ep, xp, pp, wp), dm = freq_drive(c, em, xm, pm, wm);
-        de[k] = (ep - em) / (2.0 * h);
-        dd[k] = k == 4 + XC_PSI ? phase_slope(dm, d0, dp, h) : (dp - dm) / (2.0 * h);
-    }
+    oscillator_slopes(c, x, xc, &p, d0, de, dd);
     for (int k = 0; k < NCOL; k++) {
         jac[XC_PSI * NCOL + k] = tr->k_phase * de[k] + (k == 4 + XC_OMEGA ? 1.0 : 0.0);
         jac[XC_OMEGA * NCOL + k] = slope * dd[k];
@@ -315,6 +361,7 @@ void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_co
     loop->cached_tr.ref = cached_ref;
     loop->cached_tr.ref_ctx = &loop->cache;
     loop->tr = &loop->cached_tr;
+    loop->zJz = dyn_gait_direction(tr->design, tr->z, loop->Jz);
     *s = (dyn_sim_setup){.model = plant,
                          .contact = contact,
                          .feedback = track_feedback,
@@ -436,6 +483,7 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
                    .ref_half = ref_half ? &cache.half : NULL,
                    .effort_norm = dyn_track_effort_norm(tr),
                    .actuation = tr->actuation};
+    c.zJz = dyn_gait_direction(tr->design, tr->z, c.Jz);
     dyn_sim_setup s = scenario_setup(sc, &c, ref_half != NULL);
     if (sc->sampling && dyn_track_sampled_setup(&c, sc, &s, err, errlen)) {
         dyn_track_run_free(run);

@@ -127,6 +127,7 @@ typedef struct {
     dyn_track_run *run;             /* samples go there (NULL: none recorded) */
     long *ref_half;                 /* the half cycle the reference holds (NULL: none held) */
     double effort_norm;             /* (N m s/rad)^2, mean |du/d omega|^2 over the reference */
+    double Jz[2], zJz;              /* the design's gait direction (dyn_gait_direction) */
     const dyn_actuation *actuation; /* of the run's effort (NULL: B = I) */
     /* Sampled (dyn_track_scenario.sampling): the runtime's state, the joint torques (N m)
      * and the oscillator's drive held since the last sample at t_held (s). */

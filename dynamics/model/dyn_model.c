@@ -184,6 +184,12 @@ void dyn_gait_coordinate(const dyn_model *m, const double z[2], const double x[4
                          double *deta)
 {
     double Jz[2], zJz = dyn_gait_direction(m, z, Jz);
+    dyn_gait_coordinate_along(Jz, zJz, x, eta, deta);
+}
+
+void dyn_gait_coordinate_along(const double Jz[2], double zJz, const double x[4], double *eta,
+                               double *deta)
+{
     *eta = (Jz[0] * x[0] + Jz[1] * x[1]) / zJz;
     *deta = (Jz[0] * x[2] + Jz[1] * x[3]) / zJz;
 }

@@ -84,4 +84,8 @@ double dyn_gait_direction(const dyn_model *m, const double z[2], double Jz[2]);
 void dyn_gait_coordinate(const dyn_model *m, const double z[2], const double x[4], double *eta,
                          double *deta);
 
+/* The same from J z and z' J z (dyn_gait_direction), for a loop that asks at every step. */
+void dyn_gait_coordinate_along(const double Jz[2], double zJz, const double x[4], double *eta,
+                               double *deta);
+
 #endif
