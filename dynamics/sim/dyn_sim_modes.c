@@ -3,27 +3,32 @@
 #include <math.h>
 #include <string.h>
 
-/* Torque of leg i with the mode held and its slopes in q_i and q_i': the contact on (its
- * region held) or off, or the smoothed switch c(v) of SPEC 2; a stuck leg's share comes
- * from the Filippov combination (stuck_field), not from here. */
+/* Torque of leg i with the mode held and, unless dtau_q is NULL, its slopes in q_i and q_i':
+ * the contact on (its region held) or off, or the smoothed switch c(v) of SPEC 2; a stuck
+ * leg's share comes from the Filippov combination (stuck_field), not from here. */
 static void held_torque(const dyn_sim_modes *c, int i, double q, double v, double *tau,
                         double *dtau_q, double *dtau_v)
 {
-    *tau = *dtau_q = *dtau_v = 0.0;
+    *tau = 0.0;
+    if (dtau_q)
+        *dtau_q = *dtau_v = 0.0;
     double sigma = c->s->sigma_v;
     if (!(sigma > 0.0) && (c->stuck[i] || !c->contact[i]))
         return;
-    double d_on, t_on = dyn_contact_torque_on(c->k, c->region[i], q, &d_on);
+    double d_on = 0.0, t_on = dyn_contact_torque_on(c->k, c->region[i], q, dtau_q ? &d_on : NULL);
     if (!(sigma > 0.0)) {
         *tau = t_on;
-        *dtau_q = d_on;
+        if (dtau_q)
+            *dtau_q = d_on;
         return;
     }
     double sw, dsw, ddsw;
     dyn_contact_switch_smooth(v, sigma, &sw, &dsw, &ddsw);
     *tau = sw * t_on;
-    *dtau_q = sw * d_on;
-    *dtau_v = dsw * t_on;
+    if (dtau_q) {
+        *dtau_q = sw * d_on;
+        *dtau_v = dsw * t_on;
+    }
 }
 
 /* The feedback's joint torques as the actuators apply them (SPEC 10.1): u <- B sat(B+ u), and
@@ -119,9 +124,9 @@ static void field_values(const dyn_sim_modes *c, double t, const double *x, doub
     const dyn_sim_setup *s = c->s;
     double u[2], du[2][4];
     applied(c, t, x, 0, u, du, NULL);
-    double tau[2], dq[2], dv[2];
+    double tau[2];
     for (int i = 0; i < 2; i++)
-        held_torque(c, i, x[i], x[2 + i], &tau[i], &dq[i], &dv[i]);
+        held_torque(c, i, x[i], x[2 + i], &tau[i], NULL, NULL);
     dyn_model_field(s->model, x, tau, u, f);
     if (c->stuck[0] || c->stuck[1])
         stuck_field(c, x, f, NULL);
@@ -131,10 +136,10 @@ static void field_values(const dyn_sim_modes *c, double t, const double *x, doub
 
 void dyn_sim_modes_stick_share(const dyn_sim_modes *c, double t, const double *x, double cs[2])
 {
-    double f[DYN_SIM_NX], u[2], du[2][4], tau[2], dq[2], dv[2];
+    double f[DYN_SIM_NX], u[2], du[2][4], tau[2];
     applied(c, t, x, 0, u, du, NULL);
     for (int i = 0; i < 2; i++)
-        held_torque(c, i, x[i], x[2 + i], &tau[i], &dq[i], &dv[i]);
+        held_torque(c, i, x[i], x[2 + i], &tau[i], NULL, NULL);
     dyn_model_field(c->s->model, x, tau, u, f);
     cs[0] = cs[1] = 0.0;
     if (c->stuck[0] || c->stuck[1])
