@@ -48,6 +48,15 @@ static void bdf_free(void *mem)
     free(b);
 }
 
+/* CVODE's vectors with the serial kernels compiled (same arithmetic). */
+static int prepare_vector(N_Vector y, char *err, size_t errlen)
+{
+    (void)err;
+    (void)errlen;
+    dyn_sun_serial_ops(y, 0);
+    return 0;
+}
+
 static void *bdf_alloc(const dyn_sim_system *sys, double t0, const double *x0, double t_stop,
                        double rtol, double atol, char *err, size_t errlen)
 {
@@ -57,7 +66,7 @@ static void *bdf_alloc(const dyn_sim_system *sys, double t0, const double *x0, d
         return NULL;
     }
     int n = sys->n;
-    if (dyn_sun_common_init(&b->c, sys, x0, NULL, "CVODE", err, errlen)) {
+    if (dyn_sun_common_init(&b->c, sys, x0, prepare_vector, "CVODE", err, errlen)) {
         bdf_free(b);
         return NULL;
     }

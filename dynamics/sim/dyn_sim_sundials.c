@@ -1,5 +1,6 @@
 #include "dyn_sim_sundials.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <sunmatrix/sunmatrix_dense.h>
@@ -77,4 +78,65 @@ void dyn_sun_dense_set(SUNMatrix A, int n, const double *J)
     for (int i = 0; i < n; i++)
         for (int k = 0; k < n; k++)
             SM_ELEMENT_D(A, i, k) = J[i * n + k];
+}
+
+/* N_VLinearSum_Serial: a x + b y, but c (x + y) for a = b and c (x - y) for a = -b unless a
+ * or b is +-1 (its special cases with a unit coefficient round as a x + b y). */
+static void serial_linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z)
+{
+    const realtype *xd = NV_DATA_S(x), *yd = NV_DATA_S(y);
+    realtype *zd = NV_DATA_S(z);
+    sunindextype n = NV_LENGTH_S(z);
+    int unit = a == 1.0 || a == -1.0 || b == 1.0 || b == -1.0;
+    if (!unit && a == b) {
+        for (sunindextype j = 0; j < n; j++)
+            zd[j] = a * (xd[j] + yd[j]);
+    } else if (!unit && a == -b) {
+        for (sunindextype j = 0; j < n; j++)
+            zd[j] = a * (xd[j] - yd[j]);
+    } else {
+        for (sunindextype j = 0; j < n; j++)
+            zd[j] = a * xd[j] + b * yd[j];
+    }
+}
+
+/* N_VScale_Serial (its copy and negation are c x for c = 1 and -1). */
+static void serial_scale(realtype c, N_Vector x, N_Vector z)
+{
+    const realtype *xd = NV_DATA_S(x);
+    realtype *zd = NV_DATA_S(z);
+    for (sunindextype j = 0; j < NV_LENGTH_S(z); j++)
+        zd[j] = c * xd[j];
+}
+
+static realtype serial_wrms_norm(N_Vector x, N_Vector w)
+{
+    realtype s = 0.0;
+    for (sunindextype j = 0; j < NV_LENGTH_S(x); j++) {
+        realtype p = NV_DATA_S(x)[j] * NV_DATA_S(w)[j];
+        s += p * p;
+    }
+    return sqrt(s / (realtype)NV_LENGTH_S(x));
+}
+
+/* z = c0 X0 + c1 X1 + ... element by element, in the fallback's order (X0 may be z). */
+static int serial_linear_combination(int nvec, realtype *c, N_Vector *X, N_Vector z)
+{
+    realtype *zd = NV_DATA_S(z);
+    for (sunindextype j = 0; j < NV_LENGTH_S(z); j++) {
+        realtype acc = c[0] * NV_DATA_S(X[0])[j];
+        for (int i = 1; i < nvec; i++)
+            acc += c[i] * NV_DATA_S(X[i])[j];
+        zd[j] = acc;
+    }
+    return 0;
+}
+
+void dyn_sun_serial_ops(N_Vector v, int lincomb)
+{
+    v->ops->nvlinearsum = serial_linear_sum;
+    v->ops->nvscale = serial_scale;
+    v->ops->nvwrmsnorm = serial_wrms_norm;
+    if (lincomb)
+        v->ops->nvlinearcombination = serial_linear_combination;
 }

@@ -54,6 +54,12 @@ static inline void dyn_sun_get(const dyn_sun_common *c, N_Vector v, double *x)
         x[i] = d[i];
 }
 
+/* Gives v (and the vectors later cloned from it) the serial kernels SUNDIALS calls most,
+ * compiled with the project: linear sum, scale, weighted RMS norm, each the same arithmetic
+ * case by case as nvector_serial.c; with lincomb also the linear combination, as the
+ * unfused fallback computes it (the X[i > 0] never being z, as in ARKODE). */
+void dyn_sun_serial_ops(N_Vector v, int lincomb);
+
 /* A (dense, n x n) = J (row-major): the Jacobian callbacks' copy into SUNDIALS' matrix. */
 void dyn_sun_dense_set(SUNMatrix A, int n, const double *J);
 
