@@ -291,6 +291,8 @@ static int mono_solver(mono *m, double *xs, char *err, size_t errlen)
     if (dyn_sun_check(SUNContext_Create(NULL, &m->ctx), "SUNContext_Create", err, errlen))
         return -1;
     m->y = N_VNew_Serial(n, m->ctx);
+    if (m->y)
+        dyn_sun_serial_ops(m->y, 0); /* the sensitivities and CVODES' work vectors clone y */
     m->yS = m->y ? N_VCloneVectorArray(n, m->y) : NULL;
     m->A = SUNDenseMatrix(n, n, m->ctx);
     m->LS = m->y && m->A ? SUNLinSol_Dense(m->y, m->A, m->ctx) : NULL;
@@ -346,6 +348,8 @@ static int mono_solver_erk(mono *m, double *xs, char *err, size_t errlen)
     if (dyn_sun_check(SUNContext_Create(NULL, &m->ctx), "SUNContext_Create", err, errlen))
         return -1;
     m->z = N_VNew_Serial(n * (n + 1), m->ctx);
+    if (m->z)
+        dyn_sun_serial_ops(m->z, 1);
     double *zd = m->z ? N_VGetArrayPointer(m->z) : NULL;
     m->y = zd ? N_VMake_Serial(n, zd, m->ctx) : NULL;
     for (int k = 0; k < n && zd; k++)
