@@ -119,15 +119,20 @@ static realtype serial_wrms_norm(N_Vector x, N_Vector w)
     return sqrt(s / (realtype)NV_LENGTH_S(x));
 }
 
-/* z = c0 X0 + c1 X1 + ... element by element, in the fallback's order (X0 may be z). */
+/* z = c0 X0 + c1 X1 + ..., each element summed in the fallback's order (X0 may be z, the
+ * others are not). */
 static int serial_linear_combination(int nvec, realtype *c, N_Vector *X, N_Vector z)
 {
     realtype *zd = NV_DATA_S(z);
-    for (sunindextype j = 0; j < NV_LENGTH_S(z); j++) {
-        realtype acc = c[0] * NV_DATA_S(X[0])[j];
-        for (int i = 1; i < nvec; i++)
-            acc += c[i] * NV_DATA_S(X[i])[j];
-        zd[j] = acc;
+    sunindextype n = NV_LENGTH_S(z);
+    const realtype *x0 = NV_DATA_S(X[0]);
+    for (sunindextype j = 0; j < n; j++)
+        zd[j] = c[0] * x0[j];
+    for (int i = 1; i < nvec; i++) {
+        const realtype *xi = NV_DATA_S(X[i]);
+        realtype ci = c[i];
+        for (sunindextype j = 0; j < n; j++)
+            zd[j] += ci * xi[j];
     }
     return 0;
 }
