@@ -67,12 +67,22 @@ static void vec_linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vec
         zd[j] = a * xd[j] + b * yd[j];
 }
 
+static inline void scale_n(int n, realtype c, const realtype *xd, realtype *zd)
+{
+    for (int j = 0; j < n; j++)
+        zd[j] = c * xd[j];
+}
+
+/* Several a step (ARKODE copies the state and its slope): unrolled for the common sizes. */
 static void vec_scale(realtype c, N_Vector x, N_Vector z)
 {
-    const realtype *xd = NV_DATA_S(x);
-    realtype *zd = NV_DATA_S(z);
-    for (sunindextype j = 0; j < NV_LENGTH_S(z); j++)
-        zd[j] = c * xd[j];
+    int n = (int)NV_LENGTH_S(z);
+    if (n == 4)
+        scale_n(4, c, NV_DATA_S(x), NV_DATA_S(z));
+    else if (n == 6)
+        scale_n(6, c, NV_DATA_S(x), NV_DATA_S(z));
+    else
+        scale_n(n, c, NV_DATA_S(x), NV_DATA_S(z));
 }
 
 static void vec_abs(N_Vector x, N_Vector z)
