@@ -17,6 +17,7 @@
 
 #include "dyn_freq.h"
 #include "dyn_natural.h"
+#include "dyn_sim_sundials.h"
 
 static dyn_model model_with(double mu, double ks, double kc)
 {
@@ -452,6 +453,66 @@ static void test_stop_flag(void **state)
     assert_true(st.steps <= 1);
 }
 
+/* Fills v with values whose sums and products round (thirds, sevenths, mixed signs). */
+static void fill_rounding(N_Vector v, double s)
+{
+    for (sunindextype j = 0; j < NV_LENGTH_S(v); j++)
+        NV_DATA_S(v)[j] = s * ((double)(j + 1) / 3.0 - (double)(j % 3) / 7.0);
+}
+
+static void assert_same_bits(N_Vector a, N_Vector b)
+{
+    assert_memory_equal(NV_DATA_S(a), NV_DATA_S(b), (size_t)NV_LENGTH_S(a) * sizeof(double));
+}
+
+/* The compiled kernels of dyn_sun_serial_ops give nvector_serial.c's results bit for bit:
+ * the linear sum with every pair of unit, equal, opposite and other coefficients, out of
+ * place and in place, the scale, the WRMS norm and the unfused linear combination. */
+static void test_serial_ops_match_sundials(void **state)
+{
+    (void)state;
+    enum { N = 9 };
+    SUNContext ctx;
+    assert_int_equal(SUNContext_Create(NULL, &ctx), 0);
+    N_Vector x = N_VNew_Serial(N, ctx), y = N_VNew_Serial(N, ctx), w = N_VNew_Serial(N, ctx);
+    N_Vector zr = N_VNew_Serial(N, ctx), zf = N_VNew_Serial(N, ctx);
+    dyn_sun_serial_ops(zf, 1);
+    fill_rounding(x, 1.0);
+    fill_rounding(y, -2.0 / 3.0);
+    fill_rounding(w, 0.1);
+    const double c[] = {1.0, -1.0, 0.3, -0.3, 0.7, 0.0, 2.5};
+    enum { NC = sizeof c / sizeof c[0] };
+    for (int i = 0; i < NC; i++) {
+        for (int k = 0; k < NC; k++) {
+            N_VLinearSum_Serial(c[i], x, c[k], y, zr);
+            zf->ops->nvlinearsum(c[i], x, c[k], y, zf);
+            assert_same_bits(zr, zf);
+            /* In place, z = y (SUNDIALS' axpy case when b = 1). */
+            fill_rounding(zr, 0.5);
+            fill_rounding(zf, 0.5);
+            N_VLinearSum_Serial(c[i], x, c[k], zr, zr);
+            zf->ops->nvlinearsum(c[i], x, c[k], zf, zf);
+            assert_same_bits(zr, zf);
+        }
+        N_VScale_Serial(c[i], x, zr);
+        zf->ops->nvscale(c[i], x, zf);
+        assert_same_bits(zr, zf);
+    }
+    assert_true(N_VWrmsNorm_Serial(x, w) == zf->ops->nvwrmsnorm(x, w));
+    /* The combination, X0 = z as ARKODE's stages have it; zr has no fused operation. */
+    double cc[] = {1.0, 0.3, -1.0, 0.7};
+    fill_rounding(zr, 0.25);
+    fill_rounding(zf, 0.25);
+    N_Vector Xr[] = {zr, x, y, w}, Xf[] = {zf, x, y, w};
+    N_VLinearCombination(4, cc, Xr, zr);
+    N_VLinearCombination(4, cc, Xf, zf);
+    assert_same_bits(zr, zf);
+    N_Vector all[] = {x, y, w, zr, zf};
+    for (size_t k = 0; k < sizeof all / sizeof all[0]; k++)
+        N_VDestroy(all[k]);
+    SUNContext_Free(&ctx);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -471,6 +532,7 @@ int main(void)
         cmocka_unit_test(test_solver_error_text_bdf),
         cmocka_unit_test(test_solver_error_text_erk),
         cmocka_unit_test(test_stop_flag),
+        cmocka_unit_test(test_serial_ops_match_sundials),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
