@@ -18,6 +18,9 @@ static const ARKODE_ERKTableID ERK_TABLE = ARKODE_DORMAND_PRINCE_7_4_5;
 /* Cubic Hermite dense output: it locates the roots and the samples to the tolerance and
  * costs no extra RHS evaluation (ARKODE's default degree costs one per step with roots). */
 static const int ERK_DENSE_DEGREE = 3;
+/* ERKStep's bounds on the growth of the step (its defaults, set here so that a restart can
+ * switch between them): 10000-fold after the first step, 25-fold after the others. */
+static const double ERK_FIRST_GROWTH = 10000.0, ERK_GROWTH = 25.0;
 
 typedef struct {
     dyn_sun_common c; /* first: the solver's user data */
@@ -187,6 +190,9 @@ static void *erk_alloc(const dyn_sim_system *sys, double t0, const double *x0, d
         dyn_sun_check(ERKStepSetNoInactiveRootWarn(a), "ERKStepSetNoInactiveRootWarn", err,
                       errlen) ||
         dyn_sun_check(ERKStepSetStopTime(a, t_stop), "ERKStepSetStopTime", err, errlen) ||
+        dyn_sun_check(ERKStepSetMaxGrowth(a, ERK_GROWTH), "ERKStepSetMaxGrowth", err, errlen) ||
+        dyn_sun_check(ERKStepSetMaxFirstGrowth(a, ERK_FIRST_GROWTH), "ERKStepSetMaxFirstGrowth",
+                      err, errlen) ||
         dyn_sun_check(ERKStepSetMaxNumSteps(a, 100000), "ERKStepSetMaxNumSteps", err, errlen)) {
         erk_free(e);
         return NULL;
@@ -203,22 +209,37 @@ static void erk_counts(const erk_mem *e, long *steps, long *fails, long *rhs)
     ERKStepGetNumRhsEvals(e->ark, rhs);
 }
 
+/* After the first step since a restart (ARKODE's post-processing hook, called before it
+ * sets the next step's growth bound): the usual bound again, and the hook off. */
+static int first_step_done(realtype t, N_Vector y, void *ud)
+{
+    (void)t;
+    (void)y;
+    erk_mem *e = ud;
+    return ERKStepSetMaxGrowth(e->ark, ERK_GROWTH) < 0 ||
+           ERKStepSetPostprocessStepFn(e->ark, NULL) < 0;
+}
+
+/* ERKStepReset, not ERKStepReInit (which checks the Butcher table and its storage again at
+ * every sample and event): the same steps, since the initial step is set as before (which
+ * also clears the error history), and the first step may grow as a first one does (the
+ * only other thing ReInit's zeroed counters change); the counters run on. */
 static int erk_reinit(void *mem, double t, const double *x, char *err, size_t errlen)
 {
     erk_mem *e = mem;
-    dyn_sun_common *c = &e->c;
-    long s, f, r;
-    erk_counts(e, &s, &f, &r);
-    dyn_sun_totals(c, s, f, r, 0, &c->steps, &c->fails, &c->rhs, &c->jac);
     /* The step size just before an event suits the motion just after it: starting there
      * saves ARKODE's estimate of a first step and the growth back from it. */
     double h = 0.0;
     ERKStepGetLastStep(e->ark, &h);
-    dyn_sun_set(c, c->y, x);
-    return dyn_sun_check(ERKStepReInit(e->ark, dyn_sun_rhs, t, c->y), "ERKStepReInit", err,
+    dyn_sun_set(&e->c, e->c.y, x);
+    void *a = e->ark;
+    return dyn_sun_check(ERKStepReset(a, t, e->c.y), "ERKStepReset", err, errlen) ||
+           dyn_sun_check(ERKStepSetInitStep(a, h), "ERKStepSetInitStep", err, errlen) ||
+           dyn_sun_check(ERKStepSetStopTime(a, e->t_stop), "ERKStepSetStopTime", err, errlen) ||
+           dyn_sun_check(ERKStepSetMaxGrowth(a, ERK_FIRST_GROWTH), "ERKStepSetMaxGrowth", err,
                          errlen) ||
-           dyn_sun_check(ERKStepSetInitStep(e->ark, h), "ERKStepSetInitStep", err, errlen) ||
-           dyn_sun_check(ERKStepSetStopTime(e->ark, e->t_stop), "ERKStepSetStopTime", err, errlen);
+           dyn_sun_check(ERKStepSetPostprocessStepFn(a, first_step_done),
+                         "ERKStepSetPostprocessStepFn", err, errlen);
 }
 
 static int erk_set_stop(void *mem, double t_stop, char *err, size_t errlen)
