@@ -99,6 +99,13 @@ static double positive_part(double p0, double p1, double h)
     return 0.5 * h * pp * pp / fabs(p0 - p1);
 }
 
+/* fmax(a, b), inline (the resonance curves add millions of samples): b when it is larger
+ * or a is NaN. */
+static double larger(double a, double b)
+{
+    return b > a || isnan(a) ? b : a;
+}
+
 /* An actuator within 1e-6 of its bound is on it (Ipopt stops that close to an active one). */
 static int on_bound(const dyn_actuation *a, double u)
 {
@@ -112,7 +119,7 @@ void dyn_energy_add(dyn_energy *e, double t, const double dq[2], const double *u
     dyn_actuation_rates(&e->act, dq, w);
     int bound = 0;
     for (int k = 0; k < n; k++) {
-        e->u_peak = fmax(e->u_peak, fabs(u[k]));
+        e->u_peak = larger(e->u_peak, fabs(u[k]));
         bound |= on_bound(&e->act, u[k]);
     }
     if (e->n > 0) {
