@@ -91,6 +91,11 @@ static int natural_loop(const dsg_job *job, const dsg_gait *g, const dsg_row *ro
                              &fl->options[DSG_FLOQUET_NL], &fl->cycle[DSG_FLOQUET_NL], err, errlen);
 }
 
+/* The entrainment loop's settling: periods at rtol TRACK_SETTLE_RTOL, then at the orbit's. */
+#define TRACK_SETTLE_LOOSE 13.5
+#define TRACK_SETTLE_TIGHT 7.0
+#define TRACK_SETTLE_RTOL 1e-7
+
 /* The entrainment loop, settled from the gait's start: state, phase, frequency. Returns 0,
  * 1 when its orbit could not be set up, -1 without a reference. */
 static int track_loop(const dsg_job *job, const ocp_result *res, const dsg_row *row,
@@ -114,14 +119,22 @@ static int track_loop(const dsg_job *job, const ocp_result *res, const dsg_row *
     ts->ctrl_x0[0] = 0.0;
     ts->ctrl_x0[1] = res->omega_opt;
     /* Settled by the cheaper explicit one-step method: the start only has to lie within
-     * Newton's reach of the orbit. */
+     * Newton's reach of the orbit. The transient at a loose tolerance: the loop contracts
+     * (its multipliers about 0.3 a cycle), and the last cycles at the orbit's tolerance
+     * take the loose run's error out (docs/whole_run_speed.md). */
     dyn_sim_setup settle = *ts;
     settle.integrator = dyn_sim_default_integrator();
     dyn_sim_stats sst;
-    if (dyn_simulate(&settle, x, 20.5 * T, NULL, &sst, err, errlen) != 0 ||
-        sst.status != DYN_SIM_OK)
-        return 0;
-    memcpy(x, sst.x_end, 4 * sizeof *x);
+    static const double part[2] = {TRACK_SETTLE_LOOSE, TRACK_SETTLE_TIGHT};
+    for (int k = 0; k < 2; k++) {
+        settle.rtol = k ? ts->rtol : TRACK_SETTLE_RTOL;
+        settle.atol = k ? ts->atol : 1e-2 * TRACK_SETTLE_RTOL;
+        if (dyn_simulate(&settle, x, part[k] * T, NULL, &sst, err, errlen) != 0 ||
+            sst.status != DYN_SIM_OK)
+            return 0;
+        memcpy(x, sst.x_end, 4 * sizeof *x);
+        memcpy(settle.ctrl_x0, sst.xc_end, 2 * sizeof *x);
+    }
     memcpy(x + 4, sst.xc_end, 2 * sizeof *x);
     /* The phase within its cycle: finite differences in it stay small. */
     x[4] = fmod(x[4], 2.0 * M_PI);
