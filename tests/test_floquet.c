@@ -382,42 +382,6 @@ static void adapting_turn(void *ctx, double t, const double x[4], const double *
     a->kappa_i[a->turns++ % 2] = a->fb.kappa_i;
 }
 
-/* The natural loop's gain is held at the mean its adaptive loop applies over a cycle: a
- * walking orbit's two half-swings differ, the turning points' errors alternate in sign and
- * the integral part with them. Adapting again from the steady state for 16 s, the integral
- * part averages the held gain over its last two turns (to 1e-3 of it; the value after the
- * last turn, held before, is 2 % off on walk_F100). */
-static void test_natural_gain_held_at_its_cycle_mean(void **state)
-{
-    const gait *g = *state;
-    const dsg_gait *gg = &g->cfg.gaits[g->gi];
-    adapting a = {0};
-    double x[DYN_SIM_NX] = {0};
-    assert_int_equal(dyn_natural_steady(&gg->model, &gg->contact, g->row.mode_ql, g->row.omega_ql,
-                                        NULL, &a.fb, x),
-                     DYN_SIM_OK);
-    double held = a.fb.kappa;
-    dyn_sim_setup s = {.model = &gg->model,
-                       .contact = &gg->contact,
-                       .feedback = adapting_u,
-                       .feedback_ctx = &a,
-                       .ctrl_root = adapting_root,
-                       .on_ctrl_root = adapting_turn,
-                       .rtol = 1e-10,
-                       .atol = 1e-12,
-                       .max_events = 100000};
-    dyn_sim_stats st;
-    char err[200];
-    assert_int_equal(dyn_simulate(&s, x, 16.0, NULL, &st, err, sizeof err), 0);
-    free(a.fb.turn_eta);
-    assert_int_equal(st.status, DYN_SIM_OK);
-    double mean = 0.5 * (a.kappa_i[0] + a.kappa_i[1]);
-    printf("           held gain %.6e, adapting: %.6e and %.6e after the last two turns\n", held,
-           a.kappa_i[0], a.kappa_i[1]);
-    assert_true(a.turns > 40);
-    assert_true(fabs(mean - held) < 1e-3 * held);
-}
-
 /* The adapting loop of a gait (for continuing from its steady state). */
 static dyn_sim_setup adapting_loop(const dsg_gait *gg, adapting *a)
 {
@@ -432,30 +396,54 @@ static dyn_sim_setup adapting_loop(const dsg_gait *gg, adapting *a)
                            .max_events = 100000};
 }
 
-/* The natural loop's transient, integrated at a loose tolerance, leaves no trace in the
- * held gain: adapting on from the steady state at 1e-10 for another 60 s, the mean of the
- * integral part over the last two turns stands within 1e-8 of the held gain (that
- * tolerance's error left alone holds this gait's gain 4e-6 off). */
-static void test_natural_gain_settles_to_its_limit(void **state)
+/* From the natural loop's steady state (its held gain in *held), adapting on for `seconds`:
+ * the mean of the integral part over the last two turns, and the turns in *turns. */
+static double adapt_on(const gait *g, double seconds, double *held, int *turns)
 {
-    const gait *g = *state;
     const dsg_gait *gg = &g->cfg.gaits[g->gi];
     adapting a = {0};
     double x[DYN_SIM_NX] = {0};
     assert_int_equal(dyn_natural_steady(&gg->model, &gg->contact, g->row.mode_ql, g->row.omega_ql,
                                         NULL, &a.fb, x),
                      DYN_SIM_OK);
-    double held = a.fb.kappa;
+    *held = a.fb.kappa;
     dyn_sim_setup s = adapting_loop(gg, &a);
     dyn_sim_stats st;
     char err[200];
-    assert_int_equal(dyn_simulate(&s, x, 60.0, NULL, &st, err, sizeof err), 0);
+    assert_int_equal(dyn_simulate(&s, x, seconds, NULL, &st, err, sizeof err), 0);
     free(a.fb.turn_eta);
     assert_int_equal(st.status, DYN_SIM_OK);
-    double limit = 0.5 * (a.kappa_i[0] + a.kappa_i[1]);
-    printf("           held gain %.9e, after 60 s more adapting %.9e (%.1e)\n", held, limit,
-           limit - held);
-    assert_true(a.turns > 150);
+    printf("           held gain %.9e, adapting %.0f s: %.9e and %.9e after the last two turns\n",
+           *held, seconds, a.kappa_i[0], a.kappa_i[1]);
+    *turns = a.turns;
+    return 0.5 * (a.kappa_i[0] + a.kappa_i[1]);
+}
+
+/* The natural loop's gain is held at the mean its adaptive loop applies over a cycle: a
+ * walking orbit's two half-swings differ, the turning points' errors alternate in sign and
+ * the integral part with them. Adapting again from the steady state for 16 s, the integral
+ * part averages the held gain over its last two turns (to 1e-3 of it; the value after the
+ * last turn, held before, is 2 % off on walk_F100). */
+static void test_natural_gain_held_at_its_cycle_mean(void **state)
+{
+    double held;
+    int turns;
+    double mean = adapt_on(*state, 16.0, &held, &turns);
+    assert_true(turns > 40);
+    assert_true(fabs(mean - held) < 1e-3 * held);
+}
+
+/* The natural loop's transient, integrated at a loose tolerance, leaves no trace in the
+ * held gain: adapting on from the steady state at 1e-10 for another 60 s, the mean of the
+ * integral part over the last two turns stands within 1e-8 of the held gain (that
+ * tolerance's error left alone holds this gait's gain 4e-6 off). */
+static void test_natural_gain_settles_to_its_limit(void **state)
+{
+    double held;
+    int turns;
+    double limit = adapt_on(*state, 60.0, &held, &turns);
+    printf("           limit - held %.1e\n", limit - held);
+    assert_true(turns > 150);
     assert_true(fabs(limit - held) < 1e-8);
 }
 
