@@ -638,13 +638,19 @@ static int bench_resonance(const dsg_config *cfg, int gi, const dsg_row *row)
     }
     printf("| %-46s | %6d | %10.2f | %14.2f | %5.2f | %22s |\n", "cold fixed-period solve", ok_c,
            (double)it_c / P, ms_c / P, ms_c / ms[0], "");
-    printf("\n| %-46s | solved | it / point | CPU ms / point |\n",
-           "the floor of a point of walk_F100's curve");
+    return 0;
+}
+
+/* The floor of a point of gait gi's curve, by Hermite-Simpson and the trapezoidal rule. */
+static int bench_point_floors(const dsg_config *cfg, int gi, const dsg_row *row)
+{
+    char title[64];
+    snprintf(title, sizeof title, "the floor of a point of %s's curve", cfg->gaits[gi].name);
+    printf("\n| %-46s | solved | it / point | CPU ms / point |\n", title);
     printf("|------------------------------------------------|--------|------------|---------------"
            "-|\n");
-    st |= bench_point_floor(cfg, gi, row, OCP_HERMITE_SIMPSON) |
-          bench_point_floor(cfg, gi, row, OCP_TRAPEZOIDAL);
-    return 0;
+    return bench_point_floor(cfg, gi, row, OCP_HERMITE_SIMPSON) |
+           bench_point_floor(cfg, gi, row, OCP_TRAPEZOIDAL);
 }
 
 /* The optimiser options of gait gi as the run sets them (dsg_resonance_gait). */
@@ -1053,7 +1059,8 @@ int main(int argc, char **argv)
         goto monodromy;
     }
     if (argc > 1 && strcmp(argv[1], "resonance") == 0) {
-        st = bench_resonance(&cfg, gaits[0], &rows[0]) | bench_resonance_library(&cfg);
+        st = bench_resonance(&cfg, gaits[0], &rows[0]) |
+             bench_point_floors(&cfg, gaits[0], &rows[0]) | bench_resonance_library(&cfg);
         dsg_config_free(&cfg);
         return st ? 1 : 0;
     }
@@ -1098,6 +1105,7 @@ sim:
     }
     st |= bench_sweeps();
     st |= bench_resonance(&cfg, gaits[0], &rows[0]);
+    st |= bench_point_floors(&cfg, gaits[0], &rows[0]);
     st |= bench_resonance_library(&cfg);
     st |= bench_design(&cfg, gaits, rows);
     st |= bench_floquet_stage(&cfg);
