@@ -349,19 +349,28 @@ void dyn_track_ref_restart(void *ctx, double t, const double x[4], const double 
     *c->ref_half = (long)b - (dir * cos(xc[XC_PSI]) < 0.0 ? 1 : 0);
 }
 
-void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_contact *contact,
-                     dyn_track_loop *loop, dyn_sim_setup *s)
+/* The loop of tr on contact, reading the reference through its own cache (a pure memo of
+ * ref; ref_half as the cache holds half cycles, from half0). */
+static void loop_init(track_ctx *loop, const dyn_tracker *tr, const dyn_contact *contact,
+                      dyn_ref_half_fn ref_half, long half0)
 {
-    *loop = (dyn_track_loop){.cached_tr = *tr,
-                             .cache = {.ref = tr->ref, .ctx = tr->ref_ctx},
-                             .contact = contact,
-                             .effort_norm = dyn_track_effort_norm(tr),
-                             .actuation = tr->actuation};
-    /* The loop's callbacks read the reference through the cache (a pure memo of ref). */
+    *loop = (dyn_track_loop){
+        .cached_tr = *tr,
+        .cache = {.ref = tr->ref, .ref_half = ref_half, .ctx = tr->ref_ctx, .half = half0},
+        .contact = contact,
+        .effort_norm = dyn_track_effort_norm(tr),
+        .actuation = tr->actuation};
     loop->cached_tr.ref = cached_ref;
     loop->cached_tr.ref_ctx = &loop->cache;
     loop->tr = &loop->cached_tr;
+    loop->ref_half = ref_half ? &loop->cache.half : NULL;
     loop->zJz = dyn_gait_direction(tr->design, tr->z, loop->Jz);
+}
+
+void dyn_track_setup(const dyn_tracker *tr, const dyn_model *plant, const dyn_contact *contact,
+                     dyn_track_loop *loop, dyn_sim_setup *s)
+{
+    loop_init(loop, tr, contact, NULL, 0);
     *s = (dyn_sim_setup){.model = plant,
                          .contact = contact,
                          .feedback = track_feedback,
@@ -470,20 +479,9 @@ int dyn_track_simulate(const dyn_tracker *tr, const dyn_track_scenario *sc, dyn_
         return -1;
     /* Sampled, the phase is the runtime's, which holds no half cycle. */
     dyn_ref_half_fn ref_half = sc->sampling ? NULL : tr->ref_half;
-    ref_cache cache = {.ref = tr->ref,
-                       .ref_half = ref_half,
-                       .ctx = tr->ref_ctx,
-                       .half = (long)floor(sc->psi0 / M_PI)};
-    dyn_tracker trc = *tr;
-    trc.ref = cached_ref;
-    trc.ref_ctx = &cache;
-    track_ctx c = {.tr = &trc,
-                   .contact = sc->contact,
-                   .run = run,
-                   .ref_half = ref_half ? &cache.half : NULL,
-                   .effort_norm = dyn_track_effort_norm(tr),
-                   .actuation = tr->actuation};
-    c.zJz = dyn_gait_direction(tr->design, tr->z, c.Jz);
+    track_ctx c;
+    loop_init(&c, tr, sc->contact, ref_half, (long)floor(sc->psi0 / M_PI));
+    c.run = run;
     dyn_sim_setup s = scenario_setup(sc, &c, ref_half != NULL);
     if (sc->sampling && dyn_track_sampled_setup(&c, sc, &s, err, errlen)) {
         dyn_track_run_free(run);

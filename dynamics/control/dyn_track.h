@@ -118,7 +118,9 @@ typedef struct {
 } dyn_track_ref_cache;
 
 /* What the closed loop's callbacks need (must outlive the setup that points to it, and stay
- * where it was set up: tr may point into it). */
+ * where it was set up: tr points into it). The tracker is copied at setup (its design and
+ * ref_ctx must outlive the loop; later changes to it are not seen), and the reference cache
+ * makes the loop serve one simulation at a time. */
 typedef struct {
     const dyn_tracker *tr;
     dyn_tracker cached_tr;          /* dyn_track_setup's: the tracker reading cache */
