@@ -507,6 +507,12 @@ static void test_serial_ops_match_sundials(void **state)
     N_VLinearCombination(4, cc, Xr, zr);
     N_VLinearCombination(4, cc, Xf, zf);
     assert_same_bits(zr, zf);
+    /* And into a vector of its own, with a first coefficient other than 1. */
+    double cd[] = {0.7, 0.3, -1.0};
+    N_Vector Yr[] = {x, y, w};
+    N_VLinearCombination(3, cd, Yr, zr);
+    N_VLinearCombination(3, cd, Yr, zf);
+    assert_same_bits(zr, zf);
     N_Vector all[] = {x, y, w, zr, zf};
     for (size_t k = 0; k < sizeof all / sizeof all[0]; k++)
         N_VDestroy(all[k]);

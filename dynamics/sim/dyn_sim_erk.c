@@ -31,7 +31,8 @@ typedef struct {
 /* The vector operations ERKStep calls on every step, compiled with the project: Debian's
  * SUNDIALS 6.4.1 is built without optimisation, and on a 4- to 6-state system these calls
  * cost more than the field (callgrind, README). Same arithmetic in the same order as
- * N_VLinearCombination_Serial and the other serial kernels. */
+ * N_VLinearCombination_Serial and the other serial kernels, but for the linear sum, which is
+ * a x + b y throughout (without the serial kernel's c (x + y) for a = b). */
 /* z = sum c_i X_i over n entries, in a local accumulator (it aliases nothing; X[0] may be
  * z, the others never are in ARKODE); inlined with n constant for the common sizes. */
 static inline void lin_comb(int n, int nvec, const realtype *c, const N_Vector *X, realtype *zd)
@@ -115,18 +116,9 @@ static realtype vec_min(N_Vector x)
     return m;
 }
 
-static realtype vec_wrms_norm(N_Vector x, N_Vector w)
-{
-    realtype s = 0.0;
-    for (sunindextype j = 0; j < NV_LENGTH_S(x); j++) {
-        realtype p = NV_DATA_S(x)[j] * NV_DATA_S(w)[j];
-        s += p * p;
-    }
-    return sqrt(s / (realtype)NV_LENGTH_S(x));
-}
-
 static void use_compiled_ops(N_Vector v)
 {
+    dyn_sun_serial_ops(v, 0); /* its weighted RMS norm; the rest is set here */
     v->ops->nvlinearcombination = vec_linear_combination;
     v->ops->nvlinearsum = vec_linear_sum;
     v->ops->nvscale = vec_scale;
@@ -134,7 +126,6 @@ static void use_compiled_ops(N_Vector v)
     v->ops->nvinv = vec_inv;
     v->ops->nvaddconst = vec_add_const;
     v->ops->nvmin = vec_min;
-    v->ops->nvwrmsnorm = vec_wrms_norm;
 }
 
 /* Fused vector operations: one pass over the stages instead of one per stage; the vectors
@@ -200,7 +191,7 @@ static void *erk_alloc(const dyn_sim_system *sys, double t0, const double *x0, d
     return e;
 }
 
-/* The solver's counters since its last re-initialisation. */
+/* The solver's counters since it was created (restarts keep them). */
 static void erk_counts(const erk_mem *e, long *steps, long *fails, long *rhs)
 {
     *steps = *fails = *rhs = 0;

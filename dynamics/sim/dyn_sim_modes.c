@@ -3,9 +3,9 @@
 #include <math.h>
 #include <string.h>
 
-/* Torque of leg i with the mode held and, unless dtau_q is NULL, its slopes in q_i and q_i':
- * the contact on (its region held) or off, or the smoothed switch c(v) of SPEC 2; a stuck
- * leg's share comes from the Filippov combination (stuck_field), not from here. */
+/* Torque of leg i with the mode held and, unless dtau_q is NULL (dtau_v then too), its
+ * slopes in q_i and q_i': the contact on (its region held) or off, or the smoothed switch
+ * c(v) of SPEC 2; a stuck leg's share comes from the Filippov combination (stuck_field). */
 static void held_torque(const dyn_sim_modes *c, int i, double q, double v, double *tau,
                         double *dtau_q, double *dtau_v)
 {
@@ -32,7 +32,8 @@ static void held_torque(const dyn_sim_modes *c, int i, double q, double v, doubl
 }
 
 /* The feedback's joint torques as the actuators apply them (SPEC 10.1): u <- B sat(B+ u), and
- * its Jacobians by the chain rule, M = B d sat(B+ u)/du (zero on a saturated actuator). */
+ * unless du is NULL (du_c then too) its Jacobians by the chain rule, M = B d sat(B+ u)/du
+ * (zero on a saturated actuator). */
 static void through_actuators(const dyn_actuation *a, int nc, double u[2], double du[2][4],
                               double *du_c)
 {

@@ -342,8 +342,7 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
 #define NL_DECAY 10.0
 
 /* Then 20 s chunks at 1e-10, up to NL_CHUNKS of them, until one moves the held gain by less
- * than NL_GAIN_SETTLED: the gain then stands within a few 1e-9 of its limit
- * (docs/whole_run_speed.md). */
+ * than NL_GAIN_SETTLED (how close to its limit that leaves it: docs/whole_run_speed.md). */
 #define NL_CHUNK 20.0
 #define NL_CHUNKS 9
 #define NL_GAIN_SETTLED 1e-7
