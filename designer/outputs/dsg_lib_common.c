@@ -18,6 +18,12 @@ int dsg_lib_stride(int curves)
     return curves > MAX_CURVES ? (curves + MAX_CURVES - 1) / MAX_CURVES : 1;
 }
 
+void dsg_lib_next_curve(FILE *f, int *first)
+{
+    fputs(*first ? "" : ", \\\n     ", f);
+    *first = 0;
+}
+
 void dsg_lib_title(FILE *f, const char *title, int stride, int n)
 {
     fputs("set title ", f);

@@ -97,12 +97,11 @@ static void plot_angle(dsg_gp_script *l, const dsg_library_result *r, int head, 
             continue;
         char csv[DSG_NAME_MAX + 8];
         snprintf(csv, sizeof csv, "%s.csv", cfg->gaits[i].name);
-        fputs(first ? "" : ", \\\n     ", f);
+        dsg_lib_next_curve(f, &first);
         dsg_gp_quoted(f, csv);
         fprintf(f, " using 1:2 with lines lw 2 lc %d dt %d title ", dsg_lib_colour(cfg, i),
                 cfg->gaits[i].contact.type == DYN_GAIT_JOGGING ? 2 : 1);
         dsg_gp_quoted(f, cfg->gaits[i].name);
-        first = 0;
     }
     fputs("\nunset title\n", f);
 }
@@ -119,11 +118,10 @@ const dsg_library_output dsg_lib_fig1a_png = {
 /* The curve of gait j's force in column j + 2 of contact_forces.csv. */
 static void force_curve(FILE *f, const dsg_config *cfg, int j, int colour, int dash, int *first)
 {
-    fputs(*first ? "" : ", \\\n     ", f);
+    dsg_lib_next_curve(f, first);
     fprintf(f, "'%s' using 1:%d with lines lw 2 lc %d dt %d title ", dsg_lib_forces_csv.name, j + 2,
             colour, dash);
     dsg_gp_quoted(f, cfg->gaits[j].name);
-    *first = 0;
 }
 
 /* 1(b): one colour per walking gait and its equal-area partners. */

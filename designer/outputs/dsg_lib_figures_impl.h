@@ -10,6 +10,9 @@
 /* Of `curves` curves a figure draws every stride-th (a few dozen at most). */
 int dsg_lib_stride(int curves);
 
+/* Starts the next curve of a plot command: after the first, its separator from the last. */
+void dsg_lib_next_curve(FILE *f, int *first);
+
 /* The title of a figure that draws every stride-th of n curves. */
 void dsg_lib_title(FILE *f, const char *title, int stride, int n);
 

@@ -42,12 +42,11 @@ static void plot_resonance(dsg_gp_script *l, const dsg_library_result *r, int he
             continue;
         char csv[DSG_NAME_MAX + 64];
         dsg_output_file(csv, sizeof csv, w->gait, k);
-        fputs(first ? "" : ", \\\n     ", f);
+        dsg_lib_next_curve(f, &first);
         dsg_gp_quoted(f, csv);
         fprintf(f, " using ($1/%.10g):($3/%.10g) with lines lw 2 lc %d dt %d title ", w->omega_opt,
                 w->effort_rms, dsg_lib_colour(r->cfg, i), strcmp(w->type, "jogging") == 0 ? 2 : 1);
         dsg_gp_quoted(f, w->gait);
-        first = 0;
     }
     fputs("\nunset title\nunset logscale y\nset format y '% h'\n", f);
 }

@@ -88,7 +88,7 @@ static void value_curves(FILE *f, const dsg_gait *a, const char *csv, int c, int
             break;
     }
     for (int q = 0; q < 4; q++) {
-        fputs(*first ? "" : ", \\\n     ", f);
+        dsg_lib_next_curve(f, first);
         dsg_gp_quoted(f, csv);
         if (nk > 1)
             fprintf(f, " using (%s1 ? $%d : NaN):%d with linespoints lw 2 lc %d dt %d title ", sel,
@@ -98,7 +98,6 @@ static void value_curves(FILE *f, const dsg_gait *a, const char *csv, int c, int
         char t[320];
         snprintf(t, sizeof t, "%s%s", freq[q], who);
         dsg_gp_quoted(f, t);
-        *first = 0;
     }
 }
 

@@ -77,6 +77,17 @@ static int cb_roots(realtype t, N_Vector y, realtype *g, void *ud)
     return 0;
 }
 
+/* ds = J s, the variational equation of one column (J n x n, row-major). */
+static void jac_times(const double *J, int n, const double *s, double *ds)
+{
+    for (int r = 0; r < n; r++) {
+        double v = 0.0;
+        for (int j = 0; j < n; j++)
+            v += J[r * n + j] * s[j];
+        ds[r] = v;
+    }
+}
+
 /* The variational equation s_k' = J(t, x) s_k, the initial states being the parameters. */
 static int cb_sens(int ns, realtype t, N_Vector y, N_Vector ydot, N_Vector *yS, N_Vector *ySdot,
                    void *ud, N_Vector t1, N_Vector t2)
@@ -89,14 +100,7 @@ static int cb_sens(int ns, realtype t, N_Vector y, N_Vector ydot, N_Vector *yS, 
     double f[DYN_SIM_NX];
     dyn_sim_modes_field(&c->modes, t, N_VGetArrayPointer(y), f, c->J);
     for (int k = 0; k < ns; k++) {
-        const double *s = N_VGetArrayPointer(yS[k]);
-        double *ds = N_VGetArrayPointer(ySdot[k]);
-        for (int r = 0; r < n; r++) {
-            double v = 0.0;
-            for (int j = 0; j < n; j++)
-                v += c->J[r * n + j] * s[j];
-            ds[r] = v;
-        }
+        jac_times(c->J, n, N_VGetArrayPointer(yS[k]), N_VGetArrayPointer(ySdot[k]));
     }
     return 0;
 }
@@ -119,14 +123,7 @@ static int cb_erk_rhs(realtype t, N_Vector z, N_Vector zdot, void *ud)
     double *dx = N_VGetArrayPointer(zdot);
     dyn_sim_modes_field(&c->modes, t, x, dx, c->J);
     for (int k = 0; k < n; k++) {
-        const double *s = x + n * (k + 1);
-        double *ds = dx + n * (k + 1);
-        for (int r = 0; r < n; r++) {
-            double v = 0.0;
-            for (int j = 0; j < n; j++)
-                v += c->J[r * n + j] * s[j];
-            ds[r] = v;
-        }
+        jac_times(c->J, n, x + n * (k + 1), dx + n * (k + 1));
     }
     return 0;
 }
