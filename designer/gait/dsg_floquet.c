@@ -125,16 +125,11 @@ static int track_loop(const dsg_job *job, const ocp_result *res, const dsg_row *
     dyn_sim_setup settle = *ts;
     settle.integrator = dyn_sim_default_integrator();
     dyn_sim_stats sst;
-    static const double part[2] = {TRACK_SETTLE_LOOSE, TRACK_SETTLE_TIGHT};
-    for (int k = 0; k < 2; k++) {
-        settle.rtol = k ? ts->rtol : TRACK_SETTLE_RTOL;
-        settle.atol = k ? ts->atol : 1e-2 * TRACK_SETTLE_RTOL;
-        if (dyn_simulate(&settle, x, part[k] * T, NULL, &sst, err, errlen) != 0 ||
-            sst.status != DYN_SIM_OK)
-            return 0;
-        memcpy(x, sst.x_end, 4 * sizeof *x);
-        memcpy(settle.ctrl_x0, sst.xc_end, 2 * sizeof *x);
-    }
+    if (dyn_simulate_settle(&settle, x, TRACK_SETTLE_LOOSE * T, TRACK_SETTLE_RTOL,
+                            TRACK_SETTLE_TIGHT * T, &sst, err, errlen) != 0 ||
+        sst.status != DYN_SIM_OK)
+        return 0;
+    memcpy(x, sst.x_end, 4 * sizeof *x);
     memcpy(x + 4, sst.xc_end, 2 * sizeof *x);
     /* The phase within its cycle: finite differences in it stay small. */
     x[4] = fmod(x[4], 2.0 * M_PI);

@@ -367,3 +367,21 @@ int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_s
     run_end(&r);
     return 0;
 }
+
+int dyn_simulate_settle(const dyn_sim_setup *s, const double x0[4], double t_loose,
+                        double rtol_loose, double t_tight, dyn_sim_stats *st, char *err,
+                        size_t errlen)
+{
+    dyn_sim_setup run = *s;
+    run.rtol = rtol_loose;
+    run.atol = 1e-2 * rtol_loose;
+    int rc = dyn_simulate(&run, x0, t_loose, NULL, st, err, errlen);
+    if (rc || st->status != DYN_SIM_OK)
+        return rc;
+    double x[4];
+    memcpy(x, st->x_end, sizeof x);
+    run.rtol = s->rtol;
+    run.atol = s->atol;
+    memcpy(run.ctrl_x0, st->xc_end, (size_t)s->n_ctrl * sizeof *x);
+    return dyn_simulate(&run, x, t_tight, NULL, st, err, errlen);
+}

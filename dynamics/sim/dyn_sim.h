@@ -131,6 +131,14 @@ typedef struct {
 int dyn_simulate(const dyn_sim_setup *s, const double x0[4], double t_end, dyn_sim_log *log,
                  dyn_sim_stats *stats, char *err, size_t errlen);
 
+/* Settles a loop whose transient needs no accuracy: t_loose (s) at rtol_loose (atol a
+ * hundredth of it), then t_tight on at s's own tolerances, which take out the loose run's
+ * error on an attracting steady state; the controller states carried. stats: the end of
+ * both (of the first when it did not end DYN_SIM_OK). Returns as dyn_simulate. */
+int dyn_simulate_settle(const dyn_sim_setup *s, const double x0[4], double t_loose,
+                        double rtol_loose, double t_tight, dyn_sim_stats *stats, char *err,
+                        size_t errlen);
+
 /* Releases a log. */
 void dyn_sim_log_free(dyn_sim_log *log);
 

@@ -334,11 +334,10 @@ int dyn_floquet_orbit(const dyn_sim_setup *s, const double *x_guess, double T, i
 }
 
 /* The natural loop's transient, 40 s + 12 T0 from the start of the omega_nl measurement,
- * at these tolerances: the gain's equilibrium attracts, so the transient's integration
+ * at this tolerance: the gain's equilibrium attracts, so the transient's integration
  * error decays in the NL_DECAY s at 1e-10 that follow (not tested: the gain moves there by
  * that error, not by the transient). */
 #define NL_TRANSIENT_RTOL 1e-7
-#define NL_TRANSIENT_ATOL 1e-9
 #define NL_DECAY 10.0
 
 /* Then 20 s chunks at 1e-10, up to NL_CHUNKS of them, until one moves the held gain by less
@@ -366,18 +365,20 @@ dyn_sim_status dyn_natural_steady(const dyn_model *m, const dyn_contact *c, cons
      * part by gain_i e (and the proportional part by gain_p e). Its mean over the two is the
      * mean applied gain; the value after the last turn would hold one of two loops,
      * chosen by the parity of the turns simulated. */
+    s.rtol = 1e-10;
+    s.atol = 1e-12;
     double held = fb->kappa_i;
-    for (int k = 0; k <= NL_CHUNKS + 1 && !rc; k++) {
-        double before = held, span = k > 1 ? NL_CHUNK : k ? NL_DECAY : 40.0 + 12.0 * T0;
-        s.rtol = k ? 1e-10 : NL_TRANSIENT_RTOL;
-        s.atol = k ? 1e-12 : NL_TRANSIENT_ATOL;
-        rc = dyn_simulate(&s, x0, span, NULL, &st, err, sizeof err);
+    for (int k = 0; k <= NL_CHUNKS && !rc; k++) {
+        double before = held;
+        rc = k ? dyn_simulate(&s, x0, NL_CHUNK, NULL, &st, err, sizeof err)
+               : dyn_simulate_settle(&s, x0, 40.0 + 12.0 * T0, NL_TRANSIENT_RTOL, NL_DECAY, &st,
+                                     err, sizeof err);
         memcpy(x0, st.x_end, sizeof x0);
         held = fb->kappa_i;
         if (fb->n_turn_eta > 0)
             held -= 0.5 * fb->gain_i * (fb->alpha - fb->turn_eta[fb->n_turn_eta - 1]) / fb->alpha;
         fb->n_turn_eta = 0;
-        if (rc || st.status != DYN_SIM_OK || (k > 1 && fabs(held - before) < NL_GAIN_SETTLED))
+        if (rc || st.status != DYN_SIM_OK || (k && fabs(held - before) < NL_GAIN_SETTLED))
             break;
     }
     free(fb->turn_eta);
